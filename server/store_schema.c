@@ -207,6 +207,9 @@ const store_migration store_migrations[] = {
      "  inertial_number REAL, inertial_number_err REAL,\n"
      "  PRIMARY KEY (job_id, theta_deg, perturbation_m, bin)\n"
      ") WITHOUT ROWID;\n"},
+    {7, "dem_sweep_bins: the per-grain friction profile",
+     "ALTER TABLE dem_sweep_bins ADD COLUMN mu_grain REAL;\n"
+     "ALTER TABLE dem_sweep_bins ADD COLUMN mu_grain_err REAL;\n"},
 };
 
 const int store_migrations_count =

@@ -36,7 +36,8 @@ static const char *const bin_cols[] = {
     "sigma_xy_Pa_err", "sigma_xz_Pa", "sigma_xz_Pa_err", "sigma_yz_Pa",
     "sigma_yz_Pa_err", "sigma_n_Pa", "sigma_n_Pa_err", "mu", "mu_err",
     "packing_fraction", "packing_fraction_err", "shear_rate_1_s",
-    "shear_rate_1_s_err", "inertial_number", "inertial_number_err"};
+    "shear_rate_1_s_err", "inertial_number", "inertial_number_err",
+    "mu_grain", "mu_grain_err"};
 #define N_BIN_COLS (sizeof bin_cols / sizeof bin_cols[0])
 #define BIN_FIRST_PROFILE_COL 3 /* z_m onwards: profile arrays */
 

@@ -44,14 +44,14 @@ static int add_run(cr_sweep_collapse *c, const cr_dem_angle_result *r,
                    double theta, int k) {
   const cr_dem_profile *p = &r->profile;
   if (!r->transition.found || !(r->transition.mu_c > 0)) return 0;
-  size_t m = cr_dem_normalized_curve(p->val[CR_DEM_PF_U_X], p->val[CR_DEM_PF_MU], p->n,
+  size_t m = cr_dem_normalized_curve(p->val[CR_DEM_PF_U_X], p->val[r->mu_field], p->n,
                                      &r->transition, c->x + c->n, c->y + c->n);
   for (size_t i = 0; i < m; i++) {
     c->point_theta_deg[c->n + i] = theta;
     c->point_run[c->n + i] = k;
   }
   c->n += m;
-  size_t mi = cr_dem_mu_vs_inertial(p->val[CR_DEM_PF_MU], p->val[CR_DEM_PF_INERTIAL],
+  size_t mi = cr_dem_mu_vs_inertial(p->val[r->mu_field], p->val[CR_DEM_PF_INERTIAL],
                                     p->n, r->transition.mu_c,
                                     c->inertial + c->n_inertial,
                                     c->mu_ratio + c->n_inertial);

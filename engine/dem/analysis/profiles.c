@@ -20,6 +20,7 @@ const cr_dem_field_info cr_dem_profile_fields[CR_DEM_PF_COUNT] = {
     {"sigma_yz_Pa", "Pa", "stress yz, compression positive"},
     {"sigma_n_Pa", "Pa", "mean normal stress (sigma_xx + sigma_yy + sigma_zz)/3"},
     {"mu", "1", "local friction coefficient -sigma_xz / sigma_n"},
+    {"mu_grain", "1", "mean of per-grain friction ratios -sigma_xz,i / sigma_n,i (the paper's definition)"},
     {"packing_fraction", "1", "grain volume (all grains) / bin volume"},
     {"shear_rate_1_s", "1/s", "du_x/dz, central differences"},
     {"inertial_number", "1", "|du_x/dz| d_mean / sqrt(sigma_n / rho)"},
@@ -97,6 +98,8 @@ static void from_totals(const cr_dem_window *w, const cr_dem_profile_opts *o,
                  val[CR_DEM_PF_SIGMA_ZZ][k]) / 3.0;
     val[CR_DEM_PF_SIGMA_N][k] = sn;
     val[CR_DEM_PF_MU][k] = sn > 0 ? -val[CR_DEM_PF_SIGMA_XZ][k] / sn : NAN;
+    val[CR_DEM_PF_MU_GRAIN][k] =
+        ok ? ratio(S(CR_DEM_WQ_MU_GRAIN, k), S(CR_DEM_WQ_W_GRAIN, k)) : NAN;
   }
 #undef S
   shear_rate(val[CR_DEM_PF_U_X], n, b->dz_m, val[CR_DEM_PF_SHEAR_RATE]);

@@ -16,6 +16,11 @@
 **                negative (steady state: sigma_xz / sigma_zz = -tan theta),
 **                so the minus makes mu the paper's positive friction
 **                coefficient tau / sigma_n.
+**   mu_grain     the paper's per-grain friction: the volume-weighted mean
+**                over grains and stress samples of each grain's own ratio
+**                -W_xz,i / (tr W_i / 3) (window.h).  Not equal to mu: a mean
+**                of ratios weights lightly loaded grains as much as force
+**                chains.
 **   phi          packing fraction: grain volume (all grains, frozen base
 **                included) in the bin / bin volume
 **   shear_rate   du_x/dz by central differences of u_x (one-sided next to
@@ -51,6 +56,7 @@ enum {
   CR_DEM_PF_SIGMA_YZ,
   CR_DEM_PF_SIGMA_N,
   CR_DEM_PF_MU,
+  CR_DEM_PF_MU_GRAIN,
   CR_DEM_PF_PHI,
   CR_DEM_PF_SHEAR_RATE,
   CR_DEM_PF_INERTIAL,

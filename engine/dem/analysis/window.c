@@ -56,6 +56,7 @@ void cr_dem_window_destroy(cr_dem_window *w) {
   free(w->guess);
   free(w->cur);
   free(w->kin);
+  free(w->vmean);
   free(w->wbin);
   free(w->wval);
   free(w->block_sum);
@@ -77,8 +78,9 @@ int cr_dem_window_alloc_(cr_dem_window *w, size_t n, cr_error *err) {
   w->guess = calloc(n ? n : 1, sizeof(size_t));
   w->cur = calloc((size_t)CR_DEM_WQ_COUNT * nb, sizeof(double));
   w->kin = calloc((size_t)KIN_COUNT * nb, sizeof(double));
+  w->vmean = calloc((size_t)3 * nb, sizeof(double));
   if (!w->ids || !w->mobile || !w->x0u || !w->x_last || !w->zsum ||
-      !w->radius || !w->guess || !w->cur || !w->kin)
+      !w->radius || !w->guess || !w->cur || !w->kin || !w->vmean)
     return cr_error_set(err, CR_ENOMEM, "", "window: out of memory"), -1;
   return 0;
 }
@@ -167,6 +169,45 @@ cr_dem_window *cr_dem_window_create(const cr_dem_window_opts *o,
   return w;
 }
 
+/* Mass-weighted mean velocity of the mobile grains whose centre lies in each
+** bin, for the per-grain kinetic stress (bins without grains: 0). */
+static void bin_mean_velocities(cr_dem_window *w, const cr_dem_frame *f) {
+  size_t nb = w->bins.n;
+  double *vm = w->vmean, *mass = w->kin; /* kin is free between samples */
+  memset(vm, 0, sizeof(double) * 3 * nb);
+  memset(mass, 0, sizeof(double) * nb);
+  for (size_t i = 0; i < f->n; i++) {
+    if (!cr_dem_frame_mobile(f, i)) continue;
+    long k = cr_dem_bin_of(&w->bins, f->z[i]);
+    if (k < 0) continue;
+    mass[k] += f->mass[i];
+    vm[k] += f->mass[i] * f->vx[i];
+    vm[nb + (size_t)k] += f->mass[i] * f->vy[i];
+    vm[2 * nb + (size_t)k] += f->mass[i] * f->vz[i];
+  }
+  for (size_t k = 0; k < nb; k++)
+    for (int a = 0; a < 3; a++)
+      vm[a * nb + k] = mass[k] > 0 ? vm[a * nb + k] / mass[k] : 0.0;
+  memset(mass, 0, sizeof(double) * nb);
+}
+
+/* Grain i's own friction ratio -W_xz / (tr W / 3) (see window.h); NAN when
+** its stress has no compressive trace. */
+static double grain_mu(const cr_dem_window *w, const cr_dem_frame *f,
+                       size_t i) {
+  const double *vir = f->virial + 6 * i;
+  double s_xz = -vir[4], tr = -(vir[0] + vir[1] + vir[2]);
+  long k = w->opts.stress_kinetic ? cr_dem_bin_of(&w->bins, f->z[i]) : -1;
+  if (k >= 0) {
+    size_t nb = w->bins.n;
+    double dv[3] = {f->vx[i] - w->vmean[k], f->vy[i] - w->vmean[nb + (size_t)k],
+                    f->vz[i] - w->vmean[2 * nb + (size_t)k]};
+    s_xz += f->mass[i] * dv[0] * dv[2];
+    tr += f->mass[i] * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+  }
+  return tr > 0 ? -s_xz / (tr / 3.0) : NAN;
+}
+
 /* Adds grain i's weights into the open block and the kinetic scratch. */
 static void add_grain(cr_dem_window *w, const cr_dem_frame *f, size_t i,
                       int mobile) {
@@ -175,6 +216,7 @@ static void add_grain(cr_dem_window *w, const cr_dem_frame *f, size_t i,
                                   w->wval, w->wcap);
   double V = sphere_volume(f->radius[i]);
   const double *vir = f->virial ? f->virial + 6 * i : NULL;
+  double mu_i = (vir && mobile) ? grain_mu(w, f, i) : NAN;
   for (size_t j = 0; j < m; j++) {
     size_t k = (size_t)w->wbin[j];
     double wv = w->wval[j], share = wv / V;
@@ -186,6 +228,10 @@ static void add_grain(cr_dem_window *w, const cr_dem_frame *f, size_t i,
     if (!vir) continue;
     for (int c = 0; c < 6; c++)
       w->cur[(CR_DEM_WQ_S_XX + c) * nb + k] -= share * vir[c];
+    if (isfinite(mu_i)) {
+      w->cur[CR_DEM_WQ_W_GRAIN * nb + k] += wv;
+      w->cur[CR_DEM_WQ_MU_GRAIN * nb + k] += wv * mu_i;
+    }
     if (!w->opts.stress_kinetic) continue;
     double fm = share * f->mass[i], v[3] = {f->vx[i], f->vy[i], f->vz[i]};
     double *kin = w->kin;
@@ -286,6 +332,7 @@ int cr_dem_window_sample(cr_dem_window *w, const cr_dem_frame *f,
                         "window: sample time %.17g s not after %.17g s",
                         f->t_s, w->t_last),
            -1;
+  if (f->virial && w->opts.stress_kinetic) bin_mean_velocities(w, f);
   for (size_t i = 0; i < f->n; i++) {
     long s = slot_of(w, f, i);
     if (s < 0)

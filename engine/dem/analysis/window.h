@@ -15,6 +15,16 @@
 **     set, the kinetic part m (v - <v>)(v - <v>) with <v> the bin's mass-
 **     weighted mean velocity at that sample.  (LAMMPS `compute stress/atom
 **     NULL virial` is contact only: compare with stress_kinetic = 0.)
+**   - per-grain friction (the paper's definition, main text and SI 2): each
+**     mobile grain's own ratio mu_i = -W_xz,i / ((W_xx,i + W_yy,i + W_zz,i)/3)
+**     from its per-grain stress W_i (contact virial, plus, when
+**     stress_kinetic is set, m (v - <v>)(v - <v>) about the mean velocity of
+**     the bin holding its centre), averaged over grains and stress samples
+**     with the grain's volume weights.  Grains with no compressive load
+**     (trace <= 0: no contacts and no velocity fluctuation) have no ratio and
+**     are left out.  This average of ratios is not the ratio of the bin's
+**     averaged stresses: equal weight per grain emphasises the lightly
+**     loaded, randomly oriented contacts over the strong force chains.
 **   - grain volume of all grains, frozen ones included (packing fraction),
 **     and the effective number of mobile grains.
 ** Frozen (type 2) grains contribute to the packing fraction only.
@@ -79,6 +89,9 @@ enum {
   CR_DEM_WQ_S_XY,
   CR_DEM_WQ_S_XZ,
   CR_DEM_WQ_S_YZ,
+  CR_DEM_WQ_W_GRAIN,     /* sum over stress samples of weights of grains
+                         ** with a per-grain friction ratio */
+  CR_DEM_WQ_MU_GRAIN,    /* sum of weight * mu_i */
   CR_DEM_WQ_COUNT
 };
 

@@ -28,6 +28,7 @@ struct cr_dem_window {
   size_t pending, pending_stress;
   double *cur;          /* CR_DEM_WQ_COUNT x n_bins sums of the open block */
   double *kin;          /* KIN_COUNT x n_bins scratch */
+  double *vmean;        /* 3 x n_bins: this sample's bin mean velocities */
   long *wbin;           /* weight scratch for one grain */
   double *wval;
   size_t wcap;

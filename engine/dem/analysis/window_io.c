@@ -10,7 +10,7 @@
 #include "h5util.h"
 #include "window_impl.h"
 
-#define WINDOW_FORMAT 1
+#define WINDOW_FORMAT 2 /* 2: per-grain friction sums (CR_DEM_WQ_W_GRAIN, MU_GRAIN) */
 
 static int put_attrs(const cr_dem_window *w, hid_t g) {
   const cr_dem_window_opts *o = &w->opts;

@@ -62,7 +62,7 @@ static int transition_errors(const cr_dem_window *w, const cr_dem_profile_opts *
     cr_dem_transition t;
     if (cr_dem_profile_estimate(w, po, (long)b, val) != 0 ||
         cr_dem_find_transition(p->z_m, val[CR_DEM_PF_U_X], p->err[CR_DEM_PF_U_X],
-                               val[CR_DEM_PF_MU], n, ko, &t) != 0 ||
+                               val[res->mu_field], n, ko, &t) != 0 ||
         !t.found)
       all = 0;
     else {
@@ -90,6 +90,7 @@ int cr_dem_angle_analyse_means(cr_dem_window *w, const cr_dem_angle_spec *spec,
   const cr_dem_analysis_spec *a = &spec->analysis;
   res->d_mean_m = d_mean_m;
   res->rho_kg_m3 = rho_kg_m3;
+  res->mu_field = a->mu_field;
   if (cr_dem_window_finish(w, err) != 0) return err->code;
   cr_dem_profile_opts po = {.rho_kg_m3 = rho_kg_m3,
                             .d_mean_m = d_mean_m,
@@ -99,7 +100,7 @@ int cr_dem_angle_analyse_means(cr_dem_window *w, const cr_dem_angle_spec *spec,
   ko.z_min_m = floor_z_m + a->z_min_d * d_mean_m;
   cr_dem_profile *p = &res->profile;
   if (cr_dem_find_transition(p->z_m, p->val[CR_DEM_PF_U_X], p->err[CR_DEM_PF_U_X],
-                             p->val[CR_DEM_PF_MU], p->n, &ko,
+                             p->val[res->mu_field], p->n, &ko,
                              &res->transition) != 0 ||
       transition_errors(w, &po, &ko, res) != 0)
     return cr_error_set(err, CR_ENOMEM, "", "analysis: out of memory");

@@ -31,6 +31,8 @@ typedef struct cr_dem_angle_result {
   double surface_u_x_m_s;           /* mean u_x over the top surface_depth_d */
   double surface_flow_thickness_m;  /* cr_dem_surface_flow_thickness */
   int flowing;                      /* thickness >= flow_min_thickness_d */
+  int mu_field;                     /* profile field of mu_c and the
+                                    ** collapse (analysis.mu_definition) */
   double d_mean_m, rho_kg_m3;       /* of the mobile grains */
   double timestep_s, sim_time_s;    /* resolved dt; simulated time at the end */
   long long steps;

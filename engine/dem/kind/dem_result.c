@@ -34,7 +34,7 @@ static int normalized(const cr_dem_angle_result *res, double **x, double **y,
     free(*y);
     return -1;
   }
-  *n = cr_dem_normalized_curve(p->val[CR_DEM_PF_U_X], p->val[CR_DEM_PF_MU],
+  *n = cr_dem_normalized_curve(p->val[CR_DEM_PF_U_X], p->val[res->mu_field],
                                p->n, &res->transition, *x, *y);
   return 0;
 }

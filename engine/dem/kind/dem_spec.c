@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "profiles.h"
 #include "restitution.h"
 #include "spec_reader.h"
 
@@ -35,7 +36,10 @@ void cr_dem_analysis_spec_default(cr_dem_analysis_spec *a) {
   a->surface_depth_d = 1.0;
   a->flow_inertial_min = 1e-3;
   a->flow_min_thickness_d = 3.0;
+  a->mu_field = CR_DEM_PF_MU_GRAIN;
 }
+
+static const char *const mu_definition_names[] = {"per_grain", "bulk", NULL};
 
 /* A number read with a range rule [lo, hi] (hi may be INFINITY). */
 static int number_in(const json_t *obj, const char *path, const char *key,
@@ -213,15 +217,19 @@ int cr_dem_spec_read_analysis(const json_t *a, const char *path,
                               cr_dem_analysis_spec *s, cr_error *err) {
   static const char *const keys[] = {
       "flow_branch", "min_points_each_side", "min_snr", "z_min_d", "refine",
-      "surface_depth_d", "flow_inertial_min", "flow_min_thickness_d", NULL};
+      "surface_depth_d", "flow_inertial_min", "flow_min_thickness_d",
+      "mu_definition", NULL};
   cr_dem_analysis_spec_default(s);
   if (!a) return 0;
-  int fb = 0;
+  int fb = 0, mu_def = 0;
   long long side, refine;
   if (cr_spec_no_unknown_keys(a, path, keys, err) ||
       cr_spec_enum(a, path, "flow_branch", 0, "auto", cr_dem_flow_branch_names,
-                   &fb, err))
+                   &fb, err) ||
+      cr_spec_enum(a, path, "mu_definition", 0, "per_grain",
+                   mu_definition_names, &mu_def, err))
     return -1;
+  s->mu_field = mu_def == 1 ? CR_DEM_PF_MU : CR_DEM_PF_MU_GRAIN;
   s->kink.flow_branch = (cr_dem_flow_branch)fb;
   long long min_side = s->kink.flow_branch == CR_DEM_FLOW_LOG_LINEAR ? 2 : 3;
   if (integer_in(a, path, "min_points_each_side", 0, 3, min_side, 1000, &side,
@@ -345,7 +353,8 @@ json_t *cr_dem_measure_to_json(const cr_dem_measure_spec *m) {
 
 json_t *cr_dem_analysis_to_json(const cr_dem_analysis_spec *a) {
   return json_pack(
-      "{s:s, s:I, s:f, s:f, s:I, s:f, s:f, s:f}", "flow_branch",
+      "{s:s, s:s, s:I, s:f, s:f, s:I, s:f, s:f, s:f}", "mu_definition",
+      a->mu_field == CR_DEM_PF_MU ? "bulk" : "per_grain", "flow_branch",
       cr_dem_flow_branch_names[a->kink.flow_branch], "min_points_each_side",
       (json_int_t)a->kink.min_points_each_side, "min_snr", a->kink.min_snr,
       "z_min_d", a->z_min_d, "refine", (json_int_t)a->kink.refine,

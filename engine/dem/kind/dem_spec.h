@@ -42,6 +42,9 @@ typedef struct cr_dem_analysis_spec {
   double surface_depth_d;       /* surface_u_x: mean over this top layer */
   double flow_inertial_min;     /* surface flow layer: I >= this ... */
   double flow_min_thickness_d;  /* ... over at least this thickness */
+  int mu_field;                 /* friction profile of mu_c and the collapse:
+                                ** CR_DEM_PF_MU_GRAIN ("per_grain", the
+                                ** paper's) or CR_DEM_PF_MU ("bulk") */
 } cr_dem_analysis_spec;
 
 typedef struct cr_dem_angle_spec {

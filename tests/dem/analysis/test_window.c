@@ -9,7 +9,8 @@
 ** alternating, the period fitting a block exactly.  Each grain carries a
 ** fixed contact virial chosen so that mu = 0.3.  Checks: displacement-based
 ** and instantaneous u_x exact, stress = virial * n_grains / V_bin, kinetic
-** stress m A^2 <cos^2>, mu, packing fraction (exact slab volumes, frozen
+** stress m A^2 <cos^2>, mu, the per-grain friction mu_grain (a mean of
+** ratios, not a ratio of means: checked on mixed loads), packing fraction (exact slab volumes, frozen
 ** grains included), shear rate and inertial number, frozen grains ignored for
 ** velocity and stress, slots permuted between frames, jackknife errors of
 ** known block means, and a checkpoint round trip that continues bit for bit.
@@ -123,6 +124,18 @@ static double mean_cos2(void) {
   return s / 10;
 }
 
+/* Per-grain ratio of a grain with contact trace 3c and xz 0.3c vibrating at
+** A cos(w t) in x about its bin's mean: kinetic m A^2 cos^2 adds to the
+** trace only; averaged over a block's samples. */
+static double mean_grain_mu(double c, double m) {
+  double s = 0;
+  for (int k = 1; k <= 10; k++) {
+    double cs = cos(OMEGA * 0.05 * k), kin = m * AMP * AMP * cs * cs;
+    s += 0.3 * c / ((3 * c + kin) / 3);
+  }
+  return s / 10;
+}
+
 /* Centre weighting, one bin per layer: exact values of every field. */
 static void centre_layers(void) {
   static world w;
@@ -156,6 +169,7 @@ static void centre_layers(void) {
     double sn = 100 * c / V + kin / 3;
     CHECK_NEAR(p.val[CR_DEM_PF_SIGMA_N][k], sn, 0, 1e-12);
     CHECK_NEAR(p.val[CR_DEM_PF_MU][k], 0.3 * 100 * c / V / sn, 0, 1e-12);
+    CHECK_NEAR(p.val[CR_DEM_PF_MU_GRAIN][k], mean_grain_mu(c, 2.0), 0, 1e-12);
     /* the frozen layer's centres (z = 0.5) fall in the first bin */
     CHECK_NEAR(p.val[CR_DEM_PF_PHI][k], (k ? 100 : 200) * (M_PI / 6) / V, 0, 1e-12);
     CHECK_NEAR(p.val[CR_DEM_PF_SHEAR_RATE][k], 0.1, 1e-12, 0);
@@ -176,6 +190,45 @@ static void centre_layers(void) {
   CHECK(cr_dem_profile_compute(win, &po, &p, &err) == 0);
   CHECK_NEAR(p.val[CR_DEM_PF_SIGMA_XX][0], 100 * 50.0 / V, 0, 1e-12);
   CHECK_NEAR(p.val[CR_DEM_PF_MU][0], 0.3, 0, 1e-12);
+  CHECK_NEAR(p.val[CR_DEM_PF_MU_GRAIN][0], 0.3, 0, 1e-12);
+  cr_dem_profile_free(&p);
+  cr_dem_window_destroy(win);
+}
+
+/* Mixed loads in each layer: half the grains carry W = 100 with ratio 0.5,
+** a quarter W = 1 with ratio 0.1, a quarter no contacts.  The bulk mu is the
+** ratio of the summed stresses, so the loaded grains dominate it; mu_grain
+** is the plain mean of the loaded grains' ratios; grains with no contacts
+** (and no kinetic stress) have no ratio and are left out. */
+static void per_grain_mixed(void) {
+  static world w;
+  world_init(&w);
+  for (size_t i = 0; i < NG; i++) {
+    if (w.type[i] == 2) continue;
+    int q = (int)(i % 4);
+    double c = q < 2 ? 100.0 : q == 2 ? 1.0 : 0.0;
+    double ratio = q < 2 ? 0.5 : 0.1;
+    double v[6] = {-c, -c, -c, 0, ratio * c, 0};
+    memcpy(w.vir + 6 * i, v, sizeof v);
+  }
+  w.speed_scale = 0.0;
+  cr_dem_window_opts o;
+  cr_dem_window_opts_default(&o);
+  o.weighting = CR_DEM_WEIGHT_CENTRE;
+  o.z_lo_m = 0.5;
+  o.n_bins = 5;
+  o.stress_kinetic = 0; /* vibration still on: contact stress only */
+  cr_dem_window *win = run_window(&w, &o, 2, 0);
+  if (!win) return;
+  cr_dem_profile p;
+  cr_dem_profile_opts po = {.rho_kg_m3 = 1, .d_mean_m = 1, .min_grains = 1};
+  cr_error err = {0};
+  CHECK(cr_dem_profile_compute(win, &po, &p, &err) == 0);
+  for (size_t k = 0; k < 5; k++) {
+    /* per layer: 50 grains at 100, 25 at 1, 25 at 0 */
+    CHECK_NEAR(p.val[CR_DEM_PF_MU][k], (50 * 50.0 + 25 * 0.1) / (50 * 100.0 + 25 * 1.0), 0, 1e-12);
+    CHECK_NEAR(p.val[CR_DEM_PF_MU_GRAIN][k], (50 * 0.5 + 25 * 0.1) / 75.0, 0, 1e-12);
+  }
   cr_dem_profile_free(&p);
   cr_dem_window_destroy(win);
 }
@@ -345,6 +398,7 @@ static void bad_frames(void) {
 int main(void) {
   cr_h5_quiet();
   centre_layers();
+  per_grain_mixed();
   volume_bins();
   jackknife_errors();
   checkpoint_roundtrip();
