@@ -122,7 +122,12 @@ void dem_sim_refresh_kicks(dem_sim *sim, size_t a0, size_t a1);
 int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err);
 int dem_sim_prepare(dem_sim *sim, cr_error *err);
 
-/* Counter-based RNG (rng.c): uniform in [0, 1) from (seed, step, id, k). */
+/* Counter-based RNG (rng.c): uniform in [0, 1) from (seed, step, id, k).
+** dem_rng_uniform(seed, step, id, k) ==
+** dem_rng_uniform_keyed(dem_rng_step_key(seed, step), id, k); the keyed form
+** lets a step's loop over grains mix (seed, step) once. */
 double dem_rng_uniform(uint64_t seed, uint64_t step, uint64_t id, unsigned k);
+uint64_t dem_rng_step_key(uint64_t seed, uint64_t step);
+double dem_rng_uniform_keyed(uint64_t step_key, uint64_t id, unsigned k);
 
 #endif

@@ -17,7 +17,15 @@ static inline uint64_t mix64(uint64_t z) {
   return z ^ (z >> 31);
 }
 
-double dem_rng_uniform(uint64_t seed, uint64_t step, uint64_t id, unsigned k) {
-  uint64_t u = mix64(mix64(mix64(seed) ^ step) ^ ((id << 2) | (k & 3u)));
+uint64_t dem_rng_step_key(uint64_t seed, uint64_t step) {
+  return mix64(mix64(seed) ^ step);
+}
+
+double dem_rng_uniform_keyed(uint64_t step_key, uint64_t id, unsigned k) {
+  uint64_t u = mix64(step_key ^ ((id << 2) | (k & 3u)));
   return (double)(u >> 11) * 0x1.0p-53;
+}
+
+double dem_rng_uniform(uint64_t seed, uint64_t step, uint64_t id, unsigned k) {
+  return dem_rng_uniform_keyed(dem_rng_step_key(seed, step), id, k);
 }

@@ -511,13 +511,13 @@ static void final_integrate(dem_sim *sim, dem_worker *w) {
 static void perturb(dem_sim *sim, dem_worker *w, long long step) {
   dem_state *s = &sim->s;
   double A = sim->p.perturbation_m;
-  uint64_t seed = sim->p.seed;
+  uint64_t key = dem_rng_step_key(sim->p.seed, (uint64_t)step);
   for (size_t i = w->a0; i < w->a1; i++) {
     if (sim->frozen[i]) continue;
     uint64_t id = (uint64_t)s->id[i];
-    s->x[i] += A * (2.0 * dem_rng_uniform(seed, (uint64_t)step, id, 0) - 1.0);
-    s->y[i] += A * (2.0 * dem_rng_uniform(seed, (uint64_t)step, id, 1) - 1.0);
-    s->z[i] += A * (2.0 * dem_rng_uniform(seed, (uint64_t)step, id, 2) - 1.0);
+    s->x[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 0) - 1.0);
+    s->y[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 1) - 1.0);
+    s->z[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 2) - 1.0);
   }
 }
 

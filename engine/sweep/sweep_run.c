@@ -207,6 +207,14 @@ static int write_packing_data(sweep_run *r, cr_error *err) {
                                "creepd dem_sweep packing", err) ? err->code : 0;
 }
 
+/* Wall-clock seconds between checkpoints: the spec's, else the daemon's. */
+static double checkpoint_interval(const sweep_run *r) {
+  double interval = r->spec->checkpoint_interval_s;
+  if (interval > 0) return interval;
+  return r->ctx && r->ctx->checkpoint_interval_s > 0 ? r->ctx->checkpoint_interval_s
+                                                     : DEFAULT_CHECKPOINT_S;
+}
+
 static int stage_packing(sweep_run *r, cr_error *err) {
   snprintf(r->packing_h5, sizeof r->packing_h5, "%s/packing.h5", r->work);
   snprintf(r->packing_data, sizeof r->packing_data, "%s/packing.data", r->work);
@@ -217,7 +225,9 @@ static int stage_packing(sweep_run *r, cr_error *err) {
   int rc;
   if (r->spec->packing == CR_SWEEP_PACKING_PREPARE) {
     cr_run_ctx pctx = {.progress = prep_progress, .progress_user = r,
-                       .cancel = r->cancel, .threads = (int)r->spec->threads_per_angle};
+                       .cancel = r->cancel, .threads = (int)r->spec->threads_per_angle,
+                       .checkpoint_dir = r->work,
+                       .checkpoint_interval_s = checkpoint_interval(r)};
     rc = cr_sweep_packing_prepare(r->spec, &pctx, &r->packing, &r->prep, err);
     r->prepared_now = rc == 0;
   } else {
@@ -228,16 +238,16 @@ static int stage_packing(sweep_run *r, cr_error *err) {
   }
   if (rc) return rc;
   if (dem_packing_write_h5(r->packing_h5, &r->packing, err) != 0) return err->code;
+  char ckpt[CR_SWEEP_PATH_MAX + 64];
+  snprintf(ckpt, sizeof ckpt, "%s/" CR_DEM_PREPARE_CHECKPOINT, r->work);
+  unlink(ckpt); /* the packing is stored: the preparation is over */
   return write_packing_data(r, err);
 }
 
 /* ------------------------------------------------------------- angles */
 
 static void setup_slots(sweep_run *r) {
-  double interval = r->spec->checkpoint_interval_s;
-  if (!(interval > 0)) interval = r->ctx && r->ctx->checkpoint_interval_s > 0
-                                      ? r->ctx->checkpoint_interval_s
-                                      : DEFAULT_CHECKPOINT_S;
+  double interval = checkpoint_interval(r);
   for (size_t k = 0; k < r->n; k++) {
     slot *sl = &r->slots[k];
     cr_sweep_angle_job *j = &sl->job;

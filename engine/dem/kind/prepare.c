@@ -5,8 +5,13 @@
 #include "prepare.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "h5util.h"
 
 void cr_dem_prepare_spec_default(cr_dem_prepare_spec *s) {
   memset(s, 0, sizeof *s);
@@ -210,9 +215,71 @@ static double ke_per_grain(const dem_sim *sim, size_t n) {
   return (e.kinetic_J + e.rotational_J) / (double)(n ? n : 1);
 }
 
-/* Rains and relaxes until the kinetic-energy test passes or time runs out. */
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The checkpoint records which preparation it belongs to, so that a file
+** left by another spec is never continued. */
+typedef struct prep_tag {
+  long long grains, seed;
+  double dt_s;
+} prep_tag;
+
+static int tag_write(void *user, hid_t g, cr_error *err) {
+  const prep_tag *t = user;
+  if (cr_h5_attr_int(g, "prepare_grains", t->grains) |
+      cr_h5_attr_int(g, "prepare_seed", t->seed) |
+      cr_h5_attr_double(g, "prepare_timestep_s", t->dt_s))
+    return cr_error_set(err, CR_EIO, "", "prepare checkpoint: attribute write failed");
+  return 0;
+}
+
+static int tag_read(void *user, hid_t g, cr_error *err) {
+  const prep_tag *t = user;
+  prep_tag got = {0};
+  if (cr_h5_read_attr_int(g, "prepare_grains", &got.grains) |
+      cr_h5_read_attr_int(g, "prepare_seed", &got.seed) |
+      cr_h5_read_attr_double(g, "prepare_timestep_s", &got.dt_s) ||
+      got.grains != t->grains || got.seed != t->seed || got.dt_s != t->dt_s)
+    return cr_error_set(err, CR_EINVAL, "", "prepare checkpoint: another preparation's");
+  return 0;
+}
+
+/* Checkpointing of the settling loop when ctx names a directory. */
+typedef struct prep_ckpt {
+  char path[4096];
+  double interval_s, last_s;
+  prep_tag tag;
+} prep_ckpt;
+
+static int ckpt_init(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
+                     prep_ckpt *c) {
+  if (!ctx || !ctx->checkpoint_dir || !ctx->checkpoint_dir[0]) return 0;
+  int w = snprintf(c->path, sizeof c->path, "%s/" CR_DEM_PREPARE_CHECKPOINT,
+                   ctx->checkpoint_dir);
+  if (w < 0 || (size_t)w >= sizeof c->path) return 0;
+  c->interval_s = ctx->checkpoint_interval_s;
+  c->last_s = now_s();
+  c->tag = (prep_tag){(long long)s->grains, (long long)s->seed, s->sim.timestep_s};
+  return 1;
+}
+
+static int ckpt_write(const dem_sim *sim, prep_ckpt *c, cr_error *err) {
+  dem_checkpoint_hook hook = {tag_write, tag_read, &c->tag};
+  c->last_s = now_s();
+  return dem_checkpoint_write(sim, c->path, &hook, err) ? err->code : 0;
+}
+
+/* Rains and relaxes until the kinetic-energy test passes or time runs out.
+** Chunks end on multiples of check_every steps, so a run resumed from a
+** checkpoint (written between chunks, or at a cancel) tests the kinetic
+** energy at the same steps as an uninterrupted one and ends identically. */
 static int settle(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
-                  dem_sim *sim, cr_dem_prepare_report *rep, cr_error *err) {
+                  dem_sim *sim, prep_ckpt *ck, cr_dem_prepare_report *rep,
+                  cr_error *err) {
   double g = s->sim.gravity_m_s2 > 0 ? s->sim.gravity_m_s2 : 9.81;
   double t_fall = sqrt(2 * rep->insert_height_m / g);
   double m_mean = dem_sphere_mass(rep->d_mean_m / 2, s->density_kg_m3);
@@ -220,7 +287,13 @@ static int settle(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
   size_t n = dem_sim_state(sim)->n;
   long long every = s->check_every > 0 ? s->check_every : 1000;
   for (;;) {
-    int rc = dem_sim_run(sim, (long)every, NULL, ctx, err);
+    long chunk = (long)(every - dem_sim_step(sim) % every);
+    int rc = dem_sim_run(sim, chunk, NULL, ctx, err);
+    if (rc == CR_ECANCELLED && ck->path[0]) {
+      cr_error saved = *err;
+      if (ckpt_write(sim, ck, err) != 0) cr_error_clear(err);
+      *err = saved;
+    }
     if (rc) return rc;
     double t = dem_sim_time_s(sim);
     rep->ke_per_grain_J = ke_per_grain(sim, n);
@@ -230,6 +303,10 @@ static int settle(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
       break;
     }
     if (t >= s->settle_s) break;
+    /* only where the loop goes on: a resumed run starts with a new chunk */
+    if (ck->path[0] && now_s() - ck->last_s >= ck->interval_s &&
+        (rc = ckpt_write(sim, ck, err)) != 0)
+      return rc;
   }
   rep->steps = dem_sim_step(sim);
   rep->settle_time_s = dem_sim_time_s(sim);
@@ -245,9 +322,17 @@ int cr_dem_prepare(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
   p.theta_deg = 0;
   p.perturbation_m = 0;
   p.floor_wall = 1; /* nothing holds the grains up before the base exists */
-  dem_sim *sim = dem_sim_create(&p, &st, err);
-  if (!sim) return err->code;
-  int rc = settle(s, ctx, sim, rep, err);
+  prep_ckpt ck = {0};
+  dem_sim *sim = NULL;
+  if (ckpt_init(s, ctx, &ck) && access(ck.path, F_OK) == 0) {
+    dem_checkpoint_hook hook = {tag_write, tag_read, &ck.tag};
+    sim = dem_checkpoint_read(ck.path, p.threads, &hook, err);
+    if (!sim) cr_error_clear(err); /* unusable (another build?): start over */
+  }
+  if (sim) dem_state_free(&st);
+  else if (!(sim = dem_sim_create(&p, &st, err)))
+    return err->code;
+  int rc = settle(s, ctx, sim, &ck, rep, err);
   if (rc) {
     dem_sim_destroy(sim);
     return rc;

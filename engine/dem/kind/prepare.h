@@ -18,6 +18,13 @@
 **      zeroed (in.incline does the same before write_data).
 ** The result is a dem_state ready for dem_lammps_data_write /
 ** dem_packing_write_h5 (cr_dem_prepare_write does both).
+**
+** Checkpoints: when ctx->checkpoint_dir is set, the settling loop writes
+** CR_DEM_PREPARE_CHECKPOINT there every ctx->checkpoint_interval_s of wall
+** time and at a cancel, and a later call with the same spec continues from
+** it; the packing is then bit-identical to an uninterrupted preparation
+** (same thread count).  The caller removes the file once it has stored the
+** packing.
 */
 #ifndef CR_DEM_PREPARE_H
 #define CR_DEM_PREPARE_H
@@ -28,6 +35,8 @@
 #include "cr_error.h"
 #include "dem.h"
 #include "run_ctx.h"
+
+#define CR_DEM_PREPARE_CHECKPOINT "packing.prepare-checkpoint.h5"
 
 typedef struct cr_dem_prepare_spec {
   size_t grains;

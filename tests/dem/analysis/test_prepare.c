@@ -5,9 +5,14 @@
 ** another seed differs.  A full small preparation: it settles (kinetic energy
 ** below the threshold), the layer is lower than the insertion column, exactly
 ** the grains below 1.2 d_mean are frozen, all velocities are zero.
+** Checkpoints: a preparation cancelled midway and called again continues
+** from its checkpoint to a packing bitwise equal to an uninterrupted one; a
+** checkpoint left by another preparation (other seed) is not continued.
 */
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "prepare.h"
@@ -97,8 +102,87 @@ static void settle_small(void) {
   dem_state_free(&st);
 }
 
+static void small_spec(cr_dem_prepare_spec *s, uint64_t seed) {
+  cr_dem_prepare_spec_default(s);
+  s->grains = 80;
+  s->L_x_m = 8 * 0.0034;
+  s->L_y_m = 4 * 0.0034;
+  s->sim.contact.E_Pa = 5e5;
+  s->settle_s = 1.0;
+  s->check_every = 500;
+  s->seed = seed;
+}
+
+static int same_state(const dem_state *a, const dem_state *b) {
+  if (a->n != b->n) return 0;
+  size_t bytes = sizeof(double) * a->n;
+  return !memcmp(a->x, b->x, bytes) && !memcmp(a->y, b->y, bytes) &&
+         !memcmp(a->z, b->z, bytes) && !memcmp(a->radius, b->radius, bytes) &&
+         !memcmp(a->type, b->type, sizeof(int) * a->n) &&
+         !memcmp(a->id, b->id, sizeof(a->id[0]) * a->n);
+}
+
+typedef struct cancel_after {
+  atomic_int flag;
+  int calls, after;
+} cancel_after;
+
+/* Counts the settling loop's reports (one per chunk of check_every steps;
+** the engine's own "dem steps" reports are not counted). */
+static void count_progress(void *user, double fraction, const char *msg) {
+  (void)fraction;
+  cancel_after *c = user;
+  if (strncmp(msg, "prepare", 7) != 0) return;
+  if (++c->calls == c->after) atomic_store(&c->flag, 1);
+}
+
+static void checkpoint_resume(void) {
+  cr_dem_prepare_spec s;
+  small_spec(&s, 3);
+  dem_state ref, got, other_ref, other;
+  cr_dem_prepare_report rr, rg, ro;
+  cr_error err = {0};
+  CHECK(cr_dem_prepare(&s, NULL, &ref, &rr, &err) == 0);
+  char dir[] = "/tmp/test_prepare_ckpt.XXXXXX";
+  CHECK(mkdtemp(dir) != NULL);
+  char path[256];
+  snprintf(path, sizeof path, "%s/%s", dir, CR_DEM_PREPARE_CHECKPOINT);
+  /* cancelled after 3 chunks (checkpoints after each: interval 0) */
+  cancel_after c = {.after = 3};
+  cr_run_ctx ctx = {.progress = count_progress, .progress_user = &c,
+                    .cancel = &c.flag, .checkpoint_dir = dir,
+                    .checkpoint_interval_s = 0};
+  CHECK(cr_dem_prepare(&s, &ctx, &got, &rg, &err) == CR_ECANCELLED);
+  CHECK(access(path, F_OK) == 0);
+  cr_error_clear(&err);
+  /* continued, not restarted: only the chunks after the third are run */
+  cancel_after chunks = {.after = -1};
+  cr_run_ctx resume = {.progress = count_progress, .progress_user = &chunks,
+                       .checkpoint_dir = dir, .checkpoint_interval_s = 1e9};
+  CHECK(cr_dem_prepare(&s, &resume, &got, &rg, &err) == 0);
+  CHECK(chunks.calls == (int)(rr.steps / s.check_every) - 3);
+  CHECK(same_state(&ref, &got));
+  CHECK(rg.steps == rr.steps && rg.settle_time_s == rr.settle_time_s &&
+        rg.reached_ke == rr.reached_ke && rg.frozen == rr.frozen);
+  printf("resumed preparation: %lld steps, %d chunks after the resume, bitwise equal: %d\n", rg.steps, chunks.calls,
+         same_state(&ref, &got));
+  /* the file now belongs to seed 3: a seed-4 preparation starts afresh */
+  small_spec(&s, 4);
+  CHECK(access(path, F_OK) == 0);
+  CHECK(cr_dem_prepare(&s, NULL, &other_ref, &ro, &err) == 0);
+  CHECK(cr_dem_prepare(&s, &resume, &other, &ro, &err) == 0);
+  CHECK(same_state(&other_ref, &other) && !same_state(&ref, &other));
+  unlink(path);
+  rmdir(dir);
+  dem_state_free(&ref);
+  dem_state_free(&got);
+  dem_state_free(&other_ref);
+  dem_state_free(&other);
+}
+
 int main(void) {
   insertion();
   settle_small();
+  checkpoint_resume();
   return check_report("test_prepare");
 }
