@@ -257,6 +257,24 @@ int dem_packing_read_h5(const char *path, dem_state *s, cr_error *err);
 int dem_packing_write_h5_loc(hid_t loc, const dem_state *s, cr_error *err);
 int dem_packing_read_h5_loc(hid_t loc, dem_state *s, cr_error *err);
 
+/* What a packing fixes for a job, without its arrays: grain counts, the
+** radius range, the mobile grains' mean diameter, the density of the
+** smallest grain (for the Rayleigh time) and the box.  dem_packing_write_h5
+** also stores it as attributes summary_* of /packing, so that a daemon can
+** size a job on a packing it stored without reading every grain
+** (dem_packing_read_summary_h5: -1 when the file has no summary). */
+typedef struct dem_packing_summary {
+  long long n, n_mobile;
+  double r_min_m, r_max_m, mobile_d_mean_m, density_r_min_kg_m3;
+  double lo[3], hi[3];
+} dem_packing_summary;
+/* CR_EINVAL (field "params.packing") for a grain without positive radius
+** and mass; n_mobile may be 0 (callers decide). */
+int dem_packing_summarize(const dem_state *s, dem_packing_summary *out,
+                          cr_error *err);
+int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
+                                cr_error *err);
+
 /* Checkpoints: full state (forces included), params, contact and floor
 ** history, neighbour list, step counter, time and RNG state, written
 ** atomically (tmp + cr_file_commit).  dem_checkpoint_read gives a sim that

@@ -5,8 +5,13 @@
 **   id (n), type (n), radius (n), mass (n), position (n x 3),
 **   image (n x 3), velocity (n x 3), omega (n x 3); attributes box_lo[3]
 **   and box_hi[3] as box_lo_x ... box_hi_z, n_grains.
-** The checkpoint writes the same group plus forces and torques.
+** The checkpoint writes the same group plus forces and torques.  A packing
+** file's group also carries the summary (dem.h) as attributes summary_n,
+** summary_n_mobile, summary_r_min_m, summary_r_max_m,
+** summary_mobile_d_mean_m, summary_density_r_min_kg_m3.
 */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -186,7 +191,66 @@ int dem_packing_read_h5_loc(hid_t loc, dem_state *s, cr_error *err) {
   return 0;
 }
 
+int dem_packing_summarize(const dem_state *s, dem_packing_summary *out,
+                          cr_error *err) {
+  memset(out, 0, sizeof *out);
+  out->n = (long long)s->n;
+  double sum_d = 0, r_min = INFINITY, r_max = 0;
+  for (size_t i = 0; i < s->n; i++) {
+    double r = s->radius[i];
+    if (!(r > 0) || !(s->mass[i] > 0))
+      return cr_error_set(err, CR_EINVAL, "params.packing",
+                          "grain %lld has radius %g m and mass %g kg", s->id[i], r,
+                          s->mass[i]);
+    if (r < r_min) {
+      r_min = r;
+      out->density_r_min_kg_m3 = s->mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
+    }
+    if (r > r_max) r_max = r;
+    if (s->type[i] != DEM_TYPE_FROZEN) {
+      out->n_mobile++;
+      sum_d += 2 * r;
+    }
+  }
+  out->r_min_m = s->n ? r_min : 0;
+  out->r_max_m = r_max;
+  out->mobile_d_mean_m = out->n_mobile ? sum_d / (double)out->n_mobile : 0;
+  memcpy(out->lo, s->lo, sizeof out->lo);
+  memcpy(out->hi, s->hi, sizeof out->hi);
+  return 0;
+}
+
+static int write_summary(hid_t g, const dem_packing_summary *m) {
+  return cr_h5_attr_int(g, "summary_n", m->n) |
+         cr_h5_attr_int(g, "summary_n_mobile", m->n_mobile) |
+         cr_h5_attr_double(g, "summary_r_min_m", m->r_min_m) |
+         cr_h5_attr_double(g, "summary_r_max_m", m->r_max_m) |
+         cr_h5_attr_double(g, "summary_mobile_d_mean_m", m->mobile_d_mean_m) |
+         cr_h5_attr_double(g, "summary_density_r_min_kg_m3", m->density_r_min_kg_m3);
+}
+
+static int read_summary(hid_t g, dem_packing_summary *m) {
+  int rc = cr_h5_read_attr_int(g, "summary_n", &m->n) |
+           cr_h5_read_attr_int(g, "summary_n_mobile", &m->n_mobile) |
+           cr_h5_read_attr_double(g, "summary_r_min_m", &m->r_min_m) |
+           cr_h5_read_attr_double(g, "summary_r_max_m", &m->r_max_m) |
+           cr_h5_read_attr_double(g, "summary_mobile_d_mean_m", &m->mobile_d_mean_m) |
+           cr_h5_read_attr_double(g, "summary_density_r_min_kg_m3",
+                                  &m->density_r_min_kg_m3);
+  for (int d = 0; d < 3 && !rc; d++) {
+    char name[16];
+    snprintf(name, sizeof name, "box_lo_%s", axis[d]);
+    rc = cr_h5_read_attr_double(g, name, &m->lo[d]);
+    snprintf(name, sizeof name, "box_hi_%s", axis[d]);
+    if (!rc) rc = cr_h5_read_attr_double(g, name, &m->hi[d]);
+  }
+  return rc ? -1 : 0;
+}
+
 int dem_packing_write_h5(const char *path, const dem_state *s, cr_error *err) {
+  dem_packing_summary sum;
+  cr_error ignored = {0};
+  int have_summary = dem_packing_summarize(s, &sum, &ignored) == 0;
   char tmp[4096];
   if (cr_tmp_path_for(path, tmp, sizeof tmp))
     return cr_error_set(err, CR_EIO, "", "path too long: %s", path);
@@ -197,6 +261,8 @@ int dem_packing_write_h5(const char *path, const dem_state *s, cr_error *err) {
     hid_t g = cr_h5_group(f, "packing");
     rc = g < 0 ? cr_error_set(err, CR_EIO, "", "HDF5: cannot create group")
                : dem_packing_write_h5_loc(g, s, err);
+    if (!rc && have_summary && write_summary(g, &sum))
+      rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the packing summary");
     if (g >= 0) H5Gclose(g);
     if (H5Fclose(f) < 0 && !rc)
       rc = cr_error_set(err, CR_EIO, "", "cannot close %s", tmp);
@@ -224,5 +290,24 @@ int dem_packing_read_h5(const char *path, dem_state *s, cr_error *err) {
     H5Fclose(f);
   }
   cr_h5_unlock();
+  return rc;
+}
+
+int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
+                                cr_error *err) {
+  memset(out, 0, sizeof *out);
+  cr_h5_lock();
+  hid_t f = cr_h5_open_read(path);
+  int rc = -1;
+  if (f >= 0) {
+    hid_t g = H5Gopen2(f, "packing", H5P_DEFAULT);
+    if (g >= 0) {
+      rc = read_summary(g, out);
+      H5Gclose(g);
+    }
+    H5Fclose(f);
+  }
+  cr_h5_unlock();
+  if (rc) cr_error_set(err, CR_EIO, "params.packing", "%s has no packing summary", path);
   return rc;
 }

@@ -20,17 +20,14 @@ static int read_full(const json_t *params, const cr_spec_opts *opts,
   if (s->packing == CR_SWEEP_PACKING_PREPARE) {
     cr_sweep_spec_planned_geometry(s, &g);
   } else {
-    dem_state st;
+    /* a stored packing (id) is sized from its summary: validation runs on an
+    ** HTTP thread and must not read millions of grains */
+    int by_id = s->packing == CR_SWEEP_PACKING_ID;
     rc = cr_sweep_packing_path(s, err);
     if (rc == 0)
-      rc = cr_sweep_packing_load(s->packing_path,
-                                 s->packing == CR_SWEEP_PACKING_ID ? "params.packing.id"
-                                                                   : "params.packing.file",
-                                 &st, err);
-    if (rc == 0) {
-      rc = cr_sweep_packing_geometry(&st, &g, err);
-      dem_state_free(&st);
-    }
+      rc = cr_sweep_packing_geometry_of_file(
+          s->packing_path, by_id ? "params.packing.id" : "params.packing.file", by_id,
+          &g, err);
   }
   if (rc == 0) rc = cr_sweep_spec_derive(s, &g, &lim, err);
   if (rc) {

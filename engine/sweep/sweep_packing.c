@@ -36,36 +36,45 @@ int cr_sweep_packing_load(const char *path, const char *field, dem_state *s,
   return 0;
 }
 
-int cr_sweep_packing_geometry(const dem_state *s, cr_sweep_geometry *g,
-                              cr_error *err) {
+static int geometry_of_summary(const dem_packing_summary *m,
+                               cr_sweep_geometry *g, cr_error *err) {
   memset(g, 0, sizeof *g);
-  g->n_grains = (long long)s->n;
-  double sum_d = 0, r_min = INFINITY, r_max = 0;
-  for (size_t i = 0; i < s->n; i++) {
-    double r = s->radius[i];
-    if (!(r > 0) || !(s->mass[i] > 0))
-      return cr_error_set(err, CR_EINVAL, "params.packing",
-                          "grain %lld has radius %g m and mass %g kg", s->id[i], r,
-                          s->mass[i]);
-    if (r < r_min) {
-      r_min = r;
-      g->density_kg_m3 = s->mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
-    }
-    if (r > r_max) r_max = r;
-    if (s->type[i] != DEM_TYPE_FROZEN) {
-      g->n_mobile++;
-      sum_d += 2 * r;
-    }
-  }
-  if (g->n_mobile == 0)
+  if (m->n_mobile == 0)
     return cr_error_set(err, CR_EINVAL, "params.packing",
                         "the packing has no mobile (type 1) grains");
-  g->d_min_m = 2 * r_min;
-  g->d_max_m = 2 * r_max;
-  g->d_mean_m = sum_d / (double)g->n_mobile;
-  g->L_x_m = s->hi[0] - s->lo[0];
-  g->L_y_m = s->hi[1] - s->lo[1];
+  g->n_grains = m->n;
+  g->n_mobile = m->n_mobile;
+  g->density_kg_m3 = m->density_r_min_kg_m3;
+  g->d_min_m = 2 * m->r_min_m;
+  g->d_max_m = 2 * m->r_max_m;
+  g->d_mean_m = m->mobile_d_mean_m;
+  g->L_x_m = m->hi[0] - m->lo[0];
+  g->L_y_m = m->hi[1] - m->lo[1];
   return 0;
+}
+
+int cr_sweep_packing_geometry(const dem_state *s, cr_sweep_geometry *g,
+                              cr_error *err) {
+  dem_packing_summary m;
+  if (dem_packing_summarize(s, &m, err) != 0) return err->code;
+  return geometry_of_summary(&m, g, err);
+}
+
+int cr_sweep_packing_geometry_of_file(const char *path, const char *field,
+                                      int trust_summary, cr_sweep_geometry *g,
+                                      cr_error *err) {
+  dem_packing_summary m;
+  cr_error ignored = {0};
+  if (trust_summary && is_hdf5(path) == 1 &&
+      dem_packing_read_summary_h5(path, &m, &ignored) == 0)
+    return geometry_of_summary(&m, g, err);
+  dem_state st;
+  int rc = cr_sweep_packing_load(path, field, &st, err);
+  if (rc == 0) {
+    rc = cr_sweep_packing_geometry(&st, g, err);
+    dem_state_free(&st);
+  }
+  return rc;
 }
 
 int cr_sweep_packing_prepare(const cr_sweep_spec *spec, const cr_run_ctx *ctx,

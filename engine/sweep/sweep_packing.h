@@ -24,6 +24,15 @@ int cr_sweep_packing_load(const char *path, const char *field, dem_state *s,
 ** the density of the smallest grain, the periodic box. */
 int cr_sweep_packing_geometry(const dem_state *s, cr_sweep_geometry *g,
                               cr_error *err);
+/* The geometry of the packing file at path.  With trust_summary, an HDF5
+** packing's stored summary (dem_packing_read_summary_h5) is used when it has
+** one, so sizing a job costs a few attribute reads instead of reading every
+** grain: only for files this program wrote (the daemon's stored packings),
+** never for a user's file, whose attributes could disagree with its grains.
+** Otherwise (or without a summary) the file is loaded. */
+int cr_sweep_packing_geometry_of_file(const char *path, const char *field,
+                                      int trust_summary, cr_sweep_geometry *g,
+                                      cr_error *err);
 /* Prepares the sweep's packing (spec->d must be derived). */
 int cr_sweep_packing_prepare(const cr_sweep_spec *spec, const cr_run_ctx *ctx,
                              dem_state *out, cr_dem_prepare_report *rep,

@@ -4,7 +4,9 @@
 **     density written reads back to the same mass), velocities and spins
 **     included; a data file in LAMMPS's own layout (no image flags, comment
 **     after the section name, extra header counts) reads correctly;
-**   - HDF5 packing: write, read back, bit for bit;
+**   - HDF5 packing: write, read back, bit for bit; its stored summary equals
+**     the summary of the grains (hand-checked counts and extremes), and a
+**     packing group without one (as a checkpoint writes it) reads as none;
 **   - dump: frames have the LAMMPS header and column line OVITO expects;
 **   - errors name the file and line.
 */
@@ -80,6 +82,39 @@ int main(void) {
   REQUIRE_OK(dem_packing_read_h5(path, &b, &err), err);
   compare(&a, &b, "hdf5 packing");
   dem_state_free(&b);
+  {
+    dem_packing_summary want, got;
+    REQUIRE_OK(dem_packing_summarize(&a, &want, &err), err);
+    REQUIRE_OK(dem_packing_read_summary_h5(path, &got, &err), err);
+    CHECK(memcmp(&want, &got, sizeof want) == 0, "stored summary differs");
+    double r_min = 1, r_max = 0;
+    long long mobile = 0;
+    for (size_t i = 0; i < a.n; i++) {
+      r_min = a.radius[i] < r_min ? a.radius[i] : r_min;
+      r_max = a.radius[i] > r_max ? a.radius[i] : r_max;
+      mobile += a.type[i] != DEM_TYPE_FROZEN;
+    }
+    CHECK(got.n == 57 && got.n_mobile == mobile && got.r_min_m == r_min &&
+              got.r_max_m == r_max && got.hi[1] == 1.0 / 3.0 && got.lo[0] == -0.01,
+          "summary values");
+    /* a group written by the _loc writer alone (checkpoints) has no summary */
+    snprintf(path, sizeof path, "%s/loc.h5", dir);
+    cr_h5_lock();
+    hid_t f5 = cr_h5_create(path), g5 = cr_h5_group(f5, "packing");
+    int wrote = dem_packing_write_h5_loc(g5, &a, &err);
+    H5Gclose(g5);
+    H5Fclose(f5);
+    cr_h5_unlock();
+    REQUIRE_OK(wrote, err);
+    CHECK(dem_packing_read_summary_h5(path, &got, &err) != 0, "no summary there");
+    cr_error_clear(&err);
+    a.radius[3] = 0;
+    CHECK(dem_packing_summarize(&a, &got, &err) == CR_EINVAL &&
+              strcmp(err.field, "params.packing") == 0,
+          "a grain of radius 0 is refused");
+    cr_error_clear(&err);
+    fill(&a);
+  }
 
   /* LAMMPS's own layout: no image flags, extra header lines, comments */
   snprintf(path, sizeof path, "%s/lmp.data", dir);
