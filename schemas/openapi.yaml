@@ -326,6 +326,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
+        '413': {$ref: '#/components/responses/TooLarge'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/version:
@@ -339,6 +340,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Version'}
+        '413': {$ref: '#/components/responses/TooLarge'}
 
   /metrics:
     get:
@@ -355,6 +357,7 @@ paths:
           content:
             text/plain:
               schema: {type: string}
+        '413': {$ref: '#/components/responses/TooLarge'}
 
 components:
   parameters:
