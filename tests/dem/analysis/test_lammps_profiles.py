@@ -14,7 +14,8 @@ so what must agree are the statistics.  The bins have a fixed width (half a
 mean diameter from the floor up) so that both runs bin the same heights (by
 default the bins end at the top of the layer, which one saltating grain can
 move).  For every well-filled bin, the
-profiles of u_x, mu and packing fraction agree within their combined error
+profiles of u_x, mu, mu_grain (the mean of per-grain ratios, which checks
+the per-grain virials), packing fraction and sigma_zz agree within their combined error
 bars (jackknife over time blocks), bin by bin within 4 sigma and on average
 (chi^2 per bin below 3).  Two absolute floors are added to the error bars,
 because within-run errors measure time fluctuations only: the creeping
@@ -137,9 +138,10 @@ def main():
             lmp = json.load(f)
         print(f"{name} (theta {theta}): creepd {t_c:.1f} s, lmp {t_l:.1f} s; surface u_x "
               f"creepd {native['surface_u_x_m_s']:.4g}, lammps {lmp['surface_u_x_m_s']:.4g} m/s")
-        floors = (1e-4, 0.01, 0.005, 1.0) if name == "creeping" else (0.0, 0.0, 0.01, 0.0)
+        floors = (1e-4, 0.01, 0.01, 0.005, 1.0) if name == "creeping" else (0.0, 0.0, 0.0, 0.01, 0.0)
         fails += compare(name, native, lmp,
-                         ["u_x_m_s", "mu", "packing_fraction", "sigma_zz_Pa"], floors)
+                         ["u_x_m_s", "mu", "mu_grain", "packing_fraction", "sigma_zz_Pa"],
+                         floors)
         os.remove(f"{name}/dump.txt")
     for f in fails:
         print("FAIL", f)
