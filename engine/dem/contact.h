@@ -42,7 +42,9 @@ typedef struct dem_pair_out {
 /* Neighbour list and grain data as the pair loop reads them. */
 typedef struct dem_force_view {
   const double *pos4;          /* x y z R per grain, packed */
-  const double *kin;           /* vx vy vz wx wy wz m frozen per grain */
+  const double *kin;           /* vx vy vz wx wy wz m frozen per grain; the
+                               ** frozen slot is a 64-bit mask, all ones for
+                               ** a frozen grain (dem_sim_refresh_pos4) */
   const int *first;            /* CSR: pairs of i are first[i]..first[i+1] */
   const int *jn;               /* partner slot */
   const unsigned char *shift;  /* periodic image code of j, 0..8 */

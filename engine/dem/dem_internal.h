@@ -85,7 +85,7 @@ struct dem_sim {
   double *wall_hist;      /* 3 per grain */
   unsigned char *wall_touch;
   double *pos4;           /* x y z R per grain for the pair screen */
-  double *kin;            /* vx vy vz wx wy wz m frozen per grain */
+  double *kin;            /* vx vy vz wx wy wz m frozen-mask per grain */
   double *disp_sq;        /* per grain: running max of |x - x_build|^2 */
   double *kick_f, *kick_r, *kick_x; /* per grain: dt/2 / m,
                           ** dt/2 / (0.4 m r^2), dt; zero for frozen grains */

@@ -93,8 +93,11 @@ static inline void gather(const dem_force_view *v, const batch *b,
     L->radj[q] = v->pos4[4 * (size_t)j + 3];
     L->mi[q] = ki[6];
     L->mj[q] = kj[6];
-    L->frz_i[q] = ki[7] != 0.0 ? -1 : 0;
-    L->frz_j[q] = kj[7] != 0.0 ? -1 : 0;
+    long long fi, fj; /* the frozen masks (dem_sim_refresh_pos4) */
+    memcpy(&fi, &ki[7], sizeof fi);
+    memcpy(&fj, &kj[7], sizeof fj);
+    L->frz_i[q] = fi;
+    L->frz_j[q] = fj;
     for (int d = 0; d < 3; d++) {
       L->vi[d][q] = ki[d];
       L->vj[d][q] = kj[d];

@@ -254,11 +254,14 @@ void dem_sim_refresh_kicks(dem_sim *sim, size_t a0, size_t a1) {
 }
 
 /* The packed copies the pair loop reads (one cache line per grain each):
-** x y z R, and v w m frozen. */
+** x y z R, and v w m frozen.  The frozen slot holds a lane mask, not a
+** number: all 64 bits set for a frozen grain, none for a mobile one, so the
+** kernel loads it as its select mask as it is. */
 void dem_sim_refresh_pos4(dem_sim *sim, size_t a0, size_t a1) {
   const dem_state *s = &sim->s;
   double *q = sim->pos4, *k = sim->kin;
   for (size_t i = a0; i < a1; i++) {
+    long long mask = sim->frozen[i] ? -1LL : 0;
     q[4 * i] = s->x[i];
     q[4 * i + 1] = s->y[i];
     q[4 * i + 2] = s->z[i];
@@ -270,7 +273,7 @@ void dem_sim_refresh_pos4(dem_sim *sim, size_t a0, size_t a1) {
     k[8 * i + 4] = s->wy[i];
     k[8 * i + 5] = s->wz[i];
     k[8 * i + 6] = s->mass[i];
-    k[8 * i + 7] = sim->frozen[i] ? 1.0 : 0.0;
+    memcpy(&k[8 * i + 7], &mask, sizeof mask);
   }
 }
 
@@ -285,30 +288,39 @@ typedef struct team_job {
   cr_error *err;
 } team_job;
 
+/* v += k f and x += k_x v on three components: the per-grain factors of
+** fix nve/sphere (dem_sim_refresh_kicks).  Arguments, not locals, carry the
+** restrict qualifiers so that GCC vectorises without run-time alias checks;
+** SSE2 lanes do exactly the scalar IEEE operations, so results are
+** unchanged to the bit. */
+static void kick3(size_t a0, size_t a1, const double *restrict k,
+                  double *restrict vx, double *restrict vy, double *restrict vz,
+                  const double *restrict fx, const double *restrict fy,
+                  const double *restrict fz) {
+  for (size_t i = a0; i < a1; i++) {
+    vx[i] += k[i] * fx[i];
+    vy[i] += k[i] * fy[i];
+    vz[i] += k[i] * fz[i];
+  }
+}
+
+/* The first half of fix nve/sphere, then the displacement bookkeeping of
+** the neighbour list and the packed copies the pair loop reads. */
 static void initial_integrate(dem_sim *sim, dem_worker *w) {
   dem_state *s = &sim->s;
-  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r,
-                         *restrict kx = sim->kick_x;
+  size_t a0 = w->a0, a1 = w->a1;
+  kick3(a0, a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
+  kick3(a0, a1, sim->kick_x, s->x, s->y, s->z, s->vx, s->vy, s->vz);
+  kick3(a0, a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
   const double *restrict xh = sim->nl.xhold, *restrict yh = sim->nl.yhold,
                          *restrict zh = sim->nl.zhold;
-  double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
-  double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
-  double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
-  const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
-  const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
+  const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
+  const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
+  const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
   double *restrict disp = sim->disp_sq;
   double *restrict q = sim->pos4, *restrict kin = sim->kin;
   double maxsq = 0;
-  for (size_t i = w->a0; i < w->a1; i++) {
-    vx[i] += kf[i] * fx[i];
-    vy[i] += kf[i] * fy[i];
-    vz[i] += kf[i] * fz[i];
-    x[i] += kx[i] * vx[i];
-    y[i] += kx[i] * vy[i];
-    z[i] += kx[i] * vz[i];
-    wx[i] += kr[i] * tx[i];
-    wy[i] += kr[i] * ty[i];
-    wz[i] += kr[i] * tz[i];
+  for (size_t i = a0; i < a1; i++) {
     double dx = x[i] - xh[i], dy = y[i] - yh[i], dz = z[i] - zh[i];
     double rsq = dx * dx + dy * dy + dz * dz;
     maxsq = rsq > maxsq ? rsq : maxsq;
@@ -357,25 +369,34 @@ static void pair_forces(dem_sim *sim, int tid, int history_update,
   w->contacts = acc.contacts;
 }
 
+/* f = buffer (first) or f += buffer (later threads) for fx fy fz tx ty tz
+** from the interleaved buffer b, which is zeroed. */
+static void take_buffer(size_t a0, size_t a1, int add, double *restrict b,
+                        double *restrict fx, double *restrict fy,
+                        double *restrict fz, double *restrict tx,
+                        double *restrict ty, double *restrict tz) {
+  for (size_t i = a0; i < a1; i++) {
+    double *bi = b + 6 * i;
+    fx[i] = add ? fx[i] + bi[0] : bi[0];
+    fy[i] = add ? fy[i] + bi[1] : bi[1];
+    fz[i] = add ? fz[i] + bi[2] : bi[2];
+    tx[i] = add ? tx[i] + bi[3] : bi[3];
+    ty[i] = add ? ty[i] + bi[4] : bi[4];
+    tz[i] = add ? tz[i] + bi[5] : bi[5];
+    for (int k = 0; k < 6; k++) bi[k] = 0.0;
+  }
+}
+
 /* Forces and torques of the worker's grains: the threads' buffers summed in
 ** thread order (deterministic), each buffer zeroed for the next step. */
 static void reduce_forces(dem_sim *sim, dem_worker *w, int virial) {
   dem_state *s = &sim->s;
   size_t n = s->n;
-  double *arr[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
-  double *b0 = sim->workers[0].buf;
-  for (size_t i = w->a0; i < w->a1; i++)
-    for (int k = 0; k < 6; k++) {
-      arr[k][i] = b0[6 * i + k];
-      b0[6 * i + k] = 0.0;
-    }
+  take_buffer(w->a0, w->a1, 0, sim->workers[0].buf, s->fx, s->fy, s->fz, s->tx,
+              s->ty, s->tz);
   for (int t = 1; t < sim->nthreads; t++) {
     double *b = sim->workers[t].buf;
-    for (size_t i = w->a0; i < w->a1; i++)
-      for (int k = 0; k < 6; k++) {
-        arr[k][i] += b[6 * i + k];
-        b[6 * i + k] = 0.0;
-      }
+    take_buffer(w->a0, w->a1, 1, b, s->fx, s->fy, s->fz, s->tx, s->ty, s->tz);
     if (virial) {
       double *src = b + 6 * n;
       for (size_t i = 6 * w->a0; i < 6 * w->a1; i++) {
@@ -410,6 +431,30 @@ static int floor_contact(dem_sim *sim, size_t i, int history_update) {
   return 1;
 }
 
+/* fix freeze (force and torque of frozen grains zeroed), then fix gravity.
+** A grain is mobile where its kick factor dt/2m is non-zero (frozen grains
+** get 0, dem_sim_refresh_kicks): a double test keeps the loop in one
+** vector width, so it vectorises. */
+static void freeze_and_gravity(size_t a0, size_t a1,
+                               const double *restrict kick_f,
+                               const double *restrict m, const double g[3],
+                               double *restrict fx, double *restrict fy,
+                               double *restrict fz, double *restrict tx,
+                               double *restrict ty, double *restrict tz) {
+  const double gx = g[0], gy = g[1], gz = g[2];
+  for (size_t i = a0; i < a1; i++) {
+    /* 1 or 0: exact for mobile grains; a frozen grain's zeroed force may
+    ** come out as -0.0, which nothing reads */
+    double keep = kick_f[i] != 0.0 ? 1.0 : 0.0;
+    fx[i] = fx[i] * keep + m[i] * gx;
+    fy[i] = fy[i] * keep + m[i] * gy;
+    fz[i] = fz[i] * keep + m[i] * gz;
+    tx[i] *= keep;
+    ty[i] *= keep;
+    tz[i] *= keep;
+  }
+}
+
 /* The fixes in the deck's order on the worker's grains: floor wall, then
 ** fix freeze (frozen grains' force and torque zeroed), then fix gravity on
 ** every grain. */
@@ -420,20 +465,8 @@ static void fixes_post_force(dem_sim *sim, dem_worker *w, int history_update) {
     for (size_t i = w->a0; i < w->a1; i++)
       if (!sim->frozen[i]) walls += (size_t)floor_contact(sim, i, history_update);
   w->wall_contacts = walls;
-  const unsigned char *restrict frz = sim->frozen;
-  const double *restrict m = s->mass;
-  double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
-  double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
-  const double gx = sim->g_acc[0], gy = sim->g_acc[1], gz = sim->g_acc[2];
-  for (size_t i = w->a0; i < w->a1; i++) {
-    int keep = !frz[i];
-    fx[i] = (keep ? fx[i] : 0.0) + m[i] * gx;
-    fy[i] = (keep ? fy[i] : 0.0) + m[i] * gy;
-    fz[i] = (keep ? fz[i] : 0.0) + m[i] * gz;
-    tx[i] = keep ? tx[i] : 0.0;
-    ty[i] = keep ? ty[i] : 0.0;
-    tz[i] = keep ? tz[i] : 0.0;
-  }
+  freeze_and_gravity(w->a0, w->a1, sim->kick_f, s->mass, sim->g_acc, s->fx,
+                     s->fy, s->fz, s->tx, s->ty, s->tz);
 }
 
 /* Thread 0 rebuilds while the others wait; all see the same outcome. */
@@ -493,19 +526,8 @@ static void team_setup(void *arg, int tid) {
 
 static void final_integrate(dem_sim *sim, dem_worker *w) {
   dem_state *s = &sim->s;
-  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r;
-  double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
-  double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
-  const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
-  const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
-  for (size_t i = w->a0; i < w->a1; i++) {
-    vx[i] += kf[i] * fx[i];
-    vy[i] += kf[i] * fy[i];
-    vz[i] += kf[i] * fz[i];
-    wx[i] += kr[i] * tx[i];
-    wy[i] += kr[i] * ty[i];
-    wz[i] += kr[i] * tz[i];
-  }
+  kick3(w->a0, w->a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
+  kick3(w->a0, w->a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
 }
 
 static void perturb(dem_sim *sim, dem_worker *w, long long step) {
