@@ -80,33 +80,46 @@ typedef struct lanes {
   v2 vi[3], vj[3], wi[3], wj[3], h[3];
 } lanes;
 
+/* Two grains' packed kinetics (vx vy vz wx wy wz m frozen-mask) into lane
+** vectors: four pairs of 2-wide loads, each pair transposed by two
+** shuffles, instead of sixteen single-element inserts. */
+static inline void gather_kin(const double *k0, const double *k1, v2 vel[3],
+                              v2 omega[3], v2 *mass, m2 *frozen) {
+  static const m2 lo = {0, 2}, hi = {1, 3};
+  v2 t[8];
+  for (int h = 0; h < 4; h++) {
+    v2 a, b;
+    memcpy(&a, k0 + 2 * h, sizeof a);
+    memcpy(&b, k1 + 2 * h, sizeof b);
+    t[2 * h] = __builtin_shuffle(a, b, lo);
+    t[2 * h + 1] = __builtin_shuffle(a, b, hi);
+  }
+  vel[0] = t[0], vel[1] = t[1], vel[2] = t[2];
+  omega[0] = t[3], omega[1] = t[4], omega[2] = t[5];
+  *mass = t[6];
+  *frozen = (m2)t[7]; /* the masks' bits as they are */
+}
+
+_Static_assert(LANES == 2, "gather_kin transposes exactly two grains");
+
 static inline void gather(const dem_force_view *v, const batch *b,
                           const int *ks, lanes *L) {
+  const double *ki[LANES], *kj[LANES];
   for (int q = 0; q < LANES; q++) {
     int k = ks[q], i = b->i[k], j = b->j[k];
-    const double *ki = v->kin + 8 * (size_t)i, *kj = v->kin + 8 * (size_t)j;
+    ki[q] = v->kin + 8 * (size_t)i;
+    kj[q] = v->kin + 8 * (size_t)j;
     L->delx[q] = b->dx[k];
     L->dely[q] = b->dy[k];
     L->delz[q] = b->dz[k];
     L->rsq[q] = b->rsq[k];
     L->radi[q] = v->pos4[4 * (size_t)i + 3];
     L->radj[q] = v->pos4[4 * (size_t)j + 3];
-    L->mi[q] = ki[6];
-    L->mj[q] = kj[6];
-    long long fi, fj; /* the frozen masks (dem_sim_refresh_pos4) */
-    memcpy(&fi, &ki[7], sizeof fi);
-    memcpy(&fj, &kj[7], sizeof fj);
-    L->frz_i[q] = fi;
-    L->frz_j[q] = fj;
-    for (int d = 0; d < 3; d++) {
-      L->vi[d][q] = ki[d];
-      L->vj[d][q] = kj[d];
-      L->wi[d][q] = ki[3 + d];
-      L->wj[d][q] = kj[3 + d];
-    }
     const double *h = v->hist + 3 * (size_t)b->p[k];
     L->h[0][q] = h[0], L->h[1][q] = h[1], L->h[2][q] = h[2];
   }
+  gather_kin(ki[0], ki[1], L->vi, L->wi, &L->mi, &L->frz_i);
+  gather_kin(kj[0], kj[1], L->vj, L->wj, &L->mj, &L->frz_j);
 }
 
 /* The scalar kernel of hertz_mindlin.c, lane by lane. */
