@@ -18,6 +18,7 @@ void cr_dem_window_opts_default(cr_dem_window_opts *o) {
   o->weighting = CR_DEM_WEIGHT_VOLUME;
   o->samples_per_block = 10;
   o->stress_kinetic = 1;
+  o->grain_mu_min_load = 0;
 }
 
 static int cmp_ll(const void *a, const void *b) {
@@ -192,20 +193,28 @@ static void bin_mean_velocities(cr_dem_window *w, const cr_dem_frame *f) {
 }
 
 /* Grain i's own friction ratio -W_xz / (tr W / 3) (see window.h); NAN when
-** its stress has no compressive trace. */
+** its stress has no compressive trace or too small a one for its size. */
 static double grain_mu(const cr_dem_window *w, const cr_dem_frame *f,
                        size_t i) {
   const double *vir = f->virial + 6 * i;
-  double s_xz = -vir[4], tr = -(vir[0] + vir[1] + vir[2]);
+  double W[6]; /* xx yy zz xy xz yz, compression positive */
+  for (int c = 0; c < 6; c++) W[c] = -vir[c];
   long k = w->opts.stress_kinetic ? cr_dem_bin_of(&w->bins, f->z[i]) : -1;
   if (k >= 0) {
     size_t nb = w->bins.n;
     double dv[3] = {f->vx[i] - w->vmean[k], f->vy[i] - w->vmean[nb + (size_t)k],
                     f->vz[i] - w->vmean[2 * nb + (size_t)k]};
-    s_xz += f->mass[i] * dv[0] * dv[2];
-    tr += f->mass[i] * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+    static const int a[6] = {0, 1, 2, 0, 0, 1}, b[6] = {0, 1, 2, 1, 2, 2};
+    for (int c = 0; c < 6; c++) W[c] += f->mass[i] * dv[a[c]] * dv[b[c]];
   }
-  return tr > 0 ? -s_xz / (tr / 3.0) : NAN;
+  double p = (W[0] + W[1] + W[2]) / 3.0;
+  if (!(p > 0)) return NAN;
+  if (w->opts.grain_mu_min_load > 0) {
+    double norm2 = W[0] * W[0] + W[1] * W[1] + W[2] * W[2] +
+                   2 * (W[3] * W[3] + W[4] * W[4] + W[5] * W[5]);
+    if (p < w->opts.grain_mu_min_load * sqrt(norm2)) return NAN;
+  }
+  return -W[4] / p;
 }
 
 /* Adds grain i's weights into the open block and the kinetic scratch. */

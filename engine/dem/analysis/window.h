@@ -20,11 +20,17 @@
 **     from its per-grain stress W_i (contact virial, plus, when
 **     stress_kinetic is set, m (v - <v>)(v - <v>) about the mean velocity of
 **     the bin holding its centre), averaged over grains and stress samples
-**     with the grain's volume weights.  Grains with no compressive load
-**     (trace <= 0: no contacts and no velocity fluctuation) have no ratio and
-**     are left out.  This average of ratios is not the ratio of the bin's
-**     averaged stresses: equal weight per grain emphasises the lightly
-**     loaded, randomly oriented contacts over the strong force chains.
+**     with the grain's volume weights.  A ratio is taken only where it is
+**     bounded: when tr(W)/3 >= grain_mu_min_load * |W| (Frobenius norm).
+**     Contacts that push (normal force >= 0) with tangential force at most
+**     mu_s times the normal one give tr(W)/3 >= |W| / (3 sqrt(1 + mu_s^2)),
+**     and so does the kinetic part; only grains holding tensile normal
+**     forces (the damping of unloading contacts) or none at all fall below,
+**     and their ratio is a near 0/0 that swamps a bin's mean (seen in dense
+**     flows).  The default 0 keeps every grain with a positive trace.
+**     This average of ratios is not the ratio of the bin's averaged
+**     stresses: equal weight per grain emphasises the lightly loaded,
+**     randomly oriented contacts over the strong force chains.
 **   - grain volume of all grains, frozen ones included (packing fraction),
 **     and the effective number of mobile grains.
 ** Frozen (type 2) grains contribute to the packing fraction only.
@@ -55,6 +61,7 @@ typedef struct cr_dem_window_opts {
   cr_dem_weighting weighting;
   size_t samples_per_block;
   int stress_kinetic;
+  double grain_mu_min_load;  /* see "per-grain friction" above; 0: none */
 } cr_dem_window_opts;
 
 /* 200 bins from the floor to the layer top, volume weighting, 10 samples per

@@ -23,6 +23,7 @@ static int put_attrs(const cr_dem_window *w, hid_t g) {
   rc |= cr_h5_attr_int(g, "opt_weighting", (long long)o->weighting);
   rc |= cr_h5_attr_int(g, "opt_samples_per_block", (long long)o->samples_per_block);
   rc |= cr_h5_attr_int(g, "opt_stress_kinetic", o->stress_kinetic);
+  rc |= cr_h5_attr_double(g, "opt_grain_mu_min_load", o->grain_mu_min_load);
   rc |= cr_h5_attr_int(g, "bins_n", (long long)w->bins.n);
   rc |= cr_h5_attr_double(g, "bins_z_lo_m", w->bins.z_lo_m);
   rc |= cr_h5_attr_double(g, "bins_dz_m", w->bins.dz_m);
@@ -90,6 +91,7 @@ static int get_attrs(cr_dem_window *w, hid_t g, size_t *n) {
   rc |= cr_h5_read_attr_int(g, "opt_weighting", &weighting);
   rc |= get_size(g, "opt_samples_per_block", &o->samples_per_block);
   rc |= cr_h5_read_attr_int(g, "opt_stress_kinetic", &kin);
+  rc |= cr_h5_read_attr_double(g, "opt_grain_mu_min_load", &o->grain_mu_min_load);
   rc |= get_size(g, "bins_n", &w->bins.n);
   rc |= cr_h5_read_attr_double(g, "bins_z_lo_m", &w->bins.z_lo_m);
   rc |= cr_h5_read_attr_double(g, "bins_dz_m", &w->bins.dz_m);

@@ -9,9 +9,10 @@
 
 #include "sweep_analysis.h"
 
-int cr_dem_angle_window_opts(const cr_dem_measure_spec *m,
+int cr_dem_angle_window_opts(const cr_dem_angle_spec *spec,
                              const cr_dem_frame *f, double floor_z_m,
                              cr_dem_window_opts *o, cr_error *err) {
+  const cr_dem_measure_spec *m = &spec->measure;
   cr_dem_window_opts_default(o);
   double d_mean = 0, rho = 0;
   if (cr_dem_frame_grain_means(f, &d_mean, &rho) != 0)
@@ -22,6 +23,8 @@ int cr_dem_angle_window_opts(const cr_dem_measure_spec *m,
   o->z_lo_m = floor_z_m;
   o->weighting = m->weighting;
   o->stress_kinetic = m->stress_kinetic;
+  double mu_s = spec->sim.contact.friction;
+  o->grain_mu_min_load = 1.0 / (3.0 * sqrt(1.0 + mu_s * mu_s));
   long long samples = m->average_last_steps / m->sample_every;
   o->samples_per_block = (size_t)(samples / m->blocks);
   return 0;
@@ -31,7 +34,7 @@ cr_dem_window *cr_dem_angle_open_window(const cr_dem_angle_spec *spec,
                                         const cr_dem_frame *start,
                                         double floor_z_m, cr_error *err) {
   cr_dem_window_opts o;
-  if (cr_dem_angle_window_opts(&spec->measure, start, floor_z_m, &o, err) != 0)
+  if (cr_dem_angle_window_opts(spec, start, floor_z_m, &o, err) != 0)
     return NULL;
   return cr_dem_window_create(&o, start, err);
 }

@@ -40,11 +40,13 @@ typedef struct cr_dem_angle_result {
   int resumed;                      /* 1 when it continued a checkpoint */
 } cr_dem_angle_result;
 
-/* Window options of measurement spec m for frame f: n_bins bins of
-** bin_width_d mobile-grain diameters from floor_z_m up, weighting, kinetic
-** stress, and average_last_steps / sample_every samples cut into m->blocks
-** blocks.  0, or CR_EINVAL (field "params.packing") without mobile grains. */
-int cr_dem_angle_window_opts(const cr_dem_measure_spec *m,
+/* Window options of the angle's measurement spec for frame f: n_bins bins
+** of bin_width_d mobile-grain diameters from floor_z_m up, weighting,
+** kinetic stress, average_last_steps / sample_every samples cut into
+** `blocks` blocks, and the per-grain friction's load criterion for the
+** contact law's friction mu_s, 1 / (3 sqrt(1 + mu_s^2)) (window.h).  0, or
+** CR_EINVAL (field "params.packing") without mobile grains. */
+int cr_dem_angle_window_opts(const cr_dem_angle_spec *spec,
                              const cr_dem_frame *f, double floor_z_m,
                              cr_dem_window_opts *o, cr_error *err);
 

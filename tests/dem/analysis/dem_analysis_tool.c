@@ -161,7 +161,7 @@ static int cmd_dump_profiles(int argc, char **argv) {
     cr_dem_frame f = dump_frame(&d, dt);
     cr_dem_window_opts o;
     if (!w) {
-      if (cr_dem_angle_window_opts(&a.measure, &f, a.sim.floor_z_m, &o, &err) ||
+      if (cr_dem_angle_window_opts(&a, &f, a.sim.floor_z_m, &o, &err) ||
           !(w = cr_dem_window_create(&o, &f, &err)))
         rc = -1;
     } else if (cr_dem_window_sample(w, &f, &err)) {

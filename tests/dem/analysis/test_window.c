@@ -199,7 +199,11 @@ static void centre_layers(void) {
 ** a quarter W = 1 with ratio 0.1, a quarter no contacts.  The bulk mu is the
 ** ratio of the summed stresses, so the loaded grains dominate it; mu_grain
 ** is the plain mean of the loaded grains' ratios; grains with no contacts
-** (and no kinetic stress) have no ratio and are left out. */
+** (and no kinetic stress) have no ratio and are left out.  Then the quarter
+** at W = 1 becomes a near-cancellation (trace 0.03, xz 1: what tensile
+** contacts leave), whose ratio 100 swamps the mean unless the load
+** criterion (grain_mu_min_load, the bound of non-tensile frictional
+** contacts at mu_s = 0.5) leaves it out. */
 static void per_grain_mixed(void) {
   static world w;
   world_init(&w);
@@ -231,6 +235,22 @@ static void per_grain_mixed(void) {
   }
   cr_dem_profile_free(&p);
   cr_dem_window_destroy(win);
+  for (size_t i = 0; i < NG; i++)
+    if (w.type[i] != 2 && i % 4 == 2) {
+      double v[6] = {-0.01, -0.01, -0.01, 0, 1.0, 0};
+      memcpy(w.vir + 6 * i, v, sizeof v);
+    }
+  for (int crit = 0; crit < 2; crit++) {
+    o.grain_mu_min_load = crit ? 1.0 / (3.0 * sqrt(1.25)) : 0.0;
+    win = run_window(&w, &o, 2, 0);
+    if (!win) return;
+    CHECK(cr_dem_profile_compute(win, &po, &p, &err) == 0);
+    double want = crit ? 0.5 : (50 * 0.5 + 25 * 100.0) / 75.0;
+    for (size_t k = 0; k < 5; k++)
+      CHECK_NEAR(p.val[CR_DEM_PF_MU_GRAIN][k], want, 0, 1e-12);
+    cr_dem_profile_free(&p);
+    cr_dem_window_destroy(win);
+  }
 }
 
 /* pi (r^2 (b - a) - ((b - z)^3 - (a - z)^3) / 3) for a slab inside the sphere */
