@@ -86,6 +86,19 @@ int dem_h5_read_vec3(hid_t loc, const char *name, double *a, double *b,
 
 static const char *axis[3] = {"x", "y", "z"};
 
+/* The box attributes box_lo_x ... box_hi_z; non-zero when one is missing. */
+static int read_box(hid_t loc, double lo[3], double hi[3]) {
+  int rc = 0;
+  for (int d = 0; d < 3 && !rc; d++) {
+    char name[32];
+    snprintf(name, sizeof name, "box_lo_%s", axis[d]);
+    rc = cr_h5_read_attr_double(loc, name, &lo[d]);
+    snprintf(name, sizeof name, "box_hi_%s", axis[d]);
+    if (!rc) rc = cr_h5_read_attr_double(loc, name, &hi[d]);
+  }
+  return rc;
+}
+
 int dem_packing_write_h5_loc(hid_t loc, const dem_state *s, cr_error *err) {
   size_t n = s->n;
   long long *buf = malloc((3 * n + 1) * sizeof *buf);
@@ -137,14 +150,7 @@ int dem_packing_read_h5_loc(hid_t loc, dem_state *s, cr_error *err) {
     return cr_error_set(err, CR_EIO, "params.packing.hdf5",
                         "not a creepd packing (no n_grains)");
   if (dem_state_alloc(s, (size_t)n, err)) return err->code;
-  int rc = 0;
-  for (int d = 0; d < 3 && !rc; d++) {
-    char name[32];
-    snprintf(name, sizeof name, "box_lo_%s", axis[d]);
-    rc = cr_h5_read_attr_double(loc, name, &s->lo[d]);
-    snprintf(name, sizeof name, "box_hi_%s", axis[d]);
-    if (!rc) rc = cr_h5_read_attr_double(loc, name, &s->hi[d]);
-  }
+  int rc = read_box(loc, s->lo, s->hi);
   long long *v = NULL;
   size_t got = 0;
   if (!rc && !(rc = cr_h5_read_ints(loc, "id", &v, &got)) &&
@@ -237,13 +243,7 @@ static int read_summary(hid_t g, dem_packing_summary *m) {
            cr_h5_read_attr_double(g, "summary_mobile_d_mean_m", &m->mobile_d_mean_m) |
            cr_h5_read_attr_double(g, "summary_density_r_min_kg_m3",
                                   &m->density_r_min_kg_m3);
-  for (int d = 0; d < 3 && !rc; d++) {
-    char name[16];
-    snprintf(name, sizeof name, "box_lo_%s", axis[d]);
-    rc = cr_h5_read_attr_double(g, name, &m->lo[d]);
-    snprintf(name, sizeof name, "box_hi_%s", axis[d]);
-    if (!rc) rc = cr_h5_read_attr_double(g, name, &m->hi[d]);
-  }
+  if (!rc) rc = read_box(g, m->lo, m->hi);
   return rc ? -1 : 0;
 }
 
