@@ -12,9 +12,14 @@
 /* A barrier spins briefly (a step's phases take tens of microseconds), then
 ** yields (the partner may be waiting for this very core on a busy machine),
 ** then sleeps.  Long pure spinning made 2 threads slower than 1 whenever
-** the machine had only one core free. */
+** the machine had only one core free.  The yield phase is long (up to about
+** a millisecond): sleeping on the condition variable costs a futex wake of
+** tens of microseconds on this VM, and with only 32 yields 2 threads ran
+** 10% slower at 2k grains (1.41e7 against 1.56e7 particle-steps/s); yielding
+** costs nothing when the partner shares the core (measured equal with both
+** threads pinned to one core, and with the other core busy). */
 #define SPIN_ROUNDS 256
-#define YIELD_ROUNDS 32
+#define YIELD_ROUNDS 1024
 
 typedef struct barrier {
   atomic_int count;
