@@ -20,6 +20,7 @@
 #include "lammps_dump.h"
 #include "lammps_log.h"
 #include "lammps_proc.h"
+#include "mono_clock.h"
 
 #define POLL_S 0.05
 #define MIN_SEGMENT_STEPS 200
@@ -41,12 +42,6 @@ typedef struct angle_run {
   double d_mean_m, rho_kg_m3; /* of the mobile grains, at the window start */
   int resumed;
 } angle_run;
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void sleep_s(double s) {
   struct timespec ts = {(time_t)s, (long)((s - floor(s)) * 1e9)};
@@ -400,7 +395,7 @@ static int run_segment(angle_run *ar, long long end, cr_error *err) {
   cr_proc p;
   cr_error spawn_err;
   cr_error_clear(&spawn_err);
-  double t0 = now_s();
+  double t0 = cr_mono_s();
   if (cr_proc_spawn(&p, argv, ar->lmp_dir, out_path, env, &spawn_err) < 0)
     return cr_error_set(err, CR_EIO, "", "LAMMPS could not start for theta %.6g "
                         "deg: %s", ar->a->sim.theta_deg, spawn_err.message);
@@ -414,7 +409,7 @@ static int run_segment(angle_run *ar, long long end, cr_error *err) {
     if (exited) cr_lammps_log_finish(&lg);
     long long at = lg.have_step && lg.step > ar->step ? lg.step : ar->step;
     atomic_store(&st->step, at);
-    atomic_store(&st->wall_s, ar->wall_s + now_s() - t0);
+    atomic_store(&st->wall_s, ar->wall_s + cr_mono_s() - t0);
     if (cr_run_cancelled(&(cr_run_ctx){.cancel = ar->job->cancel})) {
       cr_proc_kill(&p, ar->job->limits->kill_grace_s);
       return cr_error_set(err, CR_ECANCELLED, "", "cancelled");
@@ -429,7 +424,7 @@ static int run_segment(angle_run *ar, long long end, cr_error *err) {
     if (exited) break;
     sleep_s(POLL_S);
   }
-  double wall = now_s() - t0;
+  double wall = cr_mono_s() - t0;
   if (rc) return rc;
   if (p.exit_code != 0 || !lg.have_final || lg.final_step != end) {
     fail_message(ar, &p, &lg, end,

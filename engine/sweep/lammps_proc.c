@@ -16,6 +16,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "mono_clock.h"
+
 extern char **environ;
 
 int cr_proc_which(const char *name, char *out, size_t n) {
@@ -159,12 +161,6 @@ int cr_proc_poll(cr_proc *p) {
   return p->exited;
 }
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int cr_proc_wait(cr_proc *p, double timeout_s) {
   if (timeout_s < 0) {
     while (!p->exited && p->pid > 0) {
@@ -175,9 +171,9 @@ int cr_proc_wait(cr_proc *p, double timeout_s) {
     }
     return 1;
   }
-  double end = now_s() + timeout_s;
+  double end = cr_mono_s() + timeout_s;
   while (!cr_proc_poll(p)) {
-    if (now_s() >= end) return 0;
+    if (cr_mono_s() >= end) return 0;
     struct timespec nap = {0, 10 * 1000 * 1000};
     nanosleep(&nap, NULL);
   }

@@ -14,6 +14,7 @@
 #include "dem_angle_measure.h"
 #include "dem_frame.h"
 #include "h5util.h"
+#include "mono_clock.h"
 
 #define CHUNK_WALL_S 0.25
 
@@ -29,14 +30,8 @@ typedef struct native_run {
   cr_error *err;
 } native_run;
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static double wall_total(const native_run *r) {
-  return r->wall_before + now_s() - r->t_start;
+  return r->wall_before + cr_mono_s() - r->t_start;
 }
 
 /* ------------------------------------------------------------- checkpoint */
@@ -78,7 +73,7 @@ static int hook_read(void *user, hid_t g, cr_error *err) {
 
 static int write_checkpoint(native_run *r) {
   dem_checkpoint_hook hook = {hook_write, hook_read, r};
-  r->last_ckpt = now_s();
+  r->last_ckpt = cr_mono_s();
   return dem_checkpoint_write(r->sim, r->ckpt, &hook, r->err) ? r->err->code : 0;
 }
 
@@ -106,9 +101,9 @@ static int run_until(native_run *r, long long until, const dem_observer *obs) {
   while (dem_sim_step(r->sim) < until) {
     long long n = until - dem_sim_step(r->sim);
     if (n > r->chunk) n = r->chunk;
-    double t0 = now_s();
+    double t0 = cr_mono_s();
     int rc = dem_sim_run(r->sim, (long)n, obs, &ctx, r->err);
-    double dt = now_s() - t0;
+    double dt = cr_mono_s() - t0;
     report(r, dt, n);
     if (rc == CR_ECANCELLED) {
       cr_error keep = *r->err;
@@ -120,7 +115,7 @@ static int run_until(native_run *r, long long until, const dem_observer *obs) {
     if (dt < 0.5 * CHUNK_WALL_S && r->chunk < (1LL << 40)) r->chunk *= 2;
     else if (dt > 2 * CHUNK_WALL_S && r->chunk > 1) r->chunk /= 2;
     if (r->job->checkpoint_interval_s > 0 &&
-        now_s() - r->last_ckpt >= r->job->checkpoint_interval_s &&
+        cr_mono_s() - r->last_ckpt >= r->job->checkpoint_interval_s &&
         (rc = write_checkpoint(r)) != 0)
       return rc;
   }
@@ -185,7 +180,7 @@ static int run_all(native_run *r) {
   const cr_dem_angle_spec *a = &r->job->angle;
   int rc = start_sim(r);
   if (rc) return rc;
-  r->last_ckpt = now_s();
+  r->last_ckpt = cr_mono_s();
   atomic_store(&r->job->status->total_steps, a->steps);
   long long w0 = a->steps - a->measure.average_last_steps;
   long long stop = r->job->interrupt.at_step;
@@ -214,7 +209,7 @@ int cr_native_angle_run(const cr_sweep_angle_job *job,
   r.job = job;
   r.err = err;
   r.chunk = 64;
-  r.t_start = now_s();
+  r.t_start = cr_mono_s();
   snprintf(r.ckpt, sizeof r.ckpt, "%s/checkpoint.h5", job->dir);
   int rc = run_all(&r);
   if (rc == 0) {

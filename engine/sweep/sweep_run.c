@@ -26,6 +26,7 @@
 #include "sweep_packing.h"
 #include "sweep_progress.h"
 #include "sweep_result.h"
+#include "mono_clock.h"
 
 #define REPORT_EVERY_S 0.2
 #define DEFAULT_CHECKPOINT_S 300.0
@@ -77,12 +78,6 @@ typedef struct sweep_run {
   double t0, last_report;
   cr_sweep_angle_progress *progress;
 } sweep_run;
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int cancelled(const sweep_run *r) { return atomic_load(r->cancel) != 0; }
 
@@ -153,7 +148,7 @@ static const char *state_name(int s) {
 }
 
 static void report(sweep_run *r, const char *phase, double prep_fraction, int force) {
-  double t = now_s();
+  double t = cr_mono_s();
   if (!force && t - r->last_report < REPORT_EVERY_S) return;
   r->last_report = t;
   const cr_sweep_spec *s = r->spec;
@@ -392,7 +387,7 @@ static int write_results(sweep_run *r, const char *h5_path, int partial,
                           .n_collapses = n_col, .collapses = col,
                           .packing = &r->packing,
                           .prep = r->prepared_now ? &r->prep : NULL,
-                          .wall_s = now_s() - r->t0, .partial = partial};
+                          .wall_s = cr_mono_s() - r->t0, .partial = partial};
     rc = cr_sweep_result_write_h5(h5_path, &o, err);
     if (rc == 0) {
       *result = cr_sweep_result_json(&o);
@@ -452,7 +447,7 @@ int cr_sweep_run(cr_sweep_spec *spec, const json_t *params,
   r.spec = spec;
   r.params = params;
   r.ctx = ctx;
-  r.t0 = now_s();
+  r.t0 = cr_mono_s();
   r.cancel = ctx && ctx->cancel ? ctx->cancel : &r.local_cancel;
   r.hooks = get_hooks();
   cr_sweep_get_limits(&r.limits);

@@ -21,6 +21,7 @@
 
 #include "dem.h"
 #include "dem_test.h"
+#include "mono_clock.h"
 
 typedef struct opts {
   const char *data, *dump, *virial, *write_data;
@@ -84,12 +85,6 @@ static int write_virial(const char *path, const dem_state *s) {
   return fclose(f);
 }
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 int main(int argc, char **argv) {
   dem_params p;
   dem_params_default(&p);
@@ -122,7 +117,7 @@ int main(int argc, char **argv) {
     return 1;
   }
   long every = o.dump_every > 0 ? o.dump_every : (o.steps > 0 ? o.steps : 1);
-  double t0 = now_s();
+  double t0 = cr_mono_s();
   for (long done = 0; done < o.steps;) {
     long chunk = o.steps - done < every ? o.steps - done : every;
     if (dem_sim_run(sim, chunk, NULL, NULL, &err)) {
@@ -136,7 +131,7 @@ int main(int argc, char **argv) {
       return 1;
     }
   }
-  double wall = now_s() - t0;
+  double wall = cr_mono_s() - t0;
   if (o.virial) {
     if (dem_sim_compute_virial(sim, &err) ||
         write_virial(o.virial, dem_sim_state(sim))) {

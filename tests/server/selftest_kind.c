@@ -11,12 +11,7 @@
 #include "h5util.h"
 #include "kinds.h"
 #include "spec_reader.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
+#include "mono_clock.h"
 
 static json_t *selftest_validate(const json_t *params, const char *preset,
                                  const cr_spec_opts *opts, cr_error *err) {
@@ -67,9 +62,9 @@ static int selftest_run(const json_t *params, const cr_run_ctx *ctx,
   double duration_s = json_real_value(json_object_get(params, "duration_s"));
   int spin = strcmp(json_string_value(json_object_get(params, "mode")), "spin") == 0;
   long long n = json_integer_value(json_object_get(params, "n"));
-  double t0 = now_s(), t;
+  double t0 = cr_mono_s(), t;
   volatile double sink = 0;
-  while ((t = now_s() - t0) < duration_s) {
+  while ((t = cr_mono_s() - t0) < duration_s) {
     if (cr_run_cancelled(ctx)) return cr_error_set(err, CR_ECANCELLED, NULL, "cancelled");
     cr_run_progress(ctx, t / duration_s, spin ? "spinning" : "sleeping");
     if (spin) {

@@ -24,12 +24,7 @@
 #include "sweep_progress.h"
 #include "sweep_limits.h"
 #include "sweep_run.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "mono_clock.h"
 
 /* Every run after the reference starts from its kept packing, by id: the
 ** same packing, and no preparation to pay for again. */
@@ -76,7 +71,7 @@ static void on_hook(void *user, const cr_sweep_progress *p) {
   if (!atomic_load(&armed) || p->n < 2) return;
   if (!strcmp(p->angles[0].state, "done") && !strcmp(p->angles[1].state, "running") &&
       !atomic_load(&cancel_flag)) {
-    t_cancel = now_s();
+    t_cancel = cr_mono_s();
     atomic_store(&cancel_flag, 1);
   }
 }
@@ -110,7 +105,7 @@ static void test_cancel(const json_t *params, const json_t *ref, const char *dir
   json_t *part;
   cr_error err;
   int rc = fixture_run(params, dir, 1, &cancel_flag, NULL, NULL, &part, &err);
-  double latency = now_s() - t_cancel;
+  double latency = cr_mono_s() - t_cancel;
   atomic_store(&armed, 0);
   cr_sweep_set_progress_hook(NULL);
   CHECK_MSG(rc == CR_ECANCELLED, "cancel gave %d (%s)", rc, err.message);

@@ -12,12 +12,7 @@
 #include <time.h>
 
 #include "dem.h"
-
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+#include "mono_clock.h"
 
 int main(int argc, char **argv) {
   if (argc < 4) {
@@ -43,12 +38,12 @@ int main(int argc, char **argv) {
     fprintf(stderr, "dem_bench: %s\n", err.message);
     return 1;
   }
-  double t0 = now_s();
+  double t0 = cr_mono_s();
   if (dem_sim_run(sim, steps, NULL, NULL, &err)) {
     fprintf(stderr, "dem_bench: %s\n", err.message);
     return 1;
   }
-  double wall = now_s() - t0;
+  double wall = cr_mono_s() - t0;
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   size_t n = dem_sim_state(sim)->n;

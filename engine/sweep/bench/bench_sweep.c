@@ -25,6 +25,7 @@
 #include "h5util.h"
 #include "sweep_kind.h"
 #include "sweep_limits.h"
+#include "mono_clock.h"
 
 static char packing_path[1024];
 
@@ -34,12 +35,6 @@ static int resolve(void *user, const char *id, char *path, size_t n, cr_error *e
   (void)err;
   snprintf(path, n, "%s", packing_path);
   return 0;
-}
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 typedef struct config {
@@ -71,9 +66,9 @@ static int run(const char *dir, const char *params_text, json_t **result,
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint", dir);
   mkdir(ckpt, 0750);
   cr_run_ctx ctx = {.threads = 1, .checkpoint_dir = ckpt, .checkpoint_interval_s = 300};
-  double t0 = now_s();
+  double t0 = cr_mono_s();
   int rc = cr_kind_dem_sweep.run(canon, &ctx, h5, result, &err);
-  *wall = now_s() - t0;
+  *wall = cr_mono_s() - t0;
   json_decref(canon);
   if (rc) fprintf(stderr, "run: %s\n", err.message);
   return rc ? -1 : 0;
