@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "h5util.h"
+#include "mono_clock.h"
 
 void cr_dem_prepare_spec_default(cr_dem_prepare_spec *s) {
   memset(s, 0, sizeof *s);
@@ -215,35 +216,39 @@ static double ke_per_grain(const dem_sim *sim, size_t n) {
   return (e.kinetic_J + e.rotational_J) / (double)(n ? n : 1);
 }
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+/* The checkpoint records which preparation it belongs to, so that a file
+** left by another spec is never continued: a hash (FNV-1a) of every input
+** that shapes the packing.  Threads are left out: another count continues
+** correctly, only not bit for bit (dem.h). */
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n) {
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ULL;
+  return h;
 }
 
-/* The checkpoint records which preparation it belongs to, so that a file
-** left by another spec is never continued. */
-typedef struct prep_tag {
-  long long grains, seed;
-  double dt_s;
-} prep_tag;
+static long long spec_hash(const cr_dem_prepare_spec *s) {
+  const dem_contact_params *c = &s->sim.contact;
+  double d[] = {s->d_min_m, s->d_max_m, s->density_kg_m3, s->L_x_m, s->L_y_m,
+                s->insert_packing_fraction, s->settle_s, s->ke_ratio,
+                s->base_height_d, s->sim.timestep_s, s->sim.timestep_fraction,
+                s->sim.gravity_m_s2, s->sim.skin_m, s->sim.floor_z_m, c->E_Pa,
+                c->poisson, c->friction, c->restitution, c->tangential_damping};
+  long long k[] = {(long long)s->grains, (long long)s->max_attempts,
+                   s->check_every, (long long)s->seed, (long long)c->damping,
+                   c->limit_damping, s->sim.sort_every};
+  uint64_t h = fnv1a(0xcbf29ce484222325ULL, d, sizeof d);
+  return (long long)fnv1a(h, k, sizeof k);
+}
 
 static int tag_write(void *user, hid_t g, cr_error *err) {
-  const prep_tag *t = user;
-  if (cr_h5_attr_int(g, "prepare_grains", t->grains) |
-      cr_h5_attr_int(g, "prepare_seed", t->seed) |
-      cr_h5_attr_double(g, "prepare_timestep_s", t->dt_s))
+  if (cr_h5_attr_int(g, "prepare_spec_hash", *(const long long *)user))
     return cr_error_set(err, CR_EIO, "", "prepare checkpoint: attribute write failed");
   return 0;
 }
 
 static int tag_read(void *user, hid_t g, cr_error *err) {
-  const prep_tag *t = user;
-  prep_tag got = {0};
-  if (cr_h5_read_attr_int(g, "prepare_grains", &got.grains) |
-      cr_h5_read_attr_int(g, "prepare_seed", &got.seed) |
-      cr_h5_read_attr_double(g, "prepare_timestep_s", &got.dt_s) ||
-      got.grains != t->grains || got.seed != t->seed || got.dt_s != t->dt_s)
+  long long got = 0;
+  if (cr_h5_read_attr_int(g, "prepare_spec_hash", &got) || got != *(const long long *)user)
     return cr_error_set(err, CR_EINVAL, "", "prepare checkpoint: another preparation's");
   return 0;
 }
@@ -252,7 +257,7 @@ static int tag_read(void *user, hid_t g, cr_error *err) {
 typedef struct prep_ckpt {
   char path[4096];
   double interval_s, last_s;
-  prep_tag tag;
+  long long tag;  /* spec_hash */
 } prep_ckpt;
 
 static int ckpt_init(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
@@ -262,14 +267,14 @@ static int ckpt_init(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
                    ctx->checkpoint_dir);
   if (w < 0 || (size_t)w >= sizeof c->path) return 0;
   c->interval_s = ctx->checkpoint_interval_s;
-  c->last_s = now_s();
-  c->tag = (prep_tag){(long long)s->grains, (long long)s->seed, s->sim.timestep_s};
+  c->last_s = cr_mono_s();
+  c->tag = spec_hash(s);
   return 1;
 }
 
 static int ckpt_write(const dem_sim *sim, prep_ckpt *c, cr_error *err) {
   dem_checkpoint_hook hook = {tag_write, tag_read, &c->tag};
-  c->last_s = now_s();
+  c->last_s = cr_mono_s();
   return dem_checkpoint_write(sim, c->path, &hook, err) ? err->code : 0;
 }
 
@@ -304,7 +309,7 @@ static int settle(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
     }
     if (t >= s->settle_s) break;
     /* only where the loop goes on: a resumed run starts with a new chunk */
-    if (ck->path[0] && now_s() - ck->last_s >= ck->interval_s &&
+    if (ck->path[0] && cr_mono_s() - ck->last_s >= ck->interval_s &&
         (rc = ckpt_write(sim, ck, err)) != 0)
       return rc;
   }
@@ -329,6 +334,8 @@ int cr_dem_prepare(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
     sim = dem_checkpoint_read(ck.path, p.threads, &hook, err);
     if (!sim) cr_error_clear(err); /* unusable (another build?): start over */
   }
+  /* resumed: the inserted grains were only needed for the report's
+  ** insertion figures (column height, fraction, d_mean) */
   if (sim) dem_state_free(&st);
   else if (!(sim = dem_sim_create(&p, &st, err)))
     return err->code;
