@@ -58,9 +58,11 @@ set             group all omega 0 0 0
 write_data      ${out}
 """
 
-RUN_DECK = """# same packing, same parameters as dem_tool: frozen base, floor wall,
-# tilted gravity; dumps in full precision
-units           si
+# The inclined-layer setup every comparison deck shares (in.incline's run
+# mode): the packing, Hertz-Mindlin with LAMMPS 29 Sep 2021's tsuji damping,
+# the floor wall, the frozen base, nve/sphere.  {ld} is "" or
+# " limit_damping".
+INCLINE_SETUP = """units           si
 atom_style      sphere
 atom_modify     map array
 boundary        p p fm
@@ -73,7 +75,11 @@ pair_coeff      * * hertz/material {E!r} {e!r} {nu!r} damping tsuji tangential m
 fix             wall all wall/gran granular hertz/material {E!r} {e!r} {nu!r} damping tsuji tangential mindlin NULL 1.0 {mu!r}{ld} zplane 0.0 NULL
 fix             frz base freeze
 fix             int mobile nve/sphere
-fix             grav all gravity 9.81 vector {gx!r} 0 {gz!r}
+"""
+
+RUN_DECK = """# same packing, same parameters as dem_tool: frozen base, floor wall,
+# tilted gravity; dumps in full precision
+""" + INCLINE_SETUP + """fix             grav all gravity 9.81 vector {gx!r} 0 {gz!r}
 timestep        {dt!r}
 neighbor        {skin!r} bin
 neigh_modify    delay 0 every 1 check yes
@@ -130,20 +136,7 @@ write_data ${out}
 """
 
 BENCH_DECK = """# timed run for the speed comparison: the same law and fixes as creepd
-units           si
-atom_style      sphere
-atom_modify     map array
-boundary        p p fm
-comm_modify     vel yes
-read_data       {data}
-group           base type 2
-group           mobile type 1
-pair_style      granular
-pair_coeff      * * hertz/material {E!r} 0.01 0.45 damping tsuji tangential mindlin NULL 1.0 0.5
-fix             wall all wall/gran granular hertz/material {E!r} 0.01 0.45 damping tsuji tangential mindlin NULL 1.0 0.5 zplane 0.0 NULL
-fix             frz base freeze
-fix             int mobile nve/sphere
-fix             grav all gravity 9.81 vector {gx!r} 0 {gz!r}
+""" + INCLINE_SETUP.replace("{e!r} {nu!r}", "0.01 0.45").replace("{mu!r}{ld}", "0.5") + """fix             grav all gravity 9.81 vector {gx!r} 0 {gz!r}
 timestep        {dt!r}
 neighbor        0.001 bin
 neigh_modify    delay 0 every 1 check yes

@@ -33,20 +33,10 @@ import subprocess
 import sys
 import time
 
-DECK = """units si
-atom_style sphere
-atom_modify map array
-boundary p p fm
-comm_modify vel yes
-read_data {data}
-group base type 2
-group mobile type 1
-pair_style granular
-pair_coeff * * hertz/material {E!r} {e!r} {nu!r} damping tsuji tangential mindlin NULL 1.0 {mu!r}
-fix wall all wall/gran granular hertz/material {E!r} {e!r} {nu!r} damping tsuji tangential mindlin NULL 1.0 {mu!r} zplane 0.0 NULL
-fix frz base freeze
-fix int mobile nve/sphere
-fix grav all gravity 9.81 vector {gx!r} 0 {gz!r}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import lmp_common as L  # noqa: E402
+
+DECK = L.INCLINE_SETUP.replace("{ld}", "") + """fix grav all gravity 9.81 vector {gx!r} 0 {gz!r}
 timestep {dt!r}
 neighbor 0.001 bin
 neigh_modify delay 0 every 1 check yes
