@@ -153,14 +153,15 @@ def init_data(args, base=True):
     prep = os.path.join(args.work, "prep.data")
     if not os.path.exists(prep):
         sys.exit("no %s: run the prep case first" % prep)
-    name = "init.data" if base else "init_floor.data"
+    # one file per case: ctest runs the cases in parallel in one directory
+    name = ("init_%s.data" if base else "init_floor_%s.data") % args.case
     out = os.path.join(args.work, name)
     src = prep
     if not base:
         head, atoms, vel = L.read_data(prep)
         for i in atoms:
             atoms[i][0] = "1"
-        src = os.path.join(args.work, "prep_nobase.data")
+        src = os.path.join(args.work, "prep_nobase_%s.data" % args.case)
         L.write_data(src, head, atoms, vel)
     L.randomize_velocities(src, out)
     return out
