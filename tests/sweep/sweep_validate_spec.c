@@ -1,8 +1,8 @@
 /*
-** sweep_validate_spec: validates dem_sweep job specs with the engine's own
-** rules (the envelope as the daemon reads it, then
-** cr_kind_dem_sweep.validate with paths allowed, relative to --base-dir),
-** one line per file:
+** sweep_validate_spec: validates dem_sweep job specs with the daemon's own
+** code (submission_validate: the envelope, then the kind's validation, with
+** paths allowed relative to --base-dir, as `creepd run` reads a spec), one
+** line per file:
 **     FILE<TAB>OK
 **     FILE<TAB>ERR<TAB>FIELD<TAB>MESSAGE
 ** Packing ids resolve to --packing FILE, which --make-packing first creates
@@ -17,8 +17,8 @@
 
 #include "h5util.h"
 #include "prepare.h"
-#include "spec_reader.h"
-#include "sweep_kind.h"
+#include "kinds.h"
+#include "submission.h"
 #include "sweep_limits.h"
 
 static char packing[4096];
@@ -28,30 +28,6 @@ static int resolve(void *user, const char *id, char *path, size_t n, cr_error *e
   (void)id;
   (void)err;
   snprintf(path, n, "%s", packing);
-  return 0;
-}
-
-static int envelope(const json_t *spec, const char **preset, cr_error *err) {
-  static const char *const keys[] = {"kind", "name", "priority", "reuse",
-                                     "preset", "params", NULL};
-  static const char *const kinds[] = {"dem_sweep", NULL};
-  int k, reuse;
-  long long prio;
-  if (cr_spec_is_object(spec, "", err) || cr_spec_no_unknown_keys(spec, "", keys, err) ||
-      cr_spec_enum(spec, "", "kind", 1, NULL, kinds, &k, err) ||
-      cr_spec_integer(spec, "", "priority", 0, 0, &prio, err) ||
-      cr_rule_range((double)prio, -100, 100, "priority", err) ||
-      cr_spec_bool(spec, "", "reuse", 0, 0, &reuse, err))
-    return -1;
-  const json_t *name = json_object_get(spec, "name");
-  if (name && !json_is_null(name) &&
-      (!json_is_string(name) || json_string_length(name) > 200))
-    return cr_error_set(err, CR_EINVAL, "name",
-                        "must be a string of at most 200 characters"), -1;
-  const json_t *pr = json_object_get(spec, "preset");
-  *preset = pr && json_is_string(pr) ? json_string_value(pr) : NULL;
-  if (pr && !json_is_string(pr))
-    return cr_error_set(err, CR_EINVAL, "preset", "must be a string"), -1;
   return 0;
 }
 
@@ -78,6 +54,7 @@ int main(int argc, char **argv) {
   const char *base = ".";
   int bad = 0;
   cr_h5_quiet();
+  kinds_init();
   cr_sweep_limits lim;
   cr_sweep_limits_default(&lim);
   lim.max_mpi_ranks = 4;
@@ -98,20 +75,20 @@ int main(int argc, char **argv) {
     json_error_t je;
     cr_error err;
     cr_error_clear(&err);
-    json_t *spec = json_load_file(argv[i], 0, &je), *canon = NULL;
-    const char *preset = NULL;
+    json_t *spec = json_load_file(argv[i], 0, &je);
+    submission sub;
+    int ok = 0;
     if (!spec) cr_error_set(&err, CR_EINVAL, "", "not JSON: %s", je.text);
-    else if (envelope(spec, &preset, &err) == 0) {
+    else {
       cr_spec_opts opts = {.allow_paths = 1, .base_dir = base};
-      canon = cr_kind_dem_sweep.validate(json_object_get(spec, "params"), preset,
-                                         &opts, &err);
+      ok = submission_validate(spec, 0, &opts, &sub, &err) == 0;
+      if (ok) submission_free(&sub);
     }
-    if (canon) printf("%s\tOK\n", argv[i]);
+    if (ok) printf("%s\tOK\n", argv[i]);
     else {
       printf("%s\tERR\t%s\t%s\n", argv[i], err.field, err.message);
       bad++;
     }
-    json_decref(canon);
     json_decref(spec);
   }
   (void)bad;

@@ -18,7 +18,7 @@ endforeach()
 add_executable(dem_analysis_tool dem_analysis_tool.c dump_reader.c)
 target_link_libraries(dem_analysis_tool PRIVATE cr_dem_kind)
 add_executable(dem_validate_spec dem_validate_spec.c)
-target_link_libraries(dem_validate_spec PRIVATE cr_dem_kind)
+target_link_libraries(dem_validate_spec PRIVATE creepd_core cr_dem_kind)
 
 # A small prepared packing (300 grains, soft modulus) shared by the kind
 # tests and the schema examples (packing.data / packing.h5 in this dir).
