@@ -4,7 +4,7 @@
 add_library(cr_dem STATIC
   state.c params.c contact.c hertz_mindlin.c hertz_mindlin_loop.c
   restitution.c rng.c
-  thread_pool.c neighbor.c sim.c lammps_io.c packing_h5.c checkpoint.c)
+  thread_pool.c neighbor.c screen.c sim.c lammps_io.c packing_h5.c checkpoint.c)
 target_include_directories(cr_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cr_dem PUBLIC cr_common cr_io Threads::Threads m)
 # The hot loop is worth more than the default -O2 of RelWithDebInfo.

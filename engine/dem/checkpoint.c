@@ -12,12 +12,18 @@
 **               nl_first, nl_j, nl_shift, nl_touch, nl_history (m x 3),
 **               hold_position (n x 3): the neighbour list and the
 **               positions at its build, so that rebuilds happen at the
-**               same steps with the same pair order
+**               same steps with the same pair order; nl_partition
+**               (threads + 1): the first row of each thread's share, as
+**               the build set it from overlaps the list no longer holds,
+**               so that each contact goes into the same thread's sum
 **   /user       the caller's datasets (dem_checkpoint_hook)
 ** The perturbation RNG is counter-based: its state is (seed, step).
 **
 ** Format 2 added time0_s and step_time0.  Format 1 files (time_s summed per
 ** run call) still read: their time_s becomes time0_s at their step.
+** Format 3 added nl_partition; older files (and a resume on another thread
+** count) get the partition recomputed from the list as restored, so they
+** continue, but not to the bit.
 */
 #include <math.h>
 #include <stdlib.h>
@@ -29,7 +35,7 @@
 #include "dem_internal.h"
 #include "h5util.h"
 
-#define CHECKPOINT_FORMAT 2
+#define CHECKPOINT_FORMAT 3
 #define CHECKPOINT_FORMAT_OLDEST 1
 #define SIM_BAD_FORMAT (-2) /* read_sim: a format this build does not read */
 
@@ -116,6 +122,15 @@ static int read_bytes(hid_t g, const char *name, unsigned char *b, size_t n) {
   return rc;
 }
 
+static int write_partition(hid_t g, const dem_sim *sim) {
+  int T = sim->nthreads;
+  long long rows[DEM_THREADS_MAX + 1];
+  for (int t = 0; t < T; t++) rows[t] = (long long)sim->workers[t].p0;
+  rows[T] = (long long)sim->workers[T - 1].p1;
+  return cr_h5_write_ints(g, "nl_partition", rows, (size_t)T + 1, "1",
+                          "first neighbour row of each thread, then n");
+}
+
 static int write_sim(hid_t g, const dem_sim *sim) {
   const dem_nlist *nl = &sim->nl;
   size_t n = sim->s.n;
@@ -150,7 +165,7 @@ static int write_sim(hid_t g, const dem_sim *sim) {
                                     "tangential displacement, i's frame");
   rc = rc || dem_h5_write_vec3(g, "hold_position", nl->xhold, nl->yhold,
                                nl->zhold, n, "m", "positions at the build");
-  return rc ? -1 : 0;
+  return rc || write_partition(g, sim) ? -1 : 0;
 }
 
 static int write_packing(hid_t f, const dem_state *s, cr_error *err) {
@@ -212,6 +227,7 @@ static int grow_list(dem_nlist *nl, size_t n, size_t m) {
   nl->hist = malloc(3 * (m + 1) * sizeof *nl->hist);
   nl->gap = malloc((m + 1) * sizeof *nl->gap);
   nl->row_end = malloc((n + 1) * sizeof *nl->row_end);
+  nl->next_gap = malloc((n + 1) * sizeof *nl->next_gap);
   nl->cap_row_end = n + 1;
   nl->xhold = malloc((n + 1) * sizeof(double));
   nl->yhold = malloc((n + 1) * sizeof(double));
@@ -220,7 +236,7 @@ static int grow_list(dem_nlist *nl, size_t n, size_t m) {
   nl->cap_pairs = m + 1;
   nl->cap_hold = n + 1;
   return nl->first && nl->jn && nl->shift && nl->touch && nl->hist && nl->gap && nl->row_end &&
-                 nl->xhold && nl->yhold && nl->zhold
+                 nl->next_gap && nl->xhold && nl->yhold && nl->zhold
              ? 0
              : -1;
 }
@@ -265,10 +281,32 @@ static int read_list(hid_t g, dem_sim *sim) {
   /* Gaps at the build are not stored: screen every pair until the next
   ** build (the results do not depend on the screen, only the speed). */
   for (size_t k = 0; k < m; k++) nl->gap[k] = -INFINITY;
-  memcpy(nl->row_end, nl->first, n * sizeof(int));
+  dem_screen_reset(nl);
   for (size_t k = 0; !rc && k < m; k++)
     if (nl->shift[k] > 8) rc = -1;
   return rc ? -1 : 0;
+}
+
+/* The partition the run was using; recomputed where the file has none or
+** has one for another thread count. */
+static int read_partition(hid_t g, long long format, dem_sim *sim) {
+  int T = sim->nthreads;
+  long long *v = NULL;
+  size_t got = 0;
+  if (format >= 3 && cr_h5_read_ints(g, "nl_partition", &v, &got)) return -1;
+  if (got != (size_t)T + 1) {
+    free(v);
+    return dem_partition(sim);
+  }
+  size_t rows[DEM_THREADS_MAX + 1];
+  int bad = v[0] != 0 || v[T] != (long long)sim->s.n;
+  for (int t = 0; !bad && t < T; t++) {
+    bad = v[t + 1] < v[t];
+    rows[t] = (size_t)v[t];
+  }
+  rows[T] = sim->s.n;
+  free(v);
+  return bad ? -1 : dem_partition_set(sim, rows);
 }
 
 /* The clock (see dem_internal.h); format 1 kept only the time reached. */
@@ -314,7 +352,7 @@ static int read_sim(hid_t g, dem_sim *sim, long long *format) {
     sim->need_setup = 1;
     return 0;
   }
-  return read_list(g, sim);
+  return read_list(g, sim) || read_partition(g, *format, sim);
 }
 
 static dem_sim *read_all(hid_t f, int threads, const dem_checkpoint_hook *hook,
@@ -371,7 +409,6 @@ static dem_sim *read_all(hid_t f, int threads, const dem_checkpoint_hook *hook,
       sim->shift_x[code] = (code / 3 - 1) * lx;
       sim->shift_y[code] = (code % 3 - 1) * ly;
     }
-    dem_partition(sim);
   }
   g = H5Gopen2(f, "user", H5P_DEFAULT);
   int rc = 0;

@@ -45,19 +45,15 @@ typedef struct dem_force_view {
   const double *kin;           /* vx vy vz wx wy wz m frozen per grain; the
                                ** frozen slot is a 64-bit mask, all ones for
                                ** a frozen grain (dem_sim_refresh_pos4) */
-  const int *first;            /* CSR: pairs of i are first[i]..first[i+1] */
-  const int *jn;               /* partner slot */
+  /* The entries to look at (screen.c), in row order: entry cand_p[k] of
+  ** the list pairs row cand_i[k] with jn[cand_p[k]]. */
+  const int *cand_p, *cand_i;
+  size_t cand_n;
+  const int *jn;               /* partner slot, per entry */
   const unsigned char *shift;  /* periodic image code of j, 0..8 */
   const double *shift_x, *shift_y; /* image code -> offset added to x_j, m */
   double *hist;                /* history, history_size per pair */
   unsigned char *touch;        /* 1 while in contact */
-  /* Screening shortcut: a pair whose gap at the build exceeds what its two
-  ** grains can have moved since cannot touch, and rows are sorted by gap,
-  ** so row i is screened only while gap <= sqrt(disp_sq[i]) + reach. */
-  const double *gap;
-  int *row_end;                /* per row: end of the part screened so far */
-  const double *disp_sq;
-  double reach;
   int history_update;          /* 0 during a setup evaluation */
 } dem_force_view;
 
@@ -87,9 +83,11 @@ typedef struct dem_contact_law {
   double (*pair_energy)(const double *coeffs, double delta, double radi,
                         double radj);
   double (*wall_energy)(const double *coeffs, double delta, double radius);
-  /* All pairs of grains i0..i1-1 into acc (f_i += f, f_j -= f). */
-  void (*pair_loop)(const double *coeffs, const dem_force_view *v, size_t i0,
-                    size_t i1, dem_force_accum *acc);
+  /* The touching ones among the view's candidates into acc (f_i += f,
+  ** f_j -= f), in candidate order; resets the history of candidates that
+  ** stopped touching. */
+  void (*pair_loop)(const double *coeffs, const dem_force_view *v,
+                    dem_force_accum *acc);
 } dem_contact_law;
 
 /* The registered laws, by name ("hertz_mindlin"); NULL if unknown. */

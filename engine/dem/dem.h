@@ -121,6 +121,8 @@ typedef struct dem_contact_params {
                               ** keyword limit_damping); default 0 */
 } dem_contact_params;
 
+#define DEM_THREADS_MAX 256
+
 typedef struct dem_params {
   dem_contact_params contact;
   double timestep_s;          /* > 0: explicit; 0: auto */
@@ -135,7 +137,7 @@ typedef struct dem_params {
                               ** grain moves by U[-A, A]^3; 0: off */
   long perturbation_every;    /* k >= 1 */
   uint64_t seed;              /* perturbation RNG seed */
-  int threads;                /* >= 1 */
+  int threads;                /* 1 .. DEM_THREADS_MAX */
   int sort_every;             /* spatial sort every k-th neighbour rebuild
                               ** (0: never); 20 */
 } dem_params;

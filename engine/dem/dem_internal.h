@@ -37,7 +37,9 @@ typedef struct dem_nlist {
   double *gap;           /* |x_i - x_j| - R_i - R_j at the build, m; each
                          ** row is sorted by it */
   int *row_end;          /* n: rows are screened up to here (grows) */
-  size_t cap_row_end;
+  double *next_gap;      /* n: gap of the first entry past row_end, +inf
+                         ** at the row's end (screen.c) */
+  size_t cap_row_end;    /* of row_end and next_gap */
   size_t npairs, cap_pairs;
   double *xhold, *yhold, *zhold; /* positions at the build */
   size_t cap_hold;
@@ -62,6 +64,10 @@ typedef struct dem_worker {
                           ** the build (each thread keeps its own copy) */
   size_t contacts;
   size_t wall_contacts;
+  /* the screened entries of rows p0..p1 in row order (screen.c) */
+  int *cand_p, *cand_i;   /* list entry and its row */
+  size_t cand_n, cand_cap;
+  int cand_stale;         /* rows grew or were repartitioned: regather */
 } dem_worker;
 
 struct dem_sim {
@@ -112,9 +118,23 @@ void dem_nlist_free(dem_nlist *nl);
 ** grains spatially, rebuilds the list and carries contact history over by
 ** partner id.  Updates sim->nl, the state order and per-grain arrays. */
 int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err);
-/* Distributes grains over workers so that each gets a similar share of
-** neighbour entries (deterministic for a given list and thread count). */
-void dem_partition(dem_sim *sim);
+/* Distributes the neighbour rows over workers so that each gets a similar
+** share of the expected screen and contact work at the build positions
+** (deterministic for a given list and thread count); integration and
+** reduction are split by grain count.  -1: out of memory. */
+int dem_partition(dem_sim *sim);
+/* Sets the workers' row ranges from rows[0..T] (a partition saved in a
+** checkpoint), as dem_partition would.  -1: out of memory. */
+int dem_partition_set(dem_sim *sim, const size_t *rows);
+
+/* screen.c: the entries the force loop looks at (see there). */
+/* After a build or restore: nothing screened yet (needs first and gap). */
+void dem_screen_reset(dem_nlist *nl);
+/* Sizes each worker's candidate list for its rows; -1: out of memory. */
+int dem_screen_size(dem_sim *sim);
+/* Grows w's rows to what grains can reach (m) and regathers its
+** candidates if anything changed. */
+void dem_screen_update(dem_sim *sim, dem_worker *w, double reach_m);
 
 /* sim.c internals used by checkpoint.c and neighbor.c */
 void dem_sim_refresh_pos4(dem_sim *sim, size_t a0, size_t a1);

@@ -23,7 +23,7 @@ enum {
 
 #define FRAME_EPSILON 1e-10
 
-void dem_hm_pair_loop(const double *c, const dem_force_view *v, size_t i0,
-                      size_t i1, dem_force_accum *acc);
+void dem_hm_pair_loop(const double *c, const dem_force_view *v,
+                      dem_force_accum *acc);
 
 #endif

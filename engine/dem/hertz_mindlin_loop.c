@@ -1,18 +1,16 @@
 /*
-** hertz_mindlin_loop: the hertz_mindlin contact law over a range of the
-** neighbour list, two contacts per step in 2-lane vectors (GCC vector
-** extensions; SSE2 square roots on x86-64).
+** hertz_mindlin_loop: the hertz_mindlin contact law over a thread's
+** candidate pairs (screen.c), two contacts per step in 2-lane vectors (GCC
+** vector extensions; SSE2 square roots on x86-64).
 **
 ** Every lane performs exactly the operations of the scalar kernel in
 ** hertz_mindlin.c, in the same order, and branches become lane selects, so
 ** each contact's force is bit-identical to the scalar law (tested).  The
-** list is screened first (distance only, and only as far into each row,
-** sorted by the gap at the build, as the grains can have moved: a pair
-** whose gap exceeds the sum of the two displacements since the build
-** cannot touch); contacts are gathered into a
-** batch, evaluated in pairs, and scattered in batch order, so the sums are
-** deterministic.  The cost of a contact is a chain of five square roots and
-** divisions: several independent chains in flight hide most of it.
+** candidates are tested for touching first (distance only); the touching
+** ones are gathered into a batch, evaluated in pairs, and scattered in
+** batch order, so the sums are deterministic.  The cost of a contact is a
+** chain of five square roots and divisions: several independent chains in
+** flight hide most of it.
 */
 #include <math.h>
 #include <string.h>
@@ -65,7 +63,7 @@ static inline int any(m2 m) {
 }
 
 #define BATCH 128
-#define ROW_BLOCK 32
+#define SCREEN_BLOCK 32
 
 /* Contacts found by the screen, evaluated later. */
 typedef struct batch {
@@ -246,30 +244,39 @@ static void flush(const double *c, const dem_force_view *v, batch *b,
   b->n = 0;
 }
 
-/* Distance screen of one row block; appends contacts to the batch. */
-static inline void screen(const dem_force_view *v, size_t i, int p0, int p1,
-                          batch *b) {
-  const double *pos4 = v->pos4;
-  double xi = pos4[4 * i], yi = pos4[4 * i + 1], zi = pos4[4 * i + 2];
-  double radi = pos4[4 * i + 3];
+/* Distance test of candidates k0..k1-1; appends the touching ones to the
+** batch (branch-free: every candidate is written, the count advances by
+** the test).  The view's arrays are copied to restrict locals: the byte
+** stores to touch could otherwise alias them, and GCC would reload every
+** pointer on every candidate. */
+static inline void screen(const dem_force_view *v, size_t k0, size_t k1,
+                          batch *restrict b) {
+  const double *restrict pos4 = v->pos4;
+  const int *restrict cand_p = v->cand_p, *restrict cand_i = v->cand_i;
+  const int *restrict jn = v->jn;
+  const unsigned char *restrict shift = v->shift;
+  const double *restrict sx = v->shift_x, *restrict sy = v->shift_y;
+  unsigned char *restrict touch = v->touch;
   int nb = b->n;
-  for (int p = p0; p < p1; p++) {
-    int j = v->jn[p];
-    const double *pj = pos4 + 4 * (size_t)j;
-    unsigned s = v->shift[p];
-    double delx = xi - (pj[0] + v->shift_x[s]);
-    double dely = yi - (pj[1] + v->shift_y[s]);
-    double delz = zi - pj[2];
+  for (size_t k = k0; k < k1; k++) {
+    int p = cand_p[k], i = cand_i[k], j = jn[p];
+    const double *pi = pos4 + 4 * (size_t)i, *pj = pos4 + 4 * (size_t)j;
+    unsigned s = shift[p];
+    double delx = pi[0] - (pj[0] + sx[s]);
+    double dely = pi[1] - (pj[1] + sy[s]);
+    double delz = pi[2] - pj[2];
     double rsq = delx * delx + dely * dely + delz * delz;
-    double radsum = radi + pj[3];
+    double radsum = pi[3] + pj[3];
     int t = rsq < radsum * radsum;
-    if (!t && v->touch[p]) { /* contact lost: history restarts */
+    /* contact lost: history restarts (one branch, rarely taken: whether a
+    ** candidate touches is no better than a coin toss to the predictor) */
+    if (touch[p] > t) {
       double *h = v->hist + 3 * (size_t)p;
       h[0] = h[1] = h[2] = 0.0;
     }
-    v->touch[p] = (unsigned char)t;
+    touch[p] = (unsigned char)t;
     b->p[nb] = p;
-    b->i[nb] = (int)i;
+    b->i[nb] = i;
     b->j[nb] = j;
     b->dx[nb] = delx;
     b->dy[nb] = dely;
@@ -280,29 +287,15 @@ static inline void screen(const dem_force_view *v, size_t i, int p0, int p1,
   b->n = nb;
 }
 
-void dem_hm_pair_loop(const double *c, const dem_force_view *v, size_t i0,
-                      size_t i1, dem_force_accum *acc) {
+void dem_hm_pair_loop(const double *c, const dem_force_view *v,
+                      dem_force_accum *acc) {
   int with_virial = acc->virial != NULL;
   batch b;
   b.n = 0;
-  const double *gap = v->gap;
-  for (size_t i = i0; i < i1; i++) {
-    /* rows are sorted by gap: stop where no contact is possible; the reach
-    ** only grows until the next build, so the cut only moves forward */
-    int pend = v->row_end[i], end = v->first[i + 1];
-    if (pend < end) {
-      double reach = sqrt(v->disp_sq[i]) + v->reach;
-      if (gap[pend] <= reach) {
-        do pend++;
-        while (pend < end && gap[pend] <= reach);
-        v->row_end[i] = pend;
-      }
-    }
-    for (int p0 = v->first[i]; p0 < pend; p0 += ROW_BLOCK) {
-      int p1 = p0 + ROW_BLOCK < pend ? p0 + ROW_BLOCK : pend;
-      if (b.n > BATCH - ROW_BLOCK) flush(c, v, &b, acc, with_virial);
-      screen(v, i, p0, p1, &b);
-    }
+  for (size_t k0 = 0; k0 < v->cand_n; k0 += SCREEN_BLOCK) {
+    size_t k1 = k0 + SCREEN_BLOCK < v->cand_n ? k0 + SCREEN_BLOCK : v->cand_n;
+    if (b.n > BATCH - SCREEN_BLOCK) flush(c, v, &b, acc, with_virial);
+    screen(v, k0, k1, &b);
   }
   flush(c, v, &b, acc, with_virial);
 }

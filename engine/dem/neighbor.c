@@ -42,6 +42,7 @@ void dem_nlist_free(dem_nlist *nl) {
   free(nl->hist);
   free(nl->gap);
   free(nl->row_end);
+  free(nl->next_gap);
   free(nl->xhold);
   free(nl->yhold);
   free(nl->zhold);
@@ -384,6 +385,18 @@ static void restore_history(dem_sim *sim, const partners *pt) {
     }
 }
 
+/* row_end and next_gap, one per row. */
+static int grow_screen(dem_nlist *nl, size_t n) {
+  if (nl->cap_row_end >= n + 1) return 0;
+  int *e = realloc(nl->row_end, (n + 1) * sizeof *e);
+  if (e) nl->row_end = e;
+  double *g = realloc(nl->next_gap, (n + 1) * sizeof *g);
+  if (g) nl->next_gap = g;
+  if (!e || !g) return -1;
+  nl->cap_row_end = n + 1;
+  return 0;
+}
+
 int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
   dem_state *s = &sim->s;
   dem_nlist *nl = &sim->nl;
@@ -427,11 +440,11 @@ int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
   }
   restore_history(sim, &pt);
   partners_free(&pt);
-  if (grow((void **)&nl->row_end, &nl->cap_row_end, n + 1, sizeof(int))) {
+  if (grow_screen(nl, n)) {
     cr_error_set(err, CR_ENOMEM, "", "out of memory");
     goto fail;
   }
-  memcpy(nl->row_end, nl->first, n * sizeof(int));
+  dem_screen_reset(nl);
   if (grow((void **)&nl->xhold, &nl->cap_hold, n + 1, sizeof(double))) {
     cr_error_set(err, CR_ENOMEM, "", "out of memory");
     goto fail;
@@ -451,7 +464,10 @@ int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
   free(perm);
   free(old_to_new);
   sim->rebuild_count++;
-  dem_partition(sim);
+  if (dem_partition(sim)) {
+    cr_error_set(err, CR_ENOMEM, "", "out of memory (screen)");
+    return -1;
+  }
   dem_sim_refresh_pos4(sim, 0, n);
   dem_sim_refresh_kicks(sim, 0, n);
   memset(sim->disp_sq, 0, n * sizeof(double));
@@ -464,21 +480,49 @@ fail:
   return -1;
 }
 
-void dem_partition(dem_sim *sim) {
+/* Cost of evaluating row i, in units of one screened entry: the row
+** itself, the entries the gap screen will read (those within a quarter skin
+** at the build: the screen's reach grows from 0 to about a skin before the
+** next build) and the contacts, each about CONTACT_COST screens (a contact
+** is a chain of five square roots and divisions; measured at 8,064 grains:
+** the contact kernel takes twice the screen's time for a quarter of its
+** entries).  Weighting by list entries alone gave the thread holding the
+** dense base twice the contact work of the other. */
+#define CONTACT_COST 8
+static size_t row_cost(const dem_nlist *nl, size_t i, double near_m) {
+  size_t cost = 2;
+  for (int p = nl->first[i]; p < nl->first[i + 1]; p++)
+    cost += (nl->gap[p] <= near_m) + CONTACT_COST * (nl->gap[p] < 0.0);
+  return cost;
+}
+
+int dem_partition(dem_sim *sim) {
   size_t n = sim->s.n;
   int T = sim->nthreads;
-  const int *first = sim->nl.first;
-  size_t total = sim->nl.npairs;
-  size_t i = 0;
+  const dem_nlist *nl = &sim->nl;
+  double near_m = 0.25 * sim->p.skin_m;
+  size_t total = 0;
+  for (size_t i = 0; i < n; i++) total += row_cost(nl, i, near_m);
+  size_t rows[DEM_THREADS_MAX + 1], i = 0, done = 0;
+  rows[0] = 0;
+  for (int t = 0; t < T; t++) {
+    size_t target = total * (size_t)(t + 1) / (size_t)T;
+    while (i < n && done + row_cost(nl, i, near_m) <= target)
+      done += row_cost(nl, i++, near_m);
+    rows[t + 1] = t == T - 1 ? n : i;
+  }
+  return dem_partition_set(sim, rows);
+}
+
+int dem_partition_set(dem_sim *sim, const size_t *rows) {
+  size_t n = sim->s.n;
+  int T = sim->nthreads;
   for (int t = 0; t < T; t++) {
     dem_worker *w = &sim->workers[t];
     w->a0 = n * (size_t)t / (size_t)T;
     w->a1 = n * (size_t)(t + 1) / (size_t)T;
-    /* rows weighted by entries + 1 (the row's own cost) */
-    size_t target = (total + n) * (size_t)(t + 1) / (size_t)T;
-    w->p0 = i;
-    while (i < n && (size_t)first[i + 1] + i + 1 <= target) i++;
-    if (t == T - 1) i = n;
-    w->p1 = i;
+    w->p0 = rows[t];
+    w->p1 = rows[t + 1];
   }
+  return dem_screen_size(sim);
 }

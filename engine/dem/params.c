@@ -84,9 +84,10 @@ int dem_params_check(const dem_params *p, cr_error *err) {
   if (p->perturbation_every < 1)
     return cr_error_set(err, CR_EINVAL, "params.perturbation_every",
                         "must be >= 1, got %ld", p->perturbation_every);
-  if (p->threads < 1 || p->threads > 256)
+  if (p->threads < 1 || p->threads > DEM_THREADS_MAX)
     return cr_error_set(err, CR_EINVAL, "params.threads",
-                        "must be in [1, 256], got %d", p->threads);
+                        "must be in [1, %d], got %d", DEM_THREADS_MAX,
+                        p->threads);
   if (p->sort_every < 0)
     return cr_error_set(err, CR_EINVAL, "params.sort_every", "must be >= 0");
   return 0;

@@ -66,7 +66,11 @@ int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err) {
 
 static void free_workers(dem_sim *sim) {
   if (sim->workers)
-    for (int t = 0; t < sim->nthreads; t++) free(sim->workers[t].buf);
+    for (int t = 0; t < sim->nthreads; t++) {
+      free(sim->workers[t].buf);
+      free(sim->workers[t].cand_p);
+      free(sim->workers[t].cand_i);
+    }
   free(sim->workers);
   sim->workers = NULL;
   dem_pool_destroy(sim->pool);
@@ -355,17 +359,17 @@ static void pair_forces(dem_sim *sim, int tid, int history_update,
                         int virial) {
   dem_state *s = &sim->s;
   dem_worker *w = &sim->workers[tid];
+  dem_screen_update(sim, w, sqrt(w->reach_sq) + REACH_MARGIN_M);
   dem_force_view v = {
-      .pos4 = sim->pos4, .kin = sim->kin, .first = sim->nl.first,
-      .jn = sim->nl.jn, .shift = sim->nl.shift, .shift_x = sim->shift_x,
+      .pos4 = sim->pos4, .kin = sim->kin, .cand_p = w->cand_p,
+      .cand_i = w->cand_i, .cand_n = w->cand_n, .jn = sim->nl.jn,
+      .shift = sim->nl.shift, .shift_x = sim->shift_x,
       .shift_y = sim->shift_y, .hist = sim->nl.hist, .touch = sim->nl.touch,
-      .gap = sim->nl.gap, .row_end = sim->nl.row_end, .disp_sq = sim->disp_sq,
-      .reach = sqrt(w->reach_sq) + REACH_MARGIN_M,
       .history_update = history_update};
   double *vir = NULL;
   if (virial) vir = tid == 0 ? s->virial : w->buf + 6 * s->n;
   dem_force_accum acc = {w->buf, vir, 0};
-  sim->law->pair_loop(sim->coeffs, &v, w->p0, w->p1, &acc);
+  sim->law->pair_loop(sim->coeffs, &v, &acc);
   w->contacts = acc.contacts;
 }
 

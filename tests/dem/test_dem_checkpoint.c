@@ -11,6 +11,8 @@
 **   - the simulated time is the same bits whichever way the run was cut
 **     (one call, chunks of 100 for the observer, a checkpoint), and is
 **     step x dt exactly.
+** Two threads on one list across the checkpoint: the resume keeps the
+** build's split of the rows between the threads.
 ** The clock (1 thread): after a change of dt at step k the time is
 ** t(k) + (step - k) dt_new; a checkpoint keeps it; a format 1 checkpoint
 ** (time_s only) still reads, resuming from its time_s; an unknown format
@@ -63,9 +65,13 @@ static int observe(void *user, dem_sim *sim, cr_error *err) {
   return 0;
 }
 
-static dem_sim *make(int threads, cr_error *err) {
+/* skin_m 2e-5 with perturbation rebuilds every few steps; calm (level,
+** no perturbation, skin_m 1e-3, a shallower box) settles into a packing
+** that keeps one list for hundreds of steps. */
+static dem_sim *make_with(int threads, int calm, cr_error *err) {
   dem_state s;
-  if (dem_test_random_gas(&s, N, 0.024, 0.0135, 0.1, 21, err)) return NULL;
+  if (dem_test_random_gas(&s, N, 0.024, 0.0135, calm ? 0.08 : 0.1, 21, err))
+    return NULL;
   srand(4);
   for (size_t i = 0; i < s.n; i++) {
     s.radius[i] *= 1.05;
@@ -76,14 +82,18 @@ static dem_sim *make(int threads, cr_error *err) {
   dem_params_default(&p);
   p.contact.E_Pa = 5e6;
   p.contact.damping = DEM_DAMPING_TSUJI;
-  p.theta_deg = 26;
-  p.skin_m = 2e-5; /* rebuild often */
+  p.theta_deg = calm ? 0 : 26;
+  p.skin_m = calm ? 1e-3 : 2e-5;
   p.sort_every = 3;
-  p.perturbation_m = 1e-6;
+  p.perturbation_m = calm ? 0 : 1e-6;
   p.perturbation_every = 3;
   p.seed = 77;
   p.threads = threads;
   return dem_sim_create(&p, &s, err);
+}
+
+static dem_sim *make(int threads, cr_error *err) {
+  return make_with(threads, 0, err);
 }
 
 static int run(dem_sim *sim, long steps, snap *sn, cr_error *err) {
@@ -168,6 +178,50 @@ static int one_thread_count(int threads, const char *dir) {
   return 0;
 }
 
+/* Two threads, one list for the whole run: the resumed runs (from the
+** settled state, then from halfway) use the list built before the
+** checkpoints, so they must split the rows between the threads as that
+** build did (from overlaps the restored list no longer holds), or contacts
+** land in the other thread's sum and the bits differ. */
+static int check_partition_kept(const char *dir) {
+  enum { SETTLE = 36000, HALF = 150 };
+  cr_error err = {0};
+  static snap a, c;
+  memset(&a, 0, sizeof a), memset(&c, 0, sizeof c);
+  char base[512], mid[512];
+  snprintf(base, sizeof base, "%s/ckpt_settled.h5", dir);
+  snprintf(mid, sizeof mid, "%s/ckpt_calm.h5", dir);
+  /* the uninterrupted run goes on in memory from the settled state, on the
+  ** partition its last build made */
+  dem_sim *sa = make_with(2, 1, &err);
+  REQUIRE_OK(sa == NULL, err);
+  REQUIRE_OK(dem_sim_run(sa, SETTLE, NULL, NULL, &err), err);
+  size_t contacts = dem_sim_contacts(sa, NULL);
+  CHECK(contacts > N, "settled packing has %zu contacts", contacts);
+  REQUIRE_OK(dem_checkpoint_write(sa, base, NULL, &err), err);
+  long long builds = dem_sim_rebuild_count(sa);
+  REQUIRE_OK(run(sa, 2 * HALF, &a, &err), err);
+  take(sa, &a);
+  CHECK(dem_sim_rebuild_count(sa) == builds,
+        "the calm run rebuilt its list; the test needs one list throughout");
+  dem_sim_destroy(sa);
+
+  dem_sim *sc = dem_checkpoint_read(base, 0, NULL, &err);
+  REQUIRE_OK(sc == NULL, err);
+  REQUIRE_OK(run(sc, HALF, &c, &err), err);
+  REQUIRE_OK(dem_checkpoint_write(sc, mid, NULL, &err), err);
+  dem_sim_destroy(sc);
+  dem_sim *sr = dem_checkpoint_read(mid, 0, NULL, &err);
+  REQUIRE_OK(sr == NULL, err);
+  REQUIRE_OK(run(sr, HALF, &c, &err), err);
+  take(sr, &c);
+  dem_sim_destroy(sr);
+  same(&a, &c, "calm checkpoint resume on 2 threads");
+  unlink(base);
+  unlink(mid);
+  return 0;
+}
+
 /* Rewrites /sim of a checkpoint as format `format` without the format 2
 ** clock attributes (what a format 1 file holds). */
 static int downgrade(const char *path, long long format) {
@@ -247,7 +301,8 @@ int main(void) {
   cr_h5_quiet();
   char dir[] = "/tmp/dem_ckpt_XXXXXX";
   if (!mkdtemp(dir)) return 1;
-  int rc = one_thread_count(1, dir) | one_thread_count(2, dir) | check_clock(dir);
+  int rc = one_thread_count(1, dir) | one_thread_count(2, dir) |
+           check_partition_kept(dir) | check_clock(dir);
   rmdir(dir);
   return rc || dem_test_failures ? 1 : 0;
 }
