@@ -308,11 +308,12 @@ static void kick3(size_t a0, size_t a1, const double *restrict k,
   }
 }
 
-/* The first half of fix nve/sphere, then the displacement bookkeeping of
-** the neighbour list and the packed copies the pair loop reads. */
-static void initial_integrate(dem_sim *sim, dem_worker *w) {
+/* The first half of fix nve/sphere on grains a0..a1, then the
+** displacement bookkeeping of the neighbour list and the packed copies the
+** pair loop reads; returns the largest squared displacement since the
+** build among them. */
+static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
   dem_state *s = &sim->s;
-  size_t a0 = w->a0, a1 = w->a1;
   kick3(a0, a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
   kick3(a0, a1, sim->kick_x, s->x, s->y, s->z, s->vx, s->vy, s->vz);
   kick3(a0, a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
@@ -334,15 +335,13 @@ static void initial_integrate(dem_sim *sim, dem_worker *w) {
     kin[8 * i] = vx[i], kin[8 * i + 1] = vy[i], kin[8 * i + 2] = vz[i];
     kin[8 * i + 3] = wx[i], kin[8 * i + 4] = wy[i], kin[8 * i + 5] = wz[i];
   }
-  w->max_disp_sq = maxsq;
+  return maxsq;
 }
 
 /* Force buffers are zeroed by the reduction that reads them; only the
 ** virial (thread 0 writes it in place) needs clearing before a step. */
-static void clear_forces(dem_sim *sim, dem_worker *w, int virial) {
-  dem_state *s = &sim->s;
-  size_t a0 = w->a0, len = w->a1 - w->a0;
-  if (virial) memset(s->virial + 6 * a0, 0, 6 * len * sizeof(double));
+static void clear_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
+  if (virial) memset(sim->s.virial + 6 * a0, 0, 6 * (a1 - a0) * sizeof(double));
 }
 
 /* Margin of the screening shortcut over round-off in gaps and distances. */
@@ -393,17 +392,17 @@ static void take_buffer(size_t a0, size_t a1, int add, double *restrict b,
 
 /* Forces and torques of the worker's grains: the threads' buffers summed in
 ** thread order (deterministic), each buffer zeroed for the next step. */
-static void reduce_forces(dem_sim *sim, dem_worker *w, int virial) {
+static void reduce_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
   dem_state *s = &sim->s;
   size_t n = s->n;
-  take_buffer(w->a0, w->a1, 0, sim->workers[0].buf, s->fx, s->fy, s->fz, s->tx,
+  take_buffer(a0, a1, 0, sim->workers[0].buf, s->fx, s->fy, s->fz, s->tx,
               s->ty, s->tz);
   for (int t = 1; t < sim->nthreads; t++) {
     double *b = sim->workers[t].buf;
-    take_buffer(w->a0, w->a1, 1, b, s->fx, s->fy, s->fz, s->tx, s->ty, s->tz);
+    take_buffer(a0, a1, 1, b, s->fx, s->fy, s->fz, s->tx, s->ty, s->tz);
     if (virial) {
       double *src = b + 6 * n;
-      for (size_t i = 6 * w->a0; i < 6 * w->a1; i++) {
+      for (size_t i = 6 * a0; i < 6 * a1; i++) {
         s->virial[i] += src[i];
         src[i] = 0.0;
       }
@@ -459,18 +458,19 @@ static void freeze_and_gravity(size_t a0, size_t a1,
   }
 }
 
-/* The fixes in the deck's order on the worker's grains: floor wall, then
-** fix freeze (frozen grains' force and torque zeroed), then fix gravity on
-** every grain. */
-static void fixes_post_force(dem_sim *sim, dem_worker *w, int history_update) {
+/* The fixes in the deck's order on grains a0..a1: floor wall, then fix
+** freeze (frozen grains' force and torque zeroed), then fix gravity on
+** every grain; returns the floor contacts. */
+static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
+                               int history_update) {
   dem_state *s = &sim->s;
   size_t walls = 0;
   if (sim->p.floor_wall)
-    for (size_t i = w->a0; i < w->a1; i++)
+    for (size_t i = a0; i < a1; i++)
       if (!sim->frozen[i]) walls += (size_t)floor_contact(sim, i, history_update);
-  w->wall_contacts = walls;
-  freeze_and_gravity(w->a0, w->a1, sim->kick_f, s->mass, sim->g_acc, s->fx,
-                     s->fy, s->fz, s->tx, s->ty, s->tz);
+  freeze_and_gravity(a0, a1, sim->kick_f, s->mass, sim->g_acc, s->fx, s->fy,
+                     s->fz, s->tx, s->ty, s->tz);
+  return walls;
 }
 
 /* Thread 0 rebuilds while the others wait; all see the same outcome. */
@@ -517,28 +517,27 @@ static void team_setup(void *arg, int tid) {
   int virial = job->virial_every > 0;
   if (!job->dry && team_rebuild(job, tid)) return;
   dem_worker *w = &sim->workers[tid];
-  clear_forces(sim, w, virial);
+  clear_forces(sim, w->a0, w->a1, virial);
   dem_sim_refresh_pos4(sim, w->a0, w->a1);
   note_displacements(sim, w);
   dem_pool_barrier(sim->pool);
   update_reach(sim, w);
   pair_forces(sim, tid, 0, virial);
   dem_pool_barrier(sim->pool);
-  reduce_forces(sim, w, virial);
-  fixes_post_force(sim, w, 0);
+  reduce_forces(sim, w->a0, w->a1, virial);
+  w->wall_contacts = fixes_post_force(sim, w->a0, w->a1, 0);
 }
 
-static void final_integrate(dem_sim *sim, dem_worker *w) {
+static void final_integrate(dem_sim *sim, size_t a0, size_t a1) {
   dem_state *s = &sim->s;
-  kick3(w->a0, w->a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
-  kick3(w->a0, w->a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
+  kick3(a0, a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
+  kick3(a0, a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
 }
 
-static void perturb(dem_sim *sim, dem_worker *w, long long step) {
+static void perturb(dem_sim *sim, size_t a0, size_t a1, uint64_t key) {
   dem_state *s = &sim->s;
   double A = sim->p.perturbation_m;
-  uint64_t key = dem_rng_step_key(sim->p.seed, (uint64_t)step);
-  for (size_t i = w->a0; i < w->a1; i++) {
+  for (size_t i = a0; i < a1; i++) {
     if (sim->frozen[i]) continue;
     uint64_t id = (uint64_t)s->id[i];
     s->x[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 0) - 1.0);
@@ -547,9 +546,49 @@ static void perturb(dem_sim *sim, dem_worker *w, long long step) {
   }
 }
 
-/* One chunk of steps on the team.  (A variant doing the end of a step and
-** the start of the next in one pass over each grain measured no faster:
-** the separate loops vectorise.) */
+/* Grains per tile of the per-grain phases: the end of one step and the
+** start of the next run tile by tile, so that a tile's arrays are still in
+** cache from one phase to the next (at 32,256 grains they no longer fit in
+** the caches whole).  Each phase is still its own vectorised loop; the
+** per-grain operations and their order are unchanged, so are the results. */
+#define TILE_GRAINS 256
+
+typedef struct step_plan {
+  int virial_now, virial_next; /* this step samples the virial; the next */
+  int history_update;
+  int perturb_now;
+  uint64_t perturb_key;
+  int start_next;              /* the next step's first half follows */
+} step_plan;
+
+/* The grain phases after the force evaluation of one step, then (if
+** start_next) the first half of the next step, tile by tile. */
+static void grain_phases(dem_sim *sim, dem_worker *w, const step_plan *sp) {
+  size_t walls = 0;
+  double maxsq = 0;
+  for (size_t t0 = w->a0; t0 < w->a1; t0 += TILE_GRAINS) {
+    size_t t1 = t0 + TILE_GRAINS < w->a1 ? t0 + TILE_GRAINS : w->a1;
+    reduce_forces(sim, t0, t1, sp->virial_now);
+    walls += fixes_post_force(sim, t0, t1, sp->history_update);
+    final_integrate(sim, t0, t1);
+    if (sp->perturb_now) perturb(sim, t0, t1, sp->perturb_key);
+    if (!sp->start_next) continue;
+    double m = initial_integrate(sim, t0, t1);
+    maxsq = m > maxsq ? m : maxsq;
+    clear_forces(sim, t0, t1, sp->virial_next);
+  }
+  w->wall_contacts = walls;
+  if (sp->start_next) w->max_disp_sq = maxsq;
+}
+
+static int virial_at(const team_job *job, long long step) {
+  return job->virial_every > 0 && step % job->virial_every == 0;
+}
+
+/* One chunk of steps on the team.  Per grain, a step is: first half of
+** the integrator, [barrier, rebuild check, pair forces, barrier], reduce,
+** fixes, second half, perturbation; grain_phases runs the part after the
+** second barrier together with the next step's first half. */
 static void team_steps(void *arg, int tid) {
   team_job *job = arg;
   dem_sim *sim = job->sim;
@@ -559,21 +598,26 @@ static void team_steps(void *arg, int tid) {
   ** the team meets at a barrier before anyone reads another's grains) */
   dem_sim_refresh_kicks(sim, w->a0, w->a1);
   dem_sim_refresh_pos4(sim, w->a0, w->a1);
+  if (job->nsteps > 0) {
+    w->max_disp_sq = initial_integrate(sim, w->a0, w->a1);
+    clear_forces(sim, w->a0, w->a1, virial_at(job, job->step0 + 1));
+  }
   for (long k = 0; k < job->nsteps; k++) {
     long long step = job->step0 + k + 1;
-    int virial = job->virial_every > 0 && step % job->virial_every == 0;
-    initial_integrate(sim, w);
-    clear_forces(sim, w, virial);
     dem_pool_barrier(sim->pool);
     if (need_rebuild(sim) && team_rebuild(job, tid)) return;
     update_reach(sim, w);
-    pair_forces(sim, tid, 1, virial);
+    step_plan sp = {.virial_now = virial_at(job, step),
+                    .virial_next = virial_at(job, step + 1),
+                    .history_update = 1,
+                    .perturb_now = perturb_on &&
+                                   step % sim->p.perturbation_every == 0,
+                    .start_next = k + 1 < job->nsteps};
+    if (sp.perturb_now)
+      sp.perturb_key = dem_rng_step_key(sim->p.seed, (uint64_t)step);
+    pair_forces(sim, tid, 1, sp.virial_now);
     dem_pool_barrier(sim->pool);
-    reduce_forces(sim, w, virial);
-    fixes_post_force(sim, w, 1);
-    final_integrate(sim, w);
-    if (perturb_on && step % sim->p.perturbation_every == 0)
-      perturb(sim, w, step);
+    grain_phases(sim, w, &sp);
   }
 }
 

@@ -27,6 +27,8 @@ import lmp_common as L  # noqa: E402
 
 E, DT, THETA = 5e10, 7e-8, 26.0
 PARTICLE_STEPS = 1.2e7  # per configuration and repetition
+RSS_FILE = object()  # stands for time_rss's output file in a command
+TIME = ["/usr/bin/time", "-a", "-o", RSS_FILE, "-f", "MAXRSS %M"]
 
 
 def packings(work, reps):
@@ -57,17 +59,25 @@ def grains(path):
 
 
 def time_rss(cmd, cwd):
-    """Runs cmd under /usr/bin/time; returns (stdout+stderr, [rss MiB])."""
+    """Runs cmd (a command line that starts with TIME, below) under
+    /usr/bin/time; returns (stdout+stderr, [peak RSS MiB per process]).
+    The figures go to a file, appended by each process: mpirun does not
+    always forward a rank's stderr written as it exits."""
+    rss_file = os.path.join(cwd, "maxrss.txt")
+    open(rss_file, "w").close()
+    cmd = [rss_file if c is RSS_FILE else c for c in cmd]
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True,
                        check=True)
-    rss = [int(m) / 1024.0 for m in re.findall(r"MAXRSS (\d+)", p.stderr)]
+    with open(rss_file) as f:
+        rss = [int(m) / 1024.0 for m in re.findall(r"MAXRSS (\d+)", f.read())]
+    if not rss:
+        raise RuntimeError("no peak RSS recorded by %s" % " ".join(cmd))
     return p.stdout + p.stderr, rss
 
 
 def run_creepd(bench, data, steps, threads, work):
-    out, rss = time_rss(["/usr/bin/time", "-f", "MAXRSS %M", bench, data,
-                         str(steps), str(threads), repr(E), repr(DT),
-                         repr(THETA)], work)
+    out, rss = time_rss(TIME + [bench, data, str(steps), str(threads),
+                                repr(E), repr(DT), repr(THETA)], work)
     m = re.search(r"wall_s (\S+)", out)
     c = re.search(r"contacts (\d+)", out)
     return float(m.group(1)), max(rss), int(c.group(1))
@@ -79,8 +89,8 @@ def run_lammps(data, steps, np, work):
     with open(deck, "w") as f:
         f.write(L.BENCH_DECK.format(data=os.path.basename(data), E=E, gx=gx,
                                     gz=gz, dt=DT, steps=steps))
-    lmp = ["/usr/bin/time", "-f", "MAXRSS %M", L.LMP, "-in", "in.bench",
-           "-log", "bench.log", "-screen", "none"]
+    lmp = TIME + [L.LMP, "-in", "in.bench", "-log", "bench.log", "-screen",
+                  "none"]
     if np > 1:
         lmp = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np",
                str(np)] + lmp
