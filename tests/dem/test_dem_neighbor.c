@@ -5,7 +5,10 @@
 **      within R_i + R_j + skin, each once (brute force over 9 images);
 **   2. the forces of the setup evaluation equal the brute-force sum of the
 **      contact law over all touching pairs;
-**   3. while grains move (no rebuild yet) every touching pair is listed;
+**   3. while grains move (no rebuild yet) every touching pair is listed,
+**      and is among the candidates the force loop screened (screen.c),
+**      on 1 and on 2 threads; every entry's touch flag says whether it
+**      touches;
 **   4. contact history survives rebuilds and spatial sorts: a run with a
 **      tiny skin (a rebuild and sort nearly every step) follows a run with a
 **      wide skin to round-off, with friction on (lost history would show as
@@ -75,6 +78,37 @@ static void check_touching_listed(const dem_sim *sim) {
                   "touching pair %d-%d not listed", i, j);
 }
 
+/* After a step (no perturbation: positions are those of its evaluation)
+** every touching entry is a candidate of the thread owning its row, and
+** every entry's touch flag is whether it touches. */
+static void check_touching_screened(const dem_sim *sim) {
+  const dem_state *s = &sim->s;
+  const dem_nlist *nl = &sim->nl;
+  unsigned char *cand = calloc(nl->npairs + 1, 1);
+  for (int t = 0; t < sim->nthreads; t++) {
+    const dem_worker *w = &sim->workers[t];
+    for (size_t k = 0; k < w->cand_n; k++) {
+      CHECK(w->cand_i[k] >= (int)w->p0 && w->cand_i[k] < (int)w->p1,
+            "thread %d holds a candidate of row %d", t, w->cand_i[k]);
+      cand[w->cand_p[k]] = 1;
+    }
+  }
+  size_t touching = 0;
+  for (size_t i = 0; i < s->n; i++)
+    for (int p = nl->first[i]; p < nl->first[i + 1]; p++) {
+      int j = nl->jn[p], code = nl->shift[p];
+      int t = dist(s, (int)i, j, code / 3 - 1, code % 3 - 1) <
+              s->radius[i] + s->radius[j];
+      touching += (size_t)t;
+      CHECK(nl->touch[p] == t, "entry %d of row %zu: touch flag %d, touching %d",
+            p, i, nl->touch[p], t);
+      CHECK(!t || cand[p], "touching entry %d of row %zu was not screened", p,
+            i);
+    }
+  CHECK(touching > 0, "the packing must have contacts");
+  free(cand);
+}
+
 /* Setup forces against the law summed over all touching pairs. */
 static void check_forces(const dem_sim *sim) {
   const dem_state *s = &sim->s;
@@ -121,7 +155,8 @@ static void check_forces(const dem_sim *sim) {
   free(f);
 }
 
-static dem_sim *make(double skin, int sort_every, cr_error *err) {
+static dem_sim *make_threads(double skin, int sort_every, int threads,
+                             cr_error *err) {
   dem_state s;
   if (dem_test_random_gas(&s, N, LX, LY, LZ, 5, err)) return NULL;
   srand(9);
@@ -140,7 +175,12 @@ static dem_sim *make(double skin, int sort_every, cr_error *err) {
   p.floor_wall = 0;
   p.skin_m = skin;
   p.sort_every = sort_every;
+  p.threads = threads;
   return dem_sim_create(&p, &s, err);
+}
+
+static dem_sim *make(double skin, int sort_every, cr_error *err) {
+  return make_threads(skin, sort_every, 1, err);
 }
 
 int main(void) {
@@ -154,6 +194,7 @@ int main(void) {
   for (int k = 0; k < 20; k++) {
     REQUIRE_OK(dem_sim_run(sim, 25, NULL, NULL, &err), err);
     check_touching_listed(sim);
+    check_touching_screened(sim);
     if (k % 5 == 4) { /* force a build here and check it */
       dem_sim_state_changed(sim);
       REQUIRE_OK(dem_sim_run(sim, 0, NULL, NULL, &err), err);
@@ -163,6 +204,15 @@ int main(void) {
   printf("moving: %lld builds in 500 steps\n",
          dem_sim_rebuild_count(sim) - builds);
   dem_sim_destroy(sim);
+
+  /* the same on two threads, each screening its own rows */
+  dem_sim *two = make_threads(0.001, 1, 2, &err);
+  REQUIRE_OK(two == NULL, err);
+  for (int k = 0; k < 8; k++) {
+    REQUIRE_OK(dem_sim_run(two, 25, NULL, NULL, &err), err);
+    check_touching_screened(two);
+  }
+  dem_sim_destroy(two);
 
   /* history across rebuilds: tiny skin vs wide skin */
   dem_sim *a = make(2e-6, 1, &err), *b = make(0.002, 0, &err);
