@@ -40,7 +40,7 @@ void dem_screen_reset(dem_nlist *nl) {
 
 /* True if some row of [a, b) may need to grow: a superset of the exact test
 ** next_gap <= sqrt(disp_sq) + reach, without the square roots (for t > 0,
-** t <= sqrt(d) iff t * t <= d); vectorises. */
+** t <= sqrt(d) iff t * t <= d). */
 static int any_row_due(const double *restrict next_gap,
                        const double *restrict disp_sq, size_t a, size_t b,
                        double reach) {
@@ -69,14 +69,32 @@ static int grow_rows(dem_nlist *nl, const double *disp_sq, size_t a, size_t b,
   return grew;
 }
 
+/* Rows of up to GATHER_WIDE screened entries (most rows: two or three)
+** are copied with a fixed number of stores, past their end into the slack
+** that dem_screen_size leaves, so the copy has no data-dependent branch;
+** in flowing layers rows grow on most steps and this runs as often as the
+** force loop. */
+#define GATHER_WIDE 4
+
 static void gather_candidates(const dem_nlist *nl, dem_worker *w) {
+  int *restrict cp = w->cand_p, *restrict ci = w->cand_i;
+  const int *restrict first = nl->first, *restrict row_end = nl->row_end;
   size_t k = 0;
-  for (size_t i = w->p0; i < w->p1; i++)
-    for (int p = nl->first[i]; p < nl->row_end[i]; p++) {
-      w->cand_p[k] = p;
-      w->cand_i[k] = (int)i;
-      k++;
+  for (size_t i = w->p0; i < w->p1; i++) {
+    int p0 = first[i], len = row_end[i] - p0;
+    if (len <= GATHER_WIDE) {
+      for (int q = 0; q < GATHER_WIDE; q++) {
+        cp[k + (size_t)q] = p0 + q;
+        ci[k + (size_t)q] = (int)i;
+      }
+    } else {
+      for (int q = 0; q < len; q++) {
+        cp[k + (size_t)q] = p0 + q;
+        ci[k + (size_t)q] = (int)i;
+      }
     }
+    k += (size_t)len;
+  }
   w->cand_n = k;
   w->cand_stale = 0;
 }
@@ -94,7 +112,7 @@ int dem_screen_size(dem_sim *sim) {
   const dem_nlist *nl = &sim->nl;
   for (int t = 0; t < sim->nthreads; t++) {
     dem_worker *w = &sim->workers[t];
-    size_t need = (size_t)(nl->first[w->p1] - nl->first[w->p0]) + 1;
+    size_t need = (size_t)(nl->first[w->p1] - nl->first[w->p0]) + GATHER_WIDE;
     if (w->cand_cap < need) {
       int *p = realloc(w->cand_p, need * sizeof *p);
       if (p) w->cand_p = p;
