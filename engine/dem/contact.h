@@ -44,7 +44,7 @@ typedef struct dem_force_view {
   const double *pos4;          /* x y z R per grain, packed */
   const double *kin;           /* vx vy vz wx wy wz m frozen per grain; the
                                ** frozen slot is a 64-bit mask, all ones for
-                               ** a frozen grain (dem_sim_refresh_pos4) */
+                               ** a frozen grain (dem_sim_refresh_packed) */
   /* The entries to look at (screen.c), in row order: entry cand_p[k] of
   ** the list pairs row cand_i[k] with jn[cand_p[k]]. */
   const int *cand_p, *cand_i;

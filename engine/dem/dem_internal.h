@@ -92,6 +92,11 @@ struct dem_sim {
   unsigned char *wall_touch;
   double *pos4;           /* x y z R per grain for the pair screen */
   double *kin;            /* vx vy vz wx wy wz m frozen-mask per grain */
+  double *ft6;            /* fx fy fz tx ty tz per grain.  During a run's
+                          ** steps pos4, kin and ft6 are the state; s is
+                          ** brought up to date from them before each
+                          ** rebuild and at the end of each chunk
+                          ** (sim.c, sync_state) */
   double *disp_sq;        /* per grain: running max of |x - x_build|^2 */
   double *kick_f, *kick_r, *kick_x; /* per grain: dt/2 / m,
                           ** dt/2 / (0.4 m r^2), dt; zero for frozen grains */
@@ -137,7 +142,7 @@ int dem_screen_size(dem_sim *sim);
 void dem_screen_update(dem_sim *sim, dem_worker *w, double reach_m);
 
 /* sim.c internals used by checkpoint.c and neighbor.c */
-void dem_sim_refresh_pos4(dem_sim *sim, size_t a0, size_t a1);
+void dem_sim_refresh_packed(dem_sim *sim, size_t a0, size_t a1);
 void dem_sim_refresh_kicks(dem_sim *sim, size_t a0, size_t a1);
 int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err);
 int dem_sim_prepare(dem_sim *sim, cr_error *err);

@@ -468,7 +468,7 @@ int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
     cr_error_set(err, CR_ENOMEM, "", "out of memory (screen)");
     return -1;
   }
-  dem_sim_refresh_pos4(sim, 0, n);
+  dem_sim_refresh_packed(sim, 0, n);
   dem_sim_refresh_kicks(sim, 0, n);
   memset(sim->disp_sq, 0, n * sizeof(double));
   for (int t = 0; t < sim->nthreads; t++)

@@ -18,6 +18,14 @@
 ** its own force buffer; the owner of each grain adds the buffers in thread
 ** order (so the result depends on the thread count, never on timing) and
 ** zeroes them for the next step.  Thread 0 writes the virial in place.
+**
+** State: during a chunk of steps the grains live in the packed arrays
+** pos4 (x y z R), kin (v w m frozen) and ft6 (f T), which the pair loop
+** and the integrator share; dem_state's arrays are written back from them
+** before each rebuild and at the end of each chunk, so callers,
+** observers, checkpoints and the rebuild see an up-to-date state.  At
+** 32,256 grains the state no longer fits the caches, and keeping a second
+** copy current on every step cost a stream of its own.
 */
 #include <math.h>
 #include <stdlib.h>
@@ -45,15 +53,15 @@ int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err) {
   size_t cap = n ? n : 1;
   free(sim->grain_slab);
   void **ptr[] = {(void **)&sim->kin,       (void **)&sim->pos4,
-                  (void **)&sim->kick_f,    (void **)&sim->kick_r,
-                  (void **)&sim->kick_x,    (void **)&sim->disp_sq,
-                  (void **)&sim->frozen,    (void **)&sim->wall_hist,
-                  (void **)&sim->wall_touch};
+                  (void **)&sim->ft6,       (void **)&sim->kick_f,
+                  (void **)&sim->kick_r,    (void **)&sim->kick_x,
+                  (void **)&sim->disp_sq,   (void **)&sim->frozen,
+                  (void **)&sim->wall_hist, (void **)&sim->wall_touch};
   size_t bytes[] = {8 * cap * sizeof(double), 4 * cap * sizeof(double),
+                    6 * cap * sizeof(double), cap * sizeof(double),
                     cap * sizeof(double),     cap * sizeof(double),
-                    cap * sizeof(double),     cap * sizeof(double),
-                    cap,                      3 * cap * sizeof(double),
-                    cap};
+                    cap * sizeof(double),     cap,
+                    3 * cap * sizeof(double), cap};
   size_t count = sizeof bytes / sizeof bytes[0], offset[16];
   char *slab = calloc(1, dem_slab_layout(bytes, count, offset));
   sim->grain_slab = slab;
@@ -257,14 +265,21 @@ void dem_sim_refresh_kicks(dem_sim *sim, size_t a0, size_t a1) {
   }
 }
 
-/* The packed copies the pair loop reads (one cache line per grain each):
-** x y z R, and v w m frozen.  The frozen slot holds a lane mask, not a
-** number: all 64 bits set for a frozen grain, none for a mobile one, so the
-** kernel loads it as its select mask as it is. */
-void dem_sim_refresh_pos4(dem_sim *sim, size_t a0, size_t a1) {
+/* The packed state from s: x y z R and v w m frozen (one cache line per
+** grain each, as the pair loop reads them), and the forces.  The frozen
+** slot holds a lane mask, not a number: all 64 bits set for a frozen grain,
+** none for a mobile one, so the kernel loads it as its select mask as it
+** is. */
+void dem_sim_refresh_packed(dem_sim *sim, size_t a0, size_t a1) {
   const dem_state *s = &sim->s;
-  double *q = sim->pos4, *k = sim->kin;
+  double *q = sim->pos4, *k = sim->kin, *f = sim->ft6;
   for (size_t i = a0; i < a1; i++) {
+    f[6 * i] = s->fx[i];
+    f[6 * i + 1] = s->fy[i];
+    f[6 * i + 2] = s->fz[i];
+    f[6 * i + 3] = s->tx[i];
+    f[6 * i + 4] = s->ty[i];
+    f[6 * i + 5] = s->tz[i];
     long long mask = sim->frozen[i] ? -1LL : 0;
     q[4 * i] = s->x[i];
     q[4 * i + 1] = s->y[i];
@@ -281,6 +296,20 @@ void dem_sim_refresh_pos4(dem_sim *sim, size_t a0, size_t a1) {
   }
 }
 
+/* s from the packed state: positions, velocities, spins, forces and
+** torques of grains a0..a1. */
+static void sync_state(dem_sim *sim, size_t a0, size_t a1) {
+  dem_state *s = &sim->s;
+  const double *q = sim->pos4, *k = sim->kin, *f = sim->ft6;
+  for (size_t i = a0; i < a1; i++) {
+    s->x[i] = q[4 * i], s->y[i] = q[4 * i + 1], s->z[i] = q[4 * i + 2];
+    s->vx[i] = k[8 * i], s->vy[i] = k[8 * i + 1], s->vz[i] = k[8 * i + 2];
+    s->wx[i] = k[8 * i + 3], s->wy[i] = k[8 * i + 4], s->wz[i] = k[8 * i + 5];
+    s->fx[i] = f[6 * i], s->fy[i] = f[6 * i + 1], s->fz[i] = f[6 * i + 2];
+    s->tx[i] = f[6 * i + 3], s->ty[i] = f[6 * i + 4], s->tz[i] = f[6 * i + 5];
+  }
+}
+
 typedef struct team_job {
   dem_sim *sim;
   long nsteps;
@@ -292,48 +321,50 @@ typedef struct team_job {
   cr_error *err;
 } team_job;
 
-/* v += k f and x += k_x v on three components: the per-grain factors of
-** fix nve/sphere (dem_sim_refresh_kicks).  Arguments, not locals, carry the
-** restrict qualifiers so that GCC vectorises without run-time alias checks;
-** SSE2 lanes do exactly the scalar IEEE operations, so results are
-** unchanged to the bit. */
-static void kick3(size_t a0, size_t a1, const double *restrict k,
-                  double *restrict vx, double *restrict vy, double *restrict vz,
-                  const double *restrict fx, const double *restrict fy,
-                  const double *restrict fz) {
-  for (size_t i = a0; i < a1; i++) {
-    vx[i] += k[i] * fx[i];
-    vy[i] += k[i] * fy[i];
-    vz[i] += k[i] * fz[i];
-  }
+/* Two doubles in one SSE2 register (GCC vector extension): the kicks below
+** do exactly the scalar IEEE multiply and add in each lane. */
+typedef double v2d __attribute__((vector_size(16)));
+
+static inline v2d load2(const double *p) {
+  v2d v;
+  memcpy(&v, p, sizeof v);
+  return v;
 }
 
-/* The first half of fix nve/sphere on grains a0..a1, then the
-** displacement bookkeeping of the neighbour list and the packed copies the
-** pair loop reads; returns the largest squared displacement since the
-** build among them. */
+static inline void store2(double *p, v2d v) { memcpy(p, &v, sizeof v); }
+
+/* v += dt/2 f/m and w += dt/2 T/(0.4 m r^2) of one grain: kin holds
+** vx vy vz wx wy wz and ft fx fy fz tx ty tz, so the middle pair
+** (vz, wx) takes the factors (kf, kr). */
+static inline void kick_vw(double *k8, const double *f6, double kf,
+                           double kr) {
+  store2(k8, load2(k8) + kf * load2(f6));
+  store2(k8 + 2, load2(k8 + 2) + (v2d){kf, kr} * load2(f6 + 2));
+  store2(k8 + 4, load2(k8 + 4) + kr * load2(f6 + 4));
+}
+
+/* The first half of fix nve/sphere on grains a0..a1, on the packed state:
+** v += dt/2 f/m, x += dt v, w += dt/2 T/(0.4 m r^2) with the cached
+** per-grain factors (dem_sim_refresh_kicks), the same operations as LAMMPS;
+** then the displacement since the build.  Returns the largest squared
+** displacement among them. */
 static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
-  dem_state *s = &sim->s;
-  kick3(a0, a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
-  kick3(a0, a1, sim->kick_x, s->x, s->y, s->z, s->vx, s->vy, s->vz);
-  kick3(a0, a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
+  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r,
+                         *restrict kx = sim->kick_x, *restrict ft = sim->ft6;
   const double *restrict xh = sim->nl.xhold, *restrict yh = sim->nl.yhold,
                          *restrict zh = sim->nl.zhold;
-  const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
-  const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
-  const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
-  double *restrict disp = sim->disp_sq;
   double *restrict q = sim->pos4, *restrict kin = sim->kin;
+  double *restrict disp = sim->disp_sq;
   double maxsq = 0;
   for (size_t i = a0; i < a1; i++) {
-    double dx = x[i] - xh[i], dy = y[i] - yh[i], dz = z[i] - zh[i];
+    double *v = kin + 8 * i, *x = q + 4 * i;
+    kick_vw(v, ft + 6 * i, kf[i], kr[i]);
+    store2(x, load2(x) + kx[i] * load2(v));
+    x[2] += kx[i] * v[2];
+    double dx = x[0] - xh[i], dy = x[1] - yh[i], dz = x[2] - zh[i];
     double rsq = dx * dx + dy * dy + dz * dz;
     maxsq = rsq > maxsq ? rsq : maxsq;
     disp[i] = rsq > disp[i] ? rsq : disp[i];
-    /* the packed copies the pair loop reads (R, m, frozen do not change) */
-    q[4 * i] = x[i], q[4 * i + 1] = y[i], q[4 * i + 2] = z[i];
-    kin[8 * i] = vx[i], kin[8 * i + 1] = vy[i], kin[8 * i + 2] = vz[i];
-    kin[8 * i + 3] = wx[i], kin[8 * i + 4] = wy[i], kin[8 * i + 5] = wz[i];
   }
   return maxsq;
 }
@@ -372,34 +403,25 @@ static void pair_forces(dem_sim *sim, int tid, int history_update,
   w->contacts = acc.contacts;
 }
 
-/* f = buffer (first) or f += buffer (later threads) for fx fy fz tx ty tz
-** from the interleaved buffer b, which is zeroed. */
-static void take_buffer(size_t a0, size_t a1, int add, double *restrict b,
-                        double *restrict fx, double *restrict fy,
-                        double *restrict fz, double *restrict tx,
-                        double *restrict ty, double *restrict tz) {
-  for (size_t i = a0; i < a1; i++) {
-    double *bi = b + 6 * i;
-    fx[i] = add ? fx[i] + bi[0] : bi[0];
-    fy[i] = add ? fy[i] + bi[1] : bi[1];
-    fz[i] = add ? fz[i] + bi[2] : bi[2];
-    tx[i] = add ? tx[i] + bi[3] : bi[3];
-    ty[i] = add ? ty[i] + bi[4] : bi[4];
-    tz[i] = add ? tz[i] + bi[5] : bi[5];
-    for (int k = 0; k < 6; k++) bi[k] = 0.0;
+/* ft = b (first thread) or ft += b (later ones) over one range of
+** interleaved fx fy fz tx ty tz values; b is zeroed for the next step. */
+static void take_buffer(size_t k0, size_t k1, int add, double *restrict b,
+                        double *restrict ft) {
+  for (size_t k = k0; k < k1; k++) {
+    ft[k] = add ? ft[k] + b[k] : b[k];
+    b[k] = 0.0;
   }
 }
 
-/* Forces and torques of the worker's grains: the threads' buffers summed in
+/* Forces and torques of grains a0..a1: the threads' buffers summed in
 ** thread order (deterministic), each buffer zeroed for the next step. */
 static void reduce_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
   dem_state *s = &sim->s;
   size_t n = s->n;
-  take_buffer(a0, a1, 0, sim->workers[0].buf, s->fx, s->fy, s->fz, s->tx,
-              s->ty, s->tz);
+  take_buffer(6 * a0, 6 * a1, 0, sim->workers[0].buf, sim->ft6);
   for (int t = 1; t < sim->nthreads; t++) {
     double *b = sim->workers[t].buf;
-    take_buffer(a0, a1, 1, b, s->fx, s->fy, s->fz, s->tx, s->ty, s->tz);
+    take_buffer(6 * a0, 6 * a1, 1, b, sim->ft6);
     if (virial) {
       double *src = b + 6 * n;
       for (size_t i = 6 * a0; i < 6 * a1; i++) {
@@ -412,8 +434,8 @@ static void reduce_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
 
 /* Floor wall (fix wall/gran) on one mobile grain near the floor. */
 static int floor_contact(dem_sim *sim, size_t i, int history_update) {
-  dem_state *s = &sim->s;
-  double dz = s->z[i] - sim->p.floor_z_m;
+  const dem_state *s = &sim->s;
+  double dz = sim->pos4[4 * i + 2] - sim->p.floor_z_m;
   double *h = sim->wall_hist + 3 * i;
   if (dz * dz > s->radius[i] * s->radius[i]) {
     if (sim->wall_touch[i]) {
@@ -422,39 +444,34 @@ static int floor_contact(dem_sim *sim, size_t i, int history_update) {
     }
     return 0;
   }
-  double v[3] = {s->vx[i], s->vy[i], s->vz[i]};
-  double om[3] = {s->wx[i], s->wy[i], s->wz[i]};
-  double f[3] = {s->fx[i], s->fy[i], s->fz[i]};
-  double t[3] = {s->tx[i], s->ty[i], s->tz[i]};
-  sim->law->wall(sim->coeffs, dz, s->radius[i], s->mass[i], v, om, h,
-                 history_update, f, t);
+  const double *k8 = sim->kin + 8 * i;
+  double *f6 = sim->ft6 + 6 * i;
+  sim->law->wall(sim->coeffs, dz, s->radius[i], s->mass[i], k8, k8 + 3, h,
+                 history_update, f6, f6 + 3);
   sim->wall_touch[i] = 1;
-  s->fx[i] = f[0], s->fy[i] = f[1], s->fz[i] = f[2];
-  s->tx[i] = t[0], s->ty[i] = t[1], s->tz[i] = t[2];
   return 1;
 }
 
 /* fix freeze (force and torque of frozen grains zeroed), then fix gravity.
 ** A grain is mobile where its kick factor dt/2m is non-zero (frozen grains
-** get 0, dem_sim_refresh_kicks): a double test keeps the loop in one
-** vector width, so it vectorises. */
+** get 0, dem_sim_refresh_kicks): multiplying by a 1 or 0 keeps the loop
+** free of branches. */
 static void freeze_and_gravity(size_t a0, size_t a1,
                                const double *restrict kick_f,
                                const double *restrict m, const double g[3],
-                               double *restrict fx, double *restrict fy,
-                               double *restrict fz, double *restrict tx,
-                               double *restrict ty, double *restrict tz) {
+                               double *restrict ft) {
   const double gx = g[0], gy = g[1], gz = g[2];
   for (size_t i = a0; i < a1; i++) {
     /* 1 or 0: exact for mobile grains; a frozen grain's zeroed force may
     ** come out as -0.0, which nothing reads */
     double keep = kick_f[i] != 0.0 ? 1.0 : 0.0;
-    fx[i] = fx[i] * keep + m[i] * gx;
-    fy[i] = fy[i] * keep + m[i] * gy;
-    fz[i] = fz[i] * keep + m[i] * gz;
-    tx[i] *= keep;
-    ty[i] *= keep;
-    tz[i] *= keep;
+    double *f = ft + 6 * i;
+    f[0] = f[0] * keep + m[i] * gx;
+    f[1] = f[1] * keep + m[i] * gy;
+    f[2] = f[2] * keep + m[i] * gz;
+    f[3] *= keep;
+    f[4] *= keep;
+    f[5] *= keep;
   }
 }
 
@@ -468,8 +485,7 @@ static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
   if (sim->p.floor_wall)
     for (size_t i = a0; i < a1; i++)
       if (!sim->frozen[i]) walls += (size_t)floor_contact(sim, i, history_update);
-  freeze_and_gravity(a0, a1, sim->kick_f, s->mass, sim->g_acc, s->fx, s->fy,
-                     s->fz, s->tx, s->ty, s->tz);
+  freeze_and_gravity(a0, a1, sim->kick_f, s->mass, sim->g_acc, sim->ft6);
   return walls;
 }
 
@@ -518,7 +534,7 @@ static void team_setup(void *arg, int tid) {
   if (!job->dry && team_rebuild(job, tid)) return;
   dem_worker *w = &sim->workers[tid];
   clear_forces(sim, w->a0, w->a1, virial);
-  dem_sim_refresh_pos4(sim, w->a0, w->a1);
+  dem_sim_refresh_packed(sim, w->a0, w->a1);
   note_displacements(sim, w);
   dem_pool_barrier(sim->pool);
   update_reach(sim, w);
@@ -526,23 +542,27 @@ static void team_setup(void *arg, int tid) {
   dem_pool_barrier(sim->pool);
   reduce_forces(sim, w->a0, w->a1, virial);
   w->wall_contacts = fixes_post_force(sim, w->a0, w->a1, 0);
+  sync_state(sim, w->a0, w->a1);
 }
 
+/* The second half of fix nve/sphere on the packed state. */
 static void final_integrate(dem_sim *sim, size_t a0, size_t a1) {
-  dem_state *s = &sim->s;
-  kick3(a0, a1, sim->kick_f, s->vx, s->vy, s->vz, s->fx, s->fy, s->fz);
-  kick3(a0, a1, sim->kick_r, s->wx, s->wy, s->wz, s->tx, s->ty, s->tz);
+  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r,
+                         *restrict ft = sim->ft6;
+  double *restrict kin = sim->kin;
+  for (size_t i = a0; i < a1; i++)
+    kick_vw(kin + 8 * i, ft + 6 * i, kf[i], kr[i]);
 }
 
 static void perturb(dem_sim *sim, size_t a0, size_t a1, uint64_t key) {
-  dem_state *s = &sim->s;
+  const dem_state *s = &sim->s;
   double A = sim->p.perturbation_m;
   for (size_t i = a0; i < a1; i++) {
     if (sim->frozen[i]) continue;
     uint64_t id = (uint64_t)s->id[i];
-    s->x[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 0) - 1.0);
-    s->y[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 1) - 1.0);
-    s->z[i] += A * (2.0 * dem_rng_uniform_keyed(key, id, 2) - 1.0);
+    double *x = sim->pos4 + 4 * i;
+    for (unsigned c = 0; c < 3; c++)
+      x[c] += A * (2.0 * dem_rng_uniform_keyed(key, id, c) - 1.0);
   }
 }
 
@@ -597,7 +617,7 @@ static void team_steps(void *arg, int tid) {
   /* per-grain caches (after a checkpoint restore nothing else fills them;
   ** the team meets at a barrier before anyone reads another's grains) */
   dem_sim_refresh_kicks(sim, w->a0, w->a1);
-  dem_sim_refresh_pos4(sim, w->a0, w->a1);
+  dem_sim_refresh_packed(sim, w->a0, w->a1);
   if (job->nsteps > 0) {
     w->max_disp_sq = initial_integrate(sim, w->a0, w->a1);
     clear_forces(sim, w->a0, w->a1, virial_at(job, job->step0 + 1));
@@ -605,7 +625,12 @@ static void team_steps(void *arg, int tid) {
   for (long k = 0; k < job->nsteps; k++) {
     long long step = job->step0 + k + 1;
     dem_pool_barrier(sim->pool);
-    if (need_rebuild(sim) && team_rebuild(job, tid)) return;
+    if (need_rebuild(sim)) {
+      /* the rebuild works on s and refreshes the packed state from it */
+      sync_state(sim, w->a0, w->a1);
+      if (team_rebuild(job, tid)) return;
+      w = &sim->workers[tid];
+    }
     update_reach(sim, w);
     step_plan sp = {.virial_now = virial_at(job, step),
                     .virial_next = virial_at(job, step + 1),
@@ -619,6 +644,7 @@ static void team_steps(void *arg, int tid) {
     dem_pool_barrier(sim->pool);
     grain_phases(sim, w, &sp);
   }
+  sync_state(sim, w->a0, w->a1);
 }
 
 /* ------------------------------------------------------------ runs */
