@@ -34,7 +34,11 @@
 #include "dem_internal.h"
 
 #define INERTIA 0.4 /* moment of inertia of a solid sphere / (m r^2) */
-#define CHUNK_GRAIN_STEPS 400000 /* cancel/progress granularity */
+/* Grain-steps per chunk: how often a run checks for cancellation and
+** reports progress (~0.3 s at 1e7 particle-steps/s).  Each chunk ends by
+** writing dem_state back from the packed state, and the next starts by
+** refreshing the packed state: at 4e5 that cost 2-4% at 32k grains. */
+#define CHUNK_GRAIN_STEPS 4000000
 
 /* ------------------------------------------------------------ helpers */
 
@@ -265,49 +269,54 @@ void dem_sim_refresh_kicks(dem_sim *sim, size_t a0, size_t a1) {
   }
 }
 
-/* The packed state from s: x y z R and v w m frozen (one cache line per
-** grain each, as the pair loop reads them), and the forces.  The frozen
-** slot holds a lane mask, not a number: all 64 bits set for a frozen grain,
-** none for a mobile one, so the kernel loads it as its select mask as it
-** is. */
-void dem_sim_refresh_packed(dem_sim *sim, size_t a0, size_t a1) {
-  const dem_state *s = &sim->s;
-  double *q = sim->pos4, *k = sim->kin, *f = sim->ft6;
-  for (size_t i = a0; i < a1; i++) {
-    f[6 * i] = s->fx[i];
-    f[6 * i + 1] = s->fy[i];
-    f[6 * i + 2] = s->fz[i];
-    f[6 * i + 3] = s->tx[i];
-    f[6 * i + 4] = s->ty[i];
-    f[6 * i + 5] = s->tz[i];
-    long long mask = sim->frozen[i] ? -1LL : 0;
-    q[4 * i] = s->x[i];
-    q[4 * i + 1] = s->y[i];
-    q[4 * i + 2] = s->z[i];
-    q[4 * i + 3] = s->radius[i];
-    k[8 * i] = s->vx[i];
-    k[8 * i + 1] = s->vy[i];
-    k[8 * i + 2] = s->vz[i];
-    k[8 * i + 3] = s->wx[i];
-    k[8 * i + 4] = s->wy[i];
-    k[8 * i + 5] = s->wz[i];
-    k[8 * i + 6] = s->mass[i];
-    memcpy(&k[8 * i + 7], &mask, sizeof mask);
+/* Where the packed state holds each dem_state array it mirrors: x y z in
+** pos4 (x y z R), v and w in kin (v w m frozen), f and T in ft6. */
+typedef struct packed_column {
+  double *soa, *packed;
+  size_t stride, offset;
+} packed_column;
+
+enum { PACKED_COLUMNS = 15 };
+
+static void packed_columns(dem_sim *sim, packed_column c[PACKED_COLUMNS]) {
+  dem_state *s = &sim->s;
+  double *soa[PACKED_COLUMNS] = {s->x,  s->y,  s->z,  s->vx, s->vy,
+                                 s->vz, s->wx, s->wy, s->wz, s->fx,
+                                 s->fy, s->fz, s->tx, s->ty, s->tz};
+  for (size_t k = 0; k < PACKED_COLUMNS; k++) {
+    c[k].soa = soa[k];
+    c[k].packed = k < 3 ? sim->pos4 : k < 9 ? sim->kin : sim->ft6;
+    c[k].stride = k < 3 ? 4 : k < 9 ? 8 : 6;
+    c[k].offset = k < 3 ? k : k < 9 ? k - 3 : k - 9;
   }
 }
 
-/* s from the packed state: positions, velocities, spins, forces and
-** torques of grains a0..a1. */
-static void sync_state(dem_sim *sim, size_t a0, size_t a1) {
-  dem_state *s = &sim->s;
-  const double *q = sim->pos4, *k = sim->kin, *f = sim->ft6;
+/* The packed state from s for grains a0..a1, with R, m and the frozen
+** mask.  The frozen slot holds a lane mask, not a number: all 64 bits set
+** for a frozen grain, none for a mobile one, so the kernel loads it as its
+** select mask as it is. */
+void dem_sim_refresh_packed(dem_sim *sim, size_t a0, size_t a1) {
+  packed_column c[PACKED_COLUMNS];
+  packed_columns(sim, c);
+  for (size_t k = 0; k < PACKED_COLUMNS; k++)
+    for (size_t i = a0; i < a1; i++)
+      c[k].packed[c[k].stride * i + c[k].offset] = c[k].soa[i];
   for (size_t i = a0; i < a1; i++) {
-    s->x[i] = q[4 * i], s->y[i] = q[4 * i + 1], s->z[i] = q[4 * i + 2];
-    s->vx[i] = k[8 * i], s->vy[i] = k[8 * i + 1], s->vz[i] = k[8 * i + 2];
-    s->wx[i] = k[8 * i + 3], s->wy[i] = k[8 * i + 4], s->wz[i] = k[8 * i + 5];
-    s->fx[i] = f[6 * i], s->fy[i] = f[6 * i + 1], s->fz[i] = f[6 * i + 2];
-    s->tx[i] = f[6 * i + 3], s->ty[i] = f[6 * i + 4], s->tz[i] = f[6 * i + 5];
+    long long mask = sim->frozen[i] ? -1LL : 0;
+    sim->pos4[4 * i + 3] = sim->s.radius[i];
+    sim->kin[8 * i + 6] = sim->s.mass[i];
+    memcpy(&sim->kin[8 * i + 7], &mask, sizeof mask);
   }
+}
+
+/* s from the packed state for grains a0..a1: positions, velocities,
+** spins, forces and torques. */
+static void sync_state(dem_sim *sim, size_t a0, size_t a1) {
+  packed_column c[PACKED_COLUMNS];
+  packed_columns(sim, c);
+  for (size_t k = 0; k < PACKED_COLUMNS; k++)
+    for (size_t i = a0; i < a1; i++)
+      c[k].soa[i] = c[k].packed[c[k].stride * i + c[k].offset];
 }
 
 typedef struct team_job {
