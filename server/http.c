@@ -68,7 +68,10 @@ static req *req_new(void) {
   return r;
 }
 
-/* Closes (and unless keep, removes) the upload file. */
+/* Closes (and unless keep, removes) the upload file.  Every answer to an
+** upload removes it before the answer is queued: a client that has its
+** answer must find no upload file left (on_completed, which also removes
+** it, runs only after the answer is sent). */
 static void upload_close(req *r, int keep) {
   if (r->upload_fd >= 0) close(r->upload_fd);
   r->upload_fd = -1;
@@ -211,6 +214,7 @@ static void *upload_main(void *arg) {
   rq.upload_len = r->len;
   api_response_init(&r->deferred);
   api_handle(&rq, &r->deferred);
+  upload_close(r, 0);
   log_debug(0, "http: POST /v1/packings -> %d", r->deferred.status);
   atomic_store(&r->deferred_ready, 1);
   MHD_resume_connection(c); /* r may be freed from here on */
@@ -264,6 +268,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   api_response_init(&rs);
   api_handle(&rq, &rs);
   free(b.args);
+  if (r->is_upload) upload_close(r, 0);
   log_debug(0, "http: %s %s -> %d", method, url, rs.status);
   return send_response(c, r, &rs);
 }
