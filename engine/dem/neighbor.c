@@ -507,8 +507,11 @@ int dem_partition(dem_sim *sim) {
   rows[0] = 0;
   for (int t = 0; t < T; t++) {
     size_t target = total * (size_t)(t + 1) / (size_t)T;
-    while (i < n && done + row_cost(nl, i, near_m) <= target)
-      done += row_cost(nl, i++, near_m);
+    for (; i < n; i++) {
+      size_t c = row_cost(nl, i, near_m);
+      if (done + c > target) break;
+      done += c;
+    }
     rows[t + 1] = t == T - 1 ? n : i;
   }
   return dem_partition_set(sim, rows);

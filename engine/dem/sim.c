@@ -584,7 +584,6 @@ static void perturb(dem_sim *sim, size_t a0, size_t a1, uint64_t key) {
 
 typedef struct step_plan {
   int virial_now, virial_next; /* this step samples the virial; the next */
-  int history_update;
   int perturb_now;
   uint64_t perturb_key;
   int start_next;              /* the next step's first half follows */
@@ -598,7 +597,7 @@ static void grain_phases(dem_sim *sim, dem_worker *w, const step_plan *sp) {
   for (size_t t0 = w->a0; t0 < w->a1; t0 += TILE_GRAINS) {
     size_t t1 = t0 + TILE_GRAINS < w->a1 ? t0 + TILE_GRAINS : w->a1;
     reduce_forces(sim, t0, t1, sp->virial_now);
-    walls += fixes_post_force(sim, t0, t1, sp->history_update);
+    walls += fixes_post_force(sim, t0, t1, 1);
     final_integrate(sim, t0, t1);
     if (sp->perturb_now) perturb(sim, t0, t1, sp->perturb_key);
     if (!sp->start_next) continue;
@@ -643,7 +642,6 @@ static void team_steps(void *arg, int tid) {
     update_reach(sim, w);
     step_plan sp = {.virial_now = virial_at(job, step),
                     .virial_next = virial_at(job, step + 1),
-                    .history_update = 1,
                     .perturb_now = perturb_on &&
                                    step % sim->p.perturbation_every == 0,
                     .start_next = k + 1 < job->nsteps};
