@@ -57,7 +57,8 @@ typedef struct dem_worker {
   size_t a0, a1;          /* grains it integrates and reduces */
   size_t p0, p1;          /* grains whose neighbour rows it evaluates */
   double *buf;            /* the thread's forces and torques (6 per grain,
-                          ** interleaved), then its virial (6 n) */
+                          ** interleaved), then its virial (6 n); NULL for
+                          ** thread 0, which adds into the state in place */
   size_t buf_cap;
   double max_disp_sq;     /* since the last build, after initial_integrate */
   double reach_sq;        /* running max over the team of max_disp_sq since

@@ -14,10 +14,13 @@
 ** without advancing the contact history, as LAMMPS's setup does.
 **
 ** Threads: each step the team meets at two barriers.  Thread t integrates
-** and reduces grains a0..a1 and evaluates the neighbour rows p0..p1 into
-** its own force buffer; the owner of each grain adds the buffers in thread
-** order (so the result depends on the thread count, never on timing) and
-** zeroes them for the next step.  Thread 0 writes the virial in place.
+** and reduces grains a0..a1 and evaluates the neighbour rows p0..p1.
+** Thread 0 adds its pair forces, torques and virial into the state in
+** place (zeroed by each grain's owner after its kick); every other thread
+** into its own buffer, which the owner of each grain adds in thread order
+** (so the result depends on the thread count, never on timing) and zeroes
+** for the next step.  On one thread no buffer is read or written at all:
+** at 32,256 grains copying one cost 6% of a step.
 **
 ** State: during a chunk of steps the grains live in the packed arrays
 ** pos4 (x y z R), kin (v w m frozen) and ft6 (f T), which the pair loop
@@ -102,9 +105,10 @@ static int make_workers(dem_sim *sim, cr_error *err) {
   return 0;
 }
 
+/* Force and virial buffers of threads 1..T-1 (thread 0 needs none). */
 static int size_buffers(dem_sim *sim, cr_error *err) {
   size_t need = 12 * (sim->s.n ? sim->s.n : 1);
-  for (int t = 0; t < sim->nthreads; t++) {
+  for (int t = 1; t < sim->nthreads; t++) {
     dem_worker *w = &sim->workers[t];
     if (w->buf_cap < need) {
       free(w->buf);
@@ -378,9 +382,11 @@ static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
   return maxsq;
 }
 
-/* Force buffers are zeroed by the reduction that reads them; only the
-** virial (thread 0 writes it in place) needs clearing before a step. */
+/* Thread 0 adds into the packed forces and the virial in place, so they
+** start each evaluation at zero; the other threads' buffers are zeroed by
+** the reduction that reads them. */
 static void clear_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
+  memset(sim->ft6 + 6 * a0, 0, 6 * (a1 - a0) * sizeof(double));
   if (virial) memset(sim->s.virial + 6 * a0, 0, 6 * (a1 - a0) * sizeof(double));
 }
 
@@ -407,30 +413,30 @@ static void pair_forces(dem_sim *sim, int tid, int history_update,
       .history_update = history_update};
   double *vir = NULL;
   if (virial) vir = tid == 0 ? s->virial : w->buf + 6 * s->n;
-  dem_force_accum acc = {w->buf, vir, 0};
+  dem_force_accum acc = {tid == 0 ? sim->ft6 : w->buf, vir, 0};
   sim->law->pair_loop(sim->coeffs, &v, &acc);
   w->contacts = acc.contacts;
 }
 
-/* ft = b (first thread) or ft += b (later ones) over one range of
-** interleaved fx fy fz tx ty tz values; b is zeroed for the next step. */
-static void take_buffer(size_t k0, size_t k1, int add, double *restrict b,
+/* ft += b over one range of interleaved fx fy fz tx ty tz values; b is
+** zeroed for the next step. */
+static void take_buffer(size_t k0, size_t k1, double *restrict b,
                         double *restrict ft) {
   for (size_t k = k0; k < k1; k++) {
-    ft[k] = add ? ft[k] + b[k] : b[k];
+    ft[k] += b[k];
     b[k] = 0.0;
   }
 }
 
-/* Forces and torques of grains a0..a1: the threads' buffers summed in
-** thread order (deterministic), each buffer zeroed for the next step. */
+/* Forces and torques of grains a0..a1: thread 0's sums (in place) plus
+** the other threads' buffers in thread order (deterministic), each buffer
+** zeroed for the next step. */
 static void reduce_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
   dem_state *s = &sim->s;
   size_t n = s->n;
-  take_buffer(6 * a0, 6 * a1, 0, sim->workers[0].buf, sim->ft6);
   for (int t = 1; t < sim->nthreads; t++) {
     double *b = sim->workers[t].buf;
-    take_buffer(6 * a0, 6 * a1, 1, b, sim->ft6);
+    take_buffer(6 * a0, 6 * a1, b, sim->ft6);
     if (virial) {
       double *src = b + 6 * n;
       for (size_t i = 6 * a0; i < 6 * a1; i++) {
@@ -542,8 +548,8 @@ static void team_setup(void *arg, int tid) {
   int virial = job->virial_every > 0;
   if (!job->dry && team_rebuild(job, tid)) return;
   dem_worker *w = &sim->workers[tid];
-  clear_forces(sim, w->a0, w->a1, virial);
   dem_sim_refresh_packed(sim, w->a0, w->a1);
+  clear_forces(sim, w->a0, w->a1, virial);
   note_displacements(sim, w);
   dem_pool_barrier(sim->pool);
   update_reach(sim, w);
