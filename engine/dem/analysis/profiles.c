@@ -208,13 +208,29 @@ int cr_dem_profile_compute(const cr_dem_window *w,
   return 0;
 }
 
-double cr_dem_profile_surface_u_x(const cr_dem_profile *p, double depth_m) {
-  double su = 0, sw = 0;
-  for (size_t k = 0; k < p->n; k++) {
-    double u = p->val[CR_DEM_PF_U_X][k], g = p->val[CR_DEM_PF_N_GRAINS][k];
-    if (p->z_m[k] < p->top_m - depth_m || !isfinite(u) || !(g > 0)) continue;
-    su += g * u;
-    sw += g;
+/* One sum over the bins that overlap [top - depth, top]. */
+static double band_total(const double *sum, size_t q, const cr_dem_bins *b,
+                         double top_m, double depth_m) {
+  double t = 0;
+  for (size_t k = 0; k < b->n; k++) {
+    double lo = b->z_lo_m + (double)k * b->dz_m, hi = lo + b->dz_m;
+    if (hi > top_m - depth_m && lo < top_m) t += sum[q * b->n + k];
   }
-  return sw > 0 ? su / sw : NAN;
+  return t;
+}
+
+double cr_dem_profile_surface_u_x(const cr_dem_window *w,
+                                  const cr_dem_profile_opts *o,
+                                  double depth_m) {
+  const cr_dem_bins *b = cr_dem_window_bins(w);
+  double *sum = malloc(sizeof(double) * CR_DEM_WQ_COUNT * (b->n ? b->n : 1));
+  if (!sum) return NAN;
+  double ns, nss, top_m = cr_dem_window_top_m(w);
+  totals(w, -1, sum, &ns, &nss);
+  double ng = ratio(band_total(sum, CR_DEM_WQ_N_EFF, b, top_m, depth_m), ns);
+  double u = ratio(band_total(sum, CR_DEM_WQ_U_DISP, b, top_m, depth_m),
+                   band_total(sum, CR_DEM_WQ_W_DISP, b, top_m, depth_m));
+  free(sum);
+  double min_grains = o->min_grains > 0 ? o->min_grains : 0;
+  return isfinite(ng) && ng > 0 && ng >= min_grains ? u : NAN;
 }

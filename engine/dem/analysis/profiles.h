@@ -107,8 +107,15 @@ int cr_dem_profile_estimate(const cr_dem_window *w,
                             const cr_dem_profile_opts *o, long skip,
                             double *const val[CR_DEM_PF_COUNT]);
 
-/* Mean u_x of the surface layer: the n_grains-weighted mean of u_x over the
-** bins whose centre lies within depth_m below the layer top (top_m). */
-double cr_dem_profile_surface_u_x(const cr_dem_profile *p, double depth_m);
+/* Mean u_x of the surface layer: the bins that overlap the top depth_m of
+** the layer (below the window's top_m) pooled into one, so the grains'
+** displacement velocities over their weights, whatever the bin width.
+** Averaging bin by bin left it undefined when bins thinner than a grain
+** each held fewer than min_grains, as the sparse top bins of a small layer
+** do; the threshold now applies to the pooled band.  NaN when the band
+** holds fewer than o->min_grains grains per sample, or none. */
+double cr_dem_profile_surface_u_x(const cr_dem_window *w,
+                                  const cr_dem_profile_opts *o,
+                                  double depth_m);
 
 #endif

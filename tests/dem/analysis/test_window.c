@@ -180,7 +180,7 @@ static void centre_layers(void) {
   }
   CHECK_NEAR(p.window_s, 2.0, 0, 1e-14);
   CHECK(p.n_samples == 40 && p.n_blocks == 4 && p.n_stress_samples == 40);
-  CHECK_NEAR(cr_dem_profile_surface_u_x(&p, 0.6), u_of(5.0), 1e-13, 0);
+  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 0.6), u_of(5.0), 1e-13, 0);
   cr_dem_profile_free(&p);
   /* without kinetic stress the stress is the virial alone */
   cr_dem_window_destroy(win);
@@ -192,6 +192,47 @@ static void centre_layers(void) {
   CHECK_NEAR(p.val[CR_DEM_PF_MU][0], 0.3, 0, 1e-12);
   CHECK_NEAR(p.val[CR_DEM_PF_MU_GRAIN][0], 0.3, 0, 1e-12);
   cr_dem_profile_free(&p);
+  cr_dem_window_destroy(win);
+}
+
+/* The surface velocity pools the bins overlapping the top layer: it stays
+** defined where each bin alone is below min_grains (bin by bin, the mean
+** was NaN there) and where the band is thinner than one bin. */
+static void surface_band(void) {
+  static world w;
+  world_init(&w);
+  cr_dem_window_opts o;
+  cr_dem_window_opts_default(&o);
+  o.weighting = CR_DEM_WEIGHT_CENTRE;
+  o.z_lo_m = 0.5;
+  o.z_hi_m = NAN; /* top = 5.5; layers of 100 grains at z = 1..5 */
+  o.n_bins = 5;
+  cr_dem_window *win = run_window(&w, &o, 2, 0);
+  if (!win) return;
+  cr_dem_profile_opts po = {.d_mean_m = 1.0, .min_grains = 150};
+  cr_dem_profile p;
+  cr_error err = {0};
+  CHECK(cr_dem_profile_compute(win, &po, &p, &err) == 0);
+  CHECK(isnan(p.val[CR_DEM_PF_U_X][4])); /* 100 grains < 150 in every bin */
+  cr_dem_profile_free(&p);
+  /* the top 1.6 m reaches into the bins of z = 4 and 5: 200 grains */
+  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 1.6),
+             0.5 * (u_of(4.0) + u_of(5.0)), 1e-13, 0);
+  po.min_grains = 250;
+  CHECK(isnan(cr_dem_profile_surface_u_x(win, &po, 1.6)));
+  cr_dem_window_destroy(win);
+  /* one bin for the whole layer: the band is inside it, so all 500 */
+  o.n_bins = 1;
+  win = run_window(&w, &o, 2, 0);
+  if (!win) return;
+  po.min_grains = 1;
+  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 0.6), u_of(3.0), 1e-13, 0);
+  cr_dem_window_destroy(win);
+  /* bins of 0.05 m: only the z = 5 layer lies in the top 0.6 m */
+  o.n_bins = 100;
+  win = run_window(&w, &o, 2, 0);
+  if (!win) return;
+  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 0.6), u_of(5.0), 1e-13, 0);
   cr_dem_window_destroy(win);
 }
 
@@ -419,6 +460,7 @@ int main(void) {
   cr_h5_quiet();
   centre_layers();
   per_grain_mixed();
+  surface_band();
   volume_bins();
   jackknife_errors();
   checkpoint_roundtrip();
