@@ -8,7 +8,8 @@
 **   3. while grains move (no rebuild yet) every touching pair is listed,
 **      and is among the candidates the force loop screened (screen.c),
 **      on 1 and on 2 threads; every entry's touch flag says whether it
-**      touches;
+**      touches; also for two grains closing head-on, whose gap closes
+**      twice as fast as either moves;
 **   4. contact history survives rebuilds and spatial sorts: a run with a
 **      tiny skin (a rebuild and sort nearly every step) follows a run with a
 **      wide skin to round-off, with friction on (lost history would show as
@@ -81,7 +82,20 @@ static void check_touching_listed(const dem_sim *sim) {
 /* After a step (no perturbation: positions are those of its evaluation)
 ** every touching entry is a candidate of the thread owning its row, and
 ** every entry's touch flag is whether it touches. */
+static size_t touching_screened(const dem_sim *sim);
+
 static void check_touching_screened(const dem_sim *sim) {
+  CHECK(touching_screened(sim) > 0, "the packing must have contacts");
+}
+
+/* The same check where no contact is required yet. */
+static void check_touching_screened_any(const dem_sim *sim) {
+  touching_screened(sim);
+}
+
+/* Every touching entry is a candidate of its row's thread and every touch
+** flag is right; returns the touching entries. */
+static size_t touching_screened(const dem_sim *sim) {
   const dem_state *s = &sim->s;
   const dem_nlist *nl = &sim->nl;
   unsigned char *cand = calloc(nl->npairs + 1, 1);
@@ -105,8 +119,8 @@ static void check_touching_screened(const dem_sim *sim) {
       CHECK(!t || cand[p], "touching entry %d of row %zu was not screened", p,
             i);
     }
-  CHECK(touching > 0, "the packing must have contacts");
   free(cand);
+  return touching;
 }
 
 /* Setup forces against the law summed over all touching pairs. */
@@ -183,8 +197,53 @@ static dem_sim *make(double skin, int sort_every, cr_error *err) {
   return make_threads(skin, sort_every, 1, err);
 }
 
+/* Two grains closing head-on, each at the same speed, in an otherwise
+** still box: their gap closes twice as fast as either grain moves, so the
+** screen must add the row grain's own displacement to the team's largest
+** (with the largest alone, the pair touches before its row is screened).
+** Each moves 0.3 skin before contact, under the skin/2 that rebuilds. */
+static void closing_pair(void) {
+  const double R = 1e-3, skin = 1e-3, gap = 0.6 * skin, v = 0.01;
+  cr_error err = {0};
+  dem_state s;
+  if (dem_state_alloc(&s, 3, &err)) {
+    CHECK(0, "%s", err.message);
+    return;
+  }
+  for (int d = 0; d < 3; d++) s.lo[d] = 0, s.hi[d] = 0.012;
+  double x[3] = {0.003, 0.003 + 2 * R + gap, 0.009}, y[3] = {0.004, 0.004, 0.009};
+  for (size_t i = 0; i < 3; i++) {
+    s.radius[i] = R;
+    s.mass[i] = 2500 * 4.0 / 3.0 * M_PI * R * R * R;
+    s.x[i] = x[i], s.y[i] = y[i], s.z[i] = 0.005;
+  }
+  s.vx[0] = v, s.vx[1] = -v;
+  dem_params p;
+  dem_params_default(&p);
+  p.contact.E_Pa = 5e5;
+  p.gravity_m_s2 = 0;
+  p.floor_wall = 0;
+  p.skin_m = skin;
+  dem_sim *sim = dem_sim_create(&p, &s, &err);
+  if (!sim) {
+    CHECK(0, "%s", err.message);
+    return;
+  }
+  int touched = 0;
+  for (int k = 0; k < 200 && !touched && !dem_test_failures; k++) {
+    CHECK(dem_sim_run(sim, 20, NULL, NULL, &err) == 0, "%s", err.message);
+    CHECK(dem_sim_rebuild_count(sim) == 1, "the list was rebuilt (%lld)",
+          dem_sim_rebuild_count(sim));
+    check_touching_screened_any(sim);
+    touched = dem_sim_contacts(sim, NULL) > 0;
+  }
+  CHECK(touched, "the pair never touched");
+  dem_sim_destroy(sim);
+}
+
 int main(void) {
   cr_error err = {0};
+  closing_pair();
   dem_sim *sim = make(0.001, 1, &err);
   REQUIRE_OK(sim == NULL, err);
   REQUIRE_OK(dem_sim_run(sim, 0, NULL, NULL, &err), err);
