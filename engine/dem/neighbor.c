@@ -397,7 +397,7 @@ static int grow_screen(dem_nlist *nl, size_t n) {
   return 0;
 }
 
-int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
+static int rebuild(dem_sim *sim, int sort, cr_error *err) {
   dem_state *s = &sim->s;
   dem_nlist *nl = &sim->nl;
   size_t n = s->n;
@@ -477,6 +477,17 @@ int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
 fail:
   free(perm);
   free(old_to_new);
+  return -1;
+}
+
+/* A failed rebuild (out of memory) leaves a list that no longer matches
+** the state (rows half rewritten, grains re-sorted): it is marked unusable,
+** so that nothing reads it, and the next run starts with a fresh build,
+** without the old history. */
+int dem_neighbor_rebuild(dem_sim *sim, int sort, cr_error *err) {
+  if (rebuild(sim, sort, err) == 0) return 0;
+  sim->nl.n = sim->nl.npairs = 0;
+  sim->need_rebuild = sim->need_setup = 1;
   return -1;
 }
 

@@ -17,6 +17,15 @@ foreach(t test_dem_restitution test_dem_energy test_dem_neighbor
   set_tests_properties(${t} PROPERTIES LABELS "sanitize;dem" TIMEOUT 300)
 endforeach()
 
+# Allocation failures in the rebuild: the engine's allocations go through
+# the test's wrappers.
+add_executable(test_dem_oom test_dem_oom.c)
+target_link_libraries(test_dem_oom PRIVATE dem_test_support)
+target_link_options(test_dem_oom PRIVATE
+  "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
+add_test(NAME test_dem_oom COMMAND test_dem_oom)
+set_tests_properties(test_dem_oom PROPERTIES LABELS "sanitize;dem" TIMEOUT 300)
+
 set(DEM_LAMMPS_WORK ${CMAKE_CURRENT_BINARY_DIR}/lammps_work)
 foreach(c prep forces trajectory floor data restitution)
   add_test(NAME dem_lammps_${c}
