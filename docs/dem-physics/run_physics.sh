@@ -2,7 +2,7 @@
 # The DEM physics check of docs/dem-physics.md (not run in CI): a reduced
 # version of the paper's geometry, tilted at six angles, each measured and
 # analysed by the `dem` kind; then summarize.py writes the plots and the
-# summary next to this script.  About 12 minutes of one core.
+# summary next to this script.  About 12 minutes of one core (11.0 at the last run).
 #
 #   bash docs/dem-physics/run_physics.sh BUILD_DIR [WORK_DIR]
 set -euo pipefail
@@ -34,4 +34,4 @@ SPEC
     --out "theta_$theta"
   echo "theta $theta: $(( $(date +%s) - start )) s"
 done
-[ -f "$here/summarize.py" ] && /usr/bin/python3 "$here/summarize.py" "$work" "$here"
+[ -f "$here/summarize.py" ] && /usr/bin/python3 "$here/summarize.py" "$work" "$here" "$tool"
