@@ -101,6 +101,9 @@ struct dem_sim {
   double *disp_sq;        /* per grain: running max of |x - x_build|^2 */
   double *kick_f, *kick_r, *kick_x; /* per grain: dt/2 / m,
                           ** dt/2 / (0.4 m r^2), dt; zero for frozen grains */
+  int *floor_cand;        /* mobile grains that may touch the floor before
+                          ** the next build, ascending (dem_sim_index_floor) */
+  size_t floor_n;
   void *grain_slab;       /* the block the per-grain arrays above live in */
   size_t cap_grains;      /* of frozen, wall_* */
   dem_nlist nl;
@@ -132,6 +135,10 @@ int dem_partition(dem_sim *sim);
 /* Sets the workers' row ranges from rows[0..T] (a partition saved in a
 ** checkpoint), as dem_partition would.  -1: out of memory. */
 int dem_partition_set(dem_sim *sim, const size_t *rows);
+
+/* sim.c: the grains the floor wall is evaluated on until the next build,
+** from the positions at the build (called with each new list or row split). */
+void dem_sim_index_floor(dem_sim *sim);
 
 /* screen.c: the entries the force loop looks at (see there). */
 /* After a build or restore: nothing screened yet (needs first and gap). */

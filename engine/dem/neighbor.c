@@ -538,5 +538,6 @@ int dem_partition_set(dem_sim *sim, const size_t *rows) {
     w->p0 = rows[t];
     w->p1 = rows[t + 1];
   }
+  dem_sim_index_floor(sim);
   return dem_screen_size(sim);
 }

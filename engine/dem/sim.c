@@ -63,16 +63,19 @@ int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err) {
                   (void **)&sim->ft6,       (void **)&sim->kick_f,
                   (void **)&sim->kick_r,    (void **)&sim->kick_x,
                   (void **)&sim->disp_sq,   (void **)&sim->frozen,
-                  (void **)&sim->wall_hist, (void **)&sim->wall_touch};
+                  (void **)&sim->wall_hist, (void **)&sim->wall_touch,
+                  (void **)&sim->floor_cand};
   size_t bytes[] = {8 * cap * sizeof(double), 4 * cap * sizeof(double),
                     6 * cap * sizeof(double), cap * sizeof(double),
                     cap * sizeof(double),     cap * sizeof(double),
                     cap * sizeof(double),     cap,
-                    3 * cap * sizeof(double), cap};
+                    3 * cap * sizeof(double), cap,
+                    cap * sizeof(int)};
   size_t count = sizeof bytes / sizeof bytes[0], offset[16];
   char *slab = calloc(1, dem_slab_layout(bytes, count, offset));
   sim->grain_slab = slab;
   sim->cap_grains = cap;
+  sim->floor_n = 0;
   if (!slab)
     return cr_error_set(err, CR_ENOMEM, "", "out of memory for %zu grains", n);
   for (size_t k = 0; k < count; k++) *ptr[k] = slab + offset[k];
@@ -467,6 +470,36 @@ static int floor_contact(dem_sim *sim, size_t i, int history_update) {
   return 1;
 }
 
+/* A grain touches the floor only within R of it, and no grain moves more
+** than skin/2 between builds (the rebuild rule), so only grains within
+** R + skin/2 of it at the build can touch it before the next: the floor
+** wall is evaluated on those (with a whole skin of margin), in slot order,
+** the same grains in the same order as testing every grain, without
+** reading every grain's height, radius and flags on every step. */
+void dem_sim_index_floor(dem_sim *sim) {
+  const dem_state *s = &sim->s;
+  const double *zh = sim->nl.zhold;
+  size_t k = 0;
+  if (sim->p.floor_wall && zh)
+    for (size_t i = 0; i < s->n; i++)
+      if (!sim->frozen[i] &&
+          (zh[i] - sim->p.floor_z_m <= s->radius[i] + sim->p.skin_m ||
+           sim->wall_touch[i]))
+        sim->floor_cand[k++] = (int)i;
+  sim->floor_n = k;
+}
+
+/* The first floor candidate at or after grain a. */
+static size_t floor_first(const dem_sim *sim, size_t a) {
+  size_t lo = 0, hi = sim->floor_n;
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if ((size_t)sim->floor_cand[mid] < a) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
 /* fix freeze (force and torque of frozen grains zeroed), then fix gravity.
 ** A grain is mobile where its kick factor dt/2m is non-zero (frozen grains
 ** get 0, dem_sim_refresh_kicks): multiplying by a 1 or 0 keeps the loop
@@ -498,8 +531,10 @@ static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
   dem_state *s = &sim->s;
   size_t walls = 0;
   if (sim->p.floor_wall)
-    for (size_t i = a0; i < a1; i++)
-      if (!sim->frozen[i]) walls += (size_t)floor_contact(sim, i, history_update);
+    for (size_t k = floor_first(sim, a0);
+         k < sim->floor_n && (size_t)sim->floor_cand[k] < a1; k++)
+      walls += (size_t)floor_contact(sim, (size_t)sim->floor_cand[k],
+                                     history_update);
   freeze_and_gravity(a0, a1, sim->kick_f, s->mass, sim->g_acc, sim->ft6);
   return walls;
 }
