@@ -506,17 +506,17 @@ static size_t floor_first(const dem_sim *sim, size_t a) {
 ** free of branches. */
 static void freeze_and_gravity(size_t a0, size_t a1,
                                const double *restrict kick_f,
-                               const double *restrict m, const double g[3],
+                               const double *restrict kin, const double g[3],
                                double *restrict ft) {
   const double gx = g[0], gy = g[1], gz = g[2];
   for (size_t i = a0; i < a1; i++) {
     /* 1 or 0: exact for mobile grains; a frozen grain's zeroed force may
     ** come out as -0.0, which nothing reads */
     double keep = kick_f[i] != 0.0 ? 1.0 : 0.0;
-    double *f = ft + 6 * i;
-    f[0] = f[0] * keep + m[i] * gx;
-    f[1] = f[1] * keep + m[i] * gy;
-    f[2] = f[2] * keep + m[i] * gz;
+    double *f = ft + 6 * i, m = kin[8 * i + 6];
+    f[0] = f[0] * keep + m * gx;
+    f[1] = f[1] * keep + m * gy;
+    f[2] = f[2] * keep + m * gz;
     f[3] *= keep;
     f[4] *= keep;
     f[5] *= keep;
@@ -528,14 +528,13 @@ static void freeze_and_gravity(size_t a0, size_t a1,
 ** every grain; returns the floor contacts. */
 static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
                                int history_update) {
-  dem_state *s = &sim->s;
   size_t walls = 0;
   if (sim->p.floor_wall)
     for (size_t k = floor_first(sim, a0);
          k < sim->floor_n && (size_t)sim->floor_cand[k] < a1; k++)
       walls += (size_t)floor_contact(sim, (size_t)sim->floor_cand[k],
                                      history_update);
-  freeze_and_gravity(a0, a1, sim->kick_f, s->mass, sim->g_acc, sim->ft6);
+  freeze_and_gravity(a0, a1, sim->kick_f, sim->kin, sim->g_acc, sim->ft6);
   return walls;
 }
 
