@@ -526,14 +526,20 @@ static void freeze_and_gravity(size_t a0, size_t a1,
 /* The fixes in the deck's order on grains a0..a1: floor wall, then fix
 ** freeze (frozen grains' force and torque zeroed), then fix gravity on
 ** every grain; returns the floor contacts. */
-static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
-                               int history_update) {
+static size_t floor_walls(dem_sim *sim, size_t a0, size_t a1,
+                          int history_update) {
   size_t walls = 0;
   if (sim->p.floor_wall)
     for (size_t k = floor_first(sim, a0);
          k < sim->floor_n && (size_t)sim->floor_cand[k] < a1; k++)
       walls += (size_t)floor_contact(sim, (size_t)sim->floor_cand[k],
                                      history_update);
+  return walls;
+}
+
+static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
+                               int history_update) {
+  size_t walls = floor_walls(sim, a0, a1, history_update);
   freeze_and_gravity(a0, a1, sim->kick_f, sim->kin, sim->g_acc, sim->ft6);
   return walls;
 }
@@ -603,6 +609,49 @@ static void final_integrate(dem_sim *sim, size_t a0, size_t a1) {
     kick_vw(kin + 8 * i, ft + 6 * i, kf[i], kr[i]);
 }
 
+/* From fix freeze and gravity to the next step's drift in one pass over
+** grains a0..a1, where no perturbation falls between the halves: each
+** grain gets the operations of freeze_and_gravity, final_integrate,
+** initial_integrate and clear_forces (the forces, not the virial) in that
+** order, so the bits are those of the separate loops, with one trip
+** through the grain's arrays instead of four.  Returns the largest squared
+** displacement since the build, as initial_integrate. */
+static double turn_over(dem_sim *sim, size_t a0, size_t a1) {
+  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r,
+                         *restrict kx = sim->kick_x;
+  const double *restrict xh = sim->nl.xhold, *restrict yh = sim->nl.yhold,
+                         *restrict zh = sim->nl.zhold;
+  double *restrict q = sim->pos4, *restrict kin = sim->kin,
+                   *restrict ft = sim->ft6, *restrict disp = sim->disp_sq;
+  const v2d gxy = {sim->g_acc[0], sim->g_acc[1]};
+  const double gz = sim->g_acc[2];
+  double maxsq = 0;
+  for (size_t i = a0; i < a1; i++) {
+    double *v = kin + 8 * i, *f = ft + 6 * i, *x = q + 4 * i;
+    double keep = kf[i] != 0.0 ? 1.0 : 0.0, m = v[6];
+    /* the fixed forces stay in registers: stored and reloaded as pairs
+    ** across the stores, they would stall store forwarding */
+    v2d f01 = load2(f) * keep + m * gxy, f34 = load2(f + 3) * keep;
+    double f2 = f[2] * keep + m * gz, f5 = f[5] * keep;
+    v2d f23 = {f2, f34[0]}, f45 = {f34[1], f5}, kvw = {kf[i], kr[i]};
+    for (int half = 0; half < 2; half++) {
+      store2(v, load2(v) + kf[i] * f01);
+      store2(v + 2, load2(v + 2) + kvw * f23);
+      store2(v + 4, load2(v + 4) + kr[i] * f45);
+    }
+    store2(x, load2(x) + kx[i] * load2(v));
+    x[2] += kx[i] * v[2];
+    double dx = x[0] - xh[i], dy = x[1] - yh[i], dz = x[2] - zh[i];
+    double rsq = dx * dx + dy * dy + dz * dz;
+    maxsq = rsq > maxsq ? rsq : maxsq;
+    disp[i] = rsq > disp[i] ? rsq : disp[i];
+    store2(f, (v2d){0.0, 0.0});
+    store2(f + 2, (v2d){0.0, 0.0});
+    store2(f + 4, (v2d){0.0, 0.0});
+  }
+  return maxsq;
+}
+
 static void perturb(dem_sim *sim, size_t a0, size_t a1, uint64_t key) {
   const dem_state *s = &sim->s;
   double A = sim->p.perturbation_m;
@@ -637,6 +686,14 @@ static void grain_phases(dem_sim *sim, dem_worker *w, const step_plan *sp) {
   for (size_t t0 = w->a0; t0 < w->a1; t0 += TILE_GRAINS) {
     size_t t1 = t0 + TILE_GRAINS < w->a1 ? t0 + TILE_GRAINS : w->a1;
     reduce_forces(sim, t0, t1, sp->virial_now);
+    if (sp->start_next && !sp->perturb_now) {
+      walls += floor_walls(sim, t0, t1, 1);
+      double m = turn_over(sim, t0, t1);
+      maxsq = m > maxsq ? m : maxsq;
+      if (sp->virial_next)
+        memset(sim->s.virial + 6 * t0, 0, 6 * (t1 - t0) * sizeof(double));
+      continue;
+    }
     walls += fixes_post_force(sim, t0, t1, 1);
     final_integrate(sim, t0, t1);
     if (sp->perturb_now) perturb(sim, t0, t1, sp->perturb_key);
