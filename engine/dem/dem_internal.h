@@ -99,8 +99,8 @@ struct dem_sim {
                           ** rebuild and at the end of each chunk
                           ** (sim.c, sync_state) */
   double *disp_sq;        /* per grain: running max of |x - x_build|^2 */
-  double *kick_f, *kick_r, *kick_x; /* per grain: dt/2 / m,
-                          ** dt/2 / (0.4 m r^2), dt; zero for frozen grains */
+  double *kick_f, *kick_r; /* per grain: dt/2 / m, dt/2 / (0.4 m r^2);
+                          ** zero for frozen grains (whose drift is 0 dt) */
   int *floor_cand;        /* mobile grains that may touch the floor before
                           ** the next build, ascending (dem_sim_index_floor) */
   size_t floor_n;

@@ -61,16 +61,15 @@ int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err) {
   free(sim->grain_slab);
   void **ptr[] = {(void **)&sim->kin,       (void **)&sim->pos4,
                   (void **)&sim->ft6,       (void **)&sim->kick_f,
-                  (void **)&sim->kick_r,    (void **)&sim->kick_x,
-                  (void **)&sim->disp_sq,   (void **)&sim->frozen,
+                  (void **)&sim->kick_r,    (void **)&sim->disp_sq,
+                  (void **)&sim->frozen,
                   (void **)&sim->wall_hist, (void **)&sim->wall_touch,
                   (void **)&sim->floor_cand};
   size_t bytes[] = {8 * cap * sizeof(double), 4 * cap * sizeof(double),
                     6 * cap * sizeof(double), cap * sizeof(double),
                     cap * sizeof(double),     cap * sizeof(double),
-                    cap * sizeof(double),     cap,
-                    3 * cap * sizeof(double), cap,
-                    cap * sizeof(int)};
+                    cap,                      3 * cap * sizeof(double),
+                    cap,                      cap * sizeof(int)};
   size_t count = sizeof bytes / sizeof bytes[0], offset[16];
   char *slab = calloc(1, dem_slab_layout(bytes, count, offset));
   sim->grain_slab = slab;
@@ -259,20 +258,19 @@ int dem_sim_set_theta(dem_sim *sim, double theta_deg, cr_error *err) {
 
 /* ------------------------------------------------------------ phases */
 
-/* fix nve/sphere's per-grain factors dt/2 / m, dt/2 / (0.4 m r^2) and dt,
+/* fix nve/sphere's per-grain factors dt/2 / m and dt/2 / (0.4 m r^2),
 ** cached (the same divisions, so the same numbers as computing them each
 ** step), and zero for frozen grains, which then never move or speed up:
 ** the integration loops need no branch and vectorise. */
 void dem_sim_refresh_kicks(dem_sim *sim, size_t a0, size_t a1) {
   const dem_state *s = &sim->s;
   const double dtf = 0.5 * sim->dt, dtfrotate = dtf / INERTIA;
-  double *kf = sim->kick_f, *kr = sim->kick_r, *kx = sim->kick_x;
+  double *kf = sim->kick_f, *kr = sim->kick_r;
   for (size_t i = a0; i < a1; i++) {
     int mobile = !sim->frozen[i];
     kf[i] = mobile ? dtf / s->mass[i] : 0.0;
     kr[i] = mobile ? dtfrotate / (s->radius[i] * s->radius[i] * s->mass[i])
                    : 0.0;
-    kx[i] = mobile ? sim->dt : 0.0;
   }
 }
 
@@ -366,7 +364,8 @@ static inline void kick_vw(double *k8, const double *f6, double kf,
 ** displacement among them. */
 static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
   const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r,
-                         *restrict kx = sim->kick_x, *restrict ft = sim->ft6;
+                         *restrict ft = sim->ft6;
+  const double dt = sim->dt;
   const double *restrict xh = sim->nl.xhold, *restrict yh = sim->nl.yhold,
                          *restrict zh = sim->nl.zhold;
   double *restrict q = sim->pos4, *restrict kin = sim->kin;
@@ -375,8 +374,9 @@ static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
   for (size_t i = a0; i < a1; i++) {
     double *v = kin + 8 * i, *x = q + 4 * i;
     kick_vw(v, ft + 6 * i, kf[i], kr[i]);
-    store2(x, load2(x) + kx[i] * load2(v));
-    x[2] += kx[i] * v[2];
+    double kx = kf[i] != 0.0 ? dt : 0.0; /* frozen grains stay put */
+    store2(x, load2(x) + kx * load2(v));
+    x[2] += kx * v[2];
     double dx = x[0] - xh[i], dy = x[1] - yh[i], dz = x[2] - zh[i];
     double rsq = dx * dx + dy * dy + dz * dz;
     maxsq = rsq > maxsq ? rsq : maxsq;
@@ -617,8 +617,8 @@ static void final_integrate(dem_sim *sim, size_t a0, size_t a1) {
 ** through the grain's arrays instead of four.  Returns the largest squared
 ** displacement since the build, as initial_integrate. */
 static double turn_over(dem_sim *sim, size_t a0, size_t a1) {
-  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r,
-                         *restrict kx = sim->kick_x;
+  const double *restrict kf = sim->kick_f, *restrict kr = sim->kick_r;
+  const double dt = sim->dt;
   const double *restrict xh = sim->nl.xhold, *restrict yh = sim->nl.yhold,
                          *restrict zh = sim->nl.zhold;
   double *restrict q = sim->pos4, *restrict kin = sim->kin,
@@ -639,8 +639,9 @@ static double turn_over(dem_sim *sim, size_t a0, size_t a1) {
       store2(v + 2, load2(v + 2) + kvw * f23);
       store2(v + 4, load2(v + 4) + kr[i] * f45);
     }
-    store2(x, load2(x) + kx[i] * load2(v));
-    x[2] += kx[i] * v[2];
+    double kx = keep * dt; /* dt, or 0 for a frozen grain */
+    store2(x, load2(x) + kx * load2(v));
+    x[2] += kx * v[2];
     double dx = x[0] - xh[i], dy = x[1] - yh[i], dz = x[2] - zh[i];
     double rsq = dx * dx + dy * dy + dz * dz;
     maxsq = rsq > maxsq ? rsq : maxsq;
