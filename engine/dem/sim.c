@@ -357,6 +357,16 @@ static inline void kick_vw(double *k8, const double *f6, double kf,
   store2(k8 + 4, load2(k8 + 4) + kr * load2(f6 + 4));
 }
 
+/* x += kx v (kx = dt, 0 for a frozen grain); returns the squared
+** displacement from the position at the build. */
+static inline double drift(double *x, const double *v, double kx, double xh,
+                           double yh, double zh) {
+  store2(x, load2(x) + kx * load2(v));
+  x[2] += kx * v[2];
+  double dx = x[0] - xh, dy = x[1] - yh, dz = x[2] - zh;
+  return dx * dx + dy * dy + dz * dz;
+}
+
 /* The first half of fix nve/sphere on grains a0..a1, on the packed state:
 ** v += dt/2 f/m, x += dt v, w += dt/2 T/(0.4 m r^2) with the cached
 ** per-grain factors (dem_sim_refresh_kicks), the same operations as LAMMPS;
@@ -375,10 +385,7 @@ static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
     double *v = kin + 8 * i, *x = q + 4 * i;
     kick_vw(v, ft + 6 * i, kf[i], kr[i]);
     double kx = kf[i] != 0.0 ? dt : 0.0; /* frozen grains stay put */
-    store2(x, load2(x) + kx * load2(v));
-    x[2] += kx * v[2];
-    double dx = x[0] - xh[i], dy = x[1] - yh[i], dz = x[2] - zh[i];
-    double rsq = dx * dx + dy * dy + dz * dz;
+    double rsq = drift(x, v, kx, xh[i], yh[i], zh[i]);
     maxsq = rsq > maxsq ? rsq : maxsq;
     disp[i] = rsq > disp[i] ? rsq : disp[i];
   }
@@ -639,11 +646,7 @@ static double turn_over(dem_sim *sim, size_t a0, size_t a1) {
       store2(v + 2, load2(v + 2) + kvw * f23);
       store2(v + 4, load2(v + 4) + kr[i] * f45);
     }
-    double kx = keep * dt; /* dt, or 0 for a frozen grain */
-    store2(x, load2(x) + kx * load2(v));
-    x[2] += kx * v[2];
-    double dx = x[0] - xh[i], dy = x[1] - yh[i], dz = x[2] - zh[i];
-    double rsq = dx * dx + dy * dy + dz * dz;
+    double rsq = drift(x, v, keep * dt, xh[i], yh[i], zh[i]); /* dt or 0 */
     maxsq = rsq > maxsq ? rsq : maxsq;
     disp[i] = rsq > disp[i] ? rsq : disp[i];
     store2(f, (v2d){0.0, 0.0});

@@ -136,16 +136,22 @@ static double mean_grain_mu(double c, double m) {
   return s / 10;
 }
 
-/* Centre weighting, one bin per layer: exact values of every field. */
-static void centre_layers(void) {
-  static world w;
-  world_init(&w);
+/* Centre weighting over the mobile layers: bins from 0.5 to the top, 5.5. */
+static cr_dem_window_opts centre_opts(size_t n_bins) {
   cr_dem_window_opts o;
   cr_dem_window_opts_default(&o);
   o.weighting = CR_DEM_WEIGHT_CENTRE;
   o.z_lo_m = 0.5;
-  o.z_hi_m = NAN; /* top = 5.5 */
-  o.n_bins = 5;
+  o.z_hi_m = NAN; /* the top of the layer */
+  o.n_bins = n_bins;
+  return o;
+}
+
+/* Centre weighting, one bin per layer: exact values of every field. */
+static void centre_layers(void) {
+  static world w;
+  world_init(&w);
+  cr_dem_window_opts o = centre_opts(5);
   cr_dem_window *win = run_window(&w, &o, 4, 1);
   if (!win) return;
   CHECK_NEAR(cr_dem_window_top_m(win), 5.5, 0, 1e-15);
@@ -201,12 +207,7 @@ static void centre_layers(void) {
 static void surface_band(void) {
   static world w;
   world_init(&w);
-  cr_dem_window_opts o;
-  cr_dem_window_opts_default(&o);
-  o.weighting = CR_DEM_WEIGHT_CENTRE;
-  o.z_lo_m = 0.5;
-  o.z_hi_m = NAN; /* top = 5.5; layers of 100 grains at z = 1..5 */
-  o.n_bins = 5;
+  cr_dem_window_opts o = centre_opts(5); /* layers of 100 grains, z = 1..5 */
   cr_dem_window *win = run_window(&w, &o, 2, 0);
   if (!win) return;
   cr_dem_profile_opts po = {.d_mean_m = 1.0, .min_grains = 150};
