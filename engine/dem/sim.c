@@ -530,9 +530,8 @@ static void freeze_and_gravity(size_t a0, size_t a1,
   }
 }
 
-/* The fixes in the deck's order on grains a0..a1: floor wall, then fix
-** freeze (frozen grains' force and torque zeroed), then fix gravity on
-** every grain; returns the floor contacts. */
+/* fix wall/gran on the floor candidates among grains a0..a1; returns the
+** floor contacts. */
 static size_t floor_walls(dem_sim *sim, size_t a0, size_t a1,
                           int history_update) {
   size_t walls = 0;
@@ -544,6 +543,9 @@ static size_t floor_walls(dem_sim *sim, size_t a0, size_t a1,
   return walls;
 }
 
+/* The fixes in the deck's order on grains a0..a1: floor wall, then fix
+** freeze (frozen grains' force and torque zeroed), then fix gravity on
+** every grain; returns the floor contacts. */
 static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
                                int history_update) {
   size_t walls = floor_walls(sim, a0, a1, history_update);

@@ -219,12 +219,12 @@ static double band_total(const double *sum, size_t q, const cr_dem_bins *b,
   return t;
 }
 
-double cr_dem_profile_surface_u_x(const cr_dem_window *w,
-                                  const cr_dem_profile_opts *o,
-                                  double depth_m) {
+int cr_dem_profile_surface_u_x(const cr_dem_window *w,
+                               const cr_dem_profile_opts *o, double depth_m,
+                               double *u_x_m_s) {
   const cr_dem_bins *b = cr_dem_window_bins(w);
   double *sum = malloc(sizeof(double) * CR_DEM_WQ_COUNT * (b->n ? b->n : 1));
-  if (!sum) return NAN;
+  if (!sum) return -1;
   double ns, nss, top_m = cr_dem_window_top_m(w);
   totals(w, -1, sum, &ns, &nss);
   double ng = ratio(band_total(sum, CR_DEM_WQ_N_EFF, b, top_m, depth_m), ns);
@@ -232,5 +232,6 @@ double cr_dem_profile_surface_u_x(const cr_dem_window *w,
                    band_total(sum, CR_DEM_WQ_W_DISP, b, top_m, depth_m));
   free(sum);
   double min_grains = o->min_grains > 0 ? o->min_grains : 0;
-  return isfinite(ng) && ng > 0 && ng >= min_grains ? u : NAN;
+  *u_x_m_s = isfinite(ng) && ng > 0 && ng >= min_grains ? u : NAN;
+  return 0;
 }

@@ -113,9 +113,10 @@ int cr_dem_profile_estimate(const cr_dem_window *w,
 ** Averaging bin by bin left it undefined when bins thinner than a grain
 ** each held fewer than min_grains, as the sparse top bins of a small layer
 ** do; the threshold now applies to the pooled band.  NaN when the band
-** holds fewer than o->min_grains grains per sample, or none. */
-double cr_dem_profile_surface_u_x(const cr_dem_window *w,
-                                  const cr_dem_profile_opts *o,
-                                  double depth_m);
+** holds fewer than o->min_grains grains per sample, or none.  Returns -1
+** when out of memory, else 0. */
+int cr_dem_profile_surface_u_x(const cr_dem_window *w,
+                               const cr_dem_profile_opts *o, double depth_m,
+                               double *u_x_m_s);
 
 #endif

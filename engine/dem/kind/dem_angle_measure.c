@@ -107,8 +107,9 @@ int cr_dem_angle_analyse_means(cr_dem_window *w, const cr_dem_angle_spec *spec,
                              &res->transition) != 0 ||
       transition_errors(w, &po, &ko, res) != 0)
     return cr_error_set(err, CR_ENOMEM, "", "analysis: out of memory");
-  res->surface_u_x_m_s = cr_dem_profile_surface_u_x(
-      w, &po, a->surface_depth_d * d_mean_m);
+  if (cr_dem_profile_surface_u_x(w, &po, a->surface_depth_d * d_mean_m,
+                                 &res->surface_u_x_m_s) != 0)
+    return cr_error_set(err, CR_ENOMEM, "", "analysis: out of memory");
   res->surface_flow_thickness_m = cr_dem_surface_flow_thickness(
       p->val[CR_DEM_PF_INERTIAL], p->n, p->dz_m, a->flow_inertial_min);
   res->flowing = res->surface_flow_thickness_m >=

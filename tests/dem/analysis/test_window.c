@@ -136,6 +136,13 @@ static double mean_grain_mu(double c, double m) {
   return s / 10;
 }
 
+static double surface_u(const cr_dem_window *w, const cr_dem_profile_opts *o,
+                        double depth_m) {
+  double u = -1;
+  CHECK(cr_dem_profile_surface_u_x(w, o, depth_m, &u) == 0);
+  return u;
+}
+
 /* Centre weighting over the mobile layers: bins from 0.5 to the top, 5.5. */
 static cr_dem_window_opts centre_opts(size_t n_bins) {
   cr_dem_window_opts o;
@@ -186,7 +193,7 @@ static void centre_layers(void) {
   }
   CHECK_NEAR(p.window_s, 2.0, 0, 1e-14);
   CHECK(p.n_samples == 40 && p.n_blocks == 4 && p.n_stress_samples == 40);
-  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 0.6), u_of(5.0), 1e-13, 0);
+  CHECK_NEAR(surface_u(win, &po, 0.6), u_of(5.0), 1e-13, 0);
   cr_dem_profile_free(&p);
   /* without kinetic stress the stress is the virial alone */
   cr_dem_window_destroy(win);
@@ -217,23 +224,23 @@ static void surface_band(void) {
   CHECK(isnan(p.val[CR_DEM_PF_U_X][4])); /* 100 grains < 150 in every bin */
   cr_dem_profile_free(&p);
   /* the top 1.6 m reaches into the bins of z = 4 and 5: 200 grains */
-  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 1.6),
-             0.5 * (u_of(4.0) + u_of(5.0)), 1e-13, 0);
+  CHECK_NEAR(surface_u(win, &po, 1.6), 0.5 * (u_of(4.0) + u_of(5.0)), 1e-13,
+             0);
   po.min_grains = 250;
-  CHECK(isnan(cr_dem_profile_surface_u_x(win, &po, 1.6)));
+  CHECK(isnan(surface_u(win, &po, 1.6)));
   cr_dem_window_destroy(win);
   /* one bin for the whole layer: the band is inside it, so all 500 */
   o.n_bins = 1;
   win = run_window(&w, &o, 2, 0);
   if (!win) return;
   po.min_grains = 1;
-  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 0.6), u_of(3.0), 1e-13, 0);
+  CHECK_NEAR(surface_u(win, &po, 0.6), u_of(3.0), 1e-13, 0);
   cr_dem_window_destroy(win);
   /* bins of 0.05 m: only the z = 5 layer lies in the top 0.6 m */
   o.n_bins = 100;
   win = run_window(&w, &o, 2, 0);
   if (!win) return;
-  CHECK_NEAR(cr_dem_profile_surface_u_x(win, &po, 0.6), u_of(5.0), 1e-13, 0);
+  CHECK_NEAR(surface_u(win, &po, 0.6), u_of(5.0), 1e-13, 0);
   cr_dem_window_destroy(win);
 }
 
