@@ -9,7 +9,8 @@
 **      and is among the candidates the force loop screened (screen.c),
 **      on 1 and on 2 threads; every entry's touch flag says whether it
 **      touches; also for two grains closing head-on, whose gap closes
-**      twice as fast as either moves;
+**      twice as fast as either moves; and a grain reaching the floor
+**      between builds meets the floor wall;
 **   4. contact history survives rebuilds and spatial sorts: a run with a
 **      tiny skin (a rebuild and sort nearly every step) follows a run with a
 **      wide skin to round-off, with friction on (lost history would show as
@@ -241,9 +242,51 @@ static void closing_pair(void) {
   dem_sim_destroy(sim);
 }
 
+/* A grain 0.45 skin above floor contact at the build, falling: it reaches
+** the floor before it has moved skin/2, so no rebuild comes first, and the
+** floor wall must already know it (dem_sim_index_floor) to stop it. */
+static void floor_approach(void) {
+  const double R = 1e-3, skin = 1e-3, v = 0.02;
+  cr_error err = {0};
+  dem_state s;
+  if (dem_state_alloc(&s, 1, &err)) {
+    CHECK(0, "%s", err.message);
+    return;
+  }
+  for (int d = 0; d < 3; d++) s.lo[d] = 0, s.hi[d] = 0.012;
+  s.radius[0] = R;
+  s.mass[0] = 2500 * 4.0 / 3.0 * M_PI * R * R * R;
+  s.x[0] = s.y[0] = 0.006;
+  s.z[0] = R + 0.45 * skin;
+  s.vz[0] = -v;
+  dem_params p;
+  dem_params_default(&p);
+  p.contact.E_Pa = 5e5;
+  p.gravity_m_s2 = 0;
+  p.floor_wall = 1;
+  p.skin_m = skin;
+  dem_sim *sim = dem_sim_create(&p, &s, &err);
+  if (!sim) {
+    CHECK(0, "%s", err.message);
+    return;
+  }
+  const dem_state *st = dem_sim_state(sim);
+  int bounced = 0;
+  for (int k = 0; k < 400 && !bounced; k++) {
+    CHECK(dem_sim_run(sim, 10, NULL, NULL, &err) == 0, "%s", err.message);
+    CHECK(st->z[0] > 0.5 * R, "the grain sank to z = %g m", st->z[0]);
+    bounced = st->vz[0] > 0;
+  }
+  CHECK(bounced, "the grain never bounced off the floor");
+  CHECK(dem_sim_rebuild_count(sim) == 1, "%lld builds: the test needs one",
+        dem_sim_rebuild_count(sim));
+  dem_sim_destroy(sim);
+}
+
 int main(void) {
   cr_error err = {0};
   closing_pair();
+  floor_approach();
   dem_sim *sim = make(0.001, 1, &err);
   REQUIRE_OK(sim == NULL, err);
   REQUIRE_OK(dem_sim_run(sim, 0, NULL, NULL, &err), err);
