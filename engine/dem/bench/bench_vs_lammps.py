@@ -110,6 +110,9 @@ def main():
     ap.add_argument("--work", default="/tmp/creepd_dem_bench")
     ap.add_argument("--sizes", default="1,2,4")
     ap.add_argument("--reps", type=int, default=2)
+    ap.add_argument("--particle-steps", type=float, default=PARTICLE_STEPS,
+                    help="particle-steps per configuration and repetition "
+                         "(longer runs, steadier figures)")
     a = ap.parse_args()
     a.bench = os.path.abspath(a.bench)
     os.makedirs(a.work, exist_ok=True)
@@ -117,7 +120,7 @@ def main():
     rows = []
     for data in packings(a.work, reps):
         n = grains(data)
-        steps = max(100, int(PARTICLE_STEPS / n))
+        steps = max(100, int(a.particle_steps / n))
         res = {}
         for label, fn in [
             ("creepd 1 thread", lambda: run_creepd(a.bench, data, steps, 1,
