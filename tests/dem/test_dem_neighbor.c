@@ -198,6 +198,36 @@ static dem_sim *make(double skin, int sort_every, cr_error *err) {
   return make_threads(skin, sort_every, 1, err);
 }
 
+/* n grains of radius R (density 2500) at rest at the origin of a 12 mm
+** box; the caller places them. */
+static int equal_grains(dem_state *s, size_t n, double R) {
+  cr_error err = {0};
+  if (dem_state_alloc(s, n, &err)) {
+    CHECK(0, "%s", err.message);
+    return -1;
+  }
+  for (int d = 0; d < 3; d++) s->lo[d] = 0, s->hi[d] = 0.012;
+  for (size_t i = 0; i < n; i++) {
+    s->radius[i] = R;
+    s->mass[i] = 2500 * 4.0 / 3.0 * M_PI * R * R * R;
+  }
+  return 0;
+}
+
+/* A few grains without gravity at E = 5e5 Pa, from s (taken over). */
+static dem_sim *weightless(dem_state *s, double skin, int floor_wall) {
+  cr_error err = {0};
+  dem_params p;
+  dem_params_default(&p);
+  p.contact.E_Pa = 5e5;
+  p.gravity_m_s2 = 0;
+  p.floor_wall = floor_wall;
+  p.skin_m = skin;
+  dem_sim *sim = dem_sim_create(&p, s, &err);
+  CHECK(sim != NULL, "%s", err.message);
+  return sim;
+}
+
 /* Two grains closing head-on, each at the same speed, in an otherwise
 ** still box: their gap closes twice as fast as either grain moves, so the
 ** screen must add the row grain's own displacement to the team's largest
@@ -207,29 +237,12 @@ static void closing_pair(void) {
   const double R = 1e-3, skin = 1e-3, gap = 0.6 * skin, v = 0.01;
   cr_error err = {0};
   dem_state s;
-  if (dem_state_alloc(&s, 3, &err)) {
-    CHECK(0, "%s", err.message);
-    return;
-  }
-  for (int d = 0; d < 3; d++) s.lo[d] = 0, s.hi[d] = 0.012;
+  if (equal_grains(&s, 3, R)) return;
   double x[3] = {0.003, 0.003 + 2 * R + gap, 0.009}, y[3] = {0.004, 0.004, 0.009};
-  for (size_t i = 0; i < 3; i++) {
-    s.radius[i] = R;
-    s.mass[i] = 2500 * 4.0 / 3.0 * M_PI * R * R * R;
-    s.x[i] = x[i], s.y[i] = y[i], s.z[i] = 0.005;
-  }
+  for (size_t i = 0; i < 3; i++) s.x[i] = x[i], s.y[i] = y[i], s.z[i] = 0.005;
   s.vx[0] = v, s.vx[1] = -v;
-  dem_params p;
-  dem_params_default(&p);
-  p.contact.E_Pa = 5e5;
-  p.gravity_m_s2 = 0;
-  p.floor_wall = 0;
-  p.skin_m = skin;
-  dem_sim *sim = dem_sim_create(&p, &s, &err);
-  if (!sim) {
-    CHECK(0, "%s", err.message);
-    return;
-  }
+  dem_sim *sim = weightless(&s, skin, 0);
+  if (!sim) return;
   int touched = 0;
   for (int k = 0; k < 200 && !touched && !dem_test_failures; k++) {
     CHECK(dem_sim_run(sim, 20, NULL, NULL, &err) == 0, "%s", err.message);
@@ -249,27 +262,12 @@ static void floor_approach(void) {
   const double R = 1e-3, skin = 1e-3, v = 0.02;
   cr_error err = {0};
   dem_state s;
-  if (dem_state_alloc(&s, 1, &err)) {
-    CHECK(0, "%s", err.message);
-    return;
-  }
-  for (int d = 0; d < 3; d++) s.lo[d] = 0, s.hi[d] = 0.012;
-  s.radius[0] = R;
-  s.mass[0] = 2500 * 4.0 / 3.0 * M_PI * R * R * R;
+  if (equal_grains(&s, 1, R)) return;
   s.x[0] = s.y[0] = 0.006;
   s.z[0] = R + 0.45 * skin;
   s.vz[0] = -v;
-  dem_params p;
-  dem_params_default(&p);
-  p.contact.E_Pa = 5e5;
-  p.gravity_m_s2 = 0;
-  p.floor_wall = 1;
-  p.skin_m = skin;
-  dem_sim *sim = dem_sim_create(&p, &s, &err);
-  if (!sim) {
-    CHECK(0, "%s", err.message);
-    return;
-  }
+  dem_sim *sim = weightless(&s, skin, 1);
+  if (!sim) return;
   const dem_state *st = dem_sim_state(sim);
   int bounced = 0;
   for (int k = 0; k < 400 && !bounced; k++) {
