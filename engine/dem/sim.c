@@ -395,9 +395,13 @@ static double initial_integrate(dem_sim *sim, size_t a0, size_t a1) {
 /* Thread 0 adds into the packed forces and the virial in place, so they
 ** start each evaluation at zero; the other threads' buffers are zeroed by
 ** the reduction that reads them. */
+static void clear_virial(dem_sim *sim, size_t a0, size_t a1, int virial) {
+  if (virial) memset(sim->s.virial + 6 * a0, 0, 6 * (a1 - a0) * sizeof(double));
+}
+
 static void clear_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
   memset(sim->ft6 + 6 * a0, 0, 6 * (a1 - a0) * sizeof(double));
-  if (virial) memset(sim->s.virial + 6 * a0, 0, 6 * (a1 - a0) * sizeof(double));
+  clear_virial(sim, a0, a1, virial);
 }
 
 /* Margin of the screening shortcut over round-off in gaps and distances. */
@@ -673,8 +677,10 @@ static void perturb(dem_sim *sim, size_t a0, size_t a1, uint64_t key) {
 /* Grains per tile of the per-grain phases: the end of one step and the
 ** start of the next run tile by tile, so that a tile's arrays are still in
 ** cache from one phase to the next (at 32,256 grains they no longer fit in
-** the caches whole).  Each phase is still its own vectorised loop; the
-** per-grain operations and their order are unchanged, so are the results. */
+** the caches whole).  Without a perturbation between the halves the
+** phases from fix freeze to the drift are one loop (turn_over), otherwise
+** each is its own vectorised loop; either way the per-grain operations and
+** their order are those of LAMMPS's fixes, so the results are the same. */
 #define TILE_GRAINS 256
 
 typedef struct step_plan {
@@ -694,10 +700,9 @@ static void grain_phases(dem_sim *sim, dem_worker *w, const step_plan *sp) {
     reduce_forces(sim, t0, t1, sp->virial_now);
     if (sp->start_next && !sp->perturb_now) {
       walls += floor_walls(sim, t0, t1, 1);
-      double m = turn_over(sim, t0, t1);
+      double m = turn_over(sim, t0, t1); /* forces cleared there */
       maxsq = m > maxsq ? m : maxsq;
-      if (sp->virial_next)
-        memset(sim->s.virial + 6 * t0, 0, 6 * (t1 - t0) * sizeof(double));
+      clear_virial(sim, t0, t1, sp->virial_next);
       continue;
     }
     walls += fixes_post_force(sim, t0, t1, 1);
