@@ -56,6 +56,14 @@ static inline v2 vabs(v2 x) {
 
 static inline v2 splat(double a) { return (v2){} + a; }
 
+static inline v2 load2(const double *p) {
+  v2 x;
+  memcpy(&x, p, sizeof x);
+  return x;
+}
+
+static inline void store2(double *p, v2 x) { memcpy(p, &x, sizeof x); }
+
 static inline int any(m2 m) {
   long long r = 0;
   for (int q = 0; q < LANES; q++) r |= m[q];
@@ -203,18 +211,17 @@ scatter(const dem_force_view *v, const batch *b, int k, int l, const lanes *L,
   double f0 = f[0][l], f1 = f[1][l], f2 = f[2][l];
   double di = L->radi[l] - 0.5 * delta[l], dj = L->radj[l] - 0.5 * delta[l];
   double *fi = acc->f6 + 6 * (size_t)i, *fj = acc->f6 + 6 * (size_t)j;
-  fi[0] += f0;
-  fi[1] += f1;
-  fi[2] += f2;
-  fi[3] -= di * tor[0][l];
-  fi[4] -= di * tor[1][l];
-  fi[5] -= di * tor[2][l];
-  fj[0] -= f0;
-  fj[1] -= f1;
-  fj[2] -= f2;
-  fj[3] -= dj * tor[0][l];
-  fj[4] -= dj * tor[1][l];
-  fj[5] -= dj * tor[2][l];
+  /* f_i += F, T_i -= d_i tor; f_j -= F, T_j -= d_j tor, two components at
+  ** a time: a third of the loads and stores of one at a time, and the same
+  ** sums (a + (-b) is a - b exactly) */
+  v2 f01 = {f0, f1}, ti12 = {di * tor[1][l], di * tor[2][l]};
+  v2 tj12 = {dj * tor[1][l], dj * tor[2][l]};
+  store2(fi, load2(fi) + f01);
+  store2(fi + 2, load2(fi + 2) + (v2){f2, -(di * tor[0][l])});
+  store2(fi + 4, load2(fi + 4) - ti12);
+  store2(fj, load2(fj) - f01);
+  store2(fj + 2, load2(fj + 2) - (v2){f2, dj * tor[0][l]});
+  store2(fj + 4, load2(fj + 4) - tj12);
   if (with_virial) {
     /* LAMMPS ev_tally_xyz halves, negated as compute stress/atom. */
     double dx = b->dx[k], dy = b->dy[k], dz = b->dz[k];
