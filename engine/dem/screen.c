@@ -12,10 +12,13 @@
 ** Each thread keeps the looked-at entries of its rows as one flat list of
 ** candidates, in row order, so the force loop runs without a branch per
 ** row (the variable trip counts of two or three entries per row cost a
-** mispredicted branch on most rows).  The list is remade only when a row
-** grows; a row that grows is extended to twice its present reach plus a
-** small margin, so that the team-wide reach, which dominates, has to double
-** before that row grows again.
+** mispredicted branch on most rows).  The list is remade only when rows
+** grow.  When one row is due, every row of the thread is extended to twice
+** its present reach plus a small margin, so that the team-wide reach, which
+** dominates, has to double before any row is due again: the thread then
+** regathers a few times between builds.  (Growing only the due rows made
+** some row due every few steps, and each time the whole list was
+** regathered: 297 times in 1,200 steps at 32,000 grains, against 2 now.)
 **
 ** Which non-touching entries are candidates never changes a result: the
 ** force loop takes the touching ones in (row, entry) order, whatever else
@@ -52,14 +55,14 @@ static int any_row_due(const double *restrict next_gap,
   return due;
 }
 
-/* Grows the rows of w that are due; returns whether any grew. */
+/* Extends every row of [a, b) that ends short of twice its reach plus the
+** margin (called when one is due); returns whether any grew. */
 static int grow_rows(dem_nlist *nl, const double *disp_sq, size_t a, size_t b,
                      double reach, double margin) {
   int grew = 0;
   for (size_t i = a; i < b; i++) {
-    double reach_i = sqrt(disp_sq[i]) + reach;
-    if (nl->next_gap[i] > reach_i) continue;
-    double cut = 2.0 * reach_i + margin;
+    double cut = 2.0 * (sqrt(disp_sq[i]) + reach) + margin;
+    if (nl->next_gap[i] > cut) continue;
     int p = nl->row_end[i], end = nl->first[i + 1];
     while (p < end && nl->gap[p] <= cut) p++;
     nl->row_end[i] = p;
