@@ -6,6 +6,7 @@ import hashlib
 import io
 import re
 import sys
+import time
 
 import h5py
 import numpy
@@ -107,8 +108,20 @@ def paging(d):
     check(status == 422 and body["error"]["field"] == "limit", "limit=0 -> 422")
 
 
+def idle_health(d, timeout=10.0):
+    """/v1/health once the worker has let go of its last job.  A job's state
+    is final in the store a moment before its worker frees its slot, so
+    right after wait_state the gauge may still count it busy."""
+    deadline = time.monotonic() + timeout
+    while True:
+        status, health, _ = d.get("/v1/health")
+        if status != 200 or health.get("workers_busy") == 0 or time.monotonic() > deadline:
+            return status, health
+        time.sleep(0.02)
+
+
 def system(d):
-    status, health, _ = d.get("/v1/health")
+    status, health = idle_health(d)
     check(status == 200 and health == {"status": "ok", "workers": 1, "workers_busy": 0, "queue_depth": 0},
           "health %r" % health)
     status, version, _ = d.get("/v1/version")
