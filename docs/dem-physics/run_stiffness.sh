@@ -4,8 +4,8 @@
 # 5e5), at the angles around the soft layer's transition, to see how much
 # the softening moves it.  Same simulated times as run_physics.sh (2 s of
 # settling at most, then 6 s per angle, the last 2 s averaged), so ten
-# times the steps: about 13 minutes per angle on one core; the angles run
-# two at a time.
+# times the steps: 11-12 minutes per angle on one core at the last run;
+# the angles run two at a time.
 #
 #   bash docs/dem-physics/run_stiffness.sh BUILD_DIR [WORK_DIR] [ANGLES...]
 set -euo pipefail
