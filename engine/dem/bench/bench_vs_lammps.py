@@ -5,6 +5,7 @@ fix gravity) on the same packings, in one run.
 
 usage: bench_vs_lammps.py --bench BUILD/engine/dem/bench/dem_bench
                           [--work DIR] [--sizes 1,2,4] [--reps 2]
+                          [--particle-steps 1.2e7 | --steps N]
 
 Packings: a 2,016-grain layer (12 d_mean deep, L_x = 5 L_y) rained and
 settled by lmp at E = 5 MPa, stiffened by lmp to E = 50 GPa in 16
@@ -14,6 +15,14 @@ theta = 26 deg; LAMMPS's time is its "Loop time" (setup excluded), creepd's
 the wall time of dem_sim_run after its setup.  Each configuration runs
 --reps times and the best is kept (the machine may be shared).  Peak RSS:
 /usr/bin/time's maximum resident set, per process (for mpirun, each rank).
+
+By default every size runs the same particle-steps, so larger packings run
+fewer steps.  The packings are not steady at 26 deg (their contacts per
+grain change over thousands of steps), so sizes are then compared at
+different moments of the same history; --steps N runs every size for N
+steps, from the same state per grain, which isolates the cost of size.
+The touching pairs (and floor contacts) per grain at the end of creepd's
+1-thread run are printed.
 """
 import argparse
 import os
@@ -113,6 +122,9 @@ def main():
     ap.add_argument("--particle-steps", type=float, default=PARTICLE_STEPS,
                     help="particle-steps per configuration and repetition "
                          "(longer runs, steadier figures)")
+    ap.add_argument("--steps", type=int, default=0,
+                    help="run every size for this many steps instead "
+                         "(compares sizes at the same state)")
     a = ap.parse_args()
     a.bench = os.path.abspath(a.bench)
     os.makedirs(a.work, exist_ok=True)
@@ -120,7 +132,7 @@ def main():
     rows = []
     for data in packings(a.work, reps):
         n = grains(data)
-        steps = max(100, int(a.particle_steps / n))
+        steps = a.steps if a.steps > 0 else max(100, int(a.particle_steps / n))
         res = {}
         for label, fn in [
             ("creepd 1 thread", lambda: run_creepd(a.bench, data, steps, 1,
@@ -144,14 +156,18 @@ def main():
             rows.append((n, steps, "ratio %s / %s" % (k1, k2),
                          res[k2][0] / res[k1][0], None, None))
     print("grains  steps  code                                      "
-          "particle-steps/s  peak RSS (MiB)")
+          "particle-steps/s  peak RSS (MiB)  contacts/grain")
     for n, steps, label, v, rss, c in rows:
         if label.startswith("ratio"):
             print("%6d %6d  %-40s  %8.2fx" % (n, steps, label, v))
+        elif label == "creepd 1 thread" and c is not None:
+            print("%6d %6d  %-40s  %12.3e  %10.1f  %10.3f"
+                  % (n, steps, label, v, rss, c / n))
         else:
             print("%6d %6d  %-40s  %12.3e  %10.1f" % (n, steps, label, v, rss))
-    print("(creepd contacts at the end of the 1-thread run: see dem_bench; "
-          "peak RSS of mpirun runs is the sum over ranks)")
+    print("(contacts/grain: touching pairs and floor contacts at the end of "
+          "creepd's 1-thread run, per grain; peak RSS of mpirun runs is the "
+          "sum over ranks)")
 
 
 if __name__ == "__main__":
