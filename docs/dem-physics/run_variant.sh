@@ -18,9 +18,10 @@ usage="usage: run_variant.sh BUILD_DIR WORK_DIR E_PA DEPTH_D ANGLES..."
 build=$1 work=$2 E=$3 depth=$4
 shift 4
 tool="$build/tests/dem/analysis/dem_analysis_tool"
-# steps per angle and their split, as run_physics.sh's at 5e5 Pa
-scale=$(/usr/bin/python3 -c "import math; print(round(math.sqrt($E / 5e5)))")
-steps=$((290000 * scale)) average=$((100000 * scale)) every=$((500 * scale))
+# steps per angle and their split, as run_physics.sh's at 5e5 Pa (580
+# samples apart, the last 200 averaged), scaled to the same simulated times
+every=$(/usr/bin/python3 -c "import math; print(max(1, round(500 * math.sqrt($E / 5e5))))")
+steps=$((580 * every)) average=$((200 * every))
 mkdir -p "$work"
 cd "$work"
 
