@@ -43,7 +43,12 @@ def both_running(d, job_id):
 
 
 def third_alone(d, job_id):
-    a = angles(d, job_id)
+    job = d.job(job_id)
+    # A job that ended before the poll saw the window is a failure now, not
+    # after the wait's timeout.
+    check(job["state"] in ("queued", "running"), "the sweep ended (%s) before its third angle was seen "
+          "running alone" % job["state"])
+    a = job["progress"].get("angles") or []
     return (len(a) == 3 and [x["state"] for x in a] == ["done", "done", "running"]
             and a[2]["step"] > 0)
 
@@ -65,11 +70,13 @@ def test(binary, *_unused):
         d.wait_until("the work directory removed", lambda: not os.path.exists(work_dir))
 
         # 2. two of three angles finished
-        spec = sweep_spec(name="cancel-partial", theta_deg=[10, 20, 35], run_steps=60000,
-                          average_last_steps=30000)
+        spec = sweep_spec(name="cancel-partial", theta_deg=[10, 20, 35], run_steps=200000,
+                          average_last_steps=100000)
         job_id = submit(d, spec)["id"]
         # Angles 0 and 1 start together and end together; angle 2 then runs
-        # alone for as long as each of them took (about 1.5 s).
+        # alone for as long as each of them took (about 5 s on an idle core;
+        # at 60,000 steps the window was short enough for a loaded CI
+        # machine's poll to miss it).
         d.wait_until("the third angle running alone", lambda: third_alone(d, job_id), timeout=300)
         done = cancel_and_time(d, job_id)
         check(done["progress"]["message"] == "cancelled; partial result kept", "message %r" % done["progress"])
