@@ -3,6 +3,7 @@
 # packing/checkpoint I/O.  analysis/ and kind/ belong to the analysis side.
 add_library(cr_dem STATIC
   state.c params.c contact.c hertz_mindlin.c hertz_mindlin_loop.c
+  hertz_mindlin_params.c
   restitution.c rng.c
   thread_pool.c neighbor.c screen.c sim.c lammps_io.c packing_h5.c checkpoint.c)
 target_include_directories(cr_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

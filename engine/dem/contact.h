@@ -10,10 +10,17 @@
 **
 ** History is per contact, history_size doubles (tangential displacement for
 ** Mindlin); it is stored in i's frame (j's view is its negative).
+**
+** A law also owns its parameters: their defaults, the reader of the JSON
+** object params.contact, the checker and the canonical JSON.  The dem kind,
+** the dem_sweep kind and the engine's dem_params_check all reach them
+** through dem_contact_read / dem_contact_check below, so the validator's
+** rules and the engine's are the same code.
 */
 #ifndef CR_DEM_CONTACT_H
 #define CR_DEM_CONTACT_H
 
+#include <jansson.h>
 #include <stddef.h>
 
 #include "cr_error.h"
@@ -88,10 +95,37 @@ typedef struct dem_contact_law {
   ** stopped touching. */
   void (*pair_loop)(const double *coeffs, const dem_force_view *v,
                     dem_force_accum *acc);
+  /* The law's defaults (model included). */
+  void (*default_params)(dem_contact_params *out);
+  /* The object params.contact at path (an object naming this law or no
+  ** model): absent keys take the defaults, unknown keys are refused, then
+  ** check_params. */
+  int (*read_params)(const json_t *contact, const char *path,
+                     dem_contact_params *out, cr_error *err);
+  /* The law's rules; errors name path.KEY ("params.contact.restitution"). */
+  int (*check_params)(const dem_contact_params *p, const char *path,
+                      cr_error *err);
+  /* The canonical, fully-defaulted object (new reference; NULL: no memory). */
+  json_t *(*write_params)(const dem_contact_params *p);
 } dem_contact_law;
 
 /* The registered laws, by name ("hertz_mindlin"); NULL if unknown. */
 const dem_contact_law *dem_contact_law_find(const char *name);
+/* Law k of the registry (0 is the default law), NULL past the last. */
+const dem_contact_law *dem_contact_law_at(size_t k);
+
+/* The default law's defaults. */
+void dem_contact_default(dem_contact_params *p);
+/* Reads params.contact (contact may be NULL: all defaults): "model" picks
+** the law from the registry, the law reads and checks the rest. */
+int dem_contact_read(const json_t *contact, const char *path,
+                     dem_contact_params *p, cr_error *err);
+/* The rules of p's law (an unknown model is an error at path.model). */
+int dem_contact_check(const dem_contact_params *p, const char *path,
+                      cr_error *err);
+/* Canonical JSON of p (new reference); NULL for an unknown model or no
+** memory. */
+json_t *dem_contact_to_json(const dem_contact_params *p);
 
 extern const dem_contact_law dem_law_hertz_mindlin;
 

@@ -263,4 +263,8 @@ const dem_contact_law dem_law_hertz_mindlin = {
     .pair_energy = hm_pair_energy,
     .wall_energy = hm_wall_energy,
     .pair_loop = dem_hm_pair_loop,
+    .default_params = dem_hm_default_params,
+    .read_params = dem_hm_read_params,
+    .check_params = dem_hm_check_params,
+    .write_params = dem_hm_write_params,
 };

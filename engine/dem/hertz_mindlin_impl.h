@@ -1,7 +1,8 @@
 /*
 ** hertz_mindlin_impl.h: what hertz_mindlin.c (the law, one contact at a
 ** time) and hertz_mindlin_loop.c (the same law over the neighbour list,
-** two contacts per SIMD step) share: the coefficient slots.
+** two contacts per SIMD step) share: the coefficient slots; and the
+** parameter functions of hertz_mindlin_params.c that the law's table names.
 */
 #ifndef CR_DEM_HERTZ_MINDLIN_IMPL_H
 #define CR_DEM_HERTZ_MINDLIN_IMPL_H
@@ -25,5 +26,12 @@ enum {
 
 void dem_hm_pair_loop(const double *c, const dem_force_view *v,
                       dem_force_accum *acc);
+
+void dem_hm_default_params(dem_contact_params *p);
+int dem_hm_read_params(const json_t *c, const char *path,
+                       dem_contact_params *p, cr_error *err);
+int dem_hm_check_params(const dem_contact_params *p, const char *path,
+                        cr_error *err);
+json_t *dem_hm_write_params(const dem_contact_params *p);
 
 #endif

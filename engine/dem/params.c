@@ -7,19 +7,11 @@
 
 #include "contact.h"
 #include "dem.h"
-#include "restitution.h"
 #include "spec_reader.h"
 
 void dem_params_default(dem_params *p) {
   memset(p, 0, sizeof *p);
-  p->contact.model = "hertz_mindlin";
-  p->contact.E_Pa = 5e10;
-  p->contact.poisson = 0.45;
-  p->contact.friction = 0.5;
-  p->contact.restitution = 0.01;
-  p->contact.damping = DEM_DAMPING_COEFF_RESTITUTION;
-  p->contact.tangential_damping = 1.0;
-  p->contact.limit_damping = 0;
+  dem_contact_default(&p->contact);
   p->timestep_s = 0.0;
   p->timestep_fraction = 0.04;
   p->theta_deg = 0.0;
@@ -40,31 +32,8 @@ static int finite_ge(double v, double lo, const char *f, cr_error *err) {
 }
 
 int dem_params_check(const dem_params *p, cr_error *err) {
-  const dem_contact_params *c = &p->contact;
-  if (!dem_contact_law_find(c->model))
-    return cr_error_set(err, CR_EINVAL, "params.contact.model",
-                        "unknown contact model '%s' (known: hertz_mindlin)",
-                        c->model ? c->model : "(null)");
-  if (!isfinite(c->E_Pa) || cr_rule_gt(c->E_Pa, 0, "params.contact.E_Pa", err))
-    return cr_error_set(err, CR_EINVAL, "params.contact.E_Pa", "must be > 0");
-  if (!isfinite(c->poisson) ||
-      cr_rule_range(c->poisson, -0.99, 0.5, "params.contact.poisson", err))
-    return cr_error_set(err, CR_EINVAL, "params.contact.poisson",
-                        "must be in [-0.99, 0.5]");
-  if (finite_ge(c->friction, 0, "params.contact.friction", err)) return -1;
-  double emin = c->damping == DEM_DAMPING_TSUJI ? 1e-12 : DEM_RESTITUTION_MIN;
-  if (!isfinite(c->restitution) ||
-      cr_rule_range(c->restitution, emin, 1.0, "params.contact.restitution",
-                    err))
-    return cr_error_set(err, CR_EINVAL, "params.contact.restitution",
-                        "must be in [%g, 1]", emin);
-  if (c->damping != DEM_DAMPING_TSUJI &&
-      c->damping != DEM_DAMPING_COEFF_RESTITUTION)
-    return cr_error_set(err, CR_EINVAL, "params.contact.damping",
-                        "must be coeff_restitution or tsuji");
-  if (finite_ge(c->tangential_damping, 0, "params.contact.tangential_damping",
-                err))
-    return -1;
+  /* The law's own rules, the same code as the spec readers'. */
+  if (dem_contact_check(&p->contact, "params.contact", err)) return -1;
   if (finite_ge(p->timestep_s, 0, "params.timestep_s", err)) return -1;
   if (p->timestep_s == 0 &&
       (!isfinite(p->timestep_fraction) || p->timestep_fraction <= 0 ||

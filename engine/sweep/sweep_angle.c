@@ -40,16 +40,7 @@ void cr_sweep_angle_spec_of(const cr_sweep_spec *s, size_t k,
   cr_sweep_spec_run_pair(s, k, &theta, &amp);
   dem_params *p = &out->sim;
   dem_params_default(p);
-  p->contact.model = "hertz_mindlin";
-  p->contact.E_Pa = s->E_Pa;
-  p->contact.poisson = s->poisson;
-  p->contact.friction = s->friction;
-  p->contact.restitution = s->restitution;
-  p->contact.damping = s->damping == CR_SWEEP_DAMPING_TSUJI
-                           ? DEM_DAMPING_TSUJI
-                           : DEM_DAMPING_COEFF_RESTITUTION;
-  p->contact.tangential_damping = s->tangential_damping;
-  p->contact.limit_damping = s->limit_damping;
+  p->contact = s->contact;
   /* The resolved step, so that both engines use the very same dt. */
   p->timestep_s = s->d.timestep_s;
   p->timestep_fraction = s->timestep_fraction;

@@ -10,15 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "contact.h"
 #include "prepare.h"
 #include "spec_reader.h"
 
 /* Defaults (Table S2 of the paper where it has a value). */
 #define DEFAULT_DENSITY 2500.0
-#define DEFAULT_E_PA 5e10
-#define DEFAULT_POISSON 0.45
-#define DEFAULT_FRICTION 0.5
-#define DEFAULT_RESTITUTION 0.01
 #define DEFAULT_GRAVITY 9.81
 #define DEFAULT_DT_FRACTION 0.04   /* the paper's 7e-8 s / T_R(R_min) */
 #define DEFAULT_SKIN_D 0.3         /* 0.001 m at d_mean = 3.3 mm */
@@ -34,9 +31,7 @@
 #define MIN_BOX_D 4.0              /* "a few grains" across */
 #define MAX_PERTURBATIONS 16
 
-static const char *const damping_names[] = {"coeff_restitution", "tsuji", NULL};
 static const char *const engine_names[] = {"native", "lammps", NULL};
-static const char *const model_names[] = {"hertz_mindlin", NULL};
 
 /* ------------------------------------------------------------- helpers */
 
@@ -226,34 +221,11 @@ static int read_box(const json_t *params, cr_sweep_spec *s, cr_error *err) {
 
 /* ------------------------------------------------------------- contact */
 
+/* The law's own reader and rules (contact.h), as the dem kind's. */
 static int read_contact(const json_t *params, cr_sweep_spec *s, cr_error *err) {
-  static const char *const keys[] = {"model", "E_Pa", "poisson", "friction",
-                                     "restitution", "damping",
-                                     "tangential_damping", "limit_damping",
-                                     NULL};
-  const char *path = "params.contact";
   const json_t *c;
   if (cr_spec_object(params, "params", "contact", 0, &c, err) < 0) return -1;
-  json_t *empty = json_object();
-  if (!c) c = empty;
-  int model, damping, rc = -1;
-  if (cr_spec_no_unknown_keys(c, path, keys, err) == 0 &&
-      cr_spec_enum(c, path, "model", 0, "hertz_mindlin", model_names, &model, err) == 0 &&
-      number_in(c, path, "E_Pa", DEFAULT_E_PA, 1e3, 0, 1e13, 0, &s->E_Pa, err) == 0 &&
-      number_in(c, path, "poisson", DEFAULT_POISSON, 0, 0, 0.5, 1, &s->poisson, err) == 0 &&
-      number_in(c, path, "friction", DEFAULT_FRICTION, 0, 0, 10, 0, &s->friction, err) == 0 &&
-      number_in(c, path, "restitution", DEFAULT_RESTITUTION, 0, 1, 1, 0,
-                &s->restitution, err) == 0 &&
-      cr_spec_enum(c, path, "damping", 0, "coeff_restitution", damping_names,
-                   &damping, err) == 0 &&
-      number_in(c, path, "tangential_damping", 1.0, 0, 0, 10, 0,
-                &s->tangential_damping, err) == 0 &&
-      cr_spec_bool(c, path, "limit_damping", 0, 0, &s->limit_damping, err) == 0) {
-    s->damping = (cr_sweep_damping)damping;
-    rc = 0;
-  }
-  json_decref(empty);
-  return rc;
+  return dem_contact_read(c, "params.contact", &s->contact, err);
 }
 
 static int read_timestep(const json_t *params, cr_sweep_spec *s, cr_error *err) {
@@ -509,7 +481,8 @@ static int read_execution(const json_t *params, const cr_sweep_limits *lim,
     return fail(err, "params.mpi_ranks",
                 "only used with \"engine\": \"lammps\" (the native engine "
                 "uses threads_per_angle)");
-  if (s->engine == CR_SWEEP_ENGINE_LAMMPS && s->damping != CR_SWEEP_DAMPING_TSUJI)
+  if (s->engine == CR_SWEEP_ENGINE_LAMMPS &&
+      s->contact.damping != DEM_DAMPING_TSUJI)
     return fail(err, "params.contact.damping",
                 "engine \"lammps\" runs LAMMPS 29 Sep 2021, which has no "
                 "\"coeff_restitution\" damping; set \"damping\": \"tsuji\" "
@@ -685,8 +658,9 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
   memset(d, 0, sizeof *d);
   d->geo = *geo;
   d->rayleigh_time_s = cr_sweep_rayleigh_time_s(0.5 * geo->d_min_m,
-                                                geo->density_kg_m3, s->E_Pa,
-                                                s->poisson);
+                                                geo->density_kg_m3,
+                                                s->contact.E_Pa,
+                                                s->contact.poisson);
   d->timestep_s = s->timestep_auto ? s->timestep_fraction * d->rayleigh_time_s
                                    : s->timestep_s;
   if (d->timestep_s > d->rayleigh_time_s)
@@ -798,13 +772,11 @@ json_t *cr_sweep_spec_to_json(const cr_sweep_spec *s) {
     if (s->L_z_d > 0) json_object_set_new(b, "L_z_d", json_real(s->L_z_d));
     json_object_set_new(o, "box", b);
   }
-  json_object_set_new(
-      o, "contact",
-      json_pack("{s:s,s:f,s:f,s:f,s:f,s:s,s:f,s:b}", "model", "hertz_mindlin",
-                "E_Pa", s->E_Pa, "poisson", s->poisson, "friction", s->friction,
-                "restitution", s->restitution, "damping",
-                damping_names[s->damping], "tangential_damping",
-                s->tangential_damping, "limit_damping", s->limit_damping));
+  json_t *contact = dem_contact_to_json(&s->contact);
+  if (!contact || json_object_set_new(o, "contact", contact)) {
+    json_decref(o);
+    return NULL;
+  }
   json_object_set_new(o, "floor_wall", json_boolean(s->floor_wall));
   json_object_set_new(o, "gravity_m_s2", json_real(s->gravity_m_s2));
   if (s->timestep_auto) {

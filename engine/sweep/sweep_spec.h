@@ -31,12 +31,6 @@ typedef enum {
   CR_SWEEP_PACKING_FILE = 2     /* a local file (creepd run only) */
 } cr_sweep_packing_source;
 
-/* Same values as dem_damping (engine/dem/dem.h). */
-typedef enum {
-  CR_SWEEP_DAMPING_COEFF_RESTITUTION = 0,
-  CR_SWEEP_DAMPING_TSUJI = 1
-} cr_sweep_damping;
-
 /* A duration given either in simulated seconds or in steps. */
 typedef struct cr_sweep_span {
   int in_steps;     /* 1: steps given; 0: seconds given */
@@ -84,10 +78,7 @@ typedef struct cr_sweep_spec {
   double d_min_m, d_max_m, density_kg_m3;
   /* box (prepare only), in d_mean; L_z_d 0: as high as the insertion needs */
   double L_x_d, L_y_d, L_z_d;
-  /* contact law */
-  double E_Pa, poisson, friction, restitution, tangential_damping;
-  cr_sweep_damping damping;
-  int limit_damping;
+  dem_contact_params contact;      /* params.contact, read by its law */
   int floor_wall;
   double gravity_m_s2;
   int timestep_auto;

@@ -1,7 +1,8 @@
 /*
 ** dem_spec: reading, validating and canonicalizing `dem` params (see
 ** dem_spec.h).  Every rule names its field; the ranges here are the ones in
-** schemas/dem.schema.json (tests/dem/analysis checks that both agree).
+** schemas/dem.schema.json (tests/dem/analysis checks that both agree).  The
+** contact block belongs to its law (contact.h, dem_contact_read).
 */
 #include "dem_spec.h"
 
@@ -11,12 +12,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "contact.h"
 #include "profiles.h"
-#include "restitution.h"
 #include "spec_reader.h"
 
-static const char *const contact_models[] = {"hertz_mindlin", NULL};
-static const char *const damping_names[] = {"coeff_restitution", "tsuji", NULL};
 static const char *const weighting_names[] = {"volume", "centre", NULL};
 
 void cr_dem_measure_spec_default(cr_dem_measure_spec *m) {
@@ -60,42 +59,6 @@ static int integer_in(const json_t *obj, const char *path, const char *key,
   return cr_rule_range((double)*out, (double)lo, (double)hi, f, err);
 }
 
-static int read_contact(const json_t *c, const char *path,
-                        dem_contact_params *p, cr_error *err) {
-  static const char *const keys[] = {"model", "E_Pa", "poisson", "friction",
-                                     "restitution", "damping",
-                                     "tangential_damping", "limit_damping",
-                                     NULL};
-  int model = 0, damping = 0;
-  char f[CR_PATH_MAX];
-  if (cr_spec_no_unknown_keys(c, path, keys, err) ||
-      cr_spec_enum(c, path, "model", 0, "hertz_mindlin", contact_models, &model,
-                   err) ||
-      cr_spec_number(c, path, "E_Pa", 0, 5e10, &p->E_Pa, err))
-    return -1;
-  cr_path_key(f, path, "E_Pa");
-  if (cr_rule_gt(p->E_Pa, 0, f, err) || cr_rule_le(p->E_Pa, 1e13, f, err) ||
-      number_in(c, path, "poisson", 0.45, -0.99, 0.5, &p->poisson, err) ||
-      number_in(c, path, "friction", 0.5, 0, 10, &p->friction, err) ||
-      cr_spec_enum(c, path, "damping", 0, "coeff_restitution", damping_names,
-                   &damping, err) ||
-      cr_spec_number(c, path, "restitution", 0, 0.01, &p->restitution, err))
-    return -1;
-  p->model = contact_models[model];
-  p->damping = damping == 1 ? DEM_DAMPING_TSUJI : DEM_DAMPING_COEFF_RESTITUTION;
-  cr_path_key(f, path, "restitution");
-  if (p->damping == DEM_DAMPING_TSUJI ? cr_rule_gt(p->restitution, 0, f, err)
-                                      : cr_rule_ge(p->restitution,
-                                                   DEM_RESTITUTION_MIN, f, err))
-    return -1;
-  if (cr_rule_le(p->restitution, 1, f, err) ||
-      number_in(c, path, "tangential_damping", 1.0, 0, 100,
-                &p->tangential_damping, err) ||
-      cr_spec_bool(c, path, "limit_damping", 0, 0, &p->limit_damping, err))
-    return -1;
-  return 0;
-}
-
 /* "timestep_s": a number > 0, or "auto" (stored as 0). */
 static int read_timestep(const json_t *obj, const char *path, dem_params *p,
                          cr_error *err) {
@@ -130,7 +93,7 @@ int cr_dem_spec_read_sim(const json_t *obj, const char *path, dem_params *p,
   if (contact) {
     char f[CR_PATH_MAX];
     cr_path_key(f, path, "contact");
-    if (read_contact(contact, f, &p->contact, err)) return -1;
+    if (dem_contact_read(contact, f, &p->contact, err)) return -1;
   }
   if (read_timestep(obj, path, p, err) ||
       number_in(obj, path, "timestep_fraction", 0.04, 1e-6, 1.0,
@@ -320,14 +283,7 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
 }
 
 json_t *cr_dem_sim_to_json(const dem_params *p) {
-  const dem_contact_params *c = &p->contact;
-  json_t *contact = json_pack(
-      "{s:s, s:f, s:f, s:f, s:f, s:s, s:f, s:b}", "model", c->model, "E_Pa",
-      c->E_Pa, "poisson", c->poisson, "friction", c->friction, "restitution",
-      c->restitution, "damping",
-      c->damping == DEM_DAMPING_TSUJI ? "tsuji" : "coeff_restitution",
-      "tangential_damping", c->tangential_damping, "limit_damping",
-      c->limit_damping);
+  json_t *contact = dem_contact_to_json(&p->contact);
   json_t *dt = p->timestep_s > 0 ? json_real(p->timestep_s) : json_string("auto");
   return json_pack("{s:b, s:o, s:o, s:f, s:f, s:f, s:f, s:I, s:I, s:I}",
                    "floor_wall", p->floor_wall, "contact", contact,
