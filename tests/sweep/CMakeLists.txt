@@ -35,3 +35,16 @@ add_test(NAME sweep.schema
                  ${PROJECT_SOURCE_DIR}/schemas $<TARGET_FILE:sweep_validate_spec>
                  ${CMAKE_CURRENT_BINARY_DIR}/schema-work)
 set_tests_properties(sweep.schema PROPERTIES LABELS "sanitize" TIMEOUT 120)
+
+# One set of contact rules: the dem and dem_sweep validators, the engine's
+# dem_params_check and both schemas agree on the edge values.
+add_executable(contact_check_tool contact_check_tool.c)
+target_link_libraries(contact_check_tool PRIVATE cr_dem)
+if(TARGET dem_validate_spec)
+  add_test(NAME sweep.contact_rules
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_rules.py
+                   ${PROJECT_SOURCE_DIR}/schemas $<TARGET_FILE:dem_validate_spec>
+                   $<TARGET_FILE:sweep_validate_spec> $<TARGET_FILE:contact_check_tool>
+                   ${CMAKE_CURRENT_BINARY_DIR}/contact-rules-work)
+  set_tests_properties(sweep.contact_rules PROPERTIES LABELS "sanitize" TIMEOUT 120)
+endif()
