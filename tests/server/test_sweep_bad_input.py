@@ -39,6 +39,11 @@ CASES = [
     ("unknown packing id", {"packing": {"id": "pk-0042"}}, "params.packing.id", ["no packing"]),
     ("malformed packing id", {"packing": {"id": "../creepd.db"}}, "params.packing.id", []),
     ("server path", {"packing": {"file": "/etc/passwd"}}, "params.packing.file", ["server paths"]),
+    ("restitution below coeff_restitution's calibration (once accepted, then failed in the engine)",
+     {"contact": {"E_Pa": 5e6, "restitution": 0.0005}}, "params.contact.restitution",
+     ["[0.001, 1]", "coeff_restitution", "0.0005"]),
+    ("tsuji restitution 0", {"contact": {"E_Pa": 5e6, "damping": "tsuji", "restitution": 0}},
+     "params.contact.restitution", ["(0, 1]"]),
     ("unknown field", {"thetas": [1]}, "params.thetas", []),
     ("no angles", {"theta_deg": None}, "params.theta_deg", []),
 ]
