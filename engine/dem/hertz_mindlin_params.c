@@ -4,8 +4,8 @@
 ** (contact.h).  The dem kind, the dem_sweep kind and the engine's
 ** dem_params_check all come here, so a contact the daemon accepts is one
 ** the engine runs.  schemas/dem.schema.json "contact" states the same rules
-** (dem_sweep's schema refers to it); tests/dem/test_contact_rules.py feeds
-** the edge values to all of them.
+** (dem_sweep's schema refers to it); tests/sweep/test_contact_rules.py
+** feeds the edge values to all of them.
 */
 #include "contact.h"
 #include "hertz_mindlin_impl.h"
