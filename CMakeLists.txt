@@ -14,6 +14,10 @@ endif()
 option(CREEPD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CREEPD_TESTS "Build the test suite" ON)
 option(CREEPD_BENCH "Build the benchmarks" ON)
+# Tests that need tools outside the build.  ON by default, and configure
+# fails when a tool is missing: a suite never shrinks without being asked.
+option(CREEPD_LAMMPS_TESTS "Register the tests that run LAMMPS (lmp, mpirun)" ON)
+option(CREEPD_CONTRACT_TESTS "Register the API contract tests (node, Redocly CLI, Prism)" ON)
 
 # -Wformat-truncation is off: bounded snprintf into fixed buffers (error
 # messages, JSON paths) truncates on purpose, and GCC 12 cannot tell.

@@ -101,7 +101,7 @@ say "installing missing packages"
 bash scripts/install-deps.sh
 
 say "building creepd and creepctl (release) in build/"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCREEPD_TESTS=OFF >/dev/null
 cmake --build build -j"$(nproc)" --target creepd creepctl
 
 say "starting the daemon"

@@ -12,27 +12,17 @@ target_compile_definitions(creepd_core PUBLIC CREEPD_VERSION="${PROJECT_VERSION}
 target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON
   PkgConfig::MHD PkgConfig::SQLITE Threads::Threads m)
 
-# Engine libraries that provide kinds; kinds.c registers only what is built.
-if(TARGET cr_landscape)
-  target_link_libraries(creepd_core PUBLIC cr_landscape)
-  target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_LANDSCAPE=1)
-endif()
-if(TARGET cr_dem_kind)   # engine/dem/kind: the CLI-only "dem" kind
-  target_link_libraries(creepd_core PUBLIC cr_dem_kind)
-  target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_DEM_KIND=1)
-endif()
-if(TARGET cr_dem)        # the DEM core's readers validate uploaded packings
-  target_link_libraries(creepd_core PUBLIC cr_dem)
-  target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_DEM=1)
-endif()
-if(TARGET cr_sweep)      # engine/sweep: the dem_sweep kind
-  target_link_libraries(creepd_core PUBLIC cr_sweep)
-  target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_SWEEP=1)
-endif()
+# Engine libraries that provide kinds, all always built: landscape and
+# flux_fit (cr_landscape), the CLI-only "dem" kind (cr_dem_kind), the DEM
+# core whose readers validate uploaded packings (cr_dem), dem_sweep
+# (cr_sweep).  The CREEPD_HAVE_* definitions are what the sources test.
+target_link_libraries(creepd_core PUBLIC cr_landscape cr_dem_kind cr_dem cr_sweep)
+target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_LANDSCAPE=1
+  CREEPD_HAVE_DEM_KIND=1 CREEPD_HAVE_DEM=1 CREEPD_HAVE_SWEEP=1)
 
 add_executable(creepd main.c)
 target_link_libraries(creepd PRIVATE creepd_core)
 
-if(CREEPD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(CREEPD_BENCH)
   add_subdirectory(bench)
 endif()

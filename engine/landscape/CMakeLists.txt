@@ -11,7 +11,7 @@ target_link_libraries(cr_landscape PUBLIC cr_common cr_io PkgConfig::JANSSON m)
 target_compile_definitions(cr_landscape PRIVATE
   CREEPD_VERSION="${PROJECT_VERSION}")
 
-if(CREEPD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_landscape.c)
+if(CREEPD_BENCH)
   add_executable(bench_landscape bench/bench_landscape.c)
   target_link_libraries(bench_landscape PRIVATE cr_landscape)
 endif()

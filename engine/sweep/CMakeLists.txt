@@ -2,11 +2,6 @@
 # checkpoints, the collapse) and its LAMMPS/MPI backend.  Library cr_sweep.
 # It builds on the DEM core (cr_dem), its analysis (cr_dem_analysis) and the
 # dem kind's spec readers, one-angle output and preparation (cr_dem_kind).
-if(NOT TARGET cr_dem_kind)
-  message(STATUS "engine/sweep: cr_dem_kind not available, dem_sweep not built")
-  return()
-endif()
-
 add_library(cr_sweep STATIC
   sweep_limits.c
   sweep_spec.c
@@ -27,6 +22,6 @@ target_include_directories(cr_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cr_sweep PUBLIC cr_dem_kind cr_dem_prepare cr_dem_analysis
   cr_dem cr_common cr_io PkgConfig::JANSSON PkgConfig::HDF5 Threads::Threads m)
 
-if(CREEPD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(CREEPD_BENCH)
   add_subdirectory(bench)
 endif()

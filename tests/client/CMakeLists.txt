@@ -1,6 +1,5 @@
 # Tests of creepctl.  Unit tests (label sanitize) run on canned JSON with no
-# daemon; the end-to-end tests start a real creepd and are added only when
-# the creepd target exists.
+# daemon; the end-to-end tests start a real creepd.
 set(CLIENT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 foreach(t cli format progress)
@@ -17,13 +16,11 @@ add_test(NAME client_exit_codes_offline
 set_tests_properties(client_exit_codes_offline PROPERTIES LABELS sanitize TIMEOUT 60)
 
 # End to end against the real daemon (needs the landscape kind).
-if(TARGET creepd)
-  add_test(NAME client_e2e
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/client_e2e.sh $<TARGET_FILE:creepctl>
-                   $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(client_e2e PROPERTIES LABELS sanitize TIMEOUT 180)
-  add_test(NAME client_curl_examples
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/curl_examples.sh $<TARGET_FILE:creepd>
-                   ${PROJECT_SOURCE_DIR})
-  set_tests_properties(client_curl_examples PROPERTIES LABELS sanitize TIMEOUT 180)
-endif()
+add_test(NAME client_e2e
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/client_e2e.sh $<TARGET_FILE:creepctl>
+                 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR})
+set_tests_properties(client_e2e PROPERTIES LABELS sanitize TIMEOUT 180)
+add_test(NAME client_curl_examples
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/curl_examples.sh $<TARGET_FILE:creepd>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(client_curl_examples PROPERTIES LABELS sanitize TIMEOUT 180)

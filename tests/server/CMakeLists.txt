@@ -31,29 +31,26 @@ foreach(t ${SERVER_PY_TESTS})
                    $<TARGET_FILE:creepd-selftest> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
   set_tests_properties(server.${t} PROPERTIES LABELS "sanitize" TIMEOUT 300)
 endforeach()
-# The production binary, with the landscape kinds when they are built.
+# The production binary, with its landscape kinds.
 add_test(NAME server.landscape_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_landscape_e2e.py
                  $<TARGET_FILE:creepd>)
-set_tests_properties(server.landscape_e2e PROPERTIES LABELS "sanitize" TIMEOUT 300
-                     SKIP_RETURN_CODE 77)
+set_tests_properties(server.landscape_e2e PROPERTIES LABELS "sanitize" TIMEOUT 300)
 
 # Packings and DEM sweeps through the production daemon (docs/daemon.md,
 # "Packings" and "DEM sweeps").  Each sweep is 200 grains and two or three
-# angles of a few thousand steps; they skip (77) in a creepd without the
+# angles of a few thousand steps; they fail in a creepd without the
 # dem_sweep kind.  The kill -9 and cancel tests need angles that run for
 # seconds, too slow for the unoptimised ASan build: label `fault` only.
 foreach(t packings sweep_e2e sweep_bad_input)
   add_test(NAME server.${t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
                    $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
-  set_tests_properties(server.${t} PROPERTIES LABELS "sanitize" TIMEOUT 600
-                       SKIP_RETURN_CODE 77)
+  set_tests_properties(server.${t} PROPERTIES LABELS "sanitize" TIMEOUT 600)
 endforeach()
 foreach(t sweep_kill9 sweep_cancel)
   add_test(NAME server.${t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
                    $<TARGET_FILE:creepd>)
-  set_tests_properties(server.${t} PROPERTIES LABELS "fault" TIMEOUT 600
-                       SKIP_RETURN_CODE 77)
+  set_tests_properties(server.${t} PROPERTIES LABELS "fault" TIMEOUT 600)
 endforeach()

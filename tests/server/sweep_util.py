@@ -11,9 +11,8 @@ import copy
 import json
 import math
 import os
-import sys
 
-SKIP = 77
+from harness import Failure
 
 
 def sweep_params(**over):
@@ -32,12 +31,12 @@ def sweep_spec(name="sweep-test", **over):
 
 
 def require_sweep_kind(d):
-    """Exits 77 (ctest skip) when this creepd has no dem_sweep kind."""
+    """Fails the test when this creepd has no dem_sweep kind (it always
+    should: every kind is built)."""
     status, version, _ = d.get("/v1/version")
     if "dem_sweep" not in version.get("kinds", []):
-        print("dem_sweep is not built into this creepd: skipped")
         d.cleanup()
-        sys.exit(SKIP)
+        raise Failure("dem_sweep is not built into this creepd")
 
 
 # Keys that say how a run went rather than what it measured.

@@ -2,9 +2,8 @@
 kinds end to end: the ocr-fig5 preset through the daemon (result JSON, HDF5,
 summary row equal to the result), a run started from that job's final
 profile ("initial": {"type": "job"}), a flux fit, reuse, and no test kinds
-in the production binary.  Exit 77 (skipped) if the kinds are not built."""
+in the production binary."""
 import io
-import sys
 
 import h5py
 import numpy
@@ -16,10 +15,8 @@ def test(binary, *_unused):
     d = Daemon(binary, workers=2).start()
     try:
         status, version, _ = d.get("/v1/version")
-        if "landscape" not in version["kinds"]:
-            print("landscape kind not built: skipped")
-            d.stop()
-            sys.exit(77)
+        check("landscape" in version["kinds"] and "flux_fit" in version["kinds"],
+              "production creepd has the landscape kinds")
         check("selftest" not in version["kinds"], "production creepd carries no test kinds")
         status, body, _ = d.post_json({"kind": "selftest"})
         check(status == 422 and body["error"]["field"] == "kind", "selftest refused by creepd")

@@ -51,8 +51,7 @@ set_tests_properties(dem_analysis_test_dem_kind PROPERTIES LABELS sanitize TIMEO
 
 # Statistics of the native engine against LAMMPS (flowing and creeping layer,
 # same measurement code on both): ~25 s.
-find_program(DEM_LMP lmp)
-if(DEM_LMP)
+if(CREEPD_LAMMPS_TESTS)
   add_test(NAME dem_analysis_lammps_profiles
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lammps_profiles.py
                    $<TARGET_FILE:dem_analysis_tool> ${CMAKE_CURRENT_BINARY_DIR}/lammps_profiles)
