@@ -1,6 +1,6 @@
 /*
-** check: the assertion macros of the C tests (tests/client, tests/sweep,
-** tests/dem/analysis, tests/landscape).  A failed check prints file:line,
+** check: the assertion macros of every C test (tests/client, tests/server,
+** tests/sweep, tests/dem, tests/landscape).  A failed check prints file:line,
 ** the expression and the values compared, counts, and the test goes on, so
 ** one run shows every broken case; main returns check_report("name").
 **
@@ -11,6 +11,10 @@
 **   CHECK_HAS(haystack, needle)             haystack contains needle
 **   CHECK_NEAR(got, want, tol_abs, tol_rel) |got - want| <= tol_abs +
 **                                           tol_rel |want| (NaN fails)
+**   REQUIRE_OK(expr, err)                   expr is 0, else counts, prints
+**                                           err.message (a cr_error) and
+**                                           returns 1 from the caller: for
+**                                           steps the rest cannot run without
 ** Test areas add tests/common to their include directories.
 */
 #ifndef CR_TESTS_COMMON_CHECK_H
@@ -82,6 +86,16 @@ static int check_failures;
               "(tolerance %.3g + %.3g relative)\n",                          \
               __FILE__, __LINE__, #got, g_, w_, ta_, tr_);                   \
       check_failures++;                                                      \
+    }                                                                        \
+  } while (0)
+
+#define REQUIRE_OK(expr, err)                                                \
+  do {                                                                       \
+    if ((expr) != 0) {                                                       \
+      fprintf(stderr, "%s:%d: REQUIRE_OK failed: %s: %s\n", __FILE__,        \
+              __LINE__, #expr, (err).message);                               \
+      check_failures++;                                                      \
+      return 1;                                                              \
     }                                                                        \
   } while (0)
 

@@ -3,7 +3,8 @@
 # 29 Sep 2021, Debian package lammps), on a packing lmp builds first.
 add_library(dem_test_support STATIC dem_test.c)
 target_link_libraries(dem_test_support PUBLIC cr_dem)
-target_include_directories(dem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(dem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/tests/common) # check.h
 
 # Command-line driver: the LAMMPS comparisons run it beside lmp.
 add_executable(dem_tool dem_tool.c)

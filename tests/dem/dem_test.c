@@ -6,8 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-int dem_test_failures = 0;
-
 double dem_test_collide(const dem_params *p0, double d_m, double v_rel,
                         double gap, long *steps_out) {
   dem_params p = *p0;

@@ -1,7 +1,6 @@
 /*
-** dem_test.h: tiny assertion helpers and shared fixtures of the DEM engine
-** tests (tests/dem).  A failed CHECK prints where and why and counts; main
-** returns the count so ctest sees the failure.
+** dem_test.h: shared fixtures of the DEM engine tests (tests/dem).  The
+** assertions are tests/common/check.h's, included here for every test.
 */
 #ifndef CR_DEM_TEST_H
 #define CR_DEM_TEST_H
@@ -9,29 +8,8 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "check.h"
 #include "dem.h"
-
-extern int dem_test_failures;
-
-#define CHECK(cond, ...)                                              \
-  do {                                                                \
-    if (!(cond)) {                                                    \
-      dem_test_failures++;                                            \
-      fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, \
-              #cond);                                                 \
-      fprintf(stderr, __VA_ARGS__);                                   \
-      fputc('\n', stderr);                                            \
-    }                                                                 \
-  } while (0)
-
-#define REQUIRE_OK(expr, err)                                          \
-  do {                                                                 \
-    if ((expr) != 0) {                                                 \
-      fprintf(stderr, "%s:%d: %s failed: %s\n", __FILE__, __LINE__,    \
-              #expr, (err).message);                                   \
-      return 1;                                                        \
-    }                                                                  \
-  } while (0)
 
 /* Head-on collision of two equal spheres (diameter d, density 2500) at
 ** relative speed v_rel in free space, starting gap_m apart; returns the

@@ -124,7 +124,7 @@ static int same(const snap *a, const snap *b, const char *what) {
   int ok = memcmp(a->v, b->v, sizeof a->v) == 0 &&
            memcmp(a->virial_sum, b->virial_sum, sizeof a->virial_sum) == 0 &&
            a->observed == b->observed;
-  CHECK(ok, "%s: not bit-identical", what);
+  CHECK_MSG(ok, "%s: not bit-identical", what);
   return ok;
 }
 
@@ -137,11 +137,11 @@ static int one_thread_count(int threads, const char *dir) {
   REQUIRE_OK(run(sa, STEPS, &a, &err), err);
   take(sa, &a);
   double t_one_call = dem_sim_time_s(sa);
-  CHECK(t_one_call == (double)STEPS * dem_sim_timestep(sa),
+  CHECK_MSG(t_one_call == (double)STEPS * dem_sim_timestep(sa),
         "time %.17g s is not %d x dt", t_one_call, STEPS);
   printf("threads %d: %lld builds, %lld sorts, %d observations\n", threads,
          dem_sim_rebuild_count(sa), dem_sim_sort_count(sa), a.observed);
-  CHECK(dem_sim_rebuild_count(sa) > 5 && dem_sim_sort_count(sa) > 1,
+  CHECK_MSG(dem_sim_rebuild_count(sa) > 5 && dem_sim_sort_count(sa) > 1,
         "the run must rebuild and sort");
   dem_sim_destroy(sa);
 
@@ -164,12 +164,12 @@ static int one_thread_count(int threads, const char *dir) {
   hook.user = &user_ok;
   dem_sim *sr = dem_checkpoint_read(path, 0, &hook, &err);
   REQUIRE_OK(sr == NULL, err);
-  CHECK(user_ok, "hook dataset did not read back");
-  CHECK(dem_sim_step(sr) == STEPS / 2, "resumed at step %lld",
+  CHECK_MSG(user_ok, "hook dataset did not read back");
+  CHECK_MSG(dem_sim_step(sr) == STEPS / 2, "resumed at step %lld",
         dem_sim_step(sr));
   REQUIRE_OK(run(sr, STEPS - STEPS / 2, &c, &err), err);
   take(sr, &c);
-  CHECK(dem_sim_time_s(sr) == t_one_call,
+  CHECK_MSG(dem_sim_time_s(sr) == t_one_call,
         "resumed run ends at %.17g s, the uninterrupted one at %.17g s",
         dem_sim_time_s(sr), t_one_call);
   dem_sim_destroy(sr);
@@ -197,12 +197,12 @@ static int check_partition_kept(const char *dir) {
   REQUIRE_OK(sa == NULL, err);
   REQUIRE_OK(dem_sim_run(sa, SETTLE, NULL, NULL, &err), err);
   size_t contacts = dem_sim_contacts(sa, NULL);
-  CHECK(contacts > N, "settled packing has %zu contacts", contacts);
+  CHECK_MSG(contacts > N, "settled packing has %zu contacts", contacts);
   REQUIRE_OK(dem_checkpoint_write(sa, base, NULL, &err), err);
   long long builds = dem_sim_rebuild_count(sa);
   REQUIRE_OK(run(sa, 2 * HALF, &a, &err), err);
   take(sa, &a);
-  CHECK(dem_sim_rebuild_count(sa) == builds,
+  CHECK_MSG(dem_sim_rebuild_count(sa) == builds,
         "the calm run rebuilt its list; the test needs one list throughout");
   dem_sim_destroy(sa);
 
@@ -246,17 +246,17 @@ static int check_clock(const char *dir) {
   p.timestep_s = 0.5 * dt1;
   REQUIRE_OK(dem_sim_set_params(sim, &p, &err), err);
   double dt2 = dem_sim_timestep(sim);
-  CHECK(dt2 == 0.5 * dt1, "dt %.17g s, asked for %.17g s", dt2, 0.5 * dt1);
+  CHECK_MSG(dt2 == 0.5 * dt1, "dt %.17g s, asked for %.17g s", dt2, 0.5 * dt1);
   REQUIRE_OK(dem_sim_run(sim, 3, NULL, NULL, &err), err);
   REQUIRE_OK(dem_sim_run(sim, 4, NULL, NULL, &err), err);
   double want = 10 * dt1 + 7 * dt2;
-  CHECK(dem_sim_time_s(sim) == want, "after a dt change: %.17g s, want %.17g s",
+  CHECK_MSG(dem_sim_time_s(sim) == want, "after a dt change: %.17g s, want %.17g s",
         dem_sim_time_s(sim), want);
   p.theta_deg = 27; /* same dt: the clock goes on as it was */
   REQUIRE_OK(dem_sim_set_params(sim, &p, &err), err);
   REQUIRE_OK(dem_sim_run(sim, 5, NULL, NULL, &err), err);
   want = 10 * dt1 + 12 * dt2;
-  CHECK(dem_sim_time_s(sim) == want, "after a theta change: %.17g s, want %.17g s",
+  CHECK_MSG(dem_sim_time_s(sim) == want, "after a theta change: %.17g s, want %.17g s",
         dem_sim_time_s(sim), want);
 
   char path[512];
@@ -266,7 +266,7 @@ static int check_clock(const char *dir) {
   REQUIRE_OK(sr == NULL, err);
   REQUIRE_OK(dem_sim_run(sim, 6, NULL, NULL, &err), err);
   REQUIRE_OK(dem_sim_run(sr, 6, NULL, NULL, &err), err);
-  CHECK(dem_sim_time_s(sr) == dem_sim_time_s(sim) &&
+  CHECK_MSG(dem_sim_time_s(sr) == dem_sim_time_s(sim) &&
             dem_sim_time_s(sr) == 10 * dt1 + 18 * dt2,
         "resumed clock %.17g s, uninterrupted %.17g s", dem_sim_time_s(sr),
         dem_sim_time_s(sim));
@@ -277,11 +277,11 @@ static int check_clock(const char *dir) {
   REQUIRE_OK(downgrade(path, 1), err);
   sr = dem_checkpoint_read(path, 0, NULL, &err);
   REQUIRE_OK(sr == NULL, err);
-  CHECK(dem_sim_step(sr) == 22 && dem_sim_time_s(sr) == t_file,
+  CHECK_MSG(dem_sim_step(sr) == 22 && dem_sim_time_s(sr) == t_file,
         "format 1 resumed at step %lld, %.17g s", dem_sim_step(sr),
         dem_sim_time_s(sr));
   REQUIRE_OK(dem_sim_run(sr, 6, NULL, NULL, &err), err);
-  CHECK(dem_sim_time_s(sr) == t_file + 6 * dt2, "format 1 clock: %.17g s",
+  CHECK_MSG(dem_sim_time_s(sr) == t_file + 6 * dt2, "format 1 clock: %.17g s",
         dem_sim_time_s(sr));
   dem_sim_destroy(sr);
 
@@ -289,7 +289,7 @@ static int check_clock(const char *dir) {
   REQUIRE_OK(downgrade(path, 99), err);
   cr_error_clear(&err);
   sr = dem_checkpoint_read(path, 0, NULL, &err);
-  CHECK(sr == NULL && strstr(err.message, "format 99") != NULL,
+  CHECK_MSG(sr == NULL && strstr(err.message, "format 99") != NULL,
         "format 99: %s", sr ? "read" : err.message);
   dem_sim_destroy(sr);
   dem_sim_destroy(sim);
@@ -304,5 +304,6 @@ int main(void) {
   int rc = one_thread_count(1, dir) | one_thread_count(2, dir) |
            check_partition_kept(dir) | check_clock(dir);
   rmdir(dir);
-  return rc || dem_test_failures ? 1 : 0;
+  int failed = check_report("test_dem_checkpoint");
+  return rc || failed ? 1 : 0;
 }

@@ -68,9 +68,9 @@ static double drift(double fraction, long long *contacts) {
 int main(void) {
   long long c1, c2;
   double d1 = drift(0.02, &c1), d2 = drift(0.01, &c2);
-  CHECK(d1 < 1e-6, "energy drift %.3e at dt = 0.02 T_R", d1);
-  CHECK(d2 < d1 / 4, "halving dt: drift %.3e -> %.3e (want >= 4x less)", d1,
+  CHECK_MSG(d1 < 1e-6, "energy drift %.3e at dt = 0.02 T_R", d1);
+  CHECK_MSG(d2 < d1 / 4, "halving dt: drift %.3e -> %.3e (want >= 4x less)", d1,
         d2);
-  CHECK(c1 > 10 && c2 > 10, "the gas must collide (saw %lld, %lld)", c1, c2);
-  return dem_test_failures ? 1 : 0;
+  CHECK_MSG(c1 > 10 && c2 > 10, "the gas must collide (saw %lld, %lld)", c1, c2);
+  return check_report("test_dem_energy");
 }

@@ -34,22 +34,22 @@ static void fill(dem_state *s) {
 }
 
 static void compare(const dem_state *a, const dem_state *b, const char *what) {
-  CHECK(a->n == b->n, "%s: n %zu vs %zu", what, a->n, b->n);
+  CHECK_MSG(a->n == b->n, "%s: n %zu vs %zu", what, a->n, b->n);
   if (a->n != b->n) return;
-  CHECK(memcmp(a->lo, b->lo, sizeof a->lo) == 0 &&
+  CHECK_MSG(memcmp(a->lo, b->lo, sizeof a->lo) == 0 &&
             memcmp(a->hi, b->hi, sizeof a->hi) == 0, "%s: box", what);
   for (size_t i = 0; i < a->n; i++) {
     size_t k = 0;
     while (k < b->n && b->id[k] != a->id[i]) k++;
-    CHECK(k < b->n, "%s: id %lld lost", what, a->id[i]);
+    CHECK_MSG(k < b->n, "%s: id %lld lost", what, a->id[i]);
     if (k == b->n) continue;
     double va[] = {a->radius[i], a->mass[i], a->x[i], a->y[i], a->z[i],
                    a->vx[i], a->vy[i], a->vz[i], a->wx[i], a->wy[i], a->wz[i]};
     double vb[] = {b->radius[k], b->mass[k], b->x[k], b->y[k], b->z[k],
                    b->vx[k], b->vy[k], b->vz[k], b->wx[k], b->wy[k], b->wz[k]};
-    CHECK(memcmp(va, vb, sizeof va) == 0, "%s: id %lld values differ", what,
+    CHECK_MSG(memcmp(va, vb, sizeof va) == 0, "%s: id %lld values differ", what,
           a->id[i]);
-    CHECK(a->type[i] == b->type[k] && a->ix[i] == b->ix[k] &&
+    CHECK_MSG(a->type[i] == b->type[k] && a->ix[i] == b->ix[k] &&
               a->iy[i] == b->iy[k] && a->iz[i] == b->iz[k],
           "%s: id %lld type/image differ", what, a->id[i]);
   }
@@ -86,7 +86,7 @@ int main(void) {
     dem_packing_summary want, got;
     REQUIRE_OK(dem_packing_summarize(&a, &want, &err), err);
     REQUIRE_OK(dem_packing_read_summary_h5(path, &got, &err), err);
-    CHECK(memcmp(&want, &got, sizeof want) == 0, "stored summary differs");
+    CHECK_MSG(memcmp(&want, &got, sizeof want) == 0, "stored summary differs");
     double r_min = 1, r_max = 0;
     long long mobile = 0;
     for (size_t i = 0; i < a.n; i++) {
@@ -94,7 +94,7 @@ int main(void) {
       r_max = a.radius[i] > r_max ? a.radius[i] : r_max;
       mobile += a.type[i] != DEM_TYPE_FROZEN;
     }
-    CHECK(got.n == 57 && got.n_mobile == mobile && got.r_min_m == r_min &&
+    CHECK_MSG(got.n == 57 && got.n_mobile == mobile && got.r_min_m == r_min &&
               got.r_max_m == r_max && got.hi[1] == 1.0 / 3.0 && got.lo[0] == -0.01,
           "summary values");
     /* a group written by the _loc writer alone (checkpoints) has no summary */
@@ -106,10 +106,10 @@ int main(void) {
     H5Fclose(f5);
     cr_h5_unlock();
     REQUIRE_OK(wrote, err);
-    CHECK(dem_packing_read_summary_h5(path, &got, &err) != 0, "no summary there");
+    CHECK_MSG(dem_packing_read_summary_h5(path, &got, &err) != 0, "no summary there");
     cr_error_clear(&err);
     a.radius[3] = 0;
-    CHECK(dem_packing_summarize(&a, &got, &err) == CR_EINVAL &&
+    CHECK_MSG(dem_packing_summarize(&a, &got, &err) == CR_EINVAL &&
               strcmp(err.field, "params.packing") == 0,
           "a grain of radius 0 is refused");
     cr_error_clear(&err);
@@ -127,18 +127,18 @@ int main(void) {
              "3 1 0.004 2600 0.02 0.015 0.006\n\n"
              "Velocities\n\n3 0.1 0.2 0.3 1 2 3\n7 0 0 0 0 0 0\n");
   REQUIRE_OK(dem_lammps_data_read(path, &b, &err), err);
-  CHECK(b.n == 2 && b.id[0] == 7 && b.type[0] == 2 && b.radius[1] == 0.002,
+  CHECK_MSG(b.n == 2 && b.id[0] == 7 && b.type[0] == 2 && b.radius[1] == 0.002,
         "LAMMPS layout read wrong");
-  CHECK(b.mass[1] == 2600 * (4.0 * M_PI / 3.0 * 0.002 * 0.002 * 0.002),
+  CHECK_MSG(b.mass[1] == 2600 * (4.0 * M_PI / 3.0 * 0.002 * 0.002 * 0.002),
         "mass as LAMMPS computes it");
-  CHECK(b.vx[1] == 0.1 && b.wz[1] == 3 && b.vx[0] == 0, "velocities by id");
-  CHECK(b.lo[2] == -1e-3 && b.hi[0] == 0.05, "box");
+  CHECK_MSG(b.vx[1] == 0.1 && b.wz[1] == 3 && b.vx[0] == 0, "velocities by id");
+  CHECK_MSG(b.lo[2] == -1e-3 && b.hi[0] == 0.05, "box");
   dem_state_free(&b);
 
   write_text(path, "title\n\n1 atoms\n\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n"
                    "Atoms # sphere\n\n1 1 0.003 2500 0.5\n");
   cr_error_clear(&err);
-  CHECK(dem_lammps_data_read(path, &b, &err) != 0 &&
+  CHECK_MSG(dem_lammps_data_read(path, &b, &err) != 0 &&
             strstr(err.message, "line 11") != NULL,
         "bad line reported: %s", err.message);
 
@@ -151,13 +151,13 @@ int main(void) {
                    "Velocities\n\n1000000000 1 0 0 0 0 0\n5 0 2 0 0 0 0\n");
   cr_error_clear(&err);
   REQUIRE_OK(dem_lammps_data_read(path, &b, &err), err);
-  CHECK(b.n == 2 && b.id[0] == 1000000000LL && b.vx[0] == 1 && b.vy[1] == 2,
+  CHECK_MSG(b.n == 2 && b.id[0] == 1000000000LL && b.vx[0] == 1 && b.vy[1] == 2,
         "sparse ids and their velocities");
   dem_state_free(&b);
   write_text(path, "title\n\n999999999999 atoms\n\n0 1 xlo xhi\n0 1 ylo yhi\n"
                    "0 1 zlo zhi\n\nAtoms # sphere\n\n1 1 0.003 2500 0.5 0.5 0.5\n");
   cr_error_clear(&err);
-  CHECK(dem_lammps_data_read(path, &b, &err) != 0 &&
+  CHECK_MSG(dem_lammps_data_read(path, &b, &err) != 0 &&
             strstr(err.message, "does not fit") != NULL,
         "inflated atom count refused: %s", err.message);
 
@@ -175,14 +175,14 @@ int main(void) {
     if (line[0] != 'I') atoms_lines++;
   }
   if (f) fclose(f);
-  CHECK(frames == 2 && cols_ok == 2, "dump frames %d, column lines %d", frames,
+  CHECK_MSG(frames == 2 && cols_ok == 2, "dump frames %d, column lines %d", frames,
         cols_ok);
-  CHECK(atoms_lines == 2 * (57 + 1 + 1 + 3), "dump has %d value lines",
+  CHECK_MSG(atoms_lines == 2 * (57 + 1 + 1 + 3), "dump has %d value lines",
         atoms_lines);
 
   dem_state_free(&a);
   char cmd[700];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) return 1;
-  return dem_test_failures ? 1 : 0;
+  return check_report("test_dem_io");
 }

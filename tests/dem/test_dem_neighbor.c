@@ -62,10 +62,10 @@ static void check_list_exact(const dem_sim *sim) {
           if (dist(s, i, j, sx, sy) > cut) continue;
           want++;
           int c = listed(sim, i, j, image_code(sx, sy));
-          CHECK(c == 1, "pair %d-%d image (%d,%d) listed %d times", i, j, sx,
+          CHECK_MSG(c == 1, "pair %d-%d image (%d,%d) listed %d times", i, j, sx,
                 sy, c);
         }
-  CHECK(sim->nl.npairs == want, "list has %zu entries, brute force %zu",
+  CHECK_MSG(sim->nl.npairs == want, "list has %zu entries, brute force %zu",
         sim->nl.npairs, want);
 }
 
@@ -76,7 +76,7 @@ static void check_touching_listed(const dem_sim *sim) {
       for (int sx = -1; sx <= 1; sx++)
         for (int sy = -1; sy <= 1; sy++)
           if (dist(s, i, j, sx, sy) < s->radius[i] + s->radius[j])
-            CHECK(listed(sim, i, j, image_code(sx, sy)) == 1,
+            CHECK_MSG(listed(sim, i, j, image_code(sx, sy)) == 1,
                   "touching pair %d-%d not listed", i, j);
 }
 
@@ -86,7 +86,7 @@ static void check_touching_listed(const dem_sim *sim) {
 static size_t touching_screened(const dem_sim *sim);
 
 static void check_touching_screened(const dem_sim *sim) {
-  CHECK(touching_screened(sim) > 0, "the packing must have contacts");
+  CHECK_MSG(touching_screened(sim) > 0, "the packing must have contacts");
 }
 
 /* The same check where no contact is required yet. */
@@ -103,7 +103,7 @@ static size_t touching_screened(const dem_sim *sim) {
   for (int t = 0; t < sim->nthreads; t++) {
     const dem_worker *w = &sim->workers[t];
     for (size_t k = 0; k < w->cand_n; k++) {
-      CHECK(w->cand_i[k] >= (int)w->p0 && w->cand_i[k] < (int)w->p1,
+      CHECK_MSG(w->cand_i[k] >= (int)w->p0 && w->cand_i[k] < (int)w->p1,
             "thread %d holds a candidate of row %d", t, w->cand_i[k]);
       cand[w->cand_p[k]] = 1;
     }
@@ -115,9 +115,9 @@ static size_t touching_screened(const dem_sim *sim) {
       int t = dist(s, (int)i, j, code / 3 - 1, code % 3 - 1) <
               s->radius[i] + s->radius[j];
       touching += (size_t)t;
-      CHECK(nl->touch[p] == t, "entry %d of row %zu: touch flag %d, touching %d",
+      CHECK_MSG(nl->touch[p] == t, "entry %d of row %zu: touch flag %d, touching %d",
             p, i, nl->touch[p], t);
-      CHECK(!t || cand[p], "touching entry %d of row %zu was not screened", p,
+      CHECK_MSG(!t || cand[p], "touching entry %d of row %zu was not screened", p,
             i);
     }
   free(cand);
@@ -165,8 +165,8 @@ static void check_forces(const dem_sim *sim) {
     }
   }
   printf("setup forces vs brute force: max |diff| / max|F| = %.2e\n", worst);
-  CHECK(worst < 1e-12, "forces differ by %.3e of the largest", worst);
-  CHECK(fmax > 0, "the packing must have contacts");
+  CHECK_MSG(worst < 1e-12, "forces differ by %.3e of the largest", worst);
+  CHECK_MSG(fmax > 0, "the packing must have contacts");
   free(f);
 }
 
@@ -203,7 +203,7 @@ static dem_sim *make(double skin, int sort_every, cr_error *err) {
 static int equal_grains(dem_state *s, size_t n, double R) {
   cr_error err = {0};
   if (dem_state_alloc(s, n, &err)) {
-    CHECK(0, "%s", err.message);
+    CHECK_MSG(0, "%s", err.message);
     return -1;
   }
   for (int d = 0; d < 3; d++) s->lo[d] = 0, s->hi[d] = 0.012;
@@ -224,7 +224,7 @@ static dem_sim *weightless(dem_state *s, double skin, int floor_wall) {
   p.floor_wall = floor_wall;
   p.skin_m = skin;
   dem_sim *sim = dem_sim_create(&p, s, &err);
-  CHECK(sim != NULL, "%s", err.message);
+  CHECK_MSG(sim != NULL, "%s", err.message);
   return sim;
 }
 
@@ -244,14 +244,14 @@ static void closing_pair(void) {
   dem_sim *sim = weightless(&s, skin, 0);
   if (!sim) return;
   int touched = 0;
-  for (int k = 0; k < 200 && !touched && !dem_test_failures; k++) {
-    CHECK(dem_sim_run(sim, 20, NULL, NULL, &err) == 0, "%s", err.message);
-    CHECK(dem_sim_rebuild_count(sim) == 1, "the list was rebuilt (%lld)",
+  for (int k = 0; k < 200 && !touched && !check_failures; k++) {
+    CHECK_MSG(dem_sim_run(sim, 20, NULL, NULL, &err) == 0, "%s", err.message);
+    CHECK_MSG(dem_sim_rebuild_count(sim) == 1, "the list was rebuilt (%lld)",
           dem_sim_rebuild_count(sim));
     check_touching_screened_any(sim);
     touched = dem_sim_contacts(sim, NULL) > 0;
   }
-  CHECK(touched, "the pair never touched");
+  CHECK_MSG(touched, "the pair never touched");
   dem_sim_destroy(sim);
 }
 
@@ -271,12 +271,12 @@ static void floor_approach(void) {
   const dem_state *st = dem_sim_state(sim);
   int bounced = 0;
   for (int k = 0; k < 400 && !bounced; k++) {
-    CHECK(dem_sim_run(sim, 10, NULL, NULL, &err) == 0, "%s", err.message);
-    CHECK(st->z[0] > 0.5 * R, "the grain sank to z = %g m", st->z[0]);
+    CHECK_MSG(dem_sim_run(sim, 10, NULL, NULL, &err) == 0, "%s", err.message);
+    CHECK_MSG(st->z[0] > 0.5 * R, "the grain sank to z = %g m", st->z[0]);
     bounced = st->vz[0] > 0;
   }
-  CHECK(bounced, "the grain never bounced off the floor");
-  CHECK(dem_sim_rebuild_count(sim) == 1, "%lld builds: the test needs one",
+  CHECK_MSG(bounced, "the grain never bounced off the floor");
+  CHECK_MSG(dem_sim_rebuild_count(sim) == 1, "%lld builds: the test needs one",
         dem_sim_rebuild_count(sim));
   dem_sim_destroy(sim);
 }
@@ -322,7 +322,7 @@ int main(void) {
   printf("tiny skin: %lld builds, %lld sorts; wide skin: %lld builds\n",
          dem_sim_rebuild_count(a), dem_sim_sort_count(a),
          dem_sim_rebuild_count(b));
-  CHECK(dem_sim_rebuild_count(a) > 100, "tiny skin must rebuild often");
+  CHECK_MSG(dem_sim_rebuild_count(a) > 100, "tiny skin must rebuild often");
   const dem_state *sa = dem_sim_state(a), *sb = dem_sim_state(b);
   long long *slot = calloc(N + 1, sizeof *slot);
   for (size_t i = 0; i < sb->n; i++) slot[sb->id[i]] = (long long)i;
@@ -330,7 +330,7 @@ int main(void) {
   for (size_t i = 0; i < sa->n; i++) {
     size_t k = (size_t)slot[sa->id[i]];
     double ua = dem_state_unwrapped_x(sa, i), ub = dem_state_unwrapped_x(sb, k);
-    CHECK(fabs(ua - ub) < 1e-12, "grain %lld x differs by %g", sa->id[i],
+    CHECK_MSG(fabs(ua - ub) < 1e-12, "grain %lld x differs by %g", sa->id[i],
           ua - ub);
     dv = fmax(dv, fabs(sa->vx[i] - sb->vx[k]) + fabs(sa->vy[i] - sb->vy[k]) +
                       fabs(sa->vz[i] - sb->vz[k]));
@@ -341,9 +341,9 @@ int main(void) {
   }
   printf("after 400 steps: max |dv| = %.2e (of %.2e), max |dw| = %.2e (of "
          "%.2e)\n", dv, vmax, dw, wmax);
-  CHECK(dv < 1e-9 * vmax && dw < 1e-9 * wmax, "histories diverged");
+  CHECK_MSG(dv < 1e-9 * vmax && dw < 1e-9 * wmax, "histories diverged");
   free(slot);
   dem_sim_destroy(a);
   dem_sim_destroy(b);
-  return dem_test_failures ? 1 : 0;
+  return check_report("test_dem_neighbor");
 }

@@ -81,9 +81,9 @@ static dem_sim *make(int threads, cr_error *err) {
 static void fail_each_allocation(int threads) {
   cr_error err = {0};
   dem_sim *sim = make(threads, &err);
-  CHECK(sim != NULL, "create: %s", err.message);
+  CHECK_MSG(sim != NULL, "create: %s", err.message);
   if (!sim) return;
-  CHECK(dem_sim_run(sim, 20, NULL, NULL, &err) == 0, "%s", err.message);
+  CHECK_MSG(dem_sim_run(sim, 20, NULL, NULL, &err) == 0, "%s", err.message);
   int failures = 0, done = 0;
   for (long k = 1; k < 10000 && !done; k++) {
     cr_error e = {0};
@@ -92,33 +92,33 @@ static void fail_each_allocation(int threads) {
     done = fail_countdown > 0; /* the k-th allocation was never reached */
     fail_countdown = 0;
     if (done) {
-      CHECK(rc == 0, "run without a failed allocation: %s", e.message);
+      CHECK_MSG(rc == 0, "run without a failed allocation: %s", e.message);
       break;
     }
     if (rc == 0) continue; /* an allocation whose failure is tolerated */
     failures++;
-    CHECK(e.code == CR_ENOMEM, "allocation %ld: code %d (%s)", k, e.code,
+    CHECK_MSG(e.code == CR_ENOMEM, "allocation %ld: code %d (%s)", k, e.code,
           e.message);
     dem_energy en;
     dem_sim_energy(sim, &en); /* must not read the failed list */
     size_t c = dem_sim_contacts(sim, NULL);
-    CHECK(c == 0, "allocation %ld: %zu contacts read from a failed list", k,
+    CHECK_MSG(c == 0, "allocation %ld: %zu contacts read from a failed list", k,
           c);
-    CHECK(dem_sim_run(sim, 5, NULL, NULL, &e) == 0, "run after failure %ld: %s",
+    CHECK_MSG(dem_sim_run(sim, 5, NULL, NULL, &e) == 0, "run after failure %ld: %s",
           k, e.message);
     size_t want = touching_pairs(dem_sim_state(sim));
     c = dem_sim_contacts(sim, NULL);
-    CHECK(c == want, "after failure %ld: %zu contacts listed, %zu touching", k,
+    CHECK_MSG(c == want, "after failure %ld: %zu contacts listed, %zu touching", k,
           c, want);
   }
   printf("%d thread(s): %d failed allocations handled\n", threads, failures);
-  CHECK(done, "the rebuild never ran without failing");
-  CHECK(failures > 5, "only %d allocations failed", failures);
+  CHECK_MSG(done, "the rebuild never ran without failing");
+  CHECK_MSG(failures > 5, "only %d allocations failed", failures);
   dem_sim_destroy(sim);
 }
 
 int main(void) {
   fail_each_allocation(1);
   fail_each_allocation(2);
-  return dem_test_failures ? 1 : 0;
+  return check_report("test_dem_oom");
 }

@@ -53,7 +53,7 @@ int main(void) {
                      s->z[i] - prev[k][2]};
       for (int c = 0; c < 3; c++) {
         if (s->type[i] == DEM_TYPE_FROZEN || step % 2) {
-          CHECK(d[c] == 0, "grain %lld moved on step %d", s->id[i], step);
+          CHECK_MSG(d[c] == 0, "grain %lld moved on step %d", s->id[i], step);
           continue;
         }
         maxd = fmax(maxd, fabs(d[c]));
@@ -66,21 +66,21 @@ int main(void) {
   double mean = sum / count, var = sum2 / count - mean * mean;
   printf("%ld displacements: max %.3e, mean %.3e, var / (A^2/3) = %.4f\n",
          count, maxd, mean, var / (A * A / 3));
-  CHECK(maxd <= A * (1 + 1e-9) && maxd > 0.99 * A, "max displacement %g",
+  CHECK_MSG(maxd <= A * (1 + 1e-9) && maxd > 0.99 * A, "max displacement %g",
         maxd);
-  CHECK(fabs(mean) < 4 * A / sqrt(3.0 * count), "mean %g", mean);
-  CHECK(fabs(var / (A * A / 3) - 1) < 0.03, "variance off");
+  CHECK_MSG(fabs(mean) < 4 * A / sqrt(3.0 * count), "mean %g", mean);
+  CHECK_MSG(fabs(var / (A * A / 3) - 1) < 0.03, "variance off");
   dem_sim *a = make(5, &err), *b = make(6, &err);
   REQUIRE_OK(a == NULL || b == NULL, err);
   REQUIRE_OK(dem_sim_run(a, 40, NULL, NULL, &err), err);
   REQUIRE_OK(dem_sim_run(b, 40, NULL, NULL, &err), err);
   const dem_state *sa = dem_sim_state(a), *sb = dem_sim_state(b);
-  CHECK(memcmp(sa->x, s->x, s->n * sizeof *s->x) == 0 &&
+  CHECK_MSG(memcmp(sa->x, s->x, s->n * sizeof *s->x) == 0 &&
             memcmp(sa->id, s->id, s->n * sizeof *s->id) == 0,
         "same seed, same displacements");
-  CHECK(memcmp(sb->x, s->x, s->n * sizeof *s->x) != 0, "other seed differs");
+  CHECK_MSG(memcmp(sb->x, s->x, s->n * sizeof *s->x) != 0, "other seed differs");
   dem_sim_destroy(a);
   dem_sim_destroy(b);
   dem_sim_destroy(sim);
-  return dem_test_failures ? 1 : 0;
+  return check_report("test_dem_perturb");
 }

@@ -25,14 +25,14 @@ int main(void) {
   for (size_t a = 0; a < sizeof es / sizeof es[0]; a++) {
     double alpha = dem_restitution_alpha(es[a], 0);
     double back = dem_restitution_of_alpha(alpha, 0);
-    CHECK(fabs(back - es[a]) < 1e-7, "e=%g: e(alpha)=%.10g", es[a], back);
+    CHECK_MSG(fabs(back - es[a]) < 1e-7, "e=%g: e(alpha)=%.10g", es[a], back);
     double alpha_l = dem_restitution_alpha(es[a], 1);
     double back_l = dem_restitution_of_alpha(alpha_l, 1);
-    CHECK(fabs(back_l - es[a]) < 1e-7, "limit_damping e=%g: e(alpha)=%.10g",
+    CHECK_MSG(fabs(back_l - es[a]) < 1e-7, "limit_damping e=%g: e(alpha)=%.10g",
           es[a], back_l);
   }
-  CHECK(dem_restitution_alpha(1.0, 0) == 0.0, "e=1 needs no damping");
-  CHECK(fabs(dem_damping_alpha(DEM_DAMPING_TSUJI, 0.01) - 1.231104) < 1e-6,
+  CHECK_MSG(dem_restitution_alpha(1.0, 0) == 0.0, "e=1 needs no damping");
+  CHECK_MSG(fabs(dem_damping_alpha(DEM_DAMPING_TSUJI, 0.01) - 1.231104) < 1e-6,
         "tsuji alpha(0.01) = %.7f", dem_damping_alpha(DEM_DAMPING_TSUJI, 0.01));
 
   const double d = 0.0033, E = 5e10, nu = 0.45;
@@ -52,12 +52,12 @@ int main(void) {
       double e = dem_test_collide(&p, d, vs[b], 1e-9, NULL);
       double rel = (e - es[a]) / es[a];
       printf("%8.3f %8.2f %10.6f %9.2e\n", es[a], vs[b], e, rel);
-      CHECK(fabs(rel) < 0.01, "e=%g v=%g measured %g", es[a], vs[b], e);
+      CHECK_MSG(fabs(rel) < 0.01, "e=%g v=%g measured %g", es[a], vs[b], e);
     }
   /* e = 1, no friction: elastic, nothing lost */
   p.contact.restitution = 1.0;
   p.contact.friction = 0.0;
   double e1 = dem_test_collide(&p, d, 0.1, 1e-9, NULL);
-  CHECK(fabs(e1 - 1.0) < 1e-6, "e=1 measured %.9f", e1);
-  return dem_test_failures ? 1 : 0;
+  CHECK_MSG(fabs(e1 - 1.0) < 1e-6, "e=1 measured %.9f", e1);
+  return check_report("test_dem_restitution");
 }
