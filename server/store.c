@@ -280,9 +280,23 @@ int store_write_end(sqlite3 *db, int ok) {
 
 void store_log_db_error(sqlite3 *db, const char *what) { log_db_error(db, what); }
 
-static void bind_text_or_null(sqlite3_stmt *s, int i, const char *v) {
-  if (v) sqlite3_bind_text(s, i, v, -1, SQLITE_TRANSIENT);
-  else sqlite3_bind_null(s, i);
+/* Binds return an SQLite code (SQLITE_OK is 0), so a statement's binds
+** chain with ||, which stops at the first failure: SQLITE_RANGE,
+** SQLITE_TOOBIG past the connection's length limit, or SQLITE_NOMEM of a
+** SQLITE_TRANSIENT copy.  A statement whose binds failed is never stepped:
+** a NULL left in a column would be stored as if it were the value. */
+static int bind_text_or_null(sqlite3_stmt *s, int i, const char *v) {
+  return v ? sqlite3_bind_text(s, i, v, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, i);
+}
+
+static int bind_eta(sqlite3_stmt *s, int i, int has_eta, double eta_s) {
+  return has_eta ? sqlite3_bind_double(s, i, eta_s) : sqlite3_bind_null(s, i);
+}
+
+/* Logs the failed bind of s; -1, for the caller's error path. */
+static int bind_failed(conn *c, sqlite3_stmt *s) {
+  log_error(0, "store: bind %s: %s", sqlite3_sql(s), sqlite3_errmsg(c->db));
+  return -1;
 }
 
 const char *job_state_name(job_state s) {
@@ -450,13 +464,13 @@ void job_row_free(job_row *r) {
 
 /* ---- submissions --------------------------------------------------- */
 
-static void bind_new_job(sqlite3_stmt *s, const store_new_job *j) {
-  sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC);
-  bind_text_or_null(s, 2, j->name);
-  sqlite3_bind_int(s, 3, j->priority);
-  sqlite3_bind_text(s, 4, j->spec, -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, 5, j->params, -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, 6, j->spec_hash, -1, SQLITE_STATIC);
+static int bind_new_job(sqlite3_stmt *s, const store_new_job *j) {
+  return sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC) ||
+         bind_text_or_null(s, 2, j->name) ||
+         sqlite3_bind_int(s, 3, j->priority) ||
+         sqlite3_bind_text(s, 4, j->spec, -1, SQLITE_STATIC) ||
+         sqlite3_bind_text(s, 5, j->params, -1, SQLITE_STATIC) ||
+         sqlite3_bind_text(s, 6, j->spec_hash, -1, SQLITE_STATIC);
 }
 
 /* Reads row id inside the current transaction (for the 201 answer). */
@@ -464,7 +478,7 @@ static int read_back(conn *c, int64_t id, job_row *row) {
   if (!row) return 0;
   sqlite3_stmt *s = stmt(c, ST_GET_FULL);
   if (!s) return -1;
-  sqlite3_bind_int64(s, 1, id);
+  if (sqlite3_bind_int64(s, 1, id)) return bind_failed(c, s);
   int rc = sqlite3_step(s) == SQLITE_ROW ? read_row(s, 1, row) : -1;
   sqlite3_reset(s);
   if (rc < 0) job_row_free(row);
@@ -476,9 +490,8 @@ int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_INSERT);
   if (!s || tx_begin(c) < 0) return -1;
-  bind_new_job(s, j);
-  sqlite3_bind_int64(s, 7, time_now_ms());
-  int rc = step_done(c, s);
+  int rc = bind_new_job(s, j) || sqlite3_bind_int64(s, 7, time_now_ms())
+               ? bind_failed(c, s) : step_done(c, s);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
   if (rc == 0) rc = read_back(c, *id, row);
   rc = tx_end(c, rc);
@@ -492,7 +505,11 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   sqlite3_stmt *find = stmt(c, ST_FIND_REUSABLE);
   sqlite3_stmt *ins = stmt(c, ST_INSERT_REUSED);
   if (!find || !ins || tx_begin(c) < 0) return -1;
-  sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC);
+  if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC)) {
+    bind_failed(c, find);
+    tx_end(c, -1);
+    return -1;
+  }
   int rc = sqlite3_step(find);
   if (rc != SQLITE_ROW) {
     if (rc != SQLITE_DONE) log_db_error(c->db, "find reusable");
@@ -503,14 +520,14 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   int64_t from = sqlite3_column_int64(find, 0);
   char message[64];
   snprintf(message, sizeof message, "reused the result of job %lld", (long long)from);
-  bind_new_job(ins, j);
-  sqlite3_bind_text(ins, 7, message, -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(ins, 8, time_now_ms());
-  sqlite3_bind_value(ins, 9, sqlite3_column_value(find, 1));
-  sqlite3_bind_value(ins, 10, sqlite3_column_value(find, 2));
-  sqlite3_bind_int64(ins, 11, from);
+  int bad = bind_new_job(ins, j) ||
+            sqlite3_bind_text(ins, 7, message, -1, SQLITE_TRANSIENT) ||
+            sqlite3_bind_int64(ins, 8, time_now_ms()) ||
+            sqlite3_bind_value(ins, 9, sqlite3_column_value(find, 1)) ||
+            sqlite3_bind_value(ins, 10, sqlite3_column_value(find, 2)) ||
+            sqlite3_bind_int64(ins, 11, from);
   sqlite3_reset(find);
-  rc = step_done(c, ins);
+  rc = bad ? bind_failed(c, ins) : step_done(c, ins);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
   if (rc == 0) rc = read_back(c, *id, row);
   if (tx_end(c, rc) < 0) {
@@ -527,7 +544,7 @@ int store_get_job(int64_t id, int full, job_row *out) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, full ? ST_GET_FULL : ST_GET);
   if (!s) return -1;
-  sqlite3_bind_int64(s, 1, id);
+  if (sqlite3_bind_int64(s, 1, id)) return bind_failed(c, s);
   int rc = sqlite3_step(s), found = 0;
   if (rc == SQLITE_ROW) {
     found = read_row(s, full, out) == 0 ? 1 : -1;
@@ -551,11 +568,12 @@ int store_list_jobs(const store_list_query *q, job_row **rows, size_t *n,
                           : (q->state >= 0 ? ST_LIST_STATE : ST_LIST);
   sqlite3_stmt *s = stmt(c, which);
   if (!s) return -1;
-  sqlite3_bind_int64(s, 1, q->before_id > 0 ? q->before_id : INT64_MAX);
-  sqlite3_bind_int(s, 2, q->limit + 1);
-  if (q->state >= 0)
-    sqlite3_bind_text(s, 3, job_state_name((job_state)q->state), -1, SQLITE_STATIC);
-  if (q->kind) sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC);
+  if (sqlite3_bind_int64(s, 1, q->before_id > 0 ? q->before_id : INT64_MAX) ||
+      sqlite3_bind_int(s, 2, q->limit + 1) ||
+      (q->state >= 0 && sqlite3_bind_text(s, 3, job_state_name((job_state)q->state),
+                                          -1, SQLITE_STATIC)) ||
+      (q->kind && sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC)))
+    return bind_failed(c, s);
   job_row *out = calloc((size_t)q->limit + 1, sizeof *out);
   if (!out) return -1;
   size_t k = 0;
@@ -585,20 +603,18 @@ int store_cancel(int64_t id, cancel_outcome *outcome) {
   sqlite3_stmt *rd = stmt(c, ST_CANCEL_READ);
   sqlite3_stmt *q = stmt(c, ST_CANCEL_QUEUED);
   sqlite3_stmt *r = stmt(c, ST_CANCEL_RUNNING);
-  if (!rd || !q || !r || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(rd, 1, id);
-  int rc = sqlite3_step(rd), ok = 0;
   *outcome = CANCEL_NOT_FOUND;
+  if (!rd || !q || !r || tx_begin(c) < 0) return -1;
+  if (sqlite3_bind_int64(rd, 1, id)) return tx_end(c, bind_failed(c, rd));
+  int rc = sqlite3_step(rd), ok = 0;
   if (rc == SQLITE_ROW) {
     int st = job_state_parse((const char *)sqlite3_column_text(rd, 0));
     if (st == JOB_QUEUED) {
-      sqlite3_bind_int64(q, 1, id);
-      sqlite3_bind_int64(q, 2, time_now_ms());
-      ok = step_done(c, q);
+      ok = sqlite3_bind_int64(q, 1, id) || sqlite3_bind_int64(q, 2, time_now_ms())
+               ? bind_failed(c, q) : step_done(c, q);
       *outcome = CANCEL_DONE;
     } else if (st == JOB_RUNNING) {
-      sqlite3_bind_int64(r, 1, id);
-      ok = step_done(c, r);
+      ok = sqlite3_bind_int64(r, 1, id) ? bind_failed(c, r) : step_done(c, r);
       *outcome = CANCEL_REQUESTED;
     } else {
       *outcome = CANCEL_CONFLICT;
@@ -617,7 +633,7 @@ int store_claim_next(job_claim *out) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_CLAIM);
   if (!s || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(s, 1, time_now_ms());
+  if (sqlite3_bind_int64(s, 1, time_now_ms())) return tx_end(c, bind_failed(c, s));
   int rc = sqlite3_step(s), claimed = 0, ok = 0;
   if (rc == SQLITE_ROW) {
     out->id = sqlite3_column_int64(s, 0);
@@ -647,12 +663,10 @@ int store_progress(int64_t id, double fraction, const char *message,
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_PROGRESS);
   if (!s || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(s, 1, id);
-  sqlite3_bind_double(s, 2, fraction);
-  sqlite3_bind_text(s, 3, message ? message : "", -1, SQLITE_TRANSIENT);
-  if (has_eta) sqlite3_bind_double(s, 4, eta_s);
-  else sqlite3_bind_null(s, 4);
-  return tx_end(c, step_done(c, s));
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_double(s, 2, fraction) ||
+            sqlite3_bind_text(s, 3, message ? message : "", -1, SQLITE_TRANSIENT) ||
+            bind_eta(s, 4, has_eta, eta_s);
+  return tx_end(c, bad ? bind_failed(c, s) : step_done(c, s));
 }
 
 int store_progress_detail(int64_t id, double fraction, const char *message,
@@ -661,19 +675,25 @@ int store_progress_detail(int64_t id, double fraction, const char *message,
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_PROGRESS_DETAIL);
   if (!s || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(s, 1, id);
-  sqlite3_bind_double(s, 2, fraction);
-  sqlite3_bind_text(s, 3, message ? message : "", -1, SQLITE_TRANSIENT);
-  if (has_eta) sqlite3_bind_double(s, 4, eta_s);
-  else sqlite3_bind_null(s, 4);
-  bind_text_or_null(s, 5, detail);
-  return tx_end(c, step_done(c, s));
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_double(s, 2, fraction) ||
+            sqlite3_bind_text(s, 3, message ? message : "", -1, SQLITE_TRANSIENT) ||
+            bind_eta(s, 4, has_eta, eta_s) || bind_text_or_null(s, 5, detail);
+  return tx_end(c, bad ? bind_failed(c, s) : step_done(c, s));
 }
 
 void store_summary_clear(store_summary *s) {
   for (size_t i = 0; i < s->n; i++) json_decref(s->vals[i]);
   s->n = 0;
   s->table = NULL;
+}
+
+/* A summary value in its SQLite type (anything else, and JSON null: NULL). */
+static int bind_json(sqlite3_stmt *s, int k, const json_t *v) {
+  if (json_is_integer(v)) return sqlite3_bind_int64(s, k, json_integer_value(v));
+  if (json_is_real(v)) return sqlite3_bind_double(s, k, json_real_value(v));
+  if (json_is_boolean(v)) return sqlite3_bind_int(s, k, json_is_true(v));
+  if (json_is_string(v)) return sqlite3_bind_text(s, k, json_string_value(v), -1, SQLITE_STATIC);
+  return sqlite3_bind_null(s, k);
 }
 
 static int insert_summary(conn *c, int64_t id, const store_summary *sm) {
@@ -692,17 +712,15 @@ static int insert_summary(conn *c, int64_t id, const store_summary *sm) {
     log_db_error(c->db, sql);
     return -1;
   }
-  sqlite3_bind_int64(s, 1, id);
-  for (size_t i = 0; i < sm->n; i++) {
-    const json_t *v = sm->vals[i];
-    int k = (int)i + 2;
-    if (json_is_integer(v)) sqlite3_bind_int64(s, k, json_integer_value(v));
-    else if (json_is_real(v)) sqlite3_bind_double(s, k, json_real_value(v));
-    else if (json_is_boolean(v)) sqlite3_bind_int(s, k, json_is_true(v));
-    else if (json_is_string(v)) sqlite3_bind_text(s, k, json_string_value(v), -1, SQLITE_STATIC);
-    else sqlite3_bind_null(s, k);
+  int rc = sqlite3_bind_int64(s, 1, id);
+  for (size_t i = 0; rc == SQLITE_OK && i < sm->n; i++)
+    rc = bind_json(s, (int)i + 2, sm->vals[i]);
+  if (rc != SQLITE_OK) {
+    bind_failed(c, s);
+    sqlite3_finalize(s);
+    return -1;
   }
-  int rc = sqlite3_step(s);
+  rc = sqlite3_step(s);
   sqlite3_finalize(s);
   if (rc != SQLITE_DONE) {
     log_db_error(c->db, "insert summary");
@@ -728,11 +746,10 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, which);
   if (!s || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(s, 1, id);
-  sqlite3_bind_int64(s, 2, time_now_ms());
-  sqlite3_bind_text(s, 3, result_dir, -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, 4, sha256, -1, SQLITE_STATIC);
-  int rc = step_done(c, s);
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms()) ||
+            sqlite3_bind_text(s, 3, result_dir, -1, SQLITE_STATIC) ||
+            sqlite3_bind_text(s, 4, sha256, -1, SQLITE_STATIC);
+  int rc = bad ? bind_failed(c, s) : step_done(c, s);
   if (rc == 0 && sqlite3_changes(c->db) == 1) rc = insert_extras(c, id, x);
   return tx_end(c, rc);
 }
@@ -758,13 +775,12 @@ int store_finish_failed(int64_t id, const cr_error *err) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_FAILED);
   if (!s || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(s, 1, id);
-  sqlite3_bind_int64(s, 2, time_now_ms());
-  sqlite3_bind_text(s, 3, cr_code_name(err->code), -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, 4, err->message[0] ? err->message : cr_code_name(err->code), -1,
-                    SQLITE_STATIC);
-  bind_text_or_null(s, 5, err->field[0] ? err->field : NULL);
-  return tx_end(c, step_done(c, s));
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms()) ||
+            sqlite3_bind_text(s, 3, cr_code_name(err->code), -1, SQLITE_STATIC) ||
+            sqlite3_bind_text(s, 4, err->message[0] ? err->message : cr_code_name(err->code),
+                              -1, SQLITE_STATIC) ||
+            bind_text_or_null(s, 5, err->field[0] ? err->field : NULL);
+  return tx_end(c, bad ? bind_failed(c, s) : step_done(c, s));
 }
 
 static int simple_update(stmt_id which, int64_t id) {
@@ -772,9 +788,8 @@ static int simple_update(stmt_id which, int64_t id) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, which);
   if (!s || tx_begin(c) < 0) return -1;
-  sqlite3_bind_int64(s, 1, id);
-  sqlite3_bind_int64(s, 2, time_now_ms());
-  return tx_end(c, step_done(c, s));
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms());
+  return tx_end(c, bad ? bind_failed(c, s) : step_done(c, s));
 }
 
 int store_finish_cancelled(int64_t id) { return simple_update(ST_CANCELLED, id); }
@@ -808,10 +823,10 @@ int store_recover_running(int max_attempts, store_sweep_fn sweep, void *user) {
     if (sweep) sweep(list[i], user);
     sqlite3_stmt *s = stmt(c, ST_RECOVER);
     if (!s || tx_begin(c) < 0) { recovered = -1; break; }
-    sqlite3_bind_int64(s, 1, list[i]);
-    sqlite3_bind_int64(s, 2, time_now_ms());
-    sqlite3_bind_int(s, 3, max_attempts);
-    if (tx_end(c, step_done(c, s)) < 0) { recovered = -1; break; }
+    int bad = sqlite3_bind_int64(s, 1, list[i]) ||
+              sqlite3_bind_int64(s, 2, time_now_ms()) ||
+              sqlite3_bind_int(s, 3, max_attempts);
+    if (tx_end(c, bad ? bind_failed(c, s) : step_done(c, s)) < 0) { recovered = -1; break; }
     recovered++;
   }
   free(list);

@@ -46,24 +46,24 @@ int store_packing_insert_tx(sqlite3 *db, store_packing *p) {
     return -1;
   }
   p->created_at_ms = time_now_ms();
-  sqlite3_bind_text(s, 1, p->source, -1, SQLITE_STATIC);
-  if (p->job_id > 0) sqlite3_bind_int64(s, 2, p->job_id);
-  else sqlite3_bind_null(s, 2);
-  sqlite3_bind_text(s, 3, p->format, -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, 4, p->path, -1, SQLITE_STATIC);
-  sqlite3_bind_int64(s, 5, p->grains);
-  sqlite3_bind_int64(s, 6, p->mobile_grains);
-  for (int k = 0; k < 3; k++) {
-    sqlite3_bind_double(s, 7 + k, p->box_lo_m[k]);
-    sqlite3_bind_double(s, 10 + k, p->box_hi_m[k]);
-  }
-  sqlite3_bind_double(s, 13, p->d_min_m);
-  sqlite3_bind_double(s, 14, p->d_max_m);
-  sqlite3_bind_double(s, 15, p->d_mean_m);
-  sqlite3_bind_int64(s, 16, p->bytes);
-  sqlite3_bind_text(s, 17, p->sha256, -1, SQLITE_STATIC);
-  sqlite3_bind_int64(s, 18, p->created_at_ms);
-  int rc = sqlite3_step(s) == SQLITE_DONE ? 0 : -1;
+  /* SQLite codes chain with || (SQLITE_OK is 0): the first failed bind
+  ** stops the chain, and the row is not inserted. */
+  int bad = sqlite3_bind_text(s, 1, p->source, -1, SQLITE_STATIC) ||
+            (p->job_id > 0 ? sqlite3_bind_int64(s, 2, p->job_id) : sqlite3_bind_null(s, 2)) ||
+            sqlite3_bind_text(s, 3, p->format, -1, SQLITE_STATIC) ||
+            sqlite3_bind_text(s, 4, p->path, -1, SQLITE_STATIC) ||
+            sqlite3_bind_int64(s, 5, p->grains) ||
+            sqlite3_bind_int64(s, 6, p->mobile_grains);
+  for (int k = 0; !bad && k < 3; k++)
+    bad = sqlite3_bind_double(s, 7 + k, p->box_lo_m[k]) ||
+          sqlite3_bind_double(s, 10 + k, p->box_hi_m[k]);
+  bad = bad || sqlite3_bind_double(s, 13, p->d_min_m) ||
+        sqlite3_bind_double(s, 14, p->d_max_m) ||
+        sqlite3_bind_double(s, 15, p->d_mean_m) ||
+        sqlite3_bind_int64(s, 16, p->bytes) ||
+        sqlite3_bind_text(s, 17, p->sha256, -1, SQLITE_STATIC) ||
+        sqlite3_bind_int64(s, 18, p->created_at_ms);
+  int rc = !bad && sqlite3_step(s) == SQLITE_DONE ? 0 : -1;
   if (rc < 0) store_log_db_error(db, "insert packing");
   else p->id = sqlite3_last_insert_rowid(db);
   sqlite3_finalize(s);
@@ -77,9 +77,10 @@ static int update_path(sqlite3 *db, const store_packing *p) {
     store_log_db_error(db, "packing path");
     return -1;
   }
-  sqlite3_bind_int64(s, 1, p->id);
-  sqlite3_bind_text(s, 2, p->path, -1, SQLITE_STATIC);
-  int rc = sqlite3_step(s) == SQLITE_DONE ? 0 : -1;
+  int rc = !sqlite3_bind_int64(s, 1, p->id) &&
+                   !sqlite3_bind_text(s, 2, p->path, -1, SQLITE_STATIC) &&
+                   sqlite3_step(s) == SQLITE_DONE
+               ? 0 : -1;
   if (rc < 0) store_log_db_error(db, "packing path");
   sqlite3_finalize(s);
   return rc;
@@ -128,8 +129,8 @@ static int get_one(const char *where, int64_t key, store_packing *out) {
     store_log_db_error(db, "get packing");
     return -1;
   }
-  sqlite3_bind_int64(s, 1, key);
-  int rc = sqlite3_step(s), found = 0;
+  int rc = sqlite3_bind_int64(s, 1, key), found = 0;
+  if (rc == SQLITE_OK) rc = sqlite3_step(s);
   if (rc == SQLITE_ROW) {
     read_packing(s, out);
     found = 1;

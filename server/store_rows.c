@@ -21,18 +21,15 @@ static int build_sql(const store_rowset *rs, char *sql, size_t n) {
   return used < n ? 0 : -1;
 }
 
-static void bind_value(sqlite3_stmt *s, int k, const store_value *v) {
+/* The SQLite code of the bind (SQLITE_OK is 0). */
+static int bind_value(sqlite3_stmt *s, int k, const store_value *v) {
   switch (v->type) {
-  case SV_INT: sqlite3_bind_int64(s, k, v->i); break;
+  case SV_INT: return sqlite3_bind_int64(s, k, v->i);
   case SV_REAL:
-    if (isfinite(v->d)) sqlite3_bind_double(s, k, v->d);
-    else sqlite3_bind_null(s, k);
-    break;
+    return isfinite(v->d) ? sqlite3_bind_double(s, k, v->d) : sqlite3_bind_null(s, k);
   case SV_TEXT:
-    if (v->s) sqlite3_bind_text(s, k, v->s, -1, SQLITE_STATIC);
-    else sqlite3_bind_null(s, k);
-    break;
-  default: sqlite3_bind_null(s, k);
+    return v->s ? sqlite3_bind_text(s, k, v->s, -1, SQLITE_STATIC) : sqlite3_bind_null(s, k);
+  default: return sqlite3_bind_null(s, k);
   }
 }
 
@@ -49,13 +46,13 @@ int store_rowset_insert_tx(sqlite3 *db, int64_t job_id, const store_rowset *rs) 
   for (size_t r = 0; rc == 0 && r < rs->n_rows; r++) {
     sqlite3_reset(s);
     sqlite3_clear_bindings(s);
-    sqlite3_bind_int64(s, 1, job_id);
-    for (size_t c = 0; c < rs->n_cols; c++) {
+    int bound = sqlite3_bind_int64(s, 1, job_id);
+    for (size_t c = 0; bound == SQLITE_OK && c < rs->n_cols; c++) {
       store_value v = {SV_NULL, 0, 0, NULL};
       rs->value(rs->src, r, c, &v);
-      bind_value(s, (int)c + 2, &v);
+      bound = bind_value(s, (int)c + 2, &v);
     }
-    if (sqlite3_step(s) != SQLITE_DONE) {
+    if (bound != SQLITE_OK || sqlite3_step(s) != SQLITE_DONE) {
       store_log_db_error(db, rs->table);
       rc = -1;
     }

@@ -1,7 +1,8 @@
 /*
 ** test_store: migrations (step by step, idempotent, refusal of a newer
 ** schema), every job state transition, claim order (priority, then age),
-** reuse, recovery after a crash, paging, and concurrent writers/claimers.
+** reuse, recovery after a crash, paging, failed binds, and concurrent
+** writers/claimers.
 */
 #include <pthread.h>
 #include <sqlite3.h>
@@ -10,6 +11,7 @@
 
 #include "check.h"
 #include "store.h"
+#include "store_internal.h"
 #include "store_schema.h"
 
 static char db_path[256];
@@ -335,6 +337,49 @@ static void paging(void) {
   CHECK_INT(counts[JOB_RUNNING], 1);
 }
 
+/* A bind that fails (here SQLITE_TOOBIG past a lowered length limit) fails
+** the call: nothing is stored, not a NULL in the value's place, and the
+** transaction and write mutex are released (the next call goes through). */
+static void bind_failures(void) {
+  sqlite3 *db = store_thread_db();
+  CHECK(db != NULL);
+  if (!db) return;
+  CHECK(raw_exec("DELETE FROM landscape_summaries; DELETE FROM jobs") == 0);
+  int64_t id = add_job("bind", 0, "b");
+  CHECK_INT(claim(), id);
+  CHECK(store_progress_detail(id, 0.25, "quarter", 0, 0, "{\"k\":1}") == 0);
+  char big[3000];
+  memset(big, 'x', sizeof big - 1);
+  big[sizeof big - 1] = 0;
+  int old = sqlite3_limit(db, SQLITE_LIMIT_LENGTH, 2000);
+
+  CHECK_INT(store_progress_detail(id, 0.5, "half", 0, 0, big), -1);
+  CHECK_INT(store_progress(id, 0.5, big, 1, 3.0), -1);
+  job_row r = get(id);
+  CHECK_NEAR(r.progress_fraction, 0.25, 0, 0);
+  CHECK_STR(r.progress_message, "quarter");
+  CHECK_STR(r.progress_detail, "{\"k\":1}");
+  job_row_free(&r);
+
+  store_new_job j = {"bind", NULL, 0, big, "{}", "b2"};
+  int64_t id2 = 0;
+  CHECK_INT(store_insert_job(&j, &id2, NULL), -1);
+  store_new_job k = {"bind", NULL, 0, "{}", "{}", big};
+  CHECK_INT(store_insert_reused(&k, &id2, NULL), -1);
+  CHECK_INT(raw_count("SELECT count(*) FROM jobs"), 1);
+
+  CHECK(store_progress_detail(id, 0.75, "three quarters", 0, 0, NULL) == 0);
+  sqlite3_limit(db, SQLITE_LIMIT_LENGTH, old);
+  r = get(id);
+  CHECK_NEAR(r.progress_fraction, 0.75, 0, 0);
+  CHECK_STR(r.progress_message, "three quarters");
+  CHECK(r.progress_detail == NULL);
+  job_row_free(&r);
+  cancel_outcome out;
+  CHECK(store_cancel(id, &out) == 0);
+  CHECK_INT(out, CANCEL_REQUESTED);
+}
+
 /* Concurrent submitters and claimers: every job stored once, claimed once. */
 #define THREADS 4
 #define PER_THREAD 150
@@ -388,6 +433,7 @@ int main(void) {
   reuse();
   recovery();
   paging();
+  bind_failures();
   concurrency();
   /* The trigger-kept counts agree with the rows after every transition. */
   int64_t counts[JOB_STATE_COUNT];
