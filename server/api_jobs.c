@@ -15,6 +15,7 @@
 #include "canon.h"
 #include "job_json.h"
 #include "http_errors.h"
+#include "json_build.h"
 #include "kinds.h"
 #include "log.h"
 #include "result_writer.h"
@@ -213,11 +214,13 @@ void api_jobs_list(const api_request *rq, api_response *rs) {
     return;
   }
   json_t *jobs = json_array();
+  int ok = jobs != NULL;
   int64_t last_id = n > 0 ? rows[n - 1].id : 0;
   for (size_t i = 0; i < n; i++) {
-    json_array_append_new(jobs, job_to_json(&rows[i], 0));
+    if (ok) cr_json_append(jobs, job_to_json(&rows[i], 0), &ok);
     job_row_free(&rows[i]);
   }
+  jobs = cr_json_done(jobs, ok); /* NULL: the json_pack below fails, 500 */
   json_t *cursor = json_null();
   if (more && n > 0) {
     char c[32];
@@ -303,13 +306,19 @@ void api_job_result(int64_t id, api_response *rs) {
               (long long)id);
     return;
   }
-  json_object_set_new(result, "job_id", json_integer(id));
+  int ok = 1;
+  cr_json_set(result, "job_id", json_integer(id), &ok);
   /* A packing the job prepared is a packing of the store (reusable by id). */
   store_packing pk;
   if (store_packing_of_job(computed_by, &pk) == 1) {
     char idtext[PACKING_ID_MAX];
     store_packing_id_text(pk.id, idtext);
-    json_object_set_new(result, "packing_id", json_string(idtext));
+    cr_json_set(result, "packing_id", json_string(idtext), &ok);
+  }
+  if (!ok) {
+    json_decref(result);
+    api_error(rs, 500, "internal_error", NULL, "out of memory");
+    return;
   }
   rs->json = result;
   rs->status = 200;

@@ -5,6 +5,7 @@
 
 #include "api.h"
 #include "http_errors.h"
+#include "json_build.h"
 #include "kinds.h"
 #include "metrics.h"
 #include "store.h"
@@ -24,11 +25,13 @@ void api_health(api_response *rs) {
 
 void api_version(api_response *rs) {
   json_t *kinds = json_array();
-  for (size_t i = 0; i < kinds_count(); i++) {
+  int ok = kinds != NULL;
+  for (size_t i = 0; ok && i < kinds_count(); i++) {
     unsigned flags;
     const cr_kind *k = kinds_at(i, &flags);
-    if (!(flags & KIND_CLI_ONLY)) json_array_append_new(kinds, json_string(k->name));
+    if (!(flags & KIND_CLI_ONLY)) cr_json_append(kinds, json_string(k->name), &ok);
   }
+  kinds = cr_json_done(kinds, ok); /* NULL: the json_pack below fails, 500 */
   rs->json = json_pack("{s:s, s:s, s:s, s:o}", "name", "creepd", "version",
                        CREEPD_VERSION, "api", "v1", "kinds", kinds);
   rs->status = rs->json ? 200 : 500;

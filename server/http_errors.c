@@ -6,9 +6,13 @@
 #include <stdarg.h>
 #include <stdio.h>
 
+#include "json_build.h"
+
 json_t *json_error_body(const char *code, const char *message, const char *field) {
   json_t *e = json_pack("{s:s, s:s}", "code", code, "message", message);
-  if (e && field && field[0]) json_object_set_new(e, "field", json_string(field));
+  int ok = e != NULL;
+  if (field && field[0]) cr_json_set(e, "field", json_string(field), &ok);
+  e = cr_json_done(e, ok);
   return e ? json_pack("{s:o}", "error", e) : NULL;
 }
 

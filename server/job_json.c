@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 
+#include "json_build.h"
 #include "timeutil.h"
 
 static json_t *timestamp(int64_t ms) {
@@ -18,8 +19,9 @@ static json_t *error_object(const job_row *r) {
   if (!r->error_code[0]) return json_null();
   json_t *e = json_pack("{s:s, s:s}", "code", r->error_code, "message",
                         r->error_message ? r->error_message : r->error_code);
-  if (e && r->error_field[0]) json_object_set_new(e, "field", json_string(r->error_field));
-  return e ? e : json_null();
+  int ok = e != NULL;
+  if (r->error_field[0]) cr_json_set(e, "field", json_string(r->error_field), &ok);
+  return cr_json_done(e, ok);
 }
 
 static json_t *links(int64_t id) {
@@ -30,21 +32,25 @@ static json_t *links(int64_t id) {
   return json_pack("{s:s, s:s, s:s}", "self", self, "result", result, "result_h5", h5);
 }
 
+/* The store wrote the text from valid JSON, so NULL here is out of memory. */
 static json_t *parsed(const char *text) {
-  json_t *v = text ? json_loads(text, 0, NULL) : NULL;
-  return v ? v : json_object();
+  return text ? json_loads(text, 0, NULL) : json_object();
 }
 
 /* A kind's detailed progress (a sweep: phase, workers, angles[]) joins the
-** plain fields; the plain ones win. */
-static void add_detail(json_t *progress, const char *detail) {
-  json_t *d = detail ? json_loads(detail, 0, NULL) : NULL;
+** plain fields; the plain ones win.  -1 when out of memory. */
+static int add_detail(json_t *progress, const char *detail) {
+  if (!detail) return 0;
+  json_t *d = json_loads(detail, 0, NULL);
+  int ok = d != NULL;
   const char *key;
   json_t *v;
-  if (json_is_object(d) && progress)
+  if (json_is_object(d))
     json_object_foreach(d, key, v)
-      if (!json_object_get(progress, key)) json_object_set(progress, key, v);
+      if (ok && !json_object_get(progress, key) && json_object_set(progress, key, v) != 0)
+        ok = 0;
   json_decref(d);
+  return ok ? 0 : -1;
 }
 
 json_t *job_to_json(const job_row *r, int full) {
@@ -52,23 +58,26 @@ json_t *job_to_json(const job_row *r, int full) {
       "{s:f, s:s, s:o}", "fraction", r->progress_fraction, "message",
       r->progress_message, "eta_s",
       r->has_eta ? json_real(r->eta_s < 0 ? 0 : r->eta_s) : json_null());
-  add_detail(progress, r->progress_detail);
+  if (!progress || add_detail(progress, r->progress_detail) < 0) {
+    json_decref(progress);
+    return NULL;
+  }
   json_t *j = json_pack(
       "{s:I, s:s, s:o, s:i, s:s, s:o, s:o, s:o, s:o}", "id", (json_int_t)r->id,
       "kind", r->kind, "name", r->name ? json_string(r->name) : json_null(),
       "priority", r->priority, "state", job_state_name(r->state), "progress",
-      progress ? progress : json_null(), "created_at",
+      progress, "created_at",
       timestamp(r->created_at_ms), "started_at", timestamp(r->started_at_ms),
       "finished_at", timestamp(r->finished_at_ms));
-  if (!j) return NULL;
+  int ok = j != NULL;
   if (full) {
-    json_object_set_new(j, "spec", parsed(r->spec));
-    json_object_set_new(j, "params", parsed(r->params));
+    cr_json_set(j, "spec", parsed(r->spec), &ok);
+    cr_json_set(j, "params", parsed(r->params), &ok);
   }
-  json_object_set_new(j, "spec_hash", json_string(r->spec_hash));
-  json_object_set_new(j, "error", error_object(r));
-  json_object_set_new(j, "reused_from",
-                      r->reused_from > 0 ? json_integer(r->reused_from) : json_null());
-  json_object_set_new(j, "links", links(r->id));
-  return j;
+  cr_json_set(j, "spec_hash", json_string(r->spec_hash), &ok);
+  cr_json_set(j, "error", error_object(r), &ok);
+  cr_json_set(j, "reused_from", r->reused_from > 0 ? json_integer(r->reused_from) : json_null(),
+              &ok);
+  cr_json_set(j, "links", links(r->id), &ok);
+  return cr_json_done(j, ok);
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "h5util.h"
+#include "json_build.h"
 #include "result_writer.h"
 #include "store.h"
 
@@ -48,9 +49,12 @@ static json_t *final_profile(long long job_id, const char *data_dir, cr_error *e
     return NULL;
   }
   json_t *arr = json_array();
-  for (size_t i = 0; arr && i < n; i++) json_array_append_new(arr, json_real(z[i]));
+  int ok = arr != NULL;
+  for (size_t i = 0; ok && i < n; i++) cr_json_append(arr, json_real(z[i]), &ok);
   free(z);
-  return arr;
+  if (!ok) cr_error_set(err, CR_ENOMEM, FIELD, "out of memory reading the final profile of job %lld",
+                        job_id);
+  return cr_json_done(arr, ok);
 }
 
 json_t *spec_resolve_refs(const json_t *spec, const char *data_dir, cr_error *err) {
@@ -80,6 +84,10 @@ json_t *spec_resolve_refs(const json_t *spec, const char *data_dir, cr_error *er
     cr_error_set(err, CR_ENOMEM, NULL, "out of memory");
     return NULL;
   }
-  json_object_set_new(json_object_get(copy, "params"), "initial", resolved);
+  if (json_object_set_new(json_object_get(copy, "params"), "initial", resolved) != 0) {
+    json_decref(copy);
+    cr_error_set(err, CR_ENOMEM, NULL, "out of memory");
+    return NULL;
+  }
   return copy;
 }

@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json_build.h"
+
 void cr_path_key(char out[CR_PATH_MAX], const char *parent, const char *key) {
   int w = (parent && parent[0]) ? snprintf(out, CR_PATH_MAX, "%s.%s", parent, key)
                                 : snprintf(out, CR_PATH_MAX, "%s", key);
@@ -250,14 +252,16 @@ json_t *cr_json_merge(const json_t *base, const json_t *over) {
   if (!json_is_object(base) || !json_is_object(over))
     return json_deep_copy(over ? over : base);
   json_t *out = json_deep_copy(base);
+  int ok = out != NULL;
   const char *key;
   json_t *value;
   json_object_foreach((json_t *)over, key, value) {
+    if (!ok) break;
     json_t *mine = json_object_get(out, key);
     json_t *merged = (json_is_object(mine) && json_is_object(value))
                          ? cr_json_merge(mine, value)
                          : json_deep_copy(value);
-    json_object_set_new(out, key, merged);
+    cr_json_set(out, key, merged, &ok);
   }
-  return out;
+  return cr_json_done(out, ok);
 }

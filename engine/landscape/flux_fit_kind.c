@@ -12,6 +12,7 @@
 #include "flux_fit.h"
 #include "h5util.h"
 #include "integrate.h"
+#include "json_build.h"
 #include "json_util.h"
 #include "landscape_kind.h"
 #include "landscape_params.h"
@@ -95,23 +96,24 @@ static json_t *fit_json(const cr_fit_result *f) {
   json_t *vals = json_object(), *sig = json_object(), *names = json_array(),
          *fixed = json_array(), *cov = json_array(), *iv = json_object();
   size_t k = f->n_params;
+  int ok = 1;
   for (size_t a = 0; a < k; a++) {
-    json_object_set_new(vals, f->names[a], cr_jnum(f->value[a]));
-    json_object_set_new(sig, f->names[a], cr_jnum(f->sigma[a]));
-    json_object_set_new(iv, f->names[a],
-                        f->fixed[a] ? json_null()
-                                    : json_pack("[o, o]", cr_jnum(f->lo[a]),
-                                                cr_jnum(f->hi[a])));
-    json_array_append_new(names, json_string(f->names[a]));
-    if (f->fixed[a]) json_array_append_new(fixed, json_string(f->names[a]));
-    json_array_append_new(cov, cr_jarray(&f->cov[a * k], k));
+    cr_json_set(vals, f->names[a], cr_jnum(f->value[a]), &ok);
+    cr_json_set(sig, f->names[a], cr_jnum(f->sigma[a]), &ok);
+    cr_json_set(iv, f->names[a],
+                f->fixed[a] ? json_null()
+                            : json_pack("[o, o]", cr_jnum(f->lo[a]), cr_jnum(f->hi[a])),
+                &ok);
+    cr_json_append(names, json_string(f->names[a]), &ok);
+    if (f->fixed[a]) cr_json_append(fixed, json_string(f->names[a]), &ok);
+    cr_json_append(cov, cr_jarray(&f->cov[a * k], k), &ok);
   }
-  json_object_set_new(j, "params", vals);
-  json_object_set_new(j, "sigma", sig);
-  json_object_set_new(j, "interval_1sigma", iv);
-  json_object_set_new(j, "param_names", names);
-  json_object_set_new(j, "fixed", fixed);
-  json_object_set_new(j, "covariance", cov);
+  cr_json_set(j, "params", vals, &ok);
+  cr_json_set(j, "sigma", sig, &ok);
+  cr_json_set(j, "interval_1sigma", iv, &ok);
+  cr_json_set(j, "param_names", names, &ok);
+  cr_json_set(j, "fixed", fixed, &ok);
+  cr_json_set(j, "covariance", cov, &ok);
   /* The largest correlation between free parameters: near 1, the data do
   ** not separate them and the linearized sigma is not to be trusted. */
   double rho_max = 0.0;
@@ -121,30 +123,30 @@ static json_t *fit_json(const cr_fit_result *f) {
         double rho = f->cov[a * k + b] / (f->sigma[a] * f->sigma[b]);
         if (fabs(rho) > rho_max || isnan(rho)) rho_max = fabs(rho);
       }
-  json_object_set_new(j, "max_abs_correlation", cr_jnum(rho_max));
-  json_object_set_new(j, "chi2", cr_jnum(f->chi2));
-  json_object_set_new(j, "dof", json_integer(f->dof));
-  json_object_set_new(j, "reduced_chi2",
-                      cr_jnum(f->dof > 0 ? f->chi2 / (double)f->dof : NAN));
-  json_object_set_new(j, "rms_log_residual", cr_jnum(f->rms_log_residual));
-  json_object_set_new(j, "iterations", json_integer(f->iterations));
-  json_object_set_new(j, "converged", json_boolean(f->converged));
-  json_object_set_new(j, "identifiable", json_boolean(f->identifiable));
-  json_object_set_new(j, "flux_law", cr_flux_law_to_json(&f->law));
-  return j;
+  cr_json_set(j, "max_abs_correlation", cr_jnum(rho_max), &ok);
+  cr_json_set(j, "chi2", cr_jnum(f->chi2), &ok);
+  cr_json_set(j, "dof", json_integer(f->dof), &ok);
+  cr_json_set(j, "reduced_chi2", cr_jnum(f->dof > 0 ? f->chi2 / (double)f->dof : NAN),
+              &ok);
+  cr_json_set(j, "rms_log_residual", cr_jnum(f->rms_log_residual), &ok);
+  cr_json_set(j, "iterations", json_integer(f->iterations), &ok);
+  cr_json_set(j, "converged", json_boolean(f->converged), &ok);
+  cr_json_set(j, "identifiable", json_boolean(f->identifiable), &ok);
+  cr_json_set(j, "flux_law", cr_flux_law_to_json(&f->law), &ok);
+  return cr_json_done(j, ok);
 }
 
 static json_t *result_json(const fit_run *r, double wall_s) {
   const cr_fit_params *p = &r->p;
   json_t *fits = json_object(), *curves = json_object();
-  if (!fits || !curves) { json_decref(fits); json_decref(curves); return NULL; }
-  json_object_set_new(curves, "S", cr_jarray(r->curve_S, (size_t)p->curve_points));
+  int ok = fits && curves;
+  cr_json_set(curves, "S", cr_jarray(r->curve_S, (size_t)p->curve_points), &ok);
   for (int l = 0; l < CR_FIT_LAWS; l++) {
     if (!p->want[l]) continue;
-    json_object_set_new(fits, LAW_NAMES[l], fit_json(&r->fit[l]));
+    cr_json_set(fits, LAW_NAMES[l], fit_json(&r->fit[l]), &ok);
     if (r->curve_q[l])
-      json_object_set_new(curves, LAW_NAMES[l],
-                          cr_jarray(r->curve_q[l], (size_t)p->curve_points));
+      cr_json_set(curves, LAW_NAMES[l], cr_jarray(r->curve_q[l], (size_t)p->curve_points),
+                  &ok);
   }
   json_t *coll = json_null();
   if (r->coll_S) {
@@ -154,8 +156,14 @@ static json_t *result_json(const fit_run *r, double wall_s) {
                          ? "fixed S_c and q_sc" : "glassy fit",
                      "S_over_S_c", cr_jarray(r->coll_S, p->n), "q_over_q_sc",
                      cr_jarray(r->coll_q, p->n));
-    if (coll && r->coll_err)
-      json_object_set_new(coll, "q_err_over_q_sc", cr_jarray(r->coll_err, p->n));
+    if (!coll) ok = 0;
+    if (r->coll_err) cr_json_set(coll, "q_err_over_q_sc", cr_jarray(r->coll_err, p->n), &ok);
+  }
+  if (!ok) {
+    json_decref(fits);
+    json_decref(curves);
+    json_decref(coll);
+    return NULL;
   }
   return json_pack("{s:s, s:I, s:s, s:s, s:o, s:o, s:o, s:o}", "kind",
                    "flux_fit", "n_points", (json_int_t)p->n, "uncertainty",

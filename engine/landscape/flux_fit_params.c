@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "flux_fit.h"
+#include "json_build.h"
 #include "json_util.h"
 #include "spec_reader.h"
 
@@ -47,13 +48,15 @@ json_t *cr_fit_apply_preset(const json_t *params, const char *name,
     if (strcmp(PRESETS[i].name, name) != 0) continue;
     json_t *base = json_pack("{s:{s:{s:f, s:f}}}", "glassy", "fixed", "S_c",
                              PRESETS[i].S_c, "q_sc", PRESETS[i].q_sc);
-    if (!params || !base) return base;
+    if (!base) return cr_error_set(err, CR_ENOMEM, "params", "out of memory"), NULL;
+    if (!params) return base;
     if (cr_spec_is_object(params, "params", err) < 0) {
       json_decref(base);
       return NULL;
     }
     json_t *merged = cr_json_merge(base, params);
     json_decref(base);
+    if (!merged) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
     return merged;
   }
   cr_error_set(err, CR_EINVAL, "preset",
@@ -255,15 +258,18 @@ void cr_fit_params_free(cr_fit_params *p) {
 static json_t *fixed_json(const double *fixed, const char *const *names,
                           size_t k) {
   json_t *o = json_object();
-  for (size_t a = 0; o && a < k; a++)
-    if (!isnan(fixed[a])) json_object_set_new(o, names[a], json_real(fixed[a]));
-  return o;
+  int ok = o != NULL;
+  for (size_t a = 0; ok && a < k; a++)
+    if (!isnan(fixed[a])) cr_json_set(o, names[a], json_real(fixed[a]), &ok);
+  return cr_json_done(o, ok);
 }
 
 json_t *cr_fit_params_to_json(const cr_fit_params *p) {
   json_t *laws = json_array();
-  for (int l = 0; laws && l < CR_FIT_LAWS; l++)
-    if (p->want[l]) json_array_append_new(laws, json_string(LAW_NAMES[l]));
+  int ok = laws != NULL;
+  for (int l = 0; ok && l < CR_FIT_LAWS; l++)
+    if (p->want[l]) cr_json_append(laws, json_string(LAW_NAMES[l]), &ok);
+  laws = cr_json_done(laws, ok); /* NULL fails the json_pack below */
   json_t *o = json_pack(
       "{s:o, s:o, s:o, s:{s:s, s:o}, s:{s:o}, s:s, s:I}", "S",
       cr_jarray(p->S, p->n), "q", cr_jarray(p->q, p->n), "laws", laws,
@@ -272,7 +278,10 @@ json_t *cr_fit_params_to_json(const cr_fit_params *p) {
       fixed_json(p->nonlinear_fixed, NONLINEAR_NAMES, 2), "uncertainty",
       p->from_errors ? "from_errors" : "from_residuals", "curve_points",
       (json_int_t)p->curve_points);
-  if (o && p->q_err) cr_jset_array(o, "q_err", p->q_err, p->n);
+  if (o && p->q_err && cr_jset_array(o, "q_err", p->q_err, p->n) != 0) {
+    json_decref(o);
+    return NULL;
+  }
   return o;
 }
 

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "h5util.h"
+#include "json_build.h"
 #include "json_util.h"
 
 #ifndef CREEPD_VERSION
@@ -112,15 +113,15 @@ static json_t *profile_json(const cr_land_out *o, double t_yr, const double *z,
                             const double *S, const double *q) {
   size_t N = o->hs->N, k = o->stride;
   json_t *j = json_object();
-  if (!j) return NULL;
-  if (t_yr >= 0) json_object_set_new(j, "t_yr", json_real(t_yr));
-  json_object_set_new(j, "x_m", cr_jarray_strided(o->x_m, N, k));
-  json_object_set_new(j, "z_m", cr_jarray_strided(z, N, k));
-  json_object_set_new(j, "x_face_m", cr_jarray_strided(o->x_face_m, N + 1, k));
-  json_object_set_new(j, "S", cr_jarray_strided(S, N + 1, k));
-  json_object_set_new(j, "q_m2_per_yr", cr_jarray_strided(q, N + 1, k));
-  json_object_set_new(j, "stride", json_integer((json_int_t)k));
-  return j;
+  int ok = j != NULL;
+  if (t_yr >= 0) cr_json_set(j, "t_yr", json_real(t_yr), &ok);
+  cr_json_set(j, "x_m", cr_jarray_strided(o->x_m, N, k), &ok);
+  cr_json_set(j, "z_m", cr_jarray_strided(z, N, k), &ok);
+  cr_json_set(j, "x_face_m", cr_jarray_strided(o->x_face_m, N + 1, k), &ok);
+  cr_json_set(j, "S", cr_jarray_strided(S, N + 1, k), &ok);
+  cr_json_set(j, "q_m2_per_yr", cr_jarray_strided(q, N + 1, k), &ok);
+  cr_json_set(j, "stride", json_integer((json_int_t)k), &ok);
+  return cr_json_done(j, ok);
 }
 
 int cr_land_out_snapshot(void *user, size_t index, double t_yr,
@@ -239,11 +240,10 @@ static int h5_root_scalars(cr_land_out *o, const scalars *s) {
 static json_t *exact_json(const cr_land_out *o, const cr_steady_exact *se) {
   if (!se->exists) return json_null();
   json_t *j = profile_json(o, -1.0, se->z_m, se->S, se->q);
-  if (j) {
-    json_object_set_new(j, "uplift_m_per_yr", json_real(se->U_m_per_yr));
-    json_object_set_new(j, "x_c_m", cr_jnum(se->x_c_m));
-  }
-  return j;
+  int ok = j != NULL;
+  cr_json_set(j, "uplift_m_per_yr", json_real(se->U_m_per_yr), &ok);
+  cr_json_set(j, "x_c_m", cr_jnum(se->x_c_m), &ok);
+  return cr_json_done(j, ok);
 }
 
 /* How far the final profile is from the exact steady state. */
@@ -266,15 +266,16 @@ static json_t *field_json(const cr_observed *ob, const cr_field_fit *ff) {
   json_t *j = json_pack("{s:I, s:o, s:o, s:o}", "points", (json_int_t)ob->n,
                         "rmse_z_m", cr_jnum(ff->rmse_z_m), "rmse_S",
                         cr_jnum(ff->rmse_S), "x_m", cr_jarray(ob->x_m, ob->n));
-  if (j && ob->z_m) {
-    json_object_set_new(j, "z_obs_m", cr_jarray(ob->z_m, ob->n));
-    json_object_set_new(j, "z_model_m", cr_jarray(ff->z_model_m, ob->n));
+  int ok = j != NULL;
+  if (ob->z_m) {
+    cr_json_set(j, "z_obs_m", cr_jarray(ob->z_m, ob->n), &ok);
+    cr_json_set(j, "z_model_m", cr_jarray(ff->z_model_m, ob->n), &ok);
   }
-  if (j && ob->S) {
-    json_object_set_new(j, "S_obs", cr_jarray(ob->S, ob->n));
-    json_object_set_new(j, "S_model", cr_jarray(ff->S_model, ob->n));
+  if (ob->S) {
+    cr_json_set(j, "S_obs", cr_jarray(ob->S, ob->n), &ok);
+    cr_json_set(j, "S_model", cr_jarray(ff->S_model, ob->n), &ok);
   }
-  return j;
+  return cr_json_done(j, ok);
 }
 
 static json_t *result_json(cr_land_out *o, const cr_stepper *st,
@@ -283,36 +284,36 @@ static json_t *result_json(cr_land_out *o, const cr_stepper *st,
   const cr_integration *r = s->run;
   const cr_landscape_params *p = o->p;
   json_t *res = json_object();
-  if (!res) return NULL;
-  json_object_set_new(res, "kind", json_string("landscape"));
-  json_object_set_new(res, "scheme", json_string(p->scheme == CR_SCHEME_EXPLICIT
-                                                     ? "explicit" : "implicit"));
-  json_object_set_new(res, "flux_law", cr_flux_law_to_json(&p->law));
-  json_object_set_new(res, "final", profile_json(o, r->t_end_yr, st->z, st->S, st->q));
-  json_object_set_new(res, "snapshots", json_incref(o->snapshots));
-  json_object_set_new(res, "steady", json_boolean(r->steady));
-  json_object_set_new(res, "max_dzdt_m_per_yr", cr_jnum(r->max_dzdt_m_per_yr));
-  json_object_set_new(res, "steady_threshold_m_per_yr",
-                      cr_jnum(r->steady_threshold_m_per_yr));
-  json_object_set_new(res, "stopped_early", json_boolean(r->stopped_early));
-  json_object_set_new(res, "steady_state_exact", exact_json(o, se));
-  json_object_set_new(res, "steady_state_exact_reason",
-                      se->exists ? json_null() : json_string(se->reason));
-  json_object_set_new(res, "final_vs_exact", final_vs_exact(o->hs, st, se));
-  json_object_set_new(res, "relief_m", cr_jnum(s->sh.relief_m));
-  json_object_set_new(res, "max_gradient", cr_jnum(s->sh.max_gradient));
-  json_object_set_new(res, "x_c_m", cr_jnum(s->sh.x_c_m));
-  json_object_set_new(res, "mass_balance_error", cr_jnum(r->mass_balance_error));
-  json_object_set_new(res, "uplift_in_m2", cr_jnum(r->uplift_in_m2));
-  json_object_set_new(res, "flux_out_m2", cr_jnum(r->flux_out_m2));
-  json_object_set_new(res, "volume_change_m2", cr_jnum(r->volume_change_m2));
-  json_object_set_new(res, "steps", json_integer(s->steps));
-  json_object_set_new(res, "rejected_steps", json_integer(s->rejected));
-  json_object_set_new(res, "newton_iterations", json_integer(s->newton));
-  json_object_set_new(res, "wall_time_s", cr_jnum(r->wall_time_s));
+  int ok = res != NULL;
+  cr_json_set(res, "kind", json_string("landscape"), &ok);
+  cr_json_set(res, "scheme", json_string(p->scheme == CR_SCHEME_EXPLICIT
+                                             ? "explicit" : "implicit"), &ok);
+  cr_json_set(res, "flux_law", cr_flux_law_to_json(&p->law), &ok);
+  cr_json_set(res, "final", profile_json(o, r->t_end_yr, st->z, st->S, st->q), &ok);
+  cr_json_set(res, "snapshots", json_incref(o->snapshots), &ok);
+  cr_json_set(res, "steady", json_boolean(r->steady), &ok);
+  cr_json_set(res, "max_dzdt_m_per_yr", cr_jnum(r->max_dzdt_m_per_yr), &ok);
+  cr_json_set(res, "steady_threshold_m_per_yr",
+              cr_jnum(r->steady_threshold_m_per_yr), &ok);
+  cr_json_set(res, "stopped_early", json_boolean(r->stopped_early), &ok);
+  cr_json_set(res, "steady_state_exact", exact_json(o, se), &ok);
+  cr_json_set(res, "steady_state_exact_reason",
+              se->exists ? json_null() : json_string(se->reason), &ok);
+  cr_json_set(res, "final_vs_exact", final_vs_exact(o->hs, st, se), &ok);
+  cr_json_set(res, "relief_m", cr_jnum(s->sh.relief_m), &ok);
+  cr_json_set(res, "max_gradient", cr_jnum(s->sh.max_gradient), &ok);
+  cr_json_set(res, "x_c_m", cr_jnum(s->sh.x_c_m), &ok);
+  cr_json_set(res, "mass_balance_error", cr_jnum(r->mass_balance_error), &ok);
+  cr_json_set(res, "uplift_in_m2", cr_jnum(r->uplift_in_m2), &ok);
+  cr_json_set(res, "flux_out_m2", cr_jnum(r->flux_out_m2), &ok);
+  cr_json_set(res, "volume_change_m2", cr_jnum(r->volume_change_m2), &ok);
+  cr_json_set(res, "steps", json_integer(s->steps), &ok);
+  cr_json_set(res, "rejected_steps", json_integer(s->rejected), &ok);
+  cr_json_set(res, "newton_iterations", json_integer(s->newton), &ok);
+  cr_json_set(res, "wall_time_s", cr_jnum(r->wall_time_s), &ok);
   if (p->observed.n > 0)
-    json_object_set_new(res, "field_comparison", field_json(&p->observed, ff));
-  return res;
+    cr_json_set(res, "field_comparison", field_json(&p->observed, ff), &ok);
+  return cr_json_done(res, ok);
 }
 
 int cr_land_out_finish(cr_land_out *o, const cr_stepper *st,

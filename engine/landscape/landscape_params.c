@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json_build.h"
 #include "json_util.h"
 #include "spec_reader.h"
 
@@ -360,51 +361,50 @@ double cr_landscape_total_yr(const cr_landscape_params *p) {
 
 json_t *cr_flux_law_to_json(const cr_flux_law *law) {
   json_t *o = json_object();
-  if (!o) return NULL;
-  json_object_set_new(o, "type", json_string(cr_law_type_name(law->type)));
+  int ok = o != NULL;
+  cr_json_set(o, "type", json_string(cr_law_type_name(law->type)), &ok);
   switch (law->type) {
   case CR_LAW_LINEAR:
-    json_object_set_new(o, "D", json_real(law->D));
+    cr_json_set(o, "D", json_real(law->D), &ok);
     break;
   case CR_LAW_NONLINEAR:
-    json_object_set_new(o, "K", json_real(law->K));
-    json_object_set_new(o, "S_c", json_real(law->S_c));
+    cr_json_set(o, "K", json_real(law->K), &ok);
+    cr_json_set(o, "S_c", json_real(law->S_c), &ok);
     break;
   case CR_LAW_GLASSY:
-    json_object_set_new(o, "S_c", json_real(law->S_c));
-    json_object_set_new(o, "q_sc", json_real(law->q_sc));
-    json_object_set_new(o, "A", json_real(law->A));
-    json_object_set_new(o, "beta", json_real(law->beta));
-    json_object_set_new(o, "creep_form",
-                        json_string(cr_creep_form_name(law->creep_form)));
+    cr_json_set(o, "S_c", json_real(law->S_c), &ok);
+    cr_json_set(o, "q_sc", json_real(law->q_sc), &ok);
+    cr_json_set(o, "A", json_real(law->A), &ok);
+    cr_json_set(o, "beta", json_real(law->beta), &ok);
+    cr_json_set(o, "creep_form", json_string(cr_creep_form_name(law->creep_form)), &ok);
     break;
   }
-  return o;
+  return cr_json_done(o, ok);
 }
 
 static json_t *schedule_json(const cr_landscape_params *p) {
   json_t *a = json_array();
-  for (size_t i = 0; a && i < p->n_phases; i++)
-    json_array_append_new(
-        a, json_pack("{s:f, s:f}", "duration_yr", p->schedule[i].duration_yr,
-                     "uplift_m_per_yr", p->schedule[i].uplift_m_per_yr));
-  return a;
+  int ok = a != NULL;
+  for (size_t i = 0; ok && i < p->n_phases; i++)
+    cr_json_append(a, json_pack("{s:f, s:f}", "duration_yr", p->schedule[i].duration_yr,
+                                "uplift_m_per_yr", p->schedule[i].uplift_m_per_yr),
+                   &ok);
+  return cr_json_done(a, ok);
 }
 
 static json_t *initial_json(const cr_landscape_params *p) {
   if (!p->initial_z_m) return json_pack("{s:s}", "type", "flat");
   json_t *o = json_pack("{s:s}", "type", "profile");
-  if (o) cr_jset_array(o, "z_m", p->initial_z_m, (size_t)p->cells);
-  return o;
+  int ok = o && cr_jset_array(o, "z_m", p->initial_z_m, (size_t)p->cells) == 0;
+  return cr_json_done(o, ok);
 }
 
 static json_t *observed_json(const cr_observed *o) {
   json_t *j = json_object();
-  if (!j) return NULL;
-  cr_jset_array(j, "x_m", o->x_m, o->n);
-  if (o->z_m) cr_jset_array(j, "z_m", o->z_m, o->n);
-  if (o->S) cr_jset_array(j, "S", o->S, o->n);
-  return j;
+  int ok = j && cr_jset_array(j, "x_m", o->x_m, o->n) == 0 &&
+           (!o->z_m || cr_jset_array(j, "z_m", o->z_m, o->n) == 0) &&
+           (!o->S || cr_jset_array(j, "S", o->S, o->n) == 0);
+  return cr_json_done(j, ok);
 }
 
 json_t *cr_landscape_params_to_json(const cr_landscape_params *p) {
@@ -422,7 +422,7 @@ json_t *cr_landscape_params_to_json(const cr_landscape_params *p) {
       cr_jarray(p->snapshots_yr, p->n_snapshots), "stop_at_steady",
       p->stop_at_steady, "steady_tol", p->steady_tol, "steady_state_exact",
       exacts[p->exact], "result_max_points", (json_int_t)p->result_max_points);
-  if (o && p->observed.n > 0)
-    json_object_set_new(o, "observed", observed_json(&p->observed));
-  return o;
+  int ok = o != NULL;
+  if (p->observed.n > 0) cr_json_set(o, "observed", observed_json(&p->observed), &ok);
+  return cr_json_done(o, ok);
 }

@@ -5,6 +5,7 @@
 */
 #include <string.h>
 
+#include "json_build.h"
 #include "landscape_params.h"
 #include "spec_reader.h"
 
@@ -71,10 +72,11 @@ json_t *cr_landscape_apply_preset(const json_t *params, const char *preset,
   }
   json_t *merged = cr_json_merge(base, params);
   static const char *const whole[] = {"flux_law", "initial", "observed", NULL};
-  for (int i = 0; merged && whole[i]; i++)
+  int ok = merged != NULL;
+  for (int i = 0; ok && whole[i]; i++)
     if (replaces(base, params, whole[i]))
-      json_object_set_new(merged, whole[i],
-                          json_deep_copy(json_object_get(params, whole[i])));
+      cr_json_set(merged, whole[i], json_deep_copy(json_object_get(params, whole[i])), &ok);
+  merged = cr_json_done(merged, ok);
   json_decref(base);
   if (!merged) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
   return merged;

@@ -10,6 +10,7 @@
 
 #include "dem_result.h"
 #include "h5util.h"
+#include "json_build.h"
 #include "profiles.h"
 #include "transition.h"
 
@@ -118,16 +119,18 @@ static double beta_err(const cr_sweep_collapse *c) {
 
 static json_t *pairs(const double *a, const double *b, size_t n) {
   json_t *arr = json_array();
-  for (size_t i = 0; i < n; i++)
-    json_array_append_new(arr, json_pack("[o,o]", cr_dem_json_number(a[i]),
-                                         cr_dem_json_number(b[i])));
-  return arr;
+  int ok = arr != NULL;
+  for (size_t i = 0; ok && i < n; i++)
+    cr_json_append(arr, json_pack("[o,o]", cr_dem_json_number(a[i]), cr_dem_json_number(b[i])),
+                   &ok);
+  return cr_json_done(arr, ok);
 }
 
 static json_t *numbers(const double *v, size_t n) {
   json_t *arr = json_array();
-  for (size_t i = 0; i < n; i++) json_array_append_new(arr, cr_dem_json_number(v[i]));
-  return arr;
+  int ok = arr != NULL;
+  for (size_t i = 0; ok && i < n; i++) cr_json_append(arr, cr_dem_json_number(v[i]), &ok);
+  return cr_json_done(arr, ok);
 }
 
 json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {

@@ -10,6 +10,7 @@
 
 #include "dem_result.h"
 #include "h5util.h"
+#include "json_build.h"
 
 static const char *const engine_names[] = {"native", "lammps"};
 
@@ -116,18 +117,20 @@ int cr_sweep_result_write_h5(const char *path, const cr_sweep_outcome *o,
 
 static json_t *run_json(const cr_sweep_run_outcome *r) {
   json_t *o;
+  int ok;
   if (r->done) {
     o = cr_dem_result_to_json(r->angle, r->res);
-    if (!o) return NULL;
+    ok = o != NULL;
   } else {
     o = json_pack("{s:f,s:f}", "theta_deg", r->angle->sim.theta_deg,
                   "perturbation_m", r->angle->sim.perturbation_m);
-    if (r->error) json_object_set_new(o, "error", json_string(r->error));
+    ok = o != NULL;
+    if (r->error) cr_json_set(o, "error", json_string(r->error), &ok);
   }
-  json_object_set_new(o, "state", json_string(r->state));
-  json_object_set_new(o, "engine", json_string(r->engine));
-  json_object_set_new(o, "wall_s", json_real(r->wall_s));
-  return o;
+  cr_json_set(o, "state", json_string(r->state), &ok);
+  cr_json_set(o, "engine", json_string(r->engine), &ok);
+  cr_json_set(o, "wall_s", json_real(r->wall_s), &ok);
+  return cr_json_done(o, ok);
 }
 
 static json_t *packing_json(const cr_sweep_outcome *o) {
@@ -139,20 +142,21 @@ static json_t *packing_json(const cr_sweep_outcome *o) {
                         "mobile_grains", (json_int_t)g->n_mobile, "d_min_m", g->d_min_m,
                         "d_max_m", g->d_max_m, "d_mean_m", g->d_mean_m, "L_x_m",
                         g->L_x_m, "L_y_m", g->L_y_m);
-  if (s->packing == CR_SWEEP_PACKING_ID)
-    json_object_set_new(p, "id", json_string(s->packing_id));
+  int ok = p != NULL;
+  if (s->packing == CR_SWEEP_PACKING_ID) cr_json_set(p, "id", json_string(s->packing_id), &ok);
   if (o->prep) {
     const cr_dem_prepare_report *r = o->prep;
-    json_object_set_new(
+    cr_json_set(
         p, "prepare",
         json_pack("{s:f,s:f,s:I,s:f,s:o,s:b,s:I,s:f}", "insert_height_m",
                   r->insert_height_m, "insert_packing_fraction",
                   r->insert_packing_fraction, "steps", (json_int_t)r->steps,
                   "settle_time_s", r->settle_time_s, "ke_per_grain_J",
                   cr_dem_json_number(r->ke_per_grain_J), "reached_ke", r->reached_ke,
-                  "frozen", (json_int_t)r->frozen, "layer_top_m", r->layer_top_m));
+                  "frozen", (json_int_t)r->frozen, "layer_top_m", r->layer_top_m),
+        &ok);
   }
-  return p;
+  return cr_json_done(p, ok);
 }
 
 static json_t *derived_json(const cr_sweep_spec *s) {
@@ -168,31 +172,32 @@ static json_t *derived_json(const cr_sweep_spec *s) {
 json_t *cr_sweep_result_json(const cr_sweep_outcome *o) {
   const cr_sweep_spec *s = o->spec;
   json_t *angles = json_array();
+  int ok = angles != NULL;
   size_t failed = 0;
   for (size_t k = 0; k < o->n; k++) {
     const cr_sweep_run_outcome *r = &o->runs[k];
     if (!strcmp(r->state, "failed")) failed++;
     if (!r->done && strcmp(r->state, "failed")) continue; /* not run (cancel) */
-    json_t *a = run_json(r);
-    if (!a) {
-      json_decref(angles);
-      return NULL;
-    }
-    json_array_append_new(angles, a);
+    if (ok) cr_json_append(angles, run_json(r), &ok);
+  }
+  if (!ok) {
+    json_decref(angles);
+    return NULL;
   }
   json_t *res = json_pack("{s:s,s:s,s:o,s:I,s:b,s:f}", "kind", "dem_sweep", "engine",
                           engine_names[s->engine], "angles", angles, "failed_angles",
                           (json_int_t)failed, "partial", o->partial, "wall_s", o->wall_s);
-  if (!res) return NULL;
+  ok = res != NULL;
   const cr_sweep_collapse *c0 = o->n_collapses ? &o->collapses[0] : NULL;
-  json_object_set_new(res, "collapse", c0 ? cr_sweep_collapse_to_json(c0) : json_null());
-  json_object_set_new(res, "repose_angle_deg",
-                      c0 ? cr_dem_json_number(c0->repose.theta_deg) : json_null());
+  cr_json_set(res, "collapse", c0 ? cr_sweep_collapse_to_json(c0) : json_null(), &ok);
+  cr_json_set(res, "repose_angle_deg",
+              c0 ? cr_dem_json_number(c0->repose.theta_deg) : json_null(), &ok);
   json_t *by = json_array();
-  for (size_t i = 0; i < o->n_collapses; i++)
-    json_array_append_new(by, cr_sweep_collapse_to_json(&o->collapses[i]));
-  json_object_set_new(res, "collapse_by_perturbation", by);
-  json_object_set_new(res, "packing", packing_json(o));
-  json_object_set_new(res, "derived", derived_json(s));
-  return res;
+  int by_ok = by != NULL;
+  for (size_t i = 0; by_ok && i < o->n_collapses; i++)
+    cr_json_append(by, cr_sweep_collapse_to_json(&o->collapses[i]), &by_ok);
+  cr_json_set(res, "collapse_by_perturbation", cr_json_done(by, by_ok), &ok);
+  cr_json_set(res, "packing", packing_json(o), &ok);
+  cr_json_set(res, "derived", derived_json(s), &ok);
+  return cr_json_done(res, ok);
 }
