@@ -42,7 +42,9 @@ json_t *cr_fit_apply_preset(const json_t *params, const char *name,
                             cr_error *err) {
   if (!name) {
     if (!params) return cr_error_set(err, CR_EINVAL, "params", "is required"), NULL;
-    return json_deep_copy(params);
+    json_t *copy = json_deep_copy(params);
+    if (!copy) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
+    return copy;
   }
   for (size_t i = 0; i < N_PRESETS; i++) {
     if (strcmp(PRESETS[i].name, name) != 0) continue;

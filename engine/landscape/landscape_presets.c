@@ -55,7 +55,9 @@ json_t *cr_landscape_apply_preset(const json_t *params, const char *preset,
                                   cr_error *err) {
   if (!preset) {
     if (!params) return cr_error_set(err, CR_EINVAL, "params", "is required"), NULL;
-    return json_deep_copy(params);
+    json_t *copy = json_deep_copy(params);
+    if (!copy) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
+    return copy;
   }
   json_t *base = cr_landscape_preset(preset);
   if (!base) {

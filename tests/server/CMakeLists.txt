@@ -13,7 +13,8 @@ add_executable(creepd-selftest ${PROJECT_SOURCE_DIR}/server/main.c)
 target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_register_kinds)
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
-foreach(t test_sha256 test_canon test_router test_store test_api test_config)
+foreach(t test_sha256 test_canon test_router test_store test_api test_config
+    test_json_oom)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
