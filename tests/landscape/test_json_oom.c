@@ -5,25 +5,8 @@
 ** with the very result of an unfailed run: never a half-built result, a
 ** crash, or (in the ASan build) a leak.
 */
+#include "json_fail.h"
 #include "test_common.h"
-
-/* Allocation number fail_at (1-based, counted from arming) returns NULL. */
-static long n_allocs, fail_at;
-static int failed_one;
-
-static void *failing_malloc(size_t n) {
-  if (fail_at > 0 && ++n_allocs == fail_at) {
-    failed_one = 1;
-    return NULL;
-  }
-  return malloc(n);
-}
-
-static void arm(long k) {
-  n_allocs = 0;
-  fail_at = k;
-  failed_one = 0;
-}
 
 /* Drops the members that measure the run rather than its result. */
 static void drop_wall_times(json_t *v) {
@@ -41,7 +24,7 @@ static void drop_wall_times(json_t *v) {
 static json_t *run_failing(const cr_kind *kind, const json_t *params, long k,
                            const char *h5, cr_error *err) {
   cr_error_clear(err);
-  arm(k);
+  json_fail_arm(k);
   cr_spec_opts opts = {0, NULL};
   json_t *canonical = kind->validate(params, NULL, &opts, err);
   json_t *result = NULL;
@@ -54,7 +37,7 @@ static json_t *run_failing(const cr_kind *kind, const json_t *params, long k,
     }
   }
   json_decref(canonical);
-  fail_at = 0; /* failed_one stays for the caller */
+  json_fail_disarm();
   return result;
 }
 
@@ -75,7 +58,7 @@ static void every_allocation(const cr_kind *kind, const char *params_text) {
   long k, errors = 0;
   for (k = 1;; k++) {
     json_t *got = run_failing(kind, params, k, h5, &err);
-    int hit = failed_one;
+    int hit = json_fail_hit;
     if (got) {
       drop_wall_times(got);
       CHECK_MSG(json_equal(got, want), "%s: allocation %ld failed, yet the run "
@@ -96,7 +79,7 @@ static void every_allocation(const cr_kind *kind, const char *params_text) {
 }
 
 int main(void) {
-  json_set_alloc_funcs(failing_malloc, free);
+  json_fail_install();
   /* Small but complete: snapshots, the exact steady state, a field
   ** comparison (z and S), and a schedule of two phases. */
   every_allocation(&cr_kind_landscape,

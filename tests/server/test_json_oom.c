@@ -8,19 +8,9 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "json_fail.h"
 #include "http_errors.h"
 #include "job_json.h"
-
-static long n_allocs, fail_at;
-static int failed_one;
-
-static void *failing_malloc(size_t n) {
-  if (fail_at > 0 && ++n_allocs == fail_at) {
-    failed_one = 1;
-    return NULL;
-  }
-  return malloc(n);
-}
 
 typedef json_t *(*build_fn)(const void *arg);
 
@@ -31,15 +21,13 @@ static long every_allocation(const char *what, build_fn build, const void *arg) 
   CHECK_MSG(want != NULL, "%s: the unfailed call fails", what);
   long k;
   for (k = 1; want; k++) {
-    n_allocs = 0;
-    failed_one = 0;
-    fail_at = k;
+    json_fail_arm(k);
     json_t *got = build(arg);
-    fail_at = 0;
+    json_fail_disarm();
     CHECK_MSG(!got || json_equal(got, want), "%s: allocation %ld failed, yet a different "
               "object came back", what, k);
     json_decref(got);
-    if (!failed_one) break;
+    if (!json_fail_hit) break;
   }
   json_decref(want);
   return k - 1;
@@ -53,7 +41,7 @@ static json_t *error_body(const void *arg) {
 }
 
 int main(void) {
-  json_set_alloc_funcs(failing_malloc, free);
+  json_fail_install();
   job_row r = {0};
   r.id = 42;
   snprintf(r.kind, sizeof r.kind, "dem_sweep");
