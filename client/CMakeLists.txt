@@ -4,7 +4,8 @@ add_library(creepctl_core STATIC
   cli.c http.c api.c format_job.c format_result.c progress.c wait.c
   commands.c fetch.c)
 target_include_directories(creepctl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(creepctl_core PUBLIC PkgConfig::CURL PkgConfig::JANSSON m)
+# The kind registry (server/kinds.c) brings each kind's result summary.
+target_link_libraries(creepctl_core PUBLIC creepd_kinds PkgConfig::CURL PkgConfig::JANSSON m)
 
 add_executable(creepctl main.c)
 target_link_libraries(creepctl PRIVATE creepctl_core)

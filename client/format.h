@@ -4,8 +4,8 @@
 ** JSON through open_memstream).
 **
 ** format_job.c: one job (status), the job table (list), the error envelope,
-** durations and timestamps.  format_result.c: a readable result summary per
-** job kind, one small function each, chosen from a table by kind name.
+** durations and timestamps.  format_result.c: a readable result summary,
+** the one the job's kind writes (cr_kind.format_result).
 */
 #ifndef CTL_FORMAT_H
 #define CTL_FORMAT_H

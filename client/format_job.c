@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "format.h"
+#include "result_format.h"
 
 void ctl_format_duration(char *buf, size_t n, double s) {
   if (!(s >= 0) || s > 1e9) { snprintf(buf, n, "--"); return; }
@@ -27,14 +28,8 @@ void ctl_format_time(char *buf, size_t n, const json_t *v) {
     snprintf(buf, n, "%.0f", json_number_value(v));
 }
 
-void ctl_format_number(char *buf, size_t n, const json_t *v) {
-  if (json_is_integer(v)) snprintf(buf, n, "%lld", (long long)json_integer_value(v));
-  else if (json_is_real(v)) snprintf(buf, n, "%.6g", json_real_value(v));
-  else if (json_is_true(v)) snprintf(buf, n, "yes");
-  else if (json_is_false(v)) snprintf(buf, n, "no");
-  else if (json_is_string(v)) snprintf(buf, n, "%s", json_string_value(v));
-  else snprintf(buf, n, "-");
-}
+/* The kinds' summaries print numbers the same way (result_format.h). */
+void ctl_format_number(char *buf, size_t n, const json_t *v) { cr_format_number(buf, n, v); }
 
 static const char *str_or(const json_t *obj, const char *key, const char *dflt) {
   const char *s = json_string_value(json_object_get(obj, key));

@@ -106,7 +106,7 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
   }
   json_t *spec = parse_body(rq, rs);
   if (!spec) return;
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0};
   submission sub;
   cr_error err;
   cr_error_clear(&err);

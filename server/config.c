@@ -160,6 +160,31 @@ int config_set(creepd_config *c, const char *key, const char *value, char *err,
   return -1;
 }
 
+/* One key's value as JSON, by its type. */
+static json_t *key_json(const creepd_config *c, const key_def *k) {
+  const char *field = (const char *)c + k->offset;
+  switch (k->type) {
+  case T_INT:
+  case T_LEVEL:
+  case T_SYNC: return json_integer(*(const int *)field);
+  case T_SIZE: return json_integer((json_int_t) * (const size_t *)field);
+  case T_DOUBLE: return json_real(*(const double *)field);
+  case T_STR:
+  case T_STR0: return json_string(field);
+  }
+  return NULL;
+}
+
+json_t *config_settings_json(const creepd_config *c) {
+  json_t *o = json_object();
+  for (size_t i = 0; o && i < sizeof keys / sizeof keys[0]; i++)
+    if (json_object_set_new(o, keys[i].name, key_json(c, &keys[i])) < 0) {
+      json_decref(o);
+      o = NULL;
+    }
+  return o;
+}
+
 static char *trim(char *s) {
   while (isspace((unsigned char)*s)) s++;
   char *e = s + strlen(s);

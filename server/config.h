@@ -6,6 +6,7 @@
 #ifndef CREEPD_CONFIG_H
 #define CREEPD_CONFIG_H
 
+#include <jansson.h>
 #include <stddef.h>
 
 typedef struct creepd_config {
@@ -28,8 +29,9 @@ typedef struct creepd_config {
   int progress_interval_ms;      /* progress writes to the store at most this often */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */
-  /* dem_sweep limits and the LAMMPS launch (sweeps.c hands them to the
-  ** kind); strings may be empty where noted. */
+  /* dem_sweep limits and the LAMMPS launch (handed to the kind with the
+  ** other settings, config_settings_json); strings may be empty where
+  ** noted. */
   double sweep_max_grain_steps;  /* estimated cost above this: 422 */
   int sweep_max_grains;
   int sweep_max_angle_runs;
@@ -54,5 +56,8 @@ int config_load_file(creepd_config *c, const char *path, char *err,
 int config_from_args(creepd_config *c, int argc, char **argv, char *err,
                      size_t errlen);
 void config_usage(void);
+/* Every key and its value (numbers, strings), the settings handed to the
+** kinds (kinds_configure); NULL when out of memory. */
+json_t *config_settings_json(const creepd_config *c);
 
 #endif

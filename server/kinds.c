@@ -1,7 +1,7 @@
 /*
-** kinds: kind registry (see kinds.h).  Adding an engine's kinds is one
-** guarded include and one kinds_register line below, plus its library in
-** server/CMakeLists.txt.
+** kinds: kind registry (see kinds.h).  Adding a kind is its adapter file in
+** an engine library plus one registry line below (with the guarded include
+** and its library in server/CMakeLists.txt when it is a new engine).
 */
 #include "kinds.h"
 
@@ -16,7 +16,6 @@
 #endif
 #ifdef CREEPD_HAVE_SWEEP
 #include "sweep_kind.h"
-#include "sweeps.h"
 #endif
 
 #define KINDS_MAX 32
@@ -24,31 +23,19 @@
 typedef struct entry {
   const cr_kind *kind;
   unsigned flags;
-  kind_units_fn units;
+  void *config;
 } entry;
 
 static entry table[KINDS_MAX];
 static size_t table_len;
 static int builtins_done;
-
-int kinds_register_units(const cr_kind *kind, unsigned flags, kind_units_fn units) {
-  if (!kind || !kind->name || table_len >= KINDS_MAX) return -1;
-  if (kinds_find(kind->name, NULL)) return -1;
-  table[table_len++] = (entry){kind, flags, units};
-  return 0;
-}
+static const cr_kind_host *host_services;
 
 int kinds_register(const cr_kind *kind, unsigned flags) {
-  return kinds_register_units(kind, flags, NULL);
-}
-
-int kinds_units(const char *name, const json_t *params) {
-  for (size_t i = 0; i < table_len; i++)
-    if (strcmp(table[i].kind->name, name) == 0 && table[i].units) {
-      int n = table[i].units(params);
-      return n >= 1 ? n : 1;
-    }
-  return 1;
+  if (!kind || !kind->name || table_len >= KINDS_MAX) return -1;
+  if (kinds_find(kind->name, NULL)) return -1;
+  table[table_len++] = (entry){kind, flags, NULL};
+  return 0;
 }
 
 void kinds_init(void) {
@@ -63,10 +50,59 @@ void kinds_init(void) {
   kinds_register(&cr_kind_dem, KIND_CLI_ONLY);
 #endif
 #ifdef CREEPD_HAVE_SWEEP
-  /* Packings are named by id (POST /v1/packings), never by server path;
-  ** angles run in parallel on the worker slots free when a sweep starts. */
-  kinds_register_units(&cr_kind_dem_sweep, 0, sweeps_angle_runs);
+  kinds_register(&cr_kind_dem_sweep, 0);
 #endif
+}
+
+static entry *entry_of(const cr_kind *kind) {
+  for (size_t i = 0; i < table_len; i++)
+    if (table[i].kind == kind) return &table[i];
+  return NULL;
+}
+
+int kinds_configure(const json_t *settings, const cr_kind_host *host, kinds_note_fn note,
+                    cr_error *err) {
+  kinds_unconfigure();
+  host_services = host;
+  for (size_t i = 0; i < table_len; i++) {
+    const cr_kind *k = table[i].kind;
+    if (!k->configure) continue;
+    char text[1024] = "";
+    cr_error mine;
+    cr_error_clear(&mine);
+    table[i].config = k->configure(settings, text, sizeof text, &mine);
+    if (!table[i].config) {
+      cr_error_set(err, mine.code ? mine.code : CR_EINTERNAL, mine.field, "%s: %s", k->name,
+                   mine.message[0] ? mine.message : "settings refused");
+      kinds_unconfigure();
+      return -1;
+    }
+    if (note && text[0]) note(k->name, text);
+  }
+  return 0;
+}
+
+void kinds_unconfigure(void) {
+  for (size_t i = 0; i < table_len; i++) {
+    if (table[i].config && table[i].kind->config_free)
+      table[i].kind->config_free(table[i].config);
+    table[i].config = NULL;
+  }
+  host_services = NULL;
+}
+
+const void *kinds_config(const cr_kind *kind) {
+  const entry *e = entry_of(kind);
+  return e ? e->config : NULL;
+}
+
+const cr_kind_host *kinds_host(void) { return host_services; }
+
+int kinds_units(const char *name, const json_t *params) {
+  const cr_kind *k = kinds_find(name, NULL);
+  if (!k || !k->units) return 1;
+  int n = k->units(params);
+  return n >= 1 ? n : 1;
 }
 
 const cr_kind *kinds_find(const char *name, unsigned *flags) {

@@ -31,7 +31,6 @@
 #include "signals.h"
 #include "store.h"
 #include "submission.h"
-#include "sweeps.h"
 #include "timeutil.h"
 #include "worker.h"
 
@@ -42,6 +41,31 @@ void CREEPD_EXTRA_KINDS(void);
 #endif
 
 /* ---- serve --------------------------------------------------------- */
+
+/* Packing ids name files of the data directory (packings.h). */
+static int resolve_packing(void *user, const char *id, char *path, size_t path_size,
+                           cr_error *err) {
+  (void)user;
+  return packings_resolve(id, path, path_size, err);
+}
+
+static const cr_kind_host daemon_host = {resolve_packing, NULL};
+
+static void log_kind_note(const char *kind, const char *text) {
+  log_info(0, "%s: %s", kind, text);
+}
+
+/* Each kind's settings from the config, and the daemon's services. */
+static int configure_kinds(const creepd_config *cfg) {
+  json_t *settings = config_settings_json(cfg);
+  cr_error err;
+  cr_error_clear(&err);
+  int rc = settings ? kinds_configure(settings, &daemon_host, log_kind_note, &err)
+                    : cr_error_set(&err, CR_ENOMEM, "", "out of memory");
+  json_decref(settings);
+  if (rc != 0) log_error(0, "kinds: %s", err.message);
+  return rc ? -1 : 0;
+}
 
 static int serve_loop(const creepd_config *cfg, int lock_fd) {
   char db[1200], err[1024];
@@ -57,7 +81,10 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
 
   if (packings_init(cfg->data_dir, cfg->sweep_max_grains) < 0)
     log_warn(0, "cannot prepare %s/packings: %s", cfg->data_dir, strerror(errno));
-  sweeps_init(cfg);
+  if (configure_kinds(cfg) < 0) {
+    store_close();
+    return 1;
+  }
   api_config acfg = {cfg->data_dir, cfg->max_body_bytes, cfg->max_upload_bytes};
   api_init(&acfg);
   worker_opts wo = {cfg->workers, cfg->threads_per_job, cfg->worker_nice,
@@ -68,6 +95,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
     api_set_stopping(1);
     workers_stop(cfg->shutdown_grace_s);
     store_close();
+    kinds_unconfigure();
     return 1;
   }
   if (datadir_write_lock_info(lock_fd, cfg->listen, port) < 0)
@@ -91,6 +119,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
     _exit(0);
   }
   store_close();
+  kinds_unconfigure();
   log_info(0, "stopped in %.3f s", time_mono_s() - t0);
   return 0;
 }
@@ -187,7 +216,7 @@ static int cmd_run(int argc, char **argv) {
   }
   char real[PATH_MAX], base[PATH_MAX];
   snprintf(base, sizeof base, "%s", realpath(spec_path, real) ? real : spec_path);
-  cr_spec_opts opts = {1, dirname(base)};
+  cr_spec_opts opts = {.allow_paths = 1, .base_dir = dirname(base)};
   submission sub;
   cr_error err;
   cr_error_clear(&err);

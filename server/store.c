@@ -369,6 +369,7 @@ int store_open(const char *db_path, int sync_full, int max_version, char *err,
     return -1;
   }
   int rc = migrate(db, max_version, err, errlen);
+  if (rc == 0) rc = store_kinds_migrate(db, err, errlen);
   sqlite3_close(db);
   if (rc == 0) opened = 1;
   return rc;

@@ -89,8 +89,12 @@ int submission_validate(const json_t *spec, int via_http,
   if (cr_spec_object(spec, "", "params", 0, &params, err) < 0) return -1;
   if (read_name(spec, &out->name, err) < 0) return -1;
 
+  /* The kind's settings and the host's services come from the registry. */
+  cr_spec_opts kind_opts = opts ? *opts : (cr_spec_opts){0};
+  kind_opts.config = kinds_config(out->kind);
+  kind_opts.host = kinds_host();
   out->params = out->kind->validate(
-      params, json_is_string(preset) ? json_string_value(preset) : NULL, opts,
+      params, json_is_string(preset) ? json_string_value(preset) : NULL, &kind_opts,
       err);
   if (!out->params) {
     if (err->code == CR_OK)

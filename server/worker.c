@@ -24,7 +24,6 @@
 #include "run_ctx.h"
 #include "store.h"
 #include "summaries.h"
-#include "sweeps.h"
 #include "timeutil.h"
 
 typedef struct slot {
@@ -77,29 +76,36 @@ static int progress_due(slot *s, double *fraction, int *has_eta, double *eta) {
 
 static void on_progress(void *user, double fraction, const char *message) {
   slot *s = user;
-  if (atomic_load(&s->detailed)) return; /* worker_report_detail writes */
+  if (atomic_load(&s->detailed)) return; /* on_progress_detail writes */
   int has_eta = 0;
   double eta = 0;
   if (progress_due(s, &fraction, &has_eta, &eta))
     store_progress(s->job_id, fraction, message, has_eta, eta);
 }
 
-void worker_report_detail(void *user, double fraction, const char *message,
-                          double eta_s, const char *detail) {
+/* A kind's detailed progress (cr_run_ctx.progress_detail): stored with the
+** job (throttled as progress is), replacing the plain progress of that job
+** from then on. */
+static void on_progress_detail(void *user, double fraction, const char *message,
+                               double eta_s, const json_t *detail) {
   slot *s = user;
-  if (!pool.slots || s < pool.slots || s >= pool.slots + pool.n) return;
   atomic_store(&s->detailed, 1);
   int has_eta = eta_s >= 0 && eta_s < 1e12;
   double eta = has_eta ? eta_s : 0;
-  if (progress_due(s, &fraction, &has_eta, &eta))
-    store_progress_detail(s->job_id, fraction, message, has_eta, eta, detail);
+  if (!progress_due(s, &fraction, &has_eta, &eta)) return;
+  char *text = detail ? json_dumps(detail, JSON_COMPACT | JSON_REAL_PRECISION(10)) : NULL;
+  store_progress_detail(s->job_id, fraction, message, has_eta, eta, text);
+  free(text);
 }
 
-/* A packing the job prepared (RESULT_DIR/packing.h5, a sweep's) becomes a
+/* A packing the job prepared (a file of its result directory) becomes a
 ** packing of the store, committed with the job's success. */
-static int prepared_packing(int64_t id, const char *rel, store_packing *pk) {
-  char relpath[128], abs[1400];
-  snprintf(relpath, sizeof relpath, "%s/packing.h5", rel);
+static int prepared_packing(int64_t id, const char *rel, const char *file_name,
+                            store_packing *pk) {
+  char relpath[192], abs[1400];
+  if (strchr(file_name, '/') ||
+      snprintf(relpath, sizeof relpath, "%s/%s", rel, file_name) >= (int)sizeof relpath)
+    return 0;
   snprintf(abs, sizeof abs, "%s/%s", pool.data_dir, relpath);
   if (access(abs, F_OK) != 0) return 0;
   cr_error err;
@@ -112,27 +118,44 @@ static int prepared_packing(int64_t id, const char *rel, store_packing *pk) {
   return 1;
 }
 
+/* What a kind's after_success keeps (cr_kind_keep); one packing a job. */
+typedef struct kept {
+  int64_t id;
+  const char *rel;
+  int has_packing;
+  store_packing packing;
+} kept;
+
+static int keep_packing(void *user, const char *file_name) {
+  kept *k = user;
+  if (k->has_packing) return -1;
+  k->has_packing = prepared_packing(k->id, k->rel, file_name, &k->packing);
+  return k->has_packing ? 0 : -1;
+}
+
 /* Commits a whole (or, cancelled, partial) result with its SQL rows. */
 static int commit_result(const job_claim *cl, int partial, const json_t *params,
                          const json_t *result, const char *sha256) {
   char rel[64];
   store_summary sum;
   summary_rows rows;
-  store_packing pk;
+  const cr_kind *kind = kinds_find(cl->kind, NULL);
   worker_result_rel_dir(cl->id, rel, sizeof rel);
-  if (summaries_build(cl->kind, params, result, &sum) < 0)
+  if (summaries_build(kind, params, result, &sum) < 0)
     log_warn(cl->id, "summary row skipped: out of memory");
-  if (summaries_build_rows(cl->kind, result, &rows) < 0)
+  if (summaries_build_rows(kind, result, &rows) < 0)
     log_warn(cl->id, "per-item rows skipped: out of memory");
-  int register_packing = !partial && sweeps_prepared_packing(cl->kind, result) &&
-                         prepared_packing(cl->id, rel, &pk);
-  store_success x = {&sum, rows.sets, rows.n, register_packing ? &pk : NULL};
+  kept k = {.id = cl->id, .rel = rel};
+  cr_kind_keep keep = {keep_packing, &k};
+  if (!partial && kind && kind->after_success) kind->after_success(result, &keep);
+  store_success x = {&sum, rows.sets, rows.n, k.has_packing ? &k.packing : NULL};
   int stored = partial ? store_finish_cancelled_partial(cl->id, rel, sha256, &x)
                        : store_finish_succeeded_ex(cl->id, rel, sha256, &x);
   if (stored == 0 && x.packing) {
     char idtext[PACKING_ID_MAX];
-    store_packing_id_text(pk.id, idtext);
-    log_info(cl->id, "prepared packing registered as %s (%lld grains)", idtext, pk.grains);
+    store_packing_id_text(k.packing.id, idtext);
+    log_info(cl->id, "prepared packing registered as %s (%lld grains)", idtext,
+             k.packing.grains);
   }
   summaries_rows_clear(&rows);
   store_summary_clear(&sum);
@@ -217,7 +240,10 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
                       .cancel = &s->cancel,
                       .threads = units > 1 ? s->granted : pool.opts.threads_per_job,
                       .checkpoint_dir = ckpt,
-                      .checkpoint_interval_s = pool.opts.checkpoint_interval_s};
+                      .checkpoint_interval_s = pool.opts.checkpoint_interval_s,
+                      .progress_detail = on_progress_detail,
+                      .config = kinds_config(kind),
+                      .host = kinds_host()};
     rc = result_run_into_partial(kind, params, &ctx, dir, &s->shutdown, &result, sha256,
                                  &err);
   }

@@ -12,6 +12,10 @@
 ** granted, when it starts, every slot then free up to its number of parts
 ** (at least 1), handed to it as cr_run_ctx.threads.  The threads whose
 ** slots it holds stay idle until it ends, and "workers busy" counts slots.
+**
+** The run context carries the kind's config and the host's services
+** (kinds.h) and a detailed-progress callback; after a success the kind's
+** after_success hook may keep a file of the result as a packing.
 */
 #ifndef CREEPD_WORKER_H
 #define CREEPD_WORKER_H
@@ -40,14 +44,6 @@ int workers_busy(void);
 ** did not stop in time (their jobs stay `running` and are re-queued at the
 ** next start). */
 int workers_stop(double grace_s);
-
-/* A kind's detailed progress (the dem_sweep hook, sweeps.c), reported from
-** its run() thread with the progress_user the worker gave it: stored with
-** the job (throttled as progress is), replacing the plain progress of that
-** job from then on.  eta_s < 0: unknown (the worker estimates one).  A
-** progress_user that is not a worker's is ignored. */
-void worker_report_detail(void *progress_user, double fraction,
-                          const char *message, double eta_s, const char *detail);
 
 /* "results/<id>" relative to the data dir. */
 void worker_result_rel_dir(int64_t job_id, char *out, size_t n);

@@ -311,4 +311,6 @@ const cr_kind cr_kind_flux_fit = {
     .name = "flux_fit",
     .validate = flux_fit_validate,
     .run = flux_fit_run,
+    .tables = &cr_flux_fit_tables,
+    .format_result = cr_flux_fit_format_result,
 };

@@ -104,4 +104,6 @@ const cr_kind cr_kind_landscape = {
     .name = "landscape",
     .validate = landscape_validate,
     .run = landscape_run,
+    .tables = &cr_landscape_tables,
+    .format_result = cr_landscape_format_result,
 };

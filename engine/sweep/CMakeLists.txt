@@ -18,6 +18,8 @@ add_library(cr_sweep STATIC
   sweep_result.c
   sweep_run.c
   sweep_kind.c
+  sweep_tables.c
+  sweep_format.c
   lammps_deck.c
   lammps_log.c
   lammps_dump.c

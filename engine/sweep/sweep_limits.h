@@ -3,22 +3,23 @@
 **
 ** A sweep is refused (422) when it asks for more than the server allows, and
 ** the LAMMPS backend needs to know how to launch MPI on this installation.
-** Neither belongs in a request, so the daemon sets them once at startup,
-** before any worker runs, with cr_sweep_set_limits(); the kind reads a copy.
-** The same goes for packing ids: a request names an uploaded or previously
-** prepared packing by id, and only the daemon's resolver turns that id into a
-** file in its data directory.  Without a resolver, ids are refused.
-**
-** Daemon engineer: call cr_sweep_limits_default(&l), override from the config
-** file, cr_sweep_set_limits(&l); and cr_sweep_set_packing_resolver(fn, user).
-** Both calls are thread-safe but meant for startup.
+** Neither belongs in a request: they are the kind's config (cr_kind
+** configure(), from the daemon's settings), handed to validate() as
+** cr_spec_opts.config and to run() as cr_run_ctx.config; NULL means the
+** defaults.  Packing ids likewise: a request names an uploaded or previously
+** prepared packing by id, and only the host's resolver (cr_kind_host
+** resolve_input, in the same two records) turns that id into a file in its
+** data directory.  Without one, ids are refused.
 */
 #ifndef CR_SWEEP_LIMITS_H
 #define CR_SWEEP_LIMITS_H
 
 #include <stddef.h>
 
+#include <jansson.h>
+
 #include "cr_error.h"
+#include "kind.h"
 
 #define CR_SWEEP_CMD_MAX 1024
 
@@ -49,22 +50,24 @@ typedef struct cr_sweep_limits {
 } cr_sweep_limits;
 
 void cr_sweep_limits_default(cr_sweep_limits *l);
-/* Copies *l into the process-wide limits (NULL restores the defaults). */
-void cr_sweep_set_limits(const cr_sweep_limits *l);
-/* A copy of the current limits. */
-void cr_sweep_get_limits(cr_sweep_limits *out);
+/* The defaults overridden by the daemon's settings (config keys
+** sweep_max_grain_steps, sweep_max_grains, sweep_max_angle_runs,
+** sweep_max_threads_per_angle, sweep_max_mpi_ranks, lammps_command,
+** mpirun_command, mpirun_hostfile, mpirun_extra_args; absent keys keep the
+** default).  -1 with err set when a value has the wrong type or does not
+** fit. */
+int cr_sweep_limits_from_settings(const json_t *settings, cr_sweep_limits *l,
+                                  cr_error *err);
+/* A copy of the kind's config (NULL: the defaults). */
+void cr_sweep_limits_get(const void *config, cr_sweep_limits *out);
 
-/* Turns a packing id into a readable file: an HDF5 packing (dem_packing_*_h5)
-** or a LAMMPS data file (atom_style sphere); the kind tells them apart by the
-** HDF5 signature.  Returns 0 and writes path (NUL-terminated, at most
-** path_size bytes), or -1 with err set (field "params.packing.id", e.g. "no
-** packing with id ..."); the kind fills the field if it is left empty. */
-typedef int (*cr_sweep_packing_resolver)(void *user, const char *packing_id,
-                                          char *path, size_t path_size,
-                                          cr_error *err);
-void cr_sweep_set_packing_resolver(cr_sweep_packing_resolver fn, void *user);
-/* Calls the resolver; without one, fails with "packing ids need the daemon". */
-int cr_sweep_resolve_packing(const char *packing_id, char *path,
-                             size_t path_size, cr_error *err);
+/* Turns a packing id into a readable file through the host's resolver: an
+** HDF5 packing (dem_packing_*_h5) or a LAMMPS data file (atom_style
+** sphere); the kind tells them apart by the HDF5 signature.  Returns 0 and
+** writes path, or -1 with err set (field "params.packing.id", e.g. "no
+** packing with id ..."; without a host resolver: "packing ids are resolved
+** by the daemon"). */
+int cr_sweep_resolve_packing(const cr_kind_host *host, const char *packing_id,
+                             char *path, size_t path_size, cr_error *err);
 
 #endif

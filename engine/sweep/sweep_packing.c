@@ -102,9 +102,9 @@ int cr_sweep_packing_prepare(const cr_sweep_spec *spec, const cr_run_ctx *ctx,
   return cr_dem_prepare(&p, ctx, out, rep, err) ? err->code : 0;
 }
 
-int cr_sweep_packing_path(cr_sweep_spec *spec, cr_error *err) {
+int cr_sweep_packing_path(cr_sweep_spec *spec, const cr_kind_host *host, cr_error *err) {
   if (spec->packing == CR_SWEEP_PACKING_ID)
-    return cr_sweep_resolve_packing(spec->packing_id, spec->packing_path,
+    return cr_sweep_resolve_packing(host, spec->packing_id, spec->packing_path,
                                     sizeof spec->packing_path, err);
   return 0; /* FILE: packing_path was set from the spec */
 }

@@ -37,7 +37,7 @@ int cr_sweep_packing_geometry_of_file(const char *path, const char *field,
 int cr_sweep_packing_prepare(const cr_sweep_spec *spec, const cr_run_ctx *ctx,
                              dem_state *out, cr_dem_prepare_report *rep,
                              cr_error *err);
-/* The path of an id or file packing (resolver for ids). */
-int cr_sweep_packing_path(cr_sweep_spec *spec, cr_error *err);
+/* The path of an id or file packing (the host's resolver for ids). */
+int cr_sweep_packing_path(cr_sweep_spec *spec, const cr_kind_host *host, cr_error *err);
 
 #endif

@@ -5,34 +5,46 @@
 #include "sweep_progress.h"
 
 #include <math.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
 
-static _Atomic(cr_sweep_progress_hook) hook;
-
-void cr_sweep_set_progress_hook(cr_sweep_progress_hook fn) { atomic_store(&hook, fn); }
-cr_sweep_progress_hook cr_sweep_get_progress_hook(void) { return atomic_load(&hook); }
-
 static json_t *number_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-json_t *cr_sweep_progress_to_json(const cr_sweep_progress *p) {
-  json_t *angles = json_array();
-  for (size_t i = 0; i < p->n; i++) {
-    const cr_sweep_angle_progress *a = &p->angles[i];
-    json_array_append_new(
-        angles, json_pack("{s:f,s:f,s:s,s:I,s:I,s:f,s:o,s:f}", "theta_deg",
-                          a->theta_deg, "perturbation_m", a->perturbation_m,
-                          "state", a->state, "step", (json_int_t)a->step, "steps",
-                          (json_int_t)a->steps, "fraction", a->fraction,
-                          "steps_per_s",
-                          a->steps_per_s > 0 ? json_real(a->steps_per_s) : json_null(),
-                          "wall_s", a->wall_s));
+/* One entry of progress.angles: what creepctl draws a bar from. */
+static json_t *angle_json(const cr_sweep_angle_progress *a) {
+  json_t *o = json_pack("{s:f, s:f, s:f, s:s, s:I, s:I, s:o, s:f}", "theta_deg",
+                        a->theta_deg, "perturbation_m", a->perturbation_m, "fraction",
+                        a->fraction < 0 ? 0 : a->fraction > 1 ? 1 : a->fraction, "state",
+                        a->state, "step", (json_int_t)a->step, "steps", (json_int_t)a->steps,
+                        "steps_per_s",
+                        a->steps_per_s > 0 ? number_or_null(a->steps_per_s) : json_null(),
+                        "wall_s", a->wall_s);
+  if (!o) return NULL;
+  int done = !strcmp(a->state, "done");
+  int measured = !strcmp(a->state, "running") && a->steps_per_s > 0 && a->steps >= a->step;
+  /* json_object_set_new also fails on a NULL value (out of memory). */
+  if ((done || measured) &&
+      json_object_set_new(o, "eta_s", done ? json_real(0)
+                                           : number_or_null((double)(a->steps - a->step) /
+                                                            a->steps_per_s)) < 0) {
+    json_decref(o);
+    return NULL;
   }
-  return json_pack("{s:s,s:f,s:o,s:i,s:o}", "phase", p->phase, "fraction",
-                   p->fraction, "eta_s",
-                   p->eta_s >= 0 ? number_or_null(p->eta_s) : json_null(),
-                   "workers", p->workers, "angles", angles);
+  return o;
+}
+
+json_t *cr_sweep_progress_detail(const cr_sweep_progress *p) {
+  json_t *angles = json_array();
+  for (size_t i = 0; angles && i < p->n; i++) {
+    json_t *a = angle_json(&p->angles[i]);
+    if (!a || json_array_append_new(angles, a) < 0) {
+      json_decref(angles);
+      angles = NULL;
+    }
+  }
+  return angles ? json_pack("{s:s, s:i, s:o}", "phase", p->phase, "workers", p->workers,
+                            "angles", angles)
+                : NULL;
 }
 
 static void format_eta(double s, char *out, size_t n) {

@@ -184,8 +184,13 @@ static void report(sweep_run *r, const char *phase, double prep_fraction, int fo
   char msg[2048];
   cr_sweep_progress_message(&p, msg, sizeof msg);
   cr_run_progress(r->ctx, p.fraction, msg);
-  cr_sweep_progress_hook hook = cr_sweep_get_progress_hook();
-  if (hook) hook(r->ctx ? r->ctx->progress_user : NULL, &p);
+  if (r->ctx && r->ctx->progress_detail) {
+    char detail_msg[CR_SWEEP_DETAIL_MESSAGE_MAX];
+    cr_sweep_progress_message(&p, detail_msg, sizeof detail_msg);
+    json_t *detail = cr_sweep_progress_detail(&p); /* NULL: the host clears it */
+    cr_run_progress_detail(r->ctx, p.fraction, detail_msg, p.eta_s, detail);
+    json_decref(detail);
+  }
 }
 
 static void prep_progress(void *user, double fraction, const char *message) {
@@ -226,7 +231,7 @@ static int stage_packing(sweep_run *r, cr_error *err) {
     rc = cr_sweep_packing_prepare(r->spec, &pctx, &r->packing, &r->prep, err);
     r->prepared_now = rc == 0;
   } else {
-    rc = cr_sweep_packing_path(r->spec, err);
+    rc = cr_sweep_packing_path(r->spec, r->ctx ? r->ctx->host : NULL, err);
     if (rc == 0)
       rc = cr_sweep_packing_load(r->spec->packing_path, "params.packing", &r->packing, err);
     if (rc) rc = err->code;
@@ -450,7 +455,7 @@ int cr_sweep_run(cr_sweep_spec *spec, const json_t *params,
   r.t0 = cr_mono_s();
   r.cancel = ctx && ctx->cancel ? ctx->cancel : &r.local_cancel;
   r.hooks = get_hooks();
-  cr_sweep_get_limits(&r.limits);
+  cr_sweep_limits_get(ctx ? ctx->config : NULL, &r.limits);
   r.n = cr_sweep_spec_runs(spec);
   r.slots = calloc(r.n, sizeof *r.slots);
   r.progress = calloc(r.n, sizeof *r.progress);

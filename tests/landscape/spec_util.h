@@ -49,7 +49,7 @@ static inline json_t *spec_validate(const json_t *spec, const cr_kind **kind,
     return cr_error_set(err, CR_EINVAL, "preset", "must be a string"), NULL;
   if (params && !json_is_object(params))
     return cr_error_set(err, CR_EINVAL, "params", "must be an object"), NULL;
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0};
   return (*kind)->validate(params, preset ? json_string_value(preset) : NULL,
                            &opts, err);
 }

@@ -51,7 +51,7 @@ static inline json_t *t_validate(const cr_kind *kind, const char *params_text,
       exit(2);
     }
   }
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0};
   json_t *canonical = kind->validate(params, preset, &opts, err);
   json_decref(params);
   return canonical;

@@ -88,7 +88,40 @@ static int selftest_run(const json_t *params, const cr_run_ctx *ctx,
   return *result ? CR_OK : cr_error_set(err, CR_ENOMEM, NULL, "out of memory");
 }
 
-const cr_kind selftest_kind = {"selftest", selftest_validate, selftest_run};
+/* Its own table, from params and result, to show that a kind needs no edit
+** elsewhere for its SQL row (test_http_basic.py reads it). */
+static const cr_kind_migration selftest_migrations[] = {
+    {1, "selftest summaries",
+     "CREATE TABLE selftest_summaries (\n"
+     "  job_id INTEGER PRIMARY KEY REFERENCES jobs(id),\n"
+     "  mode TEXT,\n"
+     "  n INTEGER\n"
+     ");\n",
+     0},
+    {2, "selftest summaries: the sum",
+     "ALTER TABLE selftest_summaries ADD COLUMN sum_squares INTEGER;\n", 0},
+};
+
+static const cr_kind_column selftest_cols[] = {
+    {"mode", CR_COL_PARAMS, "mode"},
+    {"n", CR_COL_RESULT, "n"},
+    {"sum_squares", CR_COL_RESULT, "sum_squares"},
+};
+
+static const cr_kind_tables selftest_tables = {
+    selftest_migrations, 2, "selftest_summaries", selftest_cols, 3, NULL, 0};
+
+static void selftest_format(const json_t *result, FILE *out) {
+  fprintf(out, "selftest result: n %lld, sum of squares %lld\n",
+          (long long)json_integer_value(json_object_get(result, "n")),
+          (long long)json_integer_value(json_object_get(result, "sum_squares")));
+}
+
+const cr_kind selftest_kind = {.name = "selftest",
+                               .validate = selftest_validate,
+                               .run = selftest_run,
+                               .tables = &selftest_tables,
+                               .format_result = selftest_format};
 
 static json_t *cli_validate(const json_t *params, const char *preset,
                             const cr_spec_opts *opts, cr_error *err) {
@@ -134,7 +167,7 @@ static int cli_run(const json_t *params, const cr_run_ctx *ctx, const char *h5_p
   return *result ? CR_OK : cr_error_set(err, CR_ENOMEM, NULL, "out of memory");
 }
 
-const cr_kind selftest_cli_kind = {"selftest_cli", cli_validate, cli_run};
+const cr_kind selftest_cli_kind = {.name = "selftest_cli", .validate = cli_validate, .run = cli_run};
 
 void selftest_register_kinds(void) {
   kinds_register(&selftest_kind, 0);

@@ -15,6 +15,7 @@
 
 #include "h5util.h"
 #include "sweep_kind.h"
+#include "sweep_limits.h"
 
 /* A small sweep: 200 grains in an 8 x 4 d_mean box, softened E, two angles
 ** (below and well above repose), short runs.  Time step and skin are
@@ -52,6 +53,13 @@ static inline void fixture_rmdir(const char *dir) {
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+/* What a test lends the kind, as the daemon does through the registry: the
+** host's packing resolver, the limits (NULL: defaults) and a detailed
+** progress callback (gets the progress_user). */
+static const cr_kind_host *fixture_host;
+static const cr_sweep_limits *fixture_limits;
+static cr_progress_detail_fn fixture_detail;
+
 /* Validates and runs params; out_dir gets result.h5, checkpoint/ is the work
 ** directory.  Returns the run's code; *result on success (or partial). */
 static inline int fixture_run(const json_t *params, const char *out_dir,
@@ -60,7 +68,7 @@ static inline int fixture_run(const json_t *params, const char *out_dir,
                               json_t **result, cr_error *err) {
   cr_error_clear(err);
   *result = NULL;
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0, .config = fixture_limits, .host = fixture_host};
   json_t *canon = cr_kind_dem_sweep.validate(params, NULL, &opts, err);
   if (!canon) return err->code;
   char h5[512], ckpt[512];
@@ -70,7 +78,8 @@ static inline int fixture_run(const json_t *params, const char *out_dir,
   mkdir(ckpt, 0750);
   cr_run_ctx ctx = {.progress = progress, .progress_user = user, .cancel = cancel,
                     .threads = workers, .checkpoint_dir = ckpt,
-                    .checkpoint_interval_s = 0.2};
+                    .checkpoint_interval_s = 0.2, .progress_detail = fixture_detail,
+                    .config = fixture_limits, .host = fixture_host};
   int rc = cr_kind_dem_sweep.run(canon, &ctx, h5, result, err);
   json_decref(canon);
   return rc;

@@ -55,11 +55,16 @@ int main(int argc, char **argv) {
   int bad = 0;
   cr_h5_quiet();
   kinds_init();
-  cr_sweep_limits lim;
-  cr_sweep_limits_default(&lim);
-  lim.max_mpi_ranks = 4;
-  cr_sweep_set_limits(&lim);
-  cr_sweep_set_packing_resolver(resolve, NULL);
+  /* The daemon's way: settings through the registry, its resolver as host. */
+  static const cr_kind_host host = {resolve, NULL};
+  json_t *settings = json_pack("{s:i}", "sweep_max_mpi_ranks", 4);
+  cr_error cerr;
+  cr_error_clear(&cerr);
+  if (!settings || kinds_configure(settings, &host, NULL, &cerr) < 0) {
+    fprintf(stderr, "sweep_validate_spec: %s\n", cerr.message);
+    return 2;
+  }
+  json_decref(settings);
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--base-dir") == 0 && i + 1 < argc) {
       base = argv[++i];
@@ -92,5 +97,6 @@ int main(int argc, char **argv) {
     json_decref(spec);
   }
   (void)bad;
+  kinds_unconfigure();
   return 0;
 }

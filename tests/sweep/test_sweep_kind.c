@@ -34,11 +34,16 @@ static void on_progress(void *user, double fraction, const char *message) {
   pthread_mutex_unlock(&progress_mu);
 }
 
-static void on_hook(void *user, const cr_sweep_progress *p) {
+/* The detailed progress the daemon stores: two angles, each with its state. */
+static void on_detail(void *user, double fraction, const char *message, double eta_s,
+                      const json_t *detail) {
   (void)user;
-  json_t *j = cr_sweep_progress_to_json(p);
-  CHECK(j && json_array_size(json_object_get(j, "angles")) == p->n);
-  json_decref(j);
+  (void)eta_s;
+  const json_t *angles = json_object_get(detail, "angles");
+  CHECK(fraction >= 0 && fraction <= 1 && message != NULL);
+  CHECK(json_array_size(angles) == 2);
+  CHECK(json_is_string(json_object_get(json_array_get(angles, 0), "state")));
+  CHECK(json_is_string(json_object_get(detail, "phase")));
   hook_calls++;
 }
 
@@ -119,7 +124,7 @@ int main(void) {
   cr_h5_quiet();
   tmp = fixture_tmpdir("test_sweep_kind");
   CHECK(tmp != NULL);
-  cr_sweep_set_progress_hook(on_hook);
+  fixture_detail = on_detail;
   json_t *params = fixture_params(NULL);
   cr_error err;
   char out1[512], out2[512], path[700];
@@ -152,7 +157,8 @@ int main(void) {
   /* 2. The kept packing by id, on two workers: the same packing and seeds,
   ** and each angle independent of the scheduling, so the same bits. */
   snprintf(resolved, sizeof resolved, "%s/packing.h5", out1);
-  cr_sweep_set_packing_resolver(resolver, NULL);
+  cr_kind_host host = {resolver, NULL};
+  fixture_host = &host;
   json_t *byid = fixture_params("\"packing\": {\"id\": \"kept-1\"}");
   json_object_del(byid, "grains");
   json_object_del(byid, "box");
@@ -169,11 +175,12 @@ int main(void) {
   }
   /* An unknown id is a validation error naming the field. */
   json_object_set_new(json_object_get(byid, "packing"), "id", json_string("nope"));
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0, .host = &host};
   cr_error_clear(&err);
   CHECK(cr_kind_dem_sweep.validate(byid, NULL, &opts, &err) == NULL);
   CHECK_STR(err.field, "params.packing.id");
-  cr_sweep_set_packing_resolver(NULL, NULL);
+  opts.host = NULL;
+  fixture_host = NULL;
   cr_error_clear(&err);
   json_object_set_new(json_object_get(byid, "packing"), "id", json_string("kept-1"));
   CHECK(cr_kind_dem_sweep.validate(byid, NULL, &opts, &err) == NULL);
@@ -188,7 +195,7 @@ int main(void) {
   json_decref(r1);
   json_decref(r2);
   json_decref(params);
-  cr_sweep_set_progress_hook(NULL);
+  fixture_detail = NULL;
   if (!check_failures) fixture_rmdir(tmp);
   free(tmp);
   return check_report("test_sweep_kind");

@@ -73,7 +73,7 @@ int main(void) {
   cr_sweep_limits lim;
   cr_sweep_limits_default(&lim);
   lim.max_mpi_ranks = 2;
-  cr_sweep_set_limits(&lim);
+  fixture_limits = &lim;
   json_t *params = fixture_params(NULL);
   char d_native[512], d_lammps[512];
   snprintf(d_native, sizeof d_native, "%s/native", tmp);
@@ -84,7 +84,8 @@ int main(void) {
   CHECK_MSG(rc == 0, "native: %s", err.message);
   if (rc == 0) {
     snprintf(kept, sizeof kept, "%s/packing.h5", d_native);
-    cr_sweep_set_packing_resolver(resolver, NULL);
+    static const cr_kind_host host = {resolver, NULL};
+    fixture_host = &host;
     json_t *lp = fixture_params("\"engine\": \"lammps\", \"mpi_ranks\": 2,"
                                 " \"packing\": {\"id\": \"native-packing\"}");
     json_object_del(lp, "grains");
@@ -114,7 +115,8 @@ int main(void) {
   json_decref(rn);
   json_decref(rl);
   json_decref(params);
-  cr_sweep_set_packing_resolver(NULL, NULL);
+  fixture_host = NULL;
+  fixture_limits = NULL;
   if (!check_failures) fixture_rmdir(tmp);
   free(tmp);
   return check_report("test_sweep_lammps");

@@ -62,14 +62,24 @@ static int resumed_flag(const json_t *res, int i) {
 }
 
 /* The cancel watcher: sets the flag once angle 0 is done and angle 1 has
-** made some progress (seen through the progress hook). */
+** made some progress (seen through the detailed progress). */
 static atomic_int cancel_flag;
 static atomic_int armed;
 static double t_cancel;
-static void on_hook(void *user, const cr_sweep_progress *p) {
+static const char *angle_state(const json_t *detail, size_t i) {
+  const char *st = json_string_value(
+      json_object_get(json_array_get(json_object_get(detail, "angles"), i), "state"));
+  return st ? st : "";
+}
+
+static void on_detail(void *user, double fraction, const char *message, double eta_s,
+                      const json_t *detail) {
   (void)user;
-  if (!atomic_load(&armed) || p->n < 2) return;
-  if (!strcmp(p->angles[0].state, "done") && !strcmp(p->angles[1].state, "running") &&
+  (void)fraction;
+  (void)message;
+  (void)eta_s;
+  if (!atomic_load(&armed) || json_array_size(json_object_get(detail, "angles")) < 2) return;
+  if (!strcmp(angle_state(detail, 0), "done") && !strcmp(angle_state(detail, 1), "running") &&
       !atomic_load(&cancel_flag)) {
     t_cancel = cr_mono_s();
     atomic_store(&cancel_flag, 1);
@@ -100,14 +110,14 @@ static void test_hook_interrupt(const json_t *params, const json_t *ref,
 }
 
 static void test_cancel(const json_t *params, const json_t *ref, const char *dir) {
-  cr_sweep_set_progress_hook(on_hook);
+  fixture_detail = on_detail;
   atomic_store(&armed, 1);
   json_t *part;
   cr_error err;
   int rc = fixture_run(params, dir, 1, &cancel_flag, NULL, NULL, &part, &err);
   double latency = cr_mono_s() - t_cancel;
   atomic_store(&armed, 0);
-  cr_sweep_set_progress_hook(NULL);
+  fixture_detail = NULL;
   CHECK_MSG(rc == CR_ECANCELLED, "cancel gave %d (%s)", rc, err.message);
   CHECK(atomic_load(&cancel_flag) == 1);
   fprintf(stderr, "cancel returned %.3f s after the flag was set\n", latency);
@@ -145,7 +155,8 @@ int main(void) {
   int rc = fixture_run(params, d_ref, 1, NULL, NULL, NULL, &ref, &err);
   CHECK_MSG(rc == 0, "reference: %s", err.message);
   snprintf(kept, sizeof kept, "%s/packing.h5", d_ref);
-  cr_sweep_set_packing_resolver(resolver, NULL);
+  cr_kind_host host = {resolver, NULL};
+  fixture_host = &host;
   json_decref(params);
   params = by_id(fixture_params(NULL));
   if (rc == 0) {
@@ -167,7 +178,7 @@ int main(void) {
   json_decref(slow);
   json_decref(ref);
   json_decref(params);
-  cr_sweep_set_packing_resolver(NULL, NULL);
+  fixture_host = NULL;
   if (!check_failures) fixture_rmdir(tmp);
   free(tmp);
   return check_report("test_sweep_resume");

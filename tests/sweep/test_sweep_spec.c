@@ -52,7 +52,7 @@ static cr_sweep_limits test_limits(void) {
 static int validate(const json_t *params, int allow_paths, cr_sweep_spec *s,
                     cr_error *err) {
   cr_sweep_limits l = test_limits();
-  cr_spec_opts opts = {allow_paths, "/base"};
+  cr_spec_opts opts = {.allow_paths = allow_paths, .base_dir = "/base"};
   cr_error_clear(err);
   if (cr_sweep_spec_read(params, &opts, &l, s, err) < 0) return -1;
   if (s->packing != CR_SWEEP_PACKING_PREPARE) return 0;

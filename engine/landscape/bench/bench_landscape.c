@@ -35,7 +35,7 @@ static void run_case(const char *params_text, row *r) {
   cr_error err;
   cr_error_clear(&err);
   json_t *params = json_loads(params_text, 0, NULL);
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0};
   json_t *canonical = cr_kind_landscape.validate(params, "ocr-fig5", &opts, &err);
   json_decref(params);
   if (!canonical) {

@@ -37,6 +37,9 @@ static int resolve(void *user, const char *id, char *path, size_t n, cr_error *e
   return 0;
 }
 
+static cr_sweep_limits limits;
+static const cr_kind_host host = {resolve, NULL};
+
 typedef struct config {
   const char *label;
   const char *engine;
@@ -53,7 +56,7 @@ static int run(const char *dir, const char *params_text, json_t **result,
   }
   cr_error err;
   cr_error_clear(&err);
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0, .config = &limits, .host = &host};
   json_t *canon = cr_kind_dem_sweep.validate(params, NULL, &opts, &err);
   json_decref(params);
   if (!canon) {
@@ -65,7 +68,8 @@ static int run(const char *dir, const char *params_text, json_t **result,
   snprintf(h5, sizeof h5, "%s/result.h5", dir);
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint", dir);
   mkdir(ckpt, 0750);
-  cr_run_ctx ctx = {.threads = 1, .checkpoint_dir = ckpt, .checkpoint_interval_s = 300};
+  cr_run_ctx ctx = {.threads = 1, .checkpoint_dir = ckpt, .checkpoint_interval_s = 300,
+                    .config = &limits, .host = &host};
   double t0 = cr_mono_s();
   int rc = cr_kind_dem_sweep.run(canon, &ctx, h5, result, &err);
   *wall = cr_mono_s() - t0;
@@ -97,11 +101,8 @@ int main(int argc, char **argv) {
   const char *dir = keep ? keep : mkdtemp(tmpl);
   if (!dir) return 1;
   mkdir(dir, 0750);
-  cr_sweep_limits lim;
-  cr_sweep_limits_default(&lim);
-  lim.max_mpi_ranks = (int)ranks;
-  cr_sweep_set_limits(&lim);
-  cr_sweep_set_packing_resolver(resolve, NULL);
+  cr_sweep_limits_default(&limits);
+  limits.max_mpi_ranks = (int)ranks;
   /* dt and skin explicit: identical for every configuration. */
   double dt = 0.04 * M_PI * 0.0013 * sqrt(2500 / (E / 2.9)) / (0.1631 * 0.45 + 0.8766);
   char law[512], common[1024];
