@@ -8,6 +8,9 @@ foreach(t cli format progress)
   target_link_libraries(test_client_${t} PRIVATE creepctl_core)
   target_include_directories(test_client_${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   add_test(NAME client_unit_${t} COMMAND test_client_${t} ${CLIENT_TEST_DATA})
+  if(t STREQUAL "format")  # a kind registered by a test: its own summary
+    target_link_libraries(test_client_${t} PRIVATE creepd_selftest_kinds)
+  endif()
   set_tests_properties(client_unit_${t} PROPERTIES LABELS sanitize TIMEOUT 60)
 endforeach()
 

@@ -8,6 +8,7 @@
 
 #include "check.h"
 #include "format.h"
+#include "selftest_kind.h"
 
 static const char *data_dir;
 
@@ -249,6 +250,19 @@ static void test_unknown_kind(void) {
   json_decref(r);
 }
 
+/* A kind creepctl was never told of (the test daemon's selftest kind,
+** registered as a kind's one registry line would): its own summary. */
+static void test_registered_kind(void) {
+  selftest_register_kinds();
+  capture c;
+  json_t *r = json_pack("{s:s,s:i,s:i}", "kind", "selftest", "n", 7, "sum_squares", 91);
+  ctl_format_result(cap_open(&c), "selftest", r);
+  char *s = cap_close(&c);
+  CHECK_STR(s, "selftest result: n 7, sum of squares 91\n");
+  free(s);
+  json_decref(r);
+}
+
 int main(int argc, char **argv) {
   data_dir = argc > 1 ? argv[1] : "data";
   test_duration_and_time();
@@ -259,5 +273,6 @@ int main(int argc, char **argv) {
   test_flux_fit();
   test_dem_sweep();
   test_unknown_kind();
+  test_registered_kind();
   return check_report("test_format");
 }

@@ -26,6 +26,9 @@ def submit_poll_result(d):
     check(status == 200, "result -> %d" % status)
     check(result["job_id"] == job["id"] and result["sum_squares"] == 91, "result %r" % result)  # 0..6 squared
     check(result["duration_s"] == 0.2, "the run saw duration_s=0.2: %r" % result)
+    # The selftest kind's own table (declared by the kind, nowhere else).
+    rows = d.sql("SELECT mode, n, sum_squares FROM selftest_summaries WHERE job_id = ?", (job["id"],))
+    check(rows == [("sleep", 7, 91)], "selftest_summaries row %r" % rows)
     status, headers, data = d.request("GET", done["links"]["result_h5"])
     check(status == 200 and headers["content-type"] == "application/x-hdf5", "h5 %d %r" % (status, headers))
     check(int(headers["content-length"]) == len(data), "Content-Length")

@@ -1,7 +1,9 @@
 /*
 ** test_store: migrations (step by step, idempotent, refusal of a newer
 ** schema), every job state transition, claim order (priority, then age),
-** reuse, recovery after a crash, paging, and concurrent writers/claimers.
+** reuse, recovery after a crash, paging, and concurrent writers/claimers;
+** databases the store built before kinds owned their tables (migrations 2,
+** 6 and 7) upgrade with their rows and no second CREATE.
 */
 #include <pthread.h>
 #include <sqlite3.h>
@@ -9,6 +11,8 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "kinds.h"
+#include "selftest_kind.h"
 #include "store.h"
 #include "store_schema.h"
 
@@ -378,7 +382,103 @@ static void concurrency(void) {
             THREADS * PER_THREAD);
 }
 
+/* ---- databases from before kinds owned their tables ----------------- */
+
+/* What the old store made at user_version upto: its own migrations, which
+** included the kinds' tables (the same SQL, now in each kind's first
+** migrations, marked with the store version they were). */
+static void build_old_db(int upto) {
+  unlink(db_path);
+  kinds_init();
+  for (int v = 1; v <= upto; v++) {
+    for (int i = 0; i < store_migrations_count; i++)
+      if (store_migrations[i].version == v) CHECK(raw_exec(store_migrations[i].sql) == 0);
+    for (size_t k = 0; k < kinds_count(); k++) {
+      const cr_kind_tables *t = kinds_at(k, NULL)->tables;
+      for (size_t m = 0; t && m < t->n_migrations; m++)
+        if (t->migrations[m].store_version == v) CHECK(raw_exec(t->migrations[m].sql) == 0);
+    }
+  }
+  char pragma[64];
+  snprintf(pragma, sizeof pragma, "PRAGMA user_version = %d", upto);
+  CHECK(raw_exec(pragma) == 0);
+}
+
+static long long kind_version(const char *kind) {
+  char q[160];
+  snprintf(q, sizeof q, "SELECT version FROM kind_schema WHERE kind = '%s'", kind);
+  return raw_count(q);
+}
+
+static int has_column(const char *table, const char *col) {
+  char q[200];
+  snprintf(q, sizeof q, "SELECT count(*) FROM pragma_table_info('%s') WHERE name = '%s'", table,
+           col);
+  return raw_count(q) == 1;
+}
+
+static void old_database(int upto) {
+  char err[512];
+  int sweep = kinds_find("dem_sweep", NULL) != NULL;
+  int landscape = kinds_find("landscape", NULL) != NULL;
+  build_old_db(upto);
+  CHECK(raw_exec("INSERT INTO jobs (kind, state, spec, params, spec_hash, created_at) "
+                 "VALUES ('landscape', 'succeeded', '{}', '{}', 'h-old', 1)") == 0);
+  if (landscape && upto >= 2)
+    CHECK(raw_exec("INSERT INTO landscape_summaries (job_id, relief_m) VALUES (1, 4.25)") == 0);
+  if (sweep && upto >= 7)
+    CHECK(raw_exec("INSERT INTO dem_sweep_bins (job_id, theta_deg, perturbation_m, bin, mu_grain) "
+                   "VALUES (1, 24, 0, 3, 0.5)") == 0);
+  err[0] = '\0';
+  CHECK_MSG(store_open(db_path, 0, 0, err, sizeof err) == 0, "upgrade from %d: %s", upto, err);
+  CHECK_INT(store_schema_version(), LATEST);
+  store_close();
+  CHECK_INT(raw_count("SELECT count(*) FROM jobs WHERE spec_hash = 'h-old'"), 1);
+  if (landscape) {
+    CHECK_INT(kind_version("landscape"), 1);
+    CHECK_INT(kind_version("flux_fit"), 1);
+    CHECK_INT(raw_count("SELECT count(*) FROM landscape_summaries WHERE relief_m = 4.25"),
+              upto >= 2);
+  }
+  if (sweep) {
+    CHECK_INT(kind_version("dem_sweep"), 2);
+    CHECK(has_column("dem_sweep_bins", "mu_grain") && has_column("dem_sweep_bins", "mu_grain_err"));
+    if (upto >= 7)
+      CHECK_INT(raw_count("SELECT count(*) FROM dem_sweep_bins WHERE mu_grain = 0.5"), 1);
+  }
+  /* A kind the old store never knew gets its tables made. */
+  CHECK_INT(kind_version("selftest"), 2);
+  CHECK(has_column("selftest_summaries", "sum_squares"));
+  /* Re-opening applies nothing. */
+  CHECK(store_open(db_path, 0, 0, err, sizeof err) == 0);
+  store_close();
+  CHECK_INT(kind_version("selftest"), 2);
+}
+
+/* A database this store began and left at version 5 (before kind_schema)
+** has no kind tables: none may be taken as there. */
+static void interrupted_new_database(void) {
+  char err[512];
+  unlink(db_path);
+  CHECK(store_open(db_path, 0, 5, err, sizeof err) == 0);
+  store_close();
+  CHECK_INT(raw_count("SELECT count(*) FROM sqlite_master WHERE name = 'selftest_summaries'"), 0);
+  CHECK(store_open(db_path, 0, 0, err, sizeof err) == 0);
+  store_close();
+  CHECK_INT(kind_version("selftest"), 2);
+  if (kinds_find("landscape", NULL)) {
+    CHECK_INT(kind_version("landscape"), 1);
+    CHECK_INT(raw_count("SELECT count(*) FROM sqlite_master WHERE name = 'landscape_summaries'"), 1);
+  }
+  /* Kind tables from a newer creepd are refused. */
+  CHECK(raw_exec("UPDATE kind_schema SET version = 99 WHERE kind = 'selftest'") == 0);
+  err[0] = '\0';
+  CHECK(store_open(db_path, 0, 0, err, sizeof err) < 0);
+  CHECK(strstr(err, "newer") != NULL);
+}
+
 int main(void) {
+  selftest_register_kinds();
   snprintf(db_path, sizeof db_path, "/tmp/test_store_%ld.db", (long)getpid());
   migrations();
   char err[512];
@@ -402,6 +502,8 @@ int main(void) {
   char ok[64];
   raw_text("PRAGMA integrity_check", ok, sizeof ok);
   CHECK_STR(ok, "ok");
+  for (int upto = 1; upto <= 7; upto++) old_database(upto);
+  interrupted_new_database();
   char p[300];
   unlink(db_path);
   snprintf(p, sizeof p, "%s-wal", db_path); unlink(p);
