@@ -25,7 +25,7 @@ static json_t *run_failing(const cr_kind *kind, const json_t *params, long k,
                            const char *h5, cr_error *err) {
   cr_error_clear(err);
   json_fail_arm(k);
-  cr_spec_opts opts = {0, NULL};
+  cr_spec_opts opts = {.allow_paths = 0};
   json_t *canonical = kind->validate(params, NULL, &opts, err);
   json_t *result = NULL;
   if (canonical) {
