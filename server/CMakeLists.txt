@@ -13,8 +13,8 @@ target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON
   PkgConfig::MHD PkgConfig::SQLITE Threads::Threads m)
 
 # Engine libraries that provide kinds; kinds.c registers only what is built.
-if(TARGET cr_landscape)
-  target_link_libraries(creepd_core PUBLIC cr_landscape)
+if(TARGET cr_landscape AND TARGET cr_flux_fit)
+  target_link_libraries(creepd_core PUBLIC cr_landscape cr_flux_fit)
   target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_LANDSCAPE=1)
 endif()
 if(TARGET cr_dem_kind)   # engine/dem/kind: the CLI-only "dem" kind
@@ -22,7 +22,7 @@ if(TARGET cr_dem_kind)   # engine/dem/kind: the CLI-only "dem" kind
   target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_DEM_KIND=1)
 endif()
 if(TARGET cr_dem)        # the DEM core's readers validate uploaded packings
-  target_link_libraries(creepd_core PUBLIC cr_dem)
+  target_link_libraries(creepd_core PUBLIC cr_dem cr_lammps)
   target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_DEM=1)
 endif()
 if(TARGET cr_sweep)      # engine/sweep: the dem_sweep kind

@@ -1,11 +1,15 @@
-# cr_dem: the native DEM engine (dem.h): state, contact laws, neighbour
-# list, LAMMPS-order integrator on a thread team, LAMMPS data/dump and HDF5
-# packing/checkpoint I/O.  analysis/ and kind/ belong to the analysis side.
+# cr_dem: the native DEM engine (dem.h): state, contact laws (contact/:
+# the pair laws and the damping/restitution model), neighbour list,
+# LAMMPS-order integrator on a thread team, HDF5 packing/checkpoint I/O.
+# The LAMMPS data/dump files are engine/lammps (cr_lammps).  analysis/ (the
+# measurements), angle/ (one inclination: spec, run, measure, result),
+# prepare/ (packing preparation) and kind/ (the `dem` job kind) build on it.
 add_library(cr_dem STATIC
-  state.c params.c contact.c hertz_mindlin.c hertz_mindlin_loop.c
-  restitution.c rng.c
-  thread_pool.c neighbor.c screen.c sim.c lammps_io.c packing_h5.c checkpoint.c)
-target_include_directories(cr_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  state.c params.c contact/contact.c contact/hertz_mindlin.c
+  contact/hertz_mindlin_loop.c contact/restitution.c rng.c
+  thread_pool.c neighbor.c screen.c sim.c packing_h5.c checkpoint.c)
+target_include_directories(cr_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR}/contact)
 target_link_libraries(cr_dem PUBLIC cr_common cr_io Threads::Threads m)
 # The hot loop is worth more than the default -O2 of RelWithDebInfo.
 target_compile_options(cr_dem PRIVATE -fno-math-errno $<$<NOT:$<CONFIG:Debug>>:-O3>)
@@ -13,9 +17,11 @@ target_compile_options(cr_dem PRIVATE -fno-math-errno $<$<NOT:$<CONFIG:Debug>>:-
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kind/CMakeLists.txt)
-  add_subdirectory(kind)
-endif()
+foreach(part angle prepare kind)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 if(CREEPD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

@@ -1,11 +1,10 @@
 # engine/landscape: 1D hillslope evolution under the glassy (and classic)
-# flux laws, and flux-law fits to field data: the "landscape" and "flux_fit"
-# kinds (landscape_kind.h).  Pure computation; output through cr_io.
+# flux laws: the "landscape" kind (landscape_kind.h; the "flux_fit" kind
+# declared there is engine/flux_fit).  Pure computation; output through cr_io.
 add_library(cr_landscape STATIC
   flux_law.c hillslope.c landscape_params.c landscape_presets.c json_util.c
   stepper.c stepper_implicit.c integrate.c steady_exact.c field_compare.c
-  landscape_output.c landscape_kind.c
-  lm.c flux_fit.c flux_fit_params.c flux_fit_kind.c)
+  landscape_output.c landscape_kind.c)
 target_include_directories(cr_landscape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cr_landscape PUBLIC cr_common cr_io PkgConfig::JANSSON m)
 target_compile_definitions(cr_landscape PRIVATE

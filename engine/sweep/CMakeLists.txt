@@ -1,9 +1,10 @@
 # engine/sweep: the dem_sweep job kind (one packing, many inclinations,
-# checkpoints, the collapse) and its LAMMPS/MPI backend.  Library cr_sweep.
-# It builds on the DEM core (cr_dem), its analysis (cr_dem_analysis) and the
-# dem kind's spec readers, one-angle output and preparation (cr_dem_kind).
-if(NOT TARGET cr_dem_kind)
-  message(STATUS "engine/sweep: cr_dem_kind not available, dem_sweep not built")
+# checkpoints, the collapse) and its LAMMPS/MPI backend (lammps_backend, on
+# engine/lammps).  Library cr_sweep.  It builds on the DEM core (cr_dem), its
+# analysis (cr_dem_analysis), the angle library's spec readers, measurement
+# and one-angle output (cr_dem_angle) and the preparation (cr_dem_prepare).
+if(NOT TARGET cr_dem_angle)
+  message(STATUS "engine/sweep: cr_dem_angle not available, dem_sweep not built")
   return()
 endif()
 
@@ -18,14 +19,10 @@ add_library(cr_sweep STATIC
   sweep_result.c
   sweep_run.c
   sweep_kind.c
-  lammps_deck.c
-  lammps_log.c
-  lammps_dump.c
-  lammps_proc.c
   lammps_backend.c)
 target_include_directories(cr_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cr_sweep PUBLIC cr_dem_kind cr_dem_prepare cr_dem_analysis
-  cr_dem cr_common cr_io PkgConfig::JANSSON PkgConfig::HDF5 Threads::Threads m)
+target_link_libraries(cr_sweep PUBLIC cr_dem_angle cr_dem_prepare cr_lammps
+  cr_dem_analysis cr_dem cr_common cr_io PkgConfig::JANSSON PkgConfig::HDF5 Threads::Threads m)
 
 if(CREEPD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -2,15 +2,14 @@
 # in the ASan build too; `lammps`: compared with the installed lmp (LAMMPS
 # 29 Sep 2021, Debian package lammps), on a packing lmp builds first.
 add_library(dem_test_support STATIC dem_test.c)
-target_link_libraries(dem_test_support PUBLIC cr_dem)
+target_link_libraries(dem_test_support PUBLIC cr_dem cr_lammps)
 target_include_directories(dem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Command-line driver: the LAMMPS comparisons run it beside lmp.
 add_executable(dem_tool dem_tool.c)
 target_link_libraries(dem_tool PRIVATE dem_test_support)
 
-foreach(t test_dem_restitution test_dem_energy test_dem_neighbor
-    test_dem_checkpoint test_dem_io test_dem_perturb)
+foreach(t test_dem_energy test_dem_neighbor test_dem_checkpoint test_dem_io test_dem_perturb)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE dem_test_support)
   add_test(NAME ${t} COMMAND ${t})
@@ -42,6 +41,8 @@ foreach(c prep forces trajectory floor data restitution)
   endif()
 endforeach()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
-  add_subdirectory(analysis)
-endif()
+foreach(part contact analysis prepare kind)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,4 +1,5 @@
-# tests/sweep: the dem_sweep kind and its LAMMPS backend.  `sanitize`: fast,
+# tests/sweep: the dem_sweep kind and its LAMMPS backend (the LAMMPS file
+# and process pieces it drives are tests/lammps).  `sanitize`: fast,
 # no LAMMPS (also run in the ASan build); `lammps`: runs lmp / mpirun;
 # `fault`: kill -9 of a child process (release build only).
 if(NOT TARGET cr_sweep)
@@ -20,7 +21,6 @@ function(sweep_test name labels timeout)
 endfunction()
 
 sweep_test(test_sweep_spec "sanitize" 60)
-sweep_test(test_lammps_io "sanitize" 60)
 sweep_test(test_lammps_backend "lammps" 240)
 sweep_test(test_sweep_kind "sanitize" 300)
 sweep_test(test_sweep_resume "sanitize" 600)
