@@ -17,7 +17,7 @@
 #include "http_errors.h"
 #include "kinds.h"
 #include "log.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "spec_resolve.h"
 #include "store.h"
 #include "submission.h"

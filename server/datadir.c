@@ -12,7 +12,7 @@
 
 #include "atomic_file.h"
 #include "log.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "worker.h"
 
 void datadir_db_path(const char *dir, char *out, size_t n) {

@@ -27,7 +27,7 @@
 #include "kinds.h"
 #include "log.h"
 #include "packings.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "signals.h"
 #include "store.h"
 #include "submission.h"

@@ -19,7 +19,7 @@
 #include "atomic_file.h"
 #include "h5util.h"
 #include "log.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "sha256.h"
 #include "timeutil.h"
 

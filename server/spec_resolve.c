@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "h5util.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "store.h"
 
 #define FIELD "params.initial.job_id"

@@ -20,7 +20,7 @@
 #include "kinds.h"
 #include "log.h"
 #include "packings.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "run_ctx.h"
 #include "store.h"
 #include "summaries.h"

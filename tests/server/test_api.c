@@ -12,7 +12,7 @@
 #include "api.h"
 #include "check.h"
 #include "kinds.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "selftest_kind.h"
 #include "store.h"
 #include "worker.h"

@@ -1,7 +1,7 @@
 /*
 ** result_writer: atomic result files (see result_writer.h).
 */
-#include "result_writer.h"
+#include "job_runner.h"
 
 #include <errno.h>
 #include <dirent.h>
