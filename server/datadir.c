@@ -1,5 +1,5 @@
 /*
-** datadir: layout, lock file and start-up sweep (see datadir.h).
+** datadir: layout, lock file and start-up clean-up of temporary files (see datadir.h).
 */
 #include "datadir.h"
 
@@ -59,11 +59,11 @@ void datadir_close(int fd) {
   close(fd);
 }
 
-void datadir_sweep_job(int64_t job_id, void *dir) {
+void datadir_clean_job(int64_t job_id, void *dir) {
   char rel[64], path[1200];
   worker_result_rel_dir(job_id, rel, sizeof rel);
   snprintf(path, sizeof path, "%s/%s", (const char *)dir, rel);
-  int n = result_sweep_tmp(path);
+  int n = result_remove_stale_tmp(path);
   if (n > 0) log_info(job_id, "removed %d temporary file(s) of the interrupted run", n);
-  else if (n < 0) log_warn(job_id, "cannot sweep %s: %s", path, strerror(errno));
+  else if (n < 0) log_warn(job_id, "cannot clean %s: %s", path, strerror(errno));
 }

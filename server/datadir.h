@@ -23,6 +23,6 @@ void datadir_close(int lock_fd);
 /* "DIR/creepd.db" */
 void datadir_db_path(const char *dir, char *out, size_t n);
 /* Removes temporary files left in job_id's result directory. */
-void datadir_sweep_job(int64_t job_id, void *dir);
+void datadir_clean_job(int64_t job_id, void *dir);
 
 #endif

@@ -1,5 +1,5 @@
 /*
-** result_writer: atomic result files (see result_writer.h).
+** job_runner: runs a kind into a result directory (see job_runner.h).
 */
 #include "job_runner.h"
 
@@ -112,8 +112,8 @@ int result_remove_tree(const char *dir) {
   return nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS) == 0 ? 0 : -1;
 }
 
-/* Depth-first walk without global state (workers sweep concurrently). */
-static int sweep_dir(const char *dir, int depth) {
+/* Depth-first walk without global state (workers clean up concurrently). */
+static int remove_tmp_under(const char *dir, int depth) {
   DIR *d = opendir(dir);
   if (!d) return errno == ENOENT ? 0 : -1;
   int removed = 0;
@@ -125,7 +125,7 @@ static int sweep_dir(const char *dir, int depth) {
     struct stat st;
     if (lstat(path, &st) < 0) continue;
     if (S_ISDIR(st.st_mode) && depth < 16) {
-      int r = sweep_dir(path, depth + 1);
+      int r = remove_tmp_under(path, depth + 1);
       if (r > 0) removed += r;
     } else if (S_ISREG(st.st_mode) && strstr(e->d_name, ".tmp.") && unlink(path) == 0) {
       removed++;
@@ -135,4 +135,4 @@ static int sweep_dir(const char *dir, int depth) {
   return removed;
 }
 
-int result_sweep_tmp(const char *dir) { return sweep_dir(dir, 0); }
+int result_remove_stale_tmp(const char *dir) { return remove_tmp_under(dir, 0); }

@@ -1,12 +1,12 @@
 /*
-** result_writer: runs a kind into a result directory so that a crash at any
+** job_runner: runs a kind into a result directory so that a crash at any
 ** moment leaves no result or a whole one:
 **   1. kind->run writes DIR/result.h5.tmp.<pid>.<n>;
 **   2. that file is fsynced and renamed to DIR/result.h5 (directory fsynced);
 **   3. DIR/result.json is written the same way (temporary name, rename);
 **   4. only then does the caller commit the job row with path and checksum.
 ** A job whose row is not committed is re-run after a restart, and its files
-** are simply overwritten.  Stray "*.tmp.*" files are swept at start-up.
+** are simply overwritten.  Stray "*.tmp.*" files are removed at start-up.
 */
 #ifndef CREEPD_RESULT_WRITER_H
 #define CREEPD_RESULT_WRITER_H
@@ -43,6 +43,6 @@ int result_remove_tree(const char *dir);
 
 /* Removes every file whose name contains ".tmp." under dir (recursively).
 ** Returns the number removed, -1 if dir cannot be read (a missing dir is 0). */
-int result_sweep_tmp(const char *dir);
+int result_remove_stale_tmp(const char *dir);
 
 #endif

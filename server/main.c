@@ -50,7 +50,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
     log_error(0, "store: %s", err);
     return 1;
   }
-  int recovered = store_recover_running(cfg->max_attempts, datadir_sweep_job,
+  int recovered = store_recover_running(cfg->max_attempts, datadir_clean_job,
                                         (void *)cfg->data_dir);
   if (recovered > 0) log_info(0, "recovered %d job(s) left running by the last stop", recovered);
   if (recovered < 0) log_error(0, "recovery of running jobs failed; continuing");

@@ -42,7 +42,7 @@ int packings_init(const char *data_dir, long long max_grains) {
   char dir[1200];
   snprintf(dir, sizeof dir, "%s/packings", data_dir);
   if (cr_mkdir_p(dir) < 0) return -1;
-  int n = result_sweep_tmp(dir);
+  int n = result_remove_stale_tmp(dir);
   if (n > 0) log_info(0, "packings: removed %d temporary file(s) of interrupted uploads", n);
   return 0;
 }

@@ -780,7 +780,7 @@ static int simple_update(stmt_id which, int64_t id) {
 int store_finish_cancelled(int64_t id) { return simple_update(ST_CANCELLED, id); }
 int store_requeue_interrupted(int64_t id) { return simple_update(ST_REQUEUE, id); }
 
-int store_recover_running(int max_attempts, store_sweep_fn sweep, void *user) {
+int store_recover_running(int max_attempts, store_clean_fn clean, void *user) {
   conn *c = get_conn();
   if (!c) return -1;
   sqlite3_stmt *ids = stmt(c, ST_RUNNING_IDS);
@@ -805,7 +805,7 @@ int store_recover_running(int max_attempts, store_sweep_fn sweep, void *user) {
   }
   int recovered = 0;
   for (size_t i = 0; i < n; i++) {
-    if (sweep) sweep(list[i], user);
+    if (clean) clean(list[i], user);
     sqlite3_stmt *s = stmt(c, ST_RECOVER);
     if (!s || tx_begin(c) < 0) { recovered = -1; break; }
     sqlite3_bind_int64(s, 1, list[i]);

@@ -190,12 +190,12 @@ int store_finish_cancelled_partial(int64_t id, const char *result_dir,
 int store_requeue_interrupted(int64_t id);
 
 /* Start-up recovery of jobs left `running` by a crash or a hard stop.  For
-** each, sweep(job_id, user) is called first (to remove its temporary
+** each, clean(job_id, user) is called first (to remove its temporary
 ** files); then the job is re-queued, or cancelled if a cancel was
 ** pending, or failed once it has been interrupted max_attempts times.
 ** Returns the number of jobs recovered. */
-typedef void (*store_sweep_fn)(int64_t job_id, void *user);
-int store_recover_running(int max_attempts, store_sweep_fn sweep, void *user);
+typedef void (*store_clean_fn)(int64_t job_id, void *user);
+int store_recover_running(int max_attempts, store_clean_fn clean, void *user);
 
 /* Packings (store_packings.c).  Inserts p (id and created_at set) and,
 ** inside the same transaction, calls place(user, id, p) to put the file

@@ -206,9 +206,9 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
     rc = cr_error_set(&err, CR_EINTERNAL, "params", "stored params are not JSON: %s", jerr->text);
   else {
     /* Files of an attempt a crash interrupted are replaced, never mixed in;
-    ** checkpoints (whole files only: temporaries are swept) are kept for
+    ** checkpoints (whole files only: temporaries are removed) are kept for
     ** kinds that resume from them. */
-    result_sweep_tmp(dir);
+    result_remove_stale_tmp(dir);
     if (cr_mkdir_p(ckpt) < 0) log_warn(cl->id, "cannot create %s: %s", ckpt, strerror(errno));
     /* A kind with parallel parts gets its granted slots as threads (a
     ** sweep runs that many angles at once); others threads_per_job. */

@@ -2,7 +2,7 @@
 ** worker: the fixed pool of computing threads.
 **
 ** Each worker takes the next queued job (priority, then age) from the store,
-** runs its kind through result_writer with a progress callback (throttled
+** runs its kind through job_runner with a progress callback (throttled
 ** into the store) and a cancel flag of its own, and commits the outcome.
 ** DELETE of a running job sets that flag; SIGTERM sets every flag with
 ** "shutdown" as the reason, and such jobs go back to the queue.

@@ -400,7 +400,7 @@ static void system_routes(void) {
   api_set_stopping(0);
 }
 
-/* result_sweep_tmp removes "*.tmp.*" files at any depth and nothing else. */
+/* result_remove_stale_tmp removes "*.tmp.*" files at any depth and nothing else. */
 static void sweep(void) {
   char root[300], cmd[1200];
   snprintf(root, sizeof root, "%s/sweep", dir);
@@ -410,15 +410,15 @@ static void sweep(void) {
            "%s/a/checkpoint/dem.ckpt.h5.tmp.9.9",
            root, root, root, root, root, root, root);
   CHECK(system(cmd) == 0);
-  CHECK_INT(result_sweep_tmp(root), 3);
+  CHECK_INT(result_remove_stale_tmp(root), 3);
   snprintf(cmd, sizeof cmd,
            "test -f %s/result.h5 && test -f %s/a/keep.json && test -f %s/a/checkpoint/dem.ckpt.h5 "
            "&& test -z \"$(find %s -name '*.tmp.*')\"",
            root, root, root, root);
   CHECK(system(cmd) == 0);
-  CHECK_INT(result_sweep_tmp(root), 0);
+  CHECK_INT(result_remove_stale_tmp(root), 0);
   snprintf(cmd, sizeof cmd, "%s/missing", root);
-  CHECK_INT(result_sweep_tmp(cmd), 0);
+  CHECK_INT(result_remove_stale_tmp(cmd), 0);
 }
 
 int main(void) {
