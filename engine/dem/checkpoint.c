@@ -30,9 +30,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "atomic_file.h"
 #include "dem_h5.h"
 #include "dem_internal.h"
+#include "h5_atomic.h"
 #include "h5util.h"
 
 #define CHECKPOINT_FORMAT 3
@@ -203,20 +203,14 @@ static int write_all(hid_t f, const dem_sim *sim,
 
 int dem_checkpoint_write(const dem_sim *sim, const char *path,
                          const dem_checkpoint_hook *hook, cr_error *err) {
-  char tmp[4096];
-  if (cr_tmp_path_for(path, tmp, sizeof tmp))
-    return cr_error_set(err, CR_EIO, "", "path too long: %s", path);
-  cr_h5_lock();
-  hid_t f = cr_h5_create(tmp);
-  int rc = f < 0 ? cr_error_set(err, CR_EIO, "", "cannot create %s", tmp)
-                 : write_all(f, sim, hook, err);
-  if (f >= 0 && H5Fclose(f) < 0 && !rc)
-    rc = cr_error_set(err, CR_EIO, "", "cannot close %s", tmp);
-  cr_h5_unlock();
-  if (!rc && cr_file_commit(tmp, path))
-    rc = cr_error_set(err, CR_EIO, "", "cannot commit %s", path);
-  if (rc) unlink(tmp);
-  return rc;
+  cr_h5_atomic a;
+  if (cr_h5_atomic_begin(&a, path, err)) return err->code;
+  int rc = write_all(a.fid, sim, hook, err);
+  if (rc) {
+    cr_h5_atomic_abort(&a);
+    return rc;
+  }
+  return cr_h5_atomic_commit(&a, err);
 }
 
 static int grow_list(dem_nlist *nl, size_t n, size_t m) {

@@ -16,9 +16,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "atomic_file.h"
 #include "dem.h"
 #include "dem_h5.h"
+#include "h5_atomic.h"
 #include "h5util.h"
 
 int dem_h5_write_ll_2d(hid_t loc, const char *name, const long long *v,
@@ -251,27 +251,19 @@ int dem_packing_write_h5(const char *path, const dem_state *s, cr_error *err) {
   dem_packing_summary sum;
   cr_error ignored = {0};
   int have_summary = dem_packing_summarize(s, &sum, &ignored) == 0;
-  char tmp[4096];
-  if (cr_tmp_path_for(path, tmp, sizeof tmp))
-    return cr_error_set(err, CR_EIO, "", "path too long: %s", path);
-  cr_h5_lock();
-  hid_t f = cr_h5_create(tmp);
-  int rc = f < 0 ? cr_error_set(err, CR_EIO, "", "cannot create %s", tmp) : 0;
-  if (!rc) {
-    hid_t g = cr_h5_group(f, "packing");
-    rc = g < 0 ? cr_error_set(err, CR_EIO, "", "HDF5: cannot create group")
-               : dem_packing_write_h5_loc(g, s, err);
-    if (!rc && have_summary && write_summary(g, &sum))
-      rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the packing summary");
-    if (g >= 0) H5Gclose(g);
-    if (H5Fclose(f) < 0 && !rc)
-      rc = cr_error_set(err, CR_EIO, "", "cannot close %s", tmp);
+  cr_h5_atomic a;
+  if (cr_h5_atomic_begin(&a, path, err)) return err->code;
+  hid_t g = cr_h5_group(a.fid, "packing");
+  int rc = g < 0 ? cr_error_set(err, CR_EIO, "", "HDF5: cannot create group")
+                 : dem_packing_write_h5_loc(g, s, err);
+  if (!rc && have_summary && write_summary(g, &sum))
+    rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the packing summary");
+  if (g >= 0) H5Gclose(g);
+  if (rc) {
+    cr_h5_atomic_abort(&a);
+    return rc;
   }
-  cr_h5_unlock();
-  if (!rc && cr_file_commit(tmp, path))
-    rc = cr_error_set(err, CR_EIO, "", "cannot commit %s", path);
-  if (rc) unlink(tmp);
-  return rc;
+  return cr_h5_atomic_commit(&a, err);
 }
 
 int dem_packing_read_h5(const char *path, dem_state *s, cr_error *err) {

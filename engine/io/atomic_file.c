@@ -40,6 +40,27 @@ int cr_file_commit(const char *tmp_path, const char *final_path) {
   return rc;
 }
 
+int cr_atomic_begin(cr_atomic *a, const char *path) {
+  a->path = path;
+  if (cr_tmp_path_for(path, a->tmp, sizeof a->tmp) < 0) {
+    a->tmp[0] = '\0';
+    return -1;
+  }
+  return 0;
+}
+
+void cr_atomic_abort(cr_atomic *a) {
+  int saved = errno;
+  if (a->tmp[0]) unlink(a->tmp);
+  errno = saved;
+}
+
+int cr_atomic_commit(cr_atomic *a) {
+  if (cr_file_commit(a->tmp, a->path) == 0) return 0;
+  cr_atomic_abort(a);
+  return -1;
+}
+
 int cr_file_write_atomic(const char *path, const void *data, size_t len) {
   char tmp[4096];
   if (cr_tmp_path_for(path, tmp, sizeof tmp) < 0) return -1;

@@ -274,15 +274,15 @@ static size_t *id_order(const dem_state *s) {
 
 int dem_lammps_data_write(const char *path, const dem_state *s,
                           const char *title, cr_error *err) {
-  char tmp[4096];
-  if (cr_tmp_path_for(path, tmp, sizeof tmp))
+  cr_atomic a;
+  if (cr_atomic_begin(&a, path))
     return cr_error_set(err, CR_EIO, "", "path too long: %s", path);
   size_t *ord = id_order(s);
   if (!ord) return cr_error_set(err, CR_ENOMEM, "", "out of memory");
-  FILE *f = fopen(tmp, "w");
+  FILE *f = fopen(a.tmp, "w");
   if (!f) {
     free(ord);
-    return cr_error_set(err, CR_EIO, "", "cannot create %s: %s", tmp,
+    return cr_error_set(err, CR_EIO, "", "cannot create %s: %s", a.tmp,
                         strerror(errno));
   }
   int maxtype = 2;
@@ -308,8 +308,8 @@ int dem_lammps_data_write(const char *path, const dem_state *s,
   }
   free(ord);
   int bad = ferror(f);
-  if (fclose(f) != 0 || bad || cr_file_commit(tmp, path) != 0) {
-    unlink(tmp);
+  if (fclose(f) != 0 || bad || cr_atomic_commit(&a) != 0) {
+    cr_atomic_abort(&a);
     return cr_error_set(err, CR_EIO, "", "cannot write %s: %s", path,
                         strerror(errno));
   }

@@ -15,6 +15,7 @@
 
 #include "atomic_file.h"
 #include "dem_angle_measure.h"
+#include "h5_atomic.h"
 #include "h5util.h"
 #include "lammps_deck.h"
 #include "lammps_dump.h"
@@ -137,38 +138,31 @@ static void clean_lammps_dir(const char *dir, long long keep) {
 /* ------------------------------------------------------------- checkpoint */
 
 static int checkpoint_write(const angle_run *ar, double wall_s, cr_error *err) {
-  char path[CR_SWEEP_PATH_MAX + 32], tmp[CR_SWEEP_PATH_MAX + 64];
+  char path[CR_SWEEP_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/checkpoint.h5", ar->job->dir);
-  if (cr_tmp_path_for(path, tmp, sizeof tmp) < 0)
-    return cr_error_set(err, CR_EIO, "", "path too long"), -1;
-  cr_h5_lock();
-  hid_t f = cr_h5_create(tmp);
-  int rc = f < 0 ? -1 : 0;
-  if (rc == 0) {
-    rc |= cr_h5_attr_string(f, "engine", "lammps");
-    rc |= cr_h5_attr_int(f, "step", ar->step);
-    rc |= cr_h5_attr_int(f, "segments", ar->segments);
-    rc |= cr_h5_attr_double(f, "wall_s", wall_s);
-    rc |= cr_h5_attr_int(f, "last_frame", ar->last_frame);
-    rc |= cr_h5_attr_int(f, "window_open", ar->window != NULL);
-    rc |= cr_h5_attr_int(f, "grains", ar->n_grains);
-    rc |= cr_h5_attr_int(f, "mobile_grains", ar->n_mobile);
-    rc |= cr_h5_attr_double(f, "d_mean_m", ar->d_mean_m);
-    rc |= cr_h5_attr_double(f, "rho_kg_m3", ar->rho_kg_m3);
-    if (rc == 0 && ar->window) {
-      hid_t g = cr_h5_group(f, "window");
-      rc = g < 0 ? -1 : cr_dem_window_write_h5(ar->window, g, err);
-      if (g >= 0) H5Gclose(g);
-    }
-    if (H5Fclose(f) < 0) rc = -1;
+  cr_h5_atomic a;
+  if (cr_h5_atomic_begin(&a, path, err)) return -1;
+  hid_t f = a.fid;
+  int rc = cr_h5_attr_string(f, "engine", "lammps");
+  rc |= cr_h5_attr_int(f, "step", ar->step);
+  rc |= cr_h5_attr_int(f, "segments", ar->segments);
+  rc |= cr_h5_attr_double(f, "wall_s", wall_s);
+  rc |= cr_h5_attr_int(f, "last_frame", ar->last_frame);
+  rc |= cr_h5_attr_int(f, "window_open", ar->window != NULL);
+  rc |= cr_h5_attr_int(f, "grains", ar->n_grains);
+  rc |= cr_h5_attr_int(f, "mobile_grains", ar->n_mobile);
+  rc |= cr_h5_attr_double(f, "d_mean_m", ar->d_mean_m);
+  rc |= cr_h5_attr_double(f, "rho_kg_m3", ar->rho_kg_m3);
+  if (rc == 0 && ar->window) {
+    hid_t g = cr_h5_group(f, "window");
+    rc = g < 0 ? -1 : cr_dem_window_write_h5(ar->window, g, err);
+    if (g >= 0) H5Gclose(g);
   }
-  cr_h5_unlock();
-  if (rc == 0 && cr_file_commit(tmp, path) < 0) rc = -1;
-  if (rc < 0) {
-    unlink(tmp);
+  if (rc) {
+    cr_h5_atomic_abort(&a);
     return cr_error_set(err, CR_EIO, "", "cannot write the checkpoint %s", path), -1;
   }
-  return 0;
+  return cr_h5_atomic_commit(&a, err) ? -1 : 0;
 }
 
 /* Returns 1 when a usable checkpoint was read, 0 when there is none. */

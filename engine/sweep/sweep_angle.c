@@ -8,8 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "atomic_file.h"
 #include "dem_angle_measure.h"
+#include "h5_atomic.h"
 #include "h5util.h"
 
 static uint64_t splitmix64(uint64_t x) {
@@ -111,26 +111,21 @@ static int read_record(hid_t f, cr_sweep_angle_record *r) {
 
 int cr_sweep_angle_save(const char *dir, const cr_sweep_angle_record *rec,
                         const cr_dem_window *w, cr_error *err) {
-  char path[CR_SWEEP_PATH_MAX + 32], tmp[CR_SWEEP_PATH_MAX + 64];
+  char path[CR_SWEEP_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/result.h5", dir);
-  if (cr_tmp_path_for(path, tmp, sizeof tmp) < 0)
-    return cr_error_set(err, CR_EIO, "", "path too long: %s", path);
-  cr_h5_lock();
-  hid_t f = cr_h5_create(tmp);
-  int rc = f < 0 ? -1 : write_record(f, rec);
+  cr_h5_atomic a;
+  if (cr_h5_atomic_begin(&a, path, err)) return err->code;
+  int rc = write_record(a.fid, rec);
   if (rc == 0) {
-    hid_t g = cr_h5_group(f, "window");
+    hid_t g = cr_h5_group(a.fid, "window");
     rc = g < 0 ? -1 : cr_dem_window_write_h5(w, g, err);
     if (g >= 0) H5Gclose(g);
   }
-  if (f >= 0 && H5Fclose(f) < 0) rc = -1;
-  cr_h5_unlock();
-  if (rc == 0 && cr_file_commit(tmp, path) < 0) rc = -1;
   if (rc) {
-    unlink(tmp);
+    cr_h5_atomic_abort(&a);
     return cr_error_set(err, CR_EIO, "", "cannot write %s", path);
   }
-  return 0;
+  return cr_h5_atomic_commit(&a, err);
 }
 
 int cr_sweep_angle_load(const char *dir, cr_sweep_angle_record *rec,
