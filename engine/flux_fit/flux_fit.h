@@ -13,7 +13,7 @@
 ** "from_residuals"), which follows the curved valley that the glassy law's
 ** corner at S_c and its S_c-A-beta correlation make.  With all four glassy
 ** parameters free and data short of ~2 S_c neither bar is honest; fixing
-** beta restores both (docs/landscape.md, tests/landscape/test_flux_fit.c).
+** beta restores both (docs/landscape.md, tests/flux_fit/test_flux_fit.c).
 ** Any parameter can be held fixed (Table S1's by-eye S_c and q_sc).
 */
 #ifndef CR_FLUX_FIT_H

@@ -1,7 +1,7 @@
 /*
 ** sweep_packing: the one packing every angle of a sweep starts from.
 **
-** Either prepared by the sweep (the paper's protocol, engine/dem/kind/
+** Either prepared by the sweep (the paper's protocol, engine/dem/prepare/
 ** prepare.h, with the sweep's contact law and time step and gravity along
 ** -z), or loaded from a file that the daemon's resolver (packing ids) or
 ** `creepd run` (params.packing.file) names: an HDF5 packing

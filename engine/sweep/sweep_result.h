@@ -5,7 +5,7 @@
 **   /                        attrs kind, engine, params (canonical JSON),
 **                            repose_angle_deg, beta, beta_err, mu_c, ...
 **   /theta_deg=T/perturbation_m=A/   one group per run: the dem kind's
-**                            layout (engine/dem/kind/dem_result.h: attrs
+**                            layout (engine/dem/angle/dem_result.h: attrs
 **                            theta_deg, timestep_s, steps, ...; groups
 **                            profile/, transition/, normalized/) plus attrs
 **                            engine, wall_s, state ("done" or "failed",

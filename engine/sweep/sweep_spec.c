@@ -393,7 +393,7 @@ static int read_packing(const json_t *params, const cr_spec_opts *opts,
 /* ------------------------------------------------------------- the runs */
 
 /* Sampling and binning, with the rules of the dem kind's measurement block
-** (engine/dem/kind/dem_spec.h) where the names are the same. */
+** (engine/dem/angle/dem_spec.h) where the names are the same. */
 static int read_measure(const json_t *params, cr_sweep_spec *s, cr_error *err) {
   static const char *const weightings[] = {"volume", "centre", NULL};
   int has_n = present(params, "samples"), has_every = present(params, "sample_every");

@@ -44,7 +44,7 @@ typedef struct cr_sweep_span {
   long long steps;
 } cr_sweep_span;
 
-/* The preparation protocol (engine/dem/kind/prepare.h). */
+/* The preparation protocol (engine/dem/prepare/prepare.h). */
 typedef struct cr_sweep_prepare {
   cr_sweep_span settle;            /* time limit of raining and relaxing */
   double insert_packing_fraction;  /* random insertion, ~0.4 (paper) */

@@ -1,7 +1,7 @@
 /*
 ** dem_spec: reading, validating and canonicalizing `dem` params (see
 ** dem_spec.h).  Every rule names its field; the ranges here are the ones in
-** schemas/dem.schema.json (tests/dem/analysis checks that both agree).
+** schemas/dem.schema.json (tests/dem/kind checks that both agree).
 */
 #include "dem_spec.h"
 
