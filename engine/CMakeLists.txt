@@ -3,5 +3,7 @@
 add_subdirectory(common)
 add_subdirectory(io)
 add_subdirectory(landscape)
+add_subdirectory(flux_fit)
 add_subdirectory(dem)
+add_subdirectory(lammps)
 add_subdirectory(sweep)

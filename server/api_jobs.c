@@ -18,7 +18,7 @@
 #include "json_build.h"
 #include "kinds.h"
 #include "log.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "spec_resolve.h"
 #include "store.h"
 #include "submission.h"

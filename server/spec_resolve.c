@@ -8,8 +8,8 @@
 #include <string.h>
 
 #include "h5util.h"
+#include "job_runner.h"
 #include "json_build.h"
-#include "result_writer.h"
 #include "store.h"
 
 #define FIELD "params.initial.job_id"

@@ -20,7 +20,7 @@
 #include "kinds.h"
 #include "log.h"
 #include "packings.h"
-#include "result_writer.h"
+#include "job_runner.h"
 #include "run_ctx.h"
 #include "store.h"
 #include "summaries.h"
@@ -229,9 +229,9 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
     rc = cr_error_set(&err, CR_EINTERNAL, "params", "stored params are not JSON: %s", jerr->text);
   else {
     /* Files of an attempt a crash interrupted are replaced, never mixed in;
-    ** checkpoints (whole files only: temporaries are swept) are kept for
+    ** checkpoints (whole files only: temporaries are removed) are kept for
     ** kinds that resume from them. */
-    result_sweep_tmp(dir);
+    result_remove_stale_tmp(dir);
     if (cr_mkdir_p(ckpt) < 0) log_warn(cl->id, "cannot create %s: %s", ckpt, strerror(errno));
     /* A kind with parallel parts gets its granted slots as threads (a
     ** sweep runs that many angles at once); others threads_per_job. */

@@ -32,7 +32,7 @@ if(CREEPD_CONTRACT_TESTS)
   endforeach()
 endif()
 
-foreach(area landscape server client dem sweep)
+foreach(area io landscape flux_fit server client dem lammps sweep)
   add_subdirectory(${area})
 endforeach()
 if(CREEPD_CONTRACT_TESTS)

@@ -2,7 +2,7 @@
 # in the ASan build too; `lammps`: compared with the installed lmp (LAMMPS
 # 29 Sep 2021, Debian package lammps), on a packing lmp builds first.
 add_library(dem_test_support STATIC dem_test.c)
-target_link_libraries(dem_test_support PUBLIC cr_dem)
+target_link_libraries(dem_test_support PUBLIC cr_dem cr_lammps)
 target_include_directories(dem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/tests/common) # check.h
 
@@ -10,8 +10,7 @@ target_include_directories(dem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 add_executable(dem_tool dem_tool.c)
 target_link_libraries(dem_tool PRIVATE dem_test_support)
 
-foreach(t test_dem_restitution test_dem_energy test_dem_neighbor
-    test_dem_checkpoint test_dem_io test_dem_perturb)
+foreach(t test_dem_energy test_dem_neighbor test_dem_checkpoint test_dem_io test_dem_perturb)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE dem_test_support)
   add_test(NAME ${t} COMMAND ${t})
@@ -45,4 +44,6 @@ if(CREEPD_LAMMPS_TESTS)
   endforeach()
 endif()
 
-add_subdirectory(analysis)
+foreach(part contact analysis prepare kind)
+  add_subdirectory(${part})
+endforeach()
