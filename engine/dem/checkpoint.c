@@ -8,7 +8,9 @@
 **   /sim        format, step, time_s, dt, time0_s and step_time0 (the
 **               clock: time_s = time0_s + (step - step_time0) dt), counters,
 **               need_setup; datasets
-**               wall_history (n x 3), wall_touch, and when a list exists
+**               wall_history (n x 3), wall_touch (the floor's), with side
+**               walls wall_history_y_lo, wall_touch_y_lo, wall_history_y_hi,
+**               wall_touch_y_hi, and when a list exists
 **               nl_first, nl_j, nl_shift, nl_touch, nl_history (m x 3),
 **               hold_position (n x 3): the neighbour list and the
 **               positions at its build, so that rebuilds happen at the
@@ -24,6 +26,9 @@
 ** Format 3 added nl_partition; older files (and a resume on another thread
 ** count) get the partition recomputed from the list as restored, so they
 ** continue, but not to the bit.
+** Format 4 added the side walls: params side_walls (type) and
+** side_walls_friction (NaN: the grains'), and their histories in /sim.
+** Older files had none.
 */
 #include <math.h>
 #include <stdlib.h>
@@ -35,7 +40,7 @@
 #include "dem_internal.h"
 #include "h5util.h"
 
-#define CHECKPOINT_FORMAT 3
+#define CHECKPOINT_FORMAT 4
 #define CHECKPOINT_FORMAT_OLDEST 1
 #define SIM_BAD_FORMAT (-2) /* read_sim: a format this build does not read */
 
@@ -56,6 +61,9 @@ static int write_params(hid_t g, const dem_params *p) {
   rc = rc || cr_h5_attr_double(g, "skin_m", p->skin_m);
   rc = rc || cr_h5_attr_int(g, "floor_wall", p->floor_wall);
   rc = rc || cr_h5_attr_double(g, "floor_z_m", p->floor_z_m);
+  rc = rc || cr_h5_attr_int(g, "side_walls", (long long)p->side_walls.type);
+  rc = rc || cr_h5_attr_double(g, "side_walls_friction",
+                               p->side_walls.friction);
   rc = rc || cr_h5_attr_double(g, "perturbation_m", p->perturbation_m);
   rc = rc || cr_h5_attr_int(g, "perturbation_every", p->perturbation_every);
   long long seed;
@@ -90,6 +98,12 @@ static int read_params(hid_t g, dem_params *p, char *model, size_t nmodel) {
   rc = rc || cr_h5_read_attr_int(g, "floor_wall", &v);
   p->floor_wall = (int)v;
   rc = rc || cr_h5_read_attr_double(g, "floor_z_m", &p->floor_z_m);
+  if (!rc && H5Aexists(g, "side_walls") > 0) { /* format >= 4 */
+    rc = cr_h5_read_attr_int(g, "side_walls", &v);
+    p->side_walls.type = (dem_side_walls_type)v;
+    rc = rc || cr_h5_read_attr_double(g, "side_walls_friction",
+                                      &p->side_walls.friction);
+  }
   rc = rc || cr_h5_read_attr_double(g, "perturbation_m", &p->perturbation_m);
   rc = rc || cr_h5_read_attr_int(g, "perturbation_every", &v);
   p->perturbation_every = (long)v;
@@ -131,6 +145,37 @@ static int write_partition(hid_t g, const dem_sim *sim) {
                           "first neighbour row of each thread, then n");
 }
 
+/* Checkpoint names of the side walls' datasets, by wall slot. */
+static const char *const side_history_name[DEM_WALLS_MAX] = {
+    NULL, "wall_history_y_lo", "wall_history_y_hi"};
+static const char *const side_touch_name[DEM_WALLS_MAX] = {
+    NULL, "wall_touch_y_lo", "wall_touch_y_hi"};
+
+static int write_side_walls(hid_t g, const dem_sim *sim) {
+  size_t n = sim->s.n;
+  int rc = 0;
+  for (int k = DEM_WALL_Y_LO; k <= DEM_WALL_Y_HI; k++) {
+    const dem_wall *w = &sim->walls[k];
+    if (!w->active) continue;
+    rc = rc || cr_h5_write_doubles_2d(g, side_history_name[k], w->hist, n, 3,
+                                      "m", "side wall tangential history");
+    rc = rc || write_bytes(g, side_touch_name[k], w->touch, n,
+                           "1 while touching the side wall");
+  }
+  return rc;
+}
+
+/* One wall's history (n x 3) and touch flags; -1 if absent or misshapen. */
+static int read_wall(hid_t g, const char *hist_name, const char *touch_name,
+                     dem_wall *w, size_t n) {
+  double *h;
+  size_t got;
+  if (cr_h5_read_doubles(g, hist_name, &h, &got)) return -1;
+  if (got == 3 * n) memcpy(w->hist, h, got * sizeof *h);
+  free(h);
+  return got != 3 * n || read_bytes(g, touch_name, w->touch, n) ? -1 : 0;
+}
+
 static int write_sim(hid_t g, const dem_sim *sim) {
   const dem_nlist *nl = &sim->nl;
   size_t n = sim->s.n;
@@ -146,10 +191,12 @@ static int write_sim(hid_t g, const dem_sim *sim) {
   rc = rc || cr_h5_attr_int(g, "rebuilds_since_sort", sim->rebuilds_since_sort);
   rc = rc || cr_h5_attr_int(g, "need_setup", sim->need_setup);
   rc = rc || cr_h5_attr_int(g, "has_list", has_list);
-  rc = rc || cr_h5_write_doubles_2d(g, "wall_history", sim->wall_hist, n, 3,
+  const dem_wall *floor = &sim->walls[DEM_WALL_FLOOR];
+  rc = rc || cr_h5_write_doubles_2d(g, "wall_history", floor->hist, n, 3,
                                     "m", "floor contact tangential history");
-  rc = rc || write_bytes(g, "wall_touch", sim->wall_touch, n,
+  rc = rc || write_bytes(g, "wall_touch", floor->touch, n,
                          "1 while touching the floor");
+  rc = rc || write_side_walls(g, sim);
   if (rc || !has_list) return rc ? -1 : 0;
   size_t m = nl->npairs;
   long long *v = malloc((m + n + 2) * sizeof *v);
@@ -339,13 +386,15 @@ static int read_sim(hid_t g, dem_sim *sim, long long *format) {
   sim->need_setup = (int)v;
   rc = rc || cr_h5_read_attr_int(g, "has_list", &has_list);
   if (rc) return -1;
-  double *h;
-  size_t got, n = sim->s.n;
-  if (cr_h5_read_doubles(g, "wall_history", &h, &got)) return -1;
-  if (got == 3 * n) memcpy(sim->wall_hist, h, got * sizeof *h);
-  free(h);
-  if (got != 3 * n || read_bytes(g, "wall_touch", sim->wall_touch, n))
+  size_t n = sim->s.n;
+  if (read_wall(g, "wall_history", "wall_touch",
+                &sim->walls[DEM_WALL_FLOOR], n))
     return -1;
+  for (int k = DEM_WALL_Y_LO; k <= DEM_WALL_Y_HI; k++)
+    if (sim->walls[k].active &&
+        read_wall(g, side_history_name[k], side_touch_name[k],
+                  &sim->walls[k], n))
+      return -1;
   if (dt != sim->dt) return -1; /* same params must give the same step */
   sim->need_rebuild = !has_list;
   if (!has_list) {
@@ -403,13 +452,7 @@ static dem_sim *read_all(hid_t f, int threads, const dem_checkpoint_hook *hook,
     cr_error_set(err, CR_EIO, "", "checkpoint: bad /sim");
     goto fail;
   }
-  if (!sim->need_rebuild) {
-    double lx = s->hi[0] - s->lo[0], ly = s->hi[1] - s->lo[1];
-    for (int code = 0; code < 9; code++) {
-      sim->shift_x[code] = (code / 3 - 1) * lx;
-      sim->shift_y[code] = (code % 3 - 1) * ly;
-    }
-  }
+  if (!sim->need_rebuild) dem_neighbor_set_shifts(sim);
   g = H5Gopen2(f, "user", H5P_DEFAULT);
   int rc = 0;
   if (g >= 0) {

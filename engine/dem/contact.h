@@ -4,8 +4,8 @@
 ** One physical model per file (hertz_mindlin.c so far), reached through a
 ** table of function pointers, the way LAMMPS has one pair style per file.
 ** A law turns dem_contact_params into its coefficients once (setup), then
-** gives the force of one grain-grain contact (pair), of one grain-floor
-** contact (wall) and, for speed, the whole loop over a range of the
+** gives the force of one grain-grain contact (pair), of one grain-wall
+** contact (wall: the floor and the side walls) and, for speed, the whole loop over a range of the
 ** neighbour list (pair_loop), so that its kernel is inlined there.
 **
 ** History is per contact, history_size doubles (tangential displacement for
@@ -74,10 +74,13 @@ typedef struct dem_contact_law {
   ** called for touching pairs (rsq < (radi+radj)^2). */
   void (*pair)(const double *coeffs, const dem_pair_in *in, double *h,
                int history_update, dem_pair_out *out);
-  /* Floor contact of grain i at height dz = z_i - floor (|dz| <= radius):
-  ** adds force and torque into f[3], t[3]. */
-  void (*wall)(const double *coeffs, double dz, double radius, double mass,
-               const double v[3], const double w[3], double *h,
+  /* Contact of grain i with a plane wall (the floor, a side wall): del is
+  ** the grain's centre minus its foot on the plane, one non-zero component
+  ** (|del| <= radius); adds force and torque into f[3], t[3].  A wall whose
+  ** friction differs from the grains' gets coefficients of its own (setup
+  ** with that friction). */
+  void (*wall)(const double *coeffs, const double del[3], double radius,
+               double mass, const double v[3], const double w[3], double *h,
                int history_update, double f[3], double t[3]);
   /* Elastic energy stored in a contact of overlap delta (for checks). */
   double (*pair_energy)(const double *coeffs, double delta, double radi,

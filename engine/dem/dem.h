@@ -1,11 +1,13 @@
 /*
 ** dem.h: public API of the creepd DEM engine (cr_dem).
 **
-** A polydisperse packing of spheres on an inclined, x/y-periodic, open-top
-** box, integrated the way LAMMPS 29 Sep 2021 does it with
+** A polydisperse packing of spheres on an inclined, x-periodic, open-top
+** box, y periodic or between two flat side walls, integrated the way
+** LAMMPS 29 Sep 2021 does it with
 **     pair_style granular + pair_coeff * * hertz/material E e nu damping tsuji
 **                          tangential mindlin NULL 1.0 mu
 **     fix wall/gran granular ... zplane 0.0 NULL   (floor at z = 0)
+**     fix wall/gran granular ... mu_w yplane ylo yhi (side walls, optional)
 **     fix freeze (type 2 grains), fix nve/sphere (the others), fix gravity
 ** so that one input gives the same trajectory in both (docs/dem-engine.md).
 **
@@ -74,12 +76,14 @@ typedef struct dem_state {
   ** LAMMPS `compute stress/atom NULL virial` numbers: each grain of a contact
   ** gets -1/2 del_a F_b (del = x_i - x_j centre to centre, F the force on i),
   ** frozen grains their half of contacts with mobile grains (contacts of two
-  ** frozen grains are not computed), floor contacts nothing; compression
+  ** frozen grains are not computed), wall contacts (floor and side walls)
+  ** nothing, as fix wall/gran of 29 Sep 2021; compression
   ** gives negative diagonal entries (checked against lmp).  Filled on the
   ** steps an observer asks for it; NULL until first asked for. */
   double *virial;
-  double lo[3], hi[3]; /* box, m: x and y periodic; z open (lo[2] = floor,
-                       ** hi[2] only written to data files) */
+  double lo[3], hi[3]; /* box, m: x periodic; y periodic, or the side
+                       ** walls' planes (params.side_walls); z open
+                       ** (lo[2] = floor, hi[2] only written to data files) */
   void *slab;          /* internal: the block dem_state_alloc carved the
                        ** arrays from (NULL: each array is its own malloc) */
 } dem_state;
@@ -123,6 +127,23 @@ typedef struct dem_contact_params {
 
 #define DEM_THREADS_MAX 256
 
+typedef enum {
+  DEM_SIDE_WALLS_NONE = 0, /* y periodic */
+  /* Two frictional planes at y = lo[1] and y = hi[1] of the box with the
+  ** floor's contact law (LAMMPS fix wall/gran granular <the pair's law>
+  ** yplane ylo yhi, boundary p f fm); y is then not periodic. */
+  DEM_SIDE_WALLS_FLAT = 1
+} dem_side_walls_type;
+
+/* The side walls, one struct so that a caller passes them on whole. */
+typedef struct dem_side_walls {
+  dem_side_walls_type type;
+  double friction;            /* the walls' sliding friction, >= 0; NaN (the
+                              ** default): the grains' contact.friction.  The
+                              ** walls' law differs from the grains' in
+                              ** nothing else. */
+} dem_side_walls;
+
 typedef struct dem_params {
   dem_contact_params contact;
   double timestep_s;          /* > 0: explicit; 0: auto */
@@ -133,6 +154,7 @@ typedef struct dem_params {
   double skin_m;              /* neighbour skin, 0.001 */
   int floor_wall;             /* 1: frictional floor at z = floor_z_m */
   double floor_z_m;           /* 0 */
+  dem_side_walls side_walls;  /* default none (y periodic) */
   double perturbation_m;      /* A: every perturbation_every steps each mobile
                               ** grain moves by U[-A, A]^3; 0: off */
   long perturbation_every;    /* k >= 1 */
@@ -148,6 +170,15 @@ void dem_params_default(dem_params *p);
 /* Checks ranges; err->field names the spec path ("params.contact.E_Pa",
 ** "params.timestep_s", ...) so the dem kind can pass errors on as they are. */
 int dem_params_check(const dem_params *p, cr_error *err);
+/* The rules that need the packing's box (lo, hi) and largest radius: with
+** side walls the box must be at least 3 d_max wide in y (field
+** "params.side_walls").  dem_sim_create applies it; validators that hold
+** only a dem_packing_summary call it with its fields. */
+int dem_params_check_box(const dem_params *p, const double lo[3],
+                         const double hi[3], double r_max_m, cr_error *err);
+/* The side walls' sliding friction (side_walls.friction or, when NaN, the
+** grains'). */
+double dem_side_walls_friction(const dem_params *p);
 
 /* Rayleigh time pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2(1+nu)), s. */
 double dem_rayleigh_time_s(double radius_m, double density_kg_m3, double E_Pa,
@@ -168,7 +199,8 @@ typedef struct dem_sim dem_sim;
 /* Takes over the arrays of *state (state is zeroed; the sim frees them) and
 ** prepares the contact law, time step and neighbour structures.  Grains must
 ** have radius > 0 and mass > 0, lie at z >= floor - R if floor_wall, and the
-** box must be at least 2 (2 R_max + skin) wide in x and y. */
+** box must be at least 2 (2 R_max + skin) wide in x, and as wide in y when
+** y is periodic (with side walls: 3 d_max, dem_params_check_box). */
 dem_sim *dem_sim_create(const dem_params *p, dem_state *state, cr_error *err);
 void dem_sim_destroy(dem_sim *sim);
 /* Destroys the sim but hands its state back (arrays owned by *out). */
@@ -224,11 +256,11 @@ typedef struct dem_energy {
   double kinetic_J;       /* sum 1/2 m v^2 over mobile grains */
   double rotational_J;    /* sum 1/2 I w^2, I = 2/5 m r^2, mobile grains */
   double elastic_J;       /* Hertz normal energy 8/15 E* sqrt(R*) delta^(5/2)
-                          ** over contacts and floor (tangential not incl.) */
+                          ** over contacts and walls (tangential not incl.) */
   double gravity_J;       /* -m g.x over mobile grains (x unwrapped) */
 } dem_energy;
 void dem_sim_energy(const dem_sim *sim, dem_energy *out);
-/* Number of touching grain pairs (and floor contacts) at the last evaluation;
+/* Number of touching grain pairs (and wall contacts) at the last evaluation;
 ** per_grain (may be NULL, length state->n) gets each grain's count. */
 size_t dem_sim_contacts(const dem_sim *sim, int *per_grain);
 
@@ -277,8 +309,8 @@ int dem_packing_summarize(const dem_state *s, dem_packing_summary *out,
 int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
                                 cr_error *err);
 
-/* Checkpoints: full state (forces included), params, contact and floor
-** history, neighbour list, step counter, time and RNG state, written
+/* Checkpoints: full state (forces included), params, contact and wall
+** (floor, side walls) history, neighbour list, step counter, time and RNG state, written
 ** atomically (tmp + cr_file_commit).  dem_checkpoint_read gives a sim that
 ** continues bit-identically (with the same thread count; threads > 0
 ** overrides the saved count).  A caller adds its own datasets through the

@@ -52,6 +52,28 @@ typedef struct dem_nlist {
   double cell_x, cell_y, cell_z, zlo;
 } dem_nlist;
 
+/* One plane wall (fix wall/gran granular ... {y,z}plane): the floor and the
+** two side walls are the same model, a plane normal to an axis at a
+** position, with the grains on one side.  Slots are fixed: DEM_WALL_FLOOR,
+** DEM_WALL_Y_LO, DEM_WALL_Y_HI (checkpoint names, the order of the forces
+** on a grain: the floor's first, as the deck defines its fixes). */
+enum { DEM_WALL_FLOOR = 0, DEM_WALL_Y_LO = 1, DEM_WALL_Y_HI = 2,
+       DEM_WALLS_MAX = 3 };
+
+typedef struct dem_wall {
+  int active;
+  int axis;              /* 1 (y) or 2 (z) */
+  double pos_m;          /* the plane: x[axis] = pos_m */
+  double side;           /* +1: grains at x[axis] > pos_m, -1: below it */
+  const double *coeffs;  /* law coefficients: sim->coeffs, or the side
+                         ** walls' own (their friction) */
+  double *hist;          /* 3 per grain: tangential history */
+  unsigned char *touch;  /* per grain: 1 while touching */
+  int *cand;             /* mobile grains that may touch it before the next
+                         ** build, ascending (dem_sim_index_walls) */
+  size_t cand_n;
+} dem_wall;
+
 /* Per-thread share of the work. */
 typedef struct dem_worker {
   size_t a0, a1;          /* grains it integrates and reduces */
@@ -89,8 +111,11 @@ struct dem_sim {
   int need_setup;         /* next run begins with a setup evaluation */
   int need_rebuild;       /* next evaluation rebuilds the list first */
   unsigned char *frozen;  /* per grain, from type */
-  double *wall_hist;      /* 3 per grain */
-  unsigned char *wall_touch;
+  dem_wall walls[DEM_WALLS_MAX];
+  int wall_on[DEM_WALLS_MAX]; /* slots of the active walls, in order */
+  int nwalls;
+  int periodic_y;         /* 0 with side walls: no y images, no y wrap */
+  double side_coeffs[DEM_COEFFS_MAX]; /* the side walls' law */
   double *pos4;           /* x y z R per grain for the pair screen */
   double *kin;            /* vx vy vz wx wy wz m frozen-mask per grain */
   double *ft6;            /* fx fy fz tx ty tz per grain.  During a run's
@@ -101,11 +126,8 @@ struct dem_sim {
   double *disp_sq;        /* per grain: running max of |x - x_build|^2 */
   double *kick_f, *kick_r; /* per grain: dt/2 / m, dt/2 / (0.4 m r^2);
                           ** zero for frozen grains (whose drift is 0 dt) */
-  int *floor_cand;        /* mobile grains that may touch the floor before
-                          ** the next build, ascending (dem_sim_index_floor) */
-  size_t floor_n;
   void *grain_slab;       /* the block the per-grain arrays above live in */
-  size_t cap_grains;      /* of frozen, wall_* */
+  size_t cap_grains;      /* of frozen, walls' arrays */
   dem_nlist nl;
   double shift_x[9], shift_y[9];
   double cutoff_max;      /* 2 R_max + skin */
@@ -136,9 +158,13 @@ int dem_partition(dem_sim *sim);
 ** checkpoint), as dem_partition would.  -1: out of memory. */
 int dem_partition_set(dem_sim *sim, const size_t *rows);
 
-/* sim.c: the grains the floor wall is evaluated on until the next build,
-** from the positions at the build (called with each new list or row split). */
-void dem_sim_index_floor(dem_sim *sim);
+/* sim.c: the grains each wall is evaluated on until the next build, from
+** the positions at the build (called with each new list or row split). */
+void dem_sim_index_walls(dem_sim *sim);
+
+/* neighbor.c: image code -> offsets shift_x, shift_y from the box (y
+** offsets 0 when y is not periodic: no code with a y image is made then). */
+void dem_neighbor_set_shifts(dem_sim *sim);
 
 /* screen.c: the entries the force loop looks at (see there). */
 /* After a build or restore: nothing screened yet (needs first and gap). */

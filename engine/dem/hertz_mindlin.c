@@ -2,7 +2,8 @@
 ** hertz_mindlin: the paper's contact law, as LAMMPS 29 Sep 2021 computes
 **     pair_style granular
 **     pair_coeff * * hertz/material E e nu damping tsuji tangential mindlin NULL 1.0 mu
-** and, for the floor, fix wall/gran granular (same keywords) zplane 0 NULL.
+** and, for the floor and side walls, fix wall/gran granular (same keywords)
+** zplane 0 NULL / yplane ylo yhi.
 **
 ** The arithmetic follows LAMMPS's operation order (PairGranular::compute,
 ** FixWallGran::granular of that release) so that forces agree to round-off:
@@ -17,7 +18,7 @@
 **   xi += v_t,rel dt; F_t = -k_t xi - x_gt eta_n v_t,rel; Coulomb cap
 **   |F_t| <= mu |F_n| with xi reset to the capped force.
 **   Torques -(R - delta/2) n x F_t on each grain.
-** The 29 Sep 2021 floor (measured against the binary, docs/dem-engine.md)
+** The 29 Sep 2021 wall (measured against the binary, docs/dem-engine.md)
 ** has its own constants: k_n,wall = E/(2(1-nu)) * 1.333333333333333 and
 ** k_t0,wall = E/4 (2-nu)(1+nu), R* = R_i, m* = m_i, lever arm R_i, and the
 ** older frame rotation (only when xi.n > 1e-10).
@@ -176,15 +177,17 @@ static void hm_pair(const double *c, const dem_pair_in *in, double *h,
   out->delta = delta;
 }
 
-/* Floor contact, FixWallGran::granular of 29 Sep 2021 (rwall = 0). */
-static void hm_wall(const double *c, double dz, double radius, double mass,
-                    const double v[3], const double w[3], double *h,
-                    int update, double f[3], double t[3]) {
-  double rsq = dz * dz;
+/* Plane wall contact, FixWallGran::granular of 29 Sep 2021 (rwall = 0):
+** del = (dx, dy, dz) as its post_force gives them, zero but along the
+** wall's axis (for the floor rsq = 0 + 0 + dz dz = dz dz exactly). */
+static void hm_wall(const double *c, const double del[3], double radius,
+                    double mass, const double v[3], const double w[3],
+                    double *h, int update, double f[3], double t[3]) {
+  double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
   double r = sqrt(rsq);
   double Reff = radius;
   double rinv = 1.0 / r;
-  double n[3] = {0.0 * rinv, 0.0 * rinv, dz * rinv};
+  double n[3] = {del[0] * rinv, del[1] * rinv, del[2] * rinv};
   double vr1 = v[0], vr2 = v[1], vr3 = v[2];
   double vnnr = vr1 * n[0] + vr2 * n[1] + vr3 * n[2];
   double delta = radius - r;

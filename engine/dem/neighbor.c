@@ -3,12 +3,15 @@
 ** (dem_internal.h).
 **
 ** A pair (i, j) enters the list when |x_i - x_j'| <= R_i + R_j + skin for the
-** periodic image j' of j in x and y; the list is rebuilt when some grain
+** periodic image j' of j in x and y (in x only with side walls, where y is
+** bounded: no y image is made and no grain wraps in y); the list is rebuilt when some grain
 ** has moved more than skin/2 since the last build (sim.c decides), which is
 ** LAMMPS's `neigh_modify delay 0 every 1 check yes` and is exact for any
 ** radii.  Cells are at least 2 R_max + skin wide, so 13 upper neighbour
 ** cells plus the own cell see every pair exactly once; x and y wrap with an
 ** image code per entry, z is open (cells span the grains' z range).
+** Whether y is periodic changes only the rare wrap branches of the
+** rebuild, never a per-step loop.
 ** Pairs of two frozen grains are left out: their forces are discarded.
 **
 ** Contact history survives a rebuild: the touching pairs of the old list
@@ -52,8 +55,9 @@ void dem_nlist_free(dem_nlist *nl) {
   memset(nl, 0, sizeof *nl);
 }
 
-/* Domain::pbc of LAMMPS: at most one period per rebuild, as there. */
-static void wrap_positions(dem_state *s) {
+/* Domain::pbc of LAMMPS: at most one period per rebuild, as there; y only
+** when it is periodic (with side walls it is a fixed boundary). */
+static void wrap_positions(dem_state *s, int wrap_y) {
   double lo0 = s->lo[0], hi0 = s->hi[0], lo1 = s->lo[1], hi1 = s->hi[1];
   double px = hi0 - lo0, py = hi1 - lo1;
   for (size_t i = 0; i < s->n; i++) {
@@ -66,6 +70,7 @@ static void wrap_positions(dem_state *s) {
       s->x[i] = s->x[i] > lo0 ? s->x[i] : lo0;
       s->ix[i]++;
     }
+    if (!wrap_y) continue;
     if (s->y[i] < lo1) {
       s->y[i] += py;
       s->iy[i]--;
@@ -80,11 +85,12 @@ static void wrap_positions(dem_state *s) {
 
 /* Grains that strayed more than one period (never in a sane run) are
 ** brought back with whole-period shifts so that binning stays valid. */
-static void wrap_far(dem_state *s) {
+static void wrap_far(dem_state *s, int wrap_y) {
   double px = s->hi[0] - s->lo[0], py = s->hi[1] - s->lo[1];
   for (size_t i = 0; i < s->n; i++) {
     while (s->x[i] < s->lo[0]) { s->x[i] += px; s->ix[i]--; }
     while (s->x[i] >= s->hi[0]) { s->x[i] -= px; s->ix[i]++; }
+    if (!wrap_y) continue;
     while (s->y[i] < s->lo[1]) { s->y[i] += py; s->iy[i]--; }
     while (s->y[i] >= s->hi[1]) { s->y[i] -= py; s->iy[i]++; }
   }
@@ -106,11 +112,13 @@ static int setup_cells(dem_sim *sim, cr_error *err) {
   double lx = s->hi[0] - s->lo[0], ly = s->hi[1] - s->lo[1];
   nl->ncx = (int)floor(lx / cut);
   nl->ncy = (int)floor(ly / cut);
-  if (nl->ncx < 2 || nl->ncy < 2)
+  /* a periodic direction needs two cells, or a pair would meet twice;
+  ** a bounded y (side walls) one */
+  int ncy_min = sim->periodic_y ? 2 : 1;
+  if (nl->ncx < 2 || nl->ncy < ncy_min)
     return cr_error_set(err, CR_EINVAL, "params.packing",
-                        "box %g x %g m is narrower than 2 (2 R_max + skin) = "
-                        "%g m in x or y",
-                        lx, ly, 2 * cut);
+                        "box %g x %g m is narrower than %s = %g m in x or y",
+                        lx, ly, "2 (2 R_max + skin)", 2 * cut);
   nl->cell_x = lx / nl->ncx;
   nl->cell_y = ly / nl->ncy;
   double zmin = INFINITY, zmax = -INFINITY;
@@ -188,8 +196,11 @@ static int permute_grains(dem_sim *sim, const int *perm, cr_error *err) {
     }                                                                      \
   } while (0)
   PERMUTE(s->virial, 6, double);
-  PERMUTE(sim->wall_hist, 3, double);
-  PERMUTE(sim->wall_touch, 1, unsigned char);
+  for (int q = 0; q < sim->nwalls; q++) {
+    dem_wall *w = &sim->walls[sim->wall_on[q]];
+    PERMUTE(w->hist, 3, double);
+    PERMUTE(w->touch, 1, unsigned char);
+  }
   PERMUTE(sim->frozen, 1, unsigned char);
 #undef PERMUTE
   free(tmp);
@@ -312,7 +323,7 @@ static int build_list(dem_sim *sim, cr_error *err) {
   if (grow((void **)&nl->first, &nl->cap_first, n + 1, sizeof(int)))
     return cr_error_set(err, CR_ENOMEM, "", "out of memory (list)");
   nl->npairs = 0;
-  int ncx = nl->ncx, ncy = nl->ncy, ncz = nl->ncz;
+  int ncx = nl->ncx, ncy = nl->ncy, ncz = nl->ncz, wrap_y = sim->periodic_y;
   for (size_t i = 0; i < n; i++) {
     nl->first[i] = (int)nl->npairs;
     int c = nl->cell_of[i];
@@ -327,8 +338,16 @@ static int build_list(dem_sim *sim, cr_error *err) {
       int nx = cx + dx, ny = cy + dy, sx = 0, sy = 0;
       if (nx < 0) { nx += ncx; sx = -1; }
       if (nx >= ncx) { nx -= ncx; sx = 1; }
-      if (ny < 0) { ny += ncy; sy = -1; }
-      if (ny >= ncy) { ny -= ncy; sy = 1; }
+      if (ny < 0) {
+        if (!wrap_y) continue;
+        ny += ncy;
+        sy = -1;
+      }
+      if (ny >= ncy) {
+        if (!wrap_y) continue;
+        ny -= ncy;
+        sy = 1;
+      }
       int code = (sx + 1) * 3 + (sy + 1);
       int nc = cell_index(nl, nx, ny, nz);
       double ox = sim->shift_x[code], oy = sim->shift_y[code];
@@ -401,13 +420,9 @@ static int rebuild(dem_sim *sim, int sort, cr_error *err) {
   dem_state *s = &sim->s;
   dem_nlist *nl = &sim->nl;
   size_t n = s->n;
-  wrap_positions(s);
-  wrap_far(s);
-  double lx = s->hi[0] - s->lo[0], ly = s->hi[1] - s->lo[1];
-  for (int code = 0; code < 9; code++) {
-    sim->shift_x[code] = (code / 3 - 1) * lx;
-    sim->shift_y[code] = (code % 3 - 1) * ly;
-  }
+  wrap_positions(s, sim->periodic_y);
+  wrap_far(s, sim->periodic_y);
+  dem_neighbor_set_shifts(sim);
   if (setup_cells(sim, err)) return -1;
   int *perm = NULL, *old_to_new = malloc((n + 1) * sizeof(int));
   if (!old_to_new) return cr_error_set(err, CR_ENOMEM, "", "out of memory");
@@ -480,6 +495,16 @@ fail:
   return -1;
 }
 
+void dem_neighbor_set_shifts(dem_sim *sim) {
+  const dem_state *s = &sim->s;
+  double lx = s->hi[0] - s->lo[0];
+  double ly = sim->periodic_y ? s->hi[1] - s->lo[1] : 0.0;
+  for (int code = 0; code < 9; code++) {
+    sim->shift_x[code] = (code / 3 - 1) * lx;
+    sim->shift_y[code] = (code % 3 - 1) * ly;
+  }
+}
+
 /* A failed rebuild (out of memory) leaves a list that no longer matches
 ** the state (rows half rewritten, grains re-sorted): it is marked unusable,
 ** so that nothing reads it, and the next run starts with a fresh build,
@@ -538,6 +563,6 @@ int dem_partition_set(dem_sim *sim, const size_t *rows) {
     w->p0 = rows[t];
     w->p1 = rows[t + 1];
   }
-  dem_sim_index_floor(sim);
+  dem_sim_index_walls(sim);
   return dem_screen_size(sim);
 }

@@ -27,6 +27,8 @@ void dem_params_default(dem_params *p) {
   p->skin_m = 0.001;
   p->floor_wall = 1;
   p->floor_z_m = 0.0;
+  p->side_walls.type = DEM_SIDE_WALLS_NONE;
+  p->side_walls.friction = NAN;
   p->perturbation_m = 0.0;
   p->perturbation_every = 1;
   p->seed = 1;
@@ -37,6 +39,34 @@ void dem_params_default(dem_params *p) {
 static int finite_ge(double v, double lo, const char *f, cr_error *err) {
   if (!isfinite(v)) return cr_error_set(err, CR_EINVAL, f, "must be finite");
   return cr_rule_ge(v, lo, f, err);
+}
+
+static int check_side_walls(const dem_side_walls *w, cr_error *err) {
+  if (w->type != DEM_SIDE_WALLS_NONE && w->type != DEM_SIDE_WALLS_FLAT)
+    return cr_error_set(err, CR_EINVAL, "params.side_walls.type",
+                        "must be none or flat");
+  if (isnan(w->friction)) return 0; /* the grains' */
+  return finite_ge(w->friction, 0, "params.side_walls.friction", err);
+}
+
+double dem_side_walls_friction(const dem_params *p) {
+  return isnan(p->side_walls.friction) ? p->contact.friction
+                                       : p->side_walls.friction;
+}
+
+/* Three of the largest grains side by side: narrower, a grain could touch
+** both walls at once, which the one-history-per-fix wall of LAMMPS (and so
+** the engine's) does not model. */
+int dem_params_check_box(const dem_params *p, const double lo[3],
+                         const double hi[3], double r_max_m, cr_error *err) {
+  if (p->side_walls.type == DEM_SIDE_WALLS_NONE) return 0;
+  double width = hi[1] - lo[1], need = 3 * (2 * r_max_m);
+  if (!(width >= need))
+    return cr_error_set(err, CR_EINVAL, "params.side_walls",
+                        "the packing's box is %g m wide in y, narrower than "
+                        "3 d_max = %g m: side walls need at least that",
+                        width, need);
+  return 0;
 }
 
 int dem_params_check(const dem_params *p, cr_error *err) {
@@ -80,6 +110,7 @@ int dem_params_check(const dem_params *p, cr_error *err) {
     return cr_error_set(err, CR_EINVAL, "params.skin_m", "must be > 0");
   if (!isfinite(p->floor_z_m))
     return cr_error_set(err, CR_EINVAL, "params.floor_z_m", "must be finite");
+  if (check_side_walls(&p->side_walls, err)) return -1;
   if (finite_ge(p->perturbation_m, 0, "params.perturbation_m", err)) return -1;
   if (p->perturbation_every < 1)
     return cr_error_set(err, CR_EINVAL, "params.perturbation_every",

@@ -1,11 +1,12 @@
 /*
 ** sim: the DEM time loop (dem.h), LAMMPS's Verlet::run with
 **     fix wall/gran (floor), fix freeze (type 2), fix gravity, fix nve/sphere
-** in the order of the reference deck in.incline, so that the per-grain
-** forces match what LAMMPS reports:
+** (the floor, then the side walls when there are any) in the order of the
+** reference deck in.incline, so that the per-grain forces match what
+** LAMMPS reports:
 **     initial_integrate  v += dt/2 f/m; x += dt v; w += dt/2 T/(0.4 m r^2)
 **     neighbour check    rebuild if a grain moved > skin/2 since the build
-**     force              pair forces (history advanced), floor wall,
+**     force              pair forces (history advanced), walls,
 **                        frozen grains' force and torque zeroed, then
 **                        gravity m g added to every grain (frozen included)
 **     final_integrate    v += dt/2 f/m; w += dt/2 T/(0.4 m r^2)
@@ -59,22 +60,33 @@ static void set_gravity(dem_sim *sim) {
 int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err) {
   size_t cap = n ? n : 1;
   free(sim->grain_slab);
+  /* the floor's arrays where they always were, the side walls' after
+  ** every other (the layout of the others does not change with them) */
+  dem_wall *w = sim->walls;
   void **ptr[] = {(void **)&sim->kin,       (void **)&sim->pos4,
                   (void **)&sim->ft6,       (void **)&sim->kick_f,
                   (void **)&sim->kick_r,    (void **)&sim->disp_sq,
                   (void **)&sim->frozen,
-                  (void **)&sim->wall_hist, (void **)&sim->wall_touch,
-                  (void **)&sim->floor_cand};
+                  (void **)&w[0].hist,      (void **)&w[0].touch,
+                  (void **)&w[0].cand,
+                  (void **)&w[1].hist,      (void **)&w[1].touch,
+                  (void **)&w[1].cand,
+                  (void **)&w[2].hist,      (void **)&w[2].touch,
+                  (void **)&w[2].cand};
   size_t bytes[] = {8 * cap * sizeof(double), 4 * cap * sizeof(double),
                     6 * cap * sizeof(double), cap * sizeof(double),
                     cap * sizeof(double),     cap * sizeof(double),
                     cap,                      3 * cap * sizeof(double),
+                    cap,                      cap * sizeof(int),
+                    3 * cap * sizeof(double), cap,
+                    cap * sizeof(int),        3 * cap * sizeof(double),
                     cap,                      cap * sizeof(int)};
+  _Static_assert(DEM_WALLS_MAX == 3, "one row of arrays per wall slot");
   size_t count = sizeof bytes / sizeof bytes[0], offset[16];
   char *slab = calloc(1, dem_slab_layout(bytes, count, offset));
   sim->grain_slab = slab;
   sim->cap_grains = cap;
-  sim->floor_n = 0;
+  for (int k = 0; k < DEM_WALLS_MAX; k++) sim->walls[k].cand_n = 0;
   if (!slab)
     return cr_error_set(err, CR_ENOMEM, "", "out of memory for %zu grains", n);
   for (size_t k = 0; k < count; k++) *ptr[k] = slab + offset[k];
@@ -146,6 +158,43 @@ static int check_grains(const dem_sim *sim, cr_error *err) {
   return 0;
 }
 
+static void set_wall(dem_sim *sim, int slot, int active, int axis,
+                     double pos_m, double side, const double *coeffs) {
+  dem_wall *w = &sim->walls[slot];
+  if (w->active && !active) {
+    /* switched off: no history survives to a later switch back on */
+    memset(w->hist, 0, 3 * sim->s.n * sizeof(double));
+    memset(w->touch, 0, sim->s.n);
+  }
+  w->active = active;
+  w->axis = axis;
+  w->pos_m = pos_m;
+  w->side = side;
+  w->coeffs = coeffs;
+  if (!active) w->cand_n = 0;
+}
+
+/* The floor and the side walls from params and the box.  The side walls'
+** law is the grains' with the walls' friction, set up by the law itself. */
+static int setup_walls(dem_sim *sim, cr_error *err) {
+  const dem_params *p = &sim->p;
+  int side = p->side_walls.type == DEM_SIDE_WALLS_FLAT;
+  if (side) {
+    dem_contact_params c = p->contact;
+    c.friction = dem_side_walls_friction(p);
+    if (sim->law->setup(sim->side_coeffs, &c, sim->dt, err)) return -1;
+  }
+  set_wall(sim, DEM_WALL_FLOOR, p->floor_wall, 2, p->floor_z_m, 1.0,
+           sim->coeffs);
+  set_wall(sim, DEM_WALL_Y_LO, side, 1, sim->s.lo[1], 1.0, sim->side_coeffs);
+  set_wall(sim, DEM_WALL_Y_HI, side, 1, sim->s.hi[1], -1.0, sim->side_coeffs);
+  sim->nwalls = 0;
+  for (int k = 0; k < DEM_WALLS_MAX; k++)
+    if (sim->walls[k].active) sim->wall_on[sim->nwalls++] = k;
+  sim->periodic_y = !side;
+  return 0;
+}
+
 /* Everything derived from params and the state (create, set_params,
 ** state_changed, checkpoint read). */
 int dem_sim_prepare(dem_sim *sim, cr_error *err) {
@@ -168,8 +217,10 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
     sim->frozen[i] = sim->s.type[i] == DEM_TYPE_FROZEN;
   }
   sim->cutoff_max = 2 * rmax + p->skin_m;
+  if (dem_params_check_box(p, sim->s.lo, sim->s.hi, rmax, err)) return -1;
   if (dem_timestep_resolve(p, &sim->s, &sim->dt, err)) return -1;
   if (sim->law->setup(sim->coeffs, &p->contact, sim->dt, err)) return -1;
+  if (setup_walls(sim, err)) return -1;
   set_gravity(sim);
   if (make_workers(sim, err)) return -1;
   return size_buffers(sim, err);
@@ -461,51 +512,59 @@ static void reduce_forces(dem_sim *sim, size_t a0, size_t a1, int virial) {
   }
 }
 
-/* Floor wall (fix wall/gran) on one mobile grain near the floor. */
-static int floor_contact(dem_sim *sim, size_t i, int history_update) {
+/* One wall (fix wall/gran) on one mobile grain near it: del is the
+** centre minus its foot on the plane, as FixWallGran::post_force forms it
+** (for yplane ylo yhi, y - ylo or -(yhi - y), which is y - yhi exactly). */
+static int wall_contact(dem_sim *sim, dem_wall *w, size_t i,
+                        int history_update) {
   const dem_state *s = &sim->s;
-  double dz = sim->pos4[4 * i + 2] - sim->p.floor_z_m;
-  double *h = sim->wall_hist + 3 * i;
-  if (dz * dz > s->radius[i] * s->radius[i]) {
-    if (sim->wall_touch[i]) {
+  double d = sim->pos4[4 * i + w->axis] - w->pos_m;
+  double *h = w->hist + 3 * i;
+  if (d * d > s->radius[i] * s->radius[i]) {
+    if (w->touch[i]) {
       h[0] = h[1] = h[2] = 0.0;
-      sim->wall_touch[i] = 0;
+      w->touch[i] = 0;
     }
     return 0;
   }
+  double del[3] = {0.0, 0.0, 0.0};
+  del[w->axis] = d;
   const double *k8 = sim->kin + 8 * i;
   double *f6 = sim->ft6 + 6 * i;
-  sim->law->wall(sim->coeffs, dz, s->radius[i], s->mass[i], k8, k8 + 3, h,
+  sim->law->wall(w->coeffs, del, s->radius[i], s->mass[i], k8, k8 + 3, h,
                  history_update, f6, f6 + 3);
-  sim->wall_touch[i] = 1;
+  w->touch[i] = 1;
   return 1;
 }
 
-/* A grain touches the floor only within R of it, and no grain moves more
+/* A grain touches a wall only within R of it, and no grain moves more
 ** than skin/2 between builds (the rebuild rule), so only grains within
-** R + skin/2 of it at the build can touch it before the next: the floor
-** wall is evaluated on those (with a whole skin of margin), in slot order,
-** the same grains in the same order as testing every grain, without
-** reading every grain's height, radius and flags on every step. */
-void dem_sim_index_floor(dem_sim *sim) {
+** R + skin/2 of it at the build can touch it before the next: each wall
+** is evaluated on those (with a whole skin of margin), in slot order, the
+** same grains in the same order as testing every grain, without reading
+** every grain's position, radius and flags on every step. */
+void dem_sim_index_walls(dem_sim *sim) {
   const dem_state *s = &sim->s;
-  const double *zh = sim->nl.zhold;
-  size_t k = 0;
-  if (sim->p.floor_wall && zh)
-    for (size_t i = 0; i < s->n; i++)
-      if (!sim->frozen[i] &&
-          (zh[i] - sim->p.floor_z_m <= s->radius[i] + sim->p.skin_m ||
-           sim->wall_touch[i]))
-        sim->floor_cand[k++] = (int)i;
-  sim->floor_n = k;
+  for (int q = 0; q < sim->nwalls; q++) {
+    dem_wall *w = &sim->walls[sim->wall_on[q]];
+    const double *hold = w->axis == 1 ? sim->nl.yhold : sim->nl.zhold;
+    size_t k = 0;
+    if (hold)
+      for (size_t i = 0; i < s->n; i++)
+        if (!sim->frozen[i] &&
+            (w->side * (hold[i] - w->pos_m) <= s->radius[i] + sim->p.skin_m ||
+             w->touch[i]))
+          w->cand[k++] = (int)i;
+    w->cand_n = k;
+  }
 }
 
-/* The first floor candidate at or after grain a. */
-static size_t floor_first(const dem_sim *sim, size_t a) {
-  size_t lo = 0, hi = sim->floor_n;
+/* The first candidate of wall w at or after grain a. */
+static size_t wall_first(const dem_wall *w, size_t a) {
+  size_t lo = 0, hi = w->cand_n;
   while (lo < hi) {
     size_t mid = lo + (hi - lo) / 2;
-    if ((size_t)sim->floor_cand[mid] < a) lo = mid + 1;
+    if ((size_t)w->cand[mid] < a) lo = mid + 1;
     else hi = mid;
   }
   return lo;
@@ -534,25 +593,27 @@ static void freeze_and_gravity(size_t a0, size_t a1,
   }
 }
 
-/* fix wall/gran on the floor candidates among grains a0..a1; returns the
-** floor contacts. */
-static size_t floor_walls(dem_sim *sim, size_t a0, size_t a1,
+/* fix wall/gran of each wall, in the deck's order, on its candidates among
+** grains a0..a1; returns the wall contacts. */
+static size_t plane_walls(dem_sim *sim, size_t a0, size_t a1,
                           int history_update) {
   size_t walls = 0;
-  if (sim->p.floor_wall)
-    for (size_t k = floor_first(sim, a0);
-         k < sim->floor_n && (size_t)sim->floor_cand[k] < a1; k++)
-      walls += (size_t)floor_contact(sim, (size_t)sim->floor_cand[k],
-                                     history_update);
+  for (int q = 0; q < sim->nwalls; q++) {
+    dem_wall *w = &sim->walls[sim->wall_on[q]];
+    for (size_t k = wall_first(w, a0); k < w->cand_n && (size_t)w->cand[k] < a1;
+         k++)
+      walls += (size_t)wall_contact(sim, w, (size_t)w->cand[k],
+                                    history_update);
+  }
   return walls;
 }
 
-/* The fixes in the deck's order on grains a0..a1: floor wall, then fix
-** freeze (frozen grains' force and torque zeroed), then fix gravity on
-** every grain; returns the floor contacts. */
+/* The fixes in the deck's order on grains a0..a1: walls, then fix freeze
+** (frozen grains' force and torque zeroed), then fix gravity on every
+** grain; returns the wall contacts. */
 static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
                                int history_update) {
-  size_t walls = floor_walls(sim, a0, a1, history_update);
+  size_t walls = plane_walls(sim, a0, a1, history_update);
   freeze_and_gravity(a0, a1, sim->kick_f, sim->kin, sim->g_acc, sim->ft6);
   return walls;
 }
@@ -699,7 +760,7 @@ static void grain_phases(dem_sim *sim, dem_worker *w, const step_plan *sp) {
     size_t t1 = t0 + TILE_GRAINS < w->a1 ? t0 + TILE_GRAINS : w->a1;
     reduce_forces(sim, t0, t1, sp->virial_now);
     if (sp->start_next && !sp->perturb_now) {
-      walls += floor_walls(sim, t0, t1, 1);
+      walls += plane_walls(sim, t0, t1, 1);
       double m = turn_over(sim, t0, t1); /* forces cleared there */
       maxsq = m > maxsq ? m : maxsq;
       clear_virial(sim, t0, t1, sp->virial_next);
@@ -839,9 +900,9 @@ int dem_sim_compute_virial(dem_sim *sim, cr_error *err) {
   }
   /* Evaluate at the current state without keeping anything but the
   ** virial: forces, torques, history and touch flags are restored. */
-  size_t n = sim->s.n, np = sim->nl.npairs;
-  double *save = malloc((6 * n + 3 * np + 3 * n + 1) * sizeof(double));
-  unsigned char *tsave = malloc(np + n + 1);
+  size_t n = sim->s.n, np = sim->nl.npairs, nw = DEM_WALLS_MAX;
+  double *save = malloc((6 * n + 3 * np + 3 * nw * n + 1) * sizeof(double));
+  unsigned char *tsave = malloc(np + nw * n + 1);
   if (!save || !tsave) {
     free(save);
     free(tsave);
@@ -851,17 +912,23 @@ int dem_sim_compute_virial(dem_sim *sim, cr_error *err) {
   double *arr[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
   for (int k = 0; k < 6; k++) memcpy(save + k * n, arr[k], n * sizeof(double));
   memcpy(save + 6 * n, sim->nl.hist, 3 * np * sizeof(double));
-  memcpy(save + 6 * n + 3 * np, sim->wall_hist, 3 * n * sizeof(double));
   memcpy(tsave, sim->nl.touch, np);
-  memcpy(tsave + np, sim->wall_touch, n);
+  for (size_t k = 0; k < nw; k++) {
+    memcpy(save + 6 * n + 3 * np + 3 * k * n, sim->walls[k].hist,
+           3 * n * sizeof(double));
+    memcpy(tsave + np + k * n, sim->walls[k].touch, n);
+  }
   team_job job = {.sim = sim, .setup = 1, .dry = 1, .virial_every = 1,
                   .err = err};
   dem_pool_run(sim->pool, team_setup, &job);
   for (int k = 0; k < 6; k++) memcpy(arr[k], save + k * n, n * sizeof(double));
   memcpy(sim->nl.hist, save + 6 * n, 3 * np * sizeof(double));
-  memcpy(sim->wall_hist, save + 6 * n + 3 * np, 3 * n * sizeof(double));
   memcpy(sim->nl.touch, tsave, np);
-  memcpy(sim->wall_touch, tsave + np, n);
+  for (size_t k = 0; k < nw; k++) {
+    memcpy(sim->walls[k].hist, save + 6 * n + 3 * np + 3 * k * n,
+           3 * n * sizeof(double));
+    memcpy(sim->walls[k].touch, tsave + np + k * n, n);
+  }
   free(save);
   free(tsave);
   return 0;
@@ -882,6 +949,11 @@ static int pair_delta(const dem_sim *sim, size_t i, int p, double *delta) {
   return 1;
 }
 
+/* Centre minus foot on the plane of wall w, along its axis, m. */
+static double wall_gap(const dem_state *s, const dem_wall *w, size_t i) {
+  return (w->axis == 1 ? s->y[i] : s->z[i]) - w->pos_m;
+}
+
 void dem_sim_energy(const dem_sim *sim, dem_energy *out) {
   const dem_state *s = &sim->s;
   memset(out, 0, sizeof *out);
@@ -897,10 +969,11 @@ void dem_sim_energy(const dem_sim *sim, dem_energy *out) {
     double xu = s->x[i] + s->ix[i] * lx, yu = s->y[i] + s->iy[i] * ly;
     out->gravity_J -= m * (sim->g_acc[0] * xu + sim->g_acc[1] * yu +
                            sim->g_acc[2] * s->z[i]);
-    if (sim->p.floor_wall) {
-      double dz = s->z[i] - sim->p.floor_z_m;
-      if (dz * dz <= r * r)
-        out->elastic_J += sim->law->wall_energy(sim->coeffs, r - fabs(dz), r);
+    for (int q = 0; q < sim->nwalls; q++) {
+      const dem_wall *w = &sim->walls[sim->wall_on[q]];
+      double d = wall_gap(s, w, i);
+      if (d * d <= r * r)
+        out->elastic_J += sim->law->wall_energy(w->coeffs, r - fabs(d), r);
     }
   }
   if (sim->need_rebuild || !sim->nl.first) return; /* no list yet */
@@ -928,10 +1001,10 @@ size_t dem_sim_contacts(const dem_sim *sim, int *per_grain) {
           per_grain[sim->nl.jn[p]]++;
         }
       }
-  if (sim->p.floor_wall)
+  for (int q = 0; q < sim->nwalls; q++)
     for (size_t i = 0; i < s->n; i++) {
-      double dz = s->z[i] - sim->p.floor_z_m;
-      if (sim->frozen[i] || dz * dz > s->radius[i] * s->radius[i]) continue;
+      double d = wall_gap(s, &sim->walls[sim->wall_on[q]], i);
+      if (sim->frozen[i] || d * d > s->radius[i] * s->radius[i]) continue;
       total++;
       if (per_grain) per_grain[i]++;
     }
