@@ -27,7 +27,7 @@ add_test(NAME test_dem_oom COMMAND test_dem_oom)
 set_tests_properties(test_dem_oom PROPERTIES LABELS "sanitize;dem" TIMEOUT 300)
 
 set(DEM_LAMMPS_WORK ${CMAKE_CURRENT_BINARY_DIR}/lammps_work)
-foreach(c prep forces trajectory floor data restitution)
+foreach(c prep forces trajectory floor walls data restitution)
   add_test(NAME dem_lammps_${c}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dem_lammps.py
             --tool $<TARGET_FILE:dem_tool> --work ${DEM_LAMMPS_WORK} ${c})
@@ -36,7 +36,7 @@ foreach(c prep forces trajectory floor data restitution)
   if(c STREQUAL "prep")
     set_tests_properties(dem_lammps_prep PROPERTIES
                          FIXTURES_SETUP dem_lammps_packing)
-  elseif(NOT c STREQUAL "restitution")
+  elseif(NOT c STREQUAL "restitution" AND NOT c STREQUAL "walls")
     set_tests_properties(dem_lammps_${c} PROPERTIES
                          FIXTURES_REQUIRED dem_lammps_packing)
   endif()

@@ -7,7 +7,7 @@
 **            [--limit-damping] [--dt s] [--theta deg] [--skin m] [--no-wall]
 **            [--threads n] [--steps n] [--dump-every k] [--dump FILE]
 **            [--forces] [--virial FILE] [--write-data FILE] [--sort k]
-**            [--time] [--pert A]
+**            [--time] [--pert A] [--side-walls] [--wall-mu v]
 **   dem_tool --collide V [--diameter D] [contact options]   (prints e_meas)
 ** The dump gets frames at step 0 (after setup) and every k steps.  --virial
 ** writes "id v1..v6" of the last step.  --time prints particle-steps/s of
@@ -49,6 +49,9 @@ static int parse(int argc, char **argv, dem_params *p, opts *o) {
     else if (ARG("--theta")) p->theta_deg = atof(v);
     else if (ARG("--skin")) p->skin_m = atof(v);
     else if (strcmp(k, "--no-wall") == 0) p->floor_wall = 0;
+    else if (strcmp(k, "--side-walls") == 0)
+      p->side_walls.type = DEM_SIDE_WALLS_FLAT;
+    else if (ARG("--wall-mu")) p->side_walls.friction = atof(v);
     else if (ARG("--threads")) p->threads = atoi(v);
     else if (ARG("--sort")) p->sort_every = atoi(v);
     else if (ARG("--pert")) p->perturbation_m = atof(v);

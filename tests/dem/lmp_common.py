@@ -177,6 +177,29 @@ print "RESULT e_meas=$(v_vrel/v_v:%.9f)"
 """
 
 
+def walled_prep_deck(mu_w=0.5):
+    """PREP_DECK between two flat side walls at y = 0 and L_y (boundary
+    p f fm), so that the settled grains rest against both walls."""
+    return PREP_DECK.replace("boundary        p p fm", "boundary        p f fm").replace(
+        "zplane 0.0 NULL\n",
+        "zplane 0.0 NULL\nfix             wally all wall/gran granular hertz/material "
+        "${E} 0.01 0.45 damping tsuji tangential mindlin NULL 1.0 %r yplane 0.0 ${Ly}\n" % mu_w)
+
+
+def with_side_walls(deck, E, e, nu, mu_w, ylo, yhi, ld=""):
+    """A run deck (RUN_DECK / INCLINE_SETUP text, formatted) with the two
+    flat side walls of creepd's side_walls {"type": "flat"}: y fixed, and
+    fix wall/gran with the grains' law and friction mu_w at the box's y
+    bounds, defined right after the floor (the order of the forces)."""
+    assert "boundary        p p fm" in deck
+    deck = deck.replace("boundary        p p fm", "boundary        p f fm")
+    floor_end = deck.index("zplane 0.0 NULL\n") + len("zplane 0.0 NULL\n")
+    line = ("fix             wally all wall/gran granular hertz/material %r %r %r "
+            "damping tsuji tangential mindlin NULL 1.0 %r%s yplane %r %r\n"
+            % (E, e, nu, mu_w, ld, ylo, yhi))
+    return deck[:floor_end] + line + deck[floor_end:]
+
+
 def run_lmp(deck_text, workdir, name, variables=None, np=1):
     path = os.path.join(workdir, name)
     with open(path, "w") as f:
@@ -192,11 +215,11 @@ def run_lmp(deck_text, workdir, name, variables=None, np=1):
 
 
 def prep_packing(workdir, out="prep.data", N=420, hd=6, E=5e6, dt=6e-6,
-                 steps=40000, seed=12345):
+                 steps=40000, seed=12345, deck=PREP_DECK):
     """A settled packing with a frozen base, cached in workdir."""
     path = os.path.join(workdir, out)
     if not os.path.exists(path):
-        run_lmp(PREP_DECK, workdir, out + ".in",
+        run_lmp(deck, workdir, out + ".in",
                 dict(N=N, hd=hd, E=E, dt=dt, steps=steps, seed=seed, out=out))
     return path
 

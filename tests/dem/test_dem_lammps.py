@@ -11,6 +11,12 @@ CASE:
               tolerances below (1 and 2 threads)
   floor       the same packing without a frozen base, so that grains touch
               the floor wall: forces after run 0 and the trajectory
+  walls       flat side walls (boundary p f fm, fix wall/gran ... yplane
+              ylo yhi) on a packing settled between them (500 grains, many
+              pressed against each wall): forces, torques and virials after
+              run 0 with the grains' friction and with wall friction 0.3, the
+              trajectory with 0.3 (1 and 2 threads), and no grain crossing a
+              wall in either code
   data        LAMMPS data file round trip creepd -> lmp -> creepd
   restitution damping tsuji: measured restitution equals LAMMPS's to 1%
               (e = 0.01, 0.5, 0.9 at 0.1 m/s; e = 0.01 at 0.01 and 1 m/s)
@@ -46,20 +52,30 @@ def check(cond, msg):
         print("FAIL:", msg)
 
 
-def run_both(args, data, steps, every, tag, threads=1):
-    """lmp and dem_tool on the same data file; returns both dumps."""
+def run_both(args, data, steps, every, tag, threads=1, walls=None):
+    """lmp and dem_tool on the same data file; returns both dumps.  walls:
+    None (y periodic) or the side walls' friction ("grains": dem_tool gets
+    no --wall-mu, lmp the grains' mu)."""
     gx, gz = L.gravity_vector(THETA)
     deck = L.RUN_DECK.format(data=os.path.basename(data), E=E, e=E_REST, nu=NU,
                              mu=MU, ld="", gx=gx, gz=gz, dt=DT, skin=SKIN,
                              every=every, dump="lmp_%s.dump" % tag,
                              steps=steps)
+    extra = []
+    if walls is not None:
+        ylo, yhi = y_bounds(data)
+        mu_w = MU if walls == "grains" else walls
+        deck = L.with_side_walls(deck, E, E_REST, NU, mu_w, ylo, yhi)
+        extra = ["--side-walls"]
+        if walls != "grains":
+            extra += ["--wall-mu", repr(walls)]
     L.run_lmp(deck, args.work, "in.%s" % tag)
     cmd = [args.tool, "--data", data, "--E", repr(E), "--e", repr(E_REST),
            "--nu", repr(NU), "--mu", repr(MU), "--damping", "tsuji", "--dt",
            repr(DT), "--theta", repr(THETA), "--skin", repr(SKIN), "--steps",
            str(steps), "--dump-every", str(every), "--forces", "--dump",
            os.path.join(args.work, "cr_%s.dump" % tag), "--threads",
-           str(threads)]
+           str(threads)] + extra
     if steps == 0:
         cmd += ["--virial", os.path.join(args.work, "cr_%s.virial" % tag)]
     subprocess.run(cmd, check=True)
@@ -149,6 +165,15 @@ def compare_trajectory(lmp, cr, tag, box):
               (tag, step, dv))
 
 
+def y_bounds(data):
+    head, _, _ = L.read_data(data)
+    for ln in head:
+        p = ln.split()
+        if "ylo" in p:
+            return float(p[0]), float(p[1])
+    raise RuntimeError("no ylo yhi in " + data)
+
+
 def init_data(args, base=True):
     prep = os.path.join(args.work, "prep.data")
     if not os.path.exists(prep):
@@ -201,6 +226,46 @@ def case_floor(args):
     check(wall > 10, "the floor case needs floor contacts")
     compare_forces(lmp[0], cr[0], "floor")
     compare_trajectory(lmp, cr, "floor", box)
+
+
+def wall_grains(frame, ylo, yhi):
+    """Mobile grains overlapping the lo and the hi wall; grains whose centre
+    is outside [ylo, yhi]."""
+    lo = sum(1 for r in frame.values()
+             if r["type"] == 1 and r["y"] - ylo < 0.5 * r["diameter"])
+    hi = sum(1 for r in frame.values()
+             if r["type"] == 1 and yhi - r["y"] < 0.5 * r["diameter"])
+    out = sum(1 for r in frame.values() if not ylo < r["y"] < yhi)
+    return lo, hi, out
+
+
+def case_walls(args):
+    prep = L.prep_packing(args.work, out="prep_walls.data", N=500, hd=4,
+                          deck=L.walled_prep_deck())
+    data = os.path.join(args.work, "init_walls.data")
+    L.randomize_velocities(prep, data)
+    ylo, yhi = y_bounds(data)
+    box = box_of(data)
+    lmp, cr = run_both(args, data, 0, 1, "walls_forces", walls="grains")
+    lo, hi, _ = wall_grains(lmp[0], ylo, yhi)
+    print("walls: %d mobile grains overlap the lo wall, %d the hi wall "
+          "(box y %.6g .. %.6g m)" % (lo, hi, ylo, yhi))
+    check(lo >= 5 and hi >= 5, "the walls case needs grains on both walls")
+    compare_forces(lmp[0], cr[0], "walls (grains' friction)",
+                   os.path.join(args.work, "cr_walls_forces.virial"))
+    lmp, cr = run_both(args, data, 0, 1, "walls_forces_mu", walls=0.3)
+    compare_forces(lmp[0], cr[0], "walls (friction 0.3)",
+                   os.path.join(args.work, "cr_walls_forces_mu.virial"))
+    for threads in (1, 2):
+        tag = "walls_traj%d" % threads
+        lmp, cr = run_both(args, data, 1000, 100, tag, threads=threads,
+                           walls=0.3)
+        compare_trajectory(lmp, cr, "walls, %d thread(s)" % threads, box)
+        for name, dump in (("lmp", lmp), ("creepd", cr)):
+            lo, hi, out = wall_grains(dump[1000], ylo, yhi)
+            print("walls, %d thread(s), %s, step 1000: %d / %d grains on "
+                  "the walls, %d outside" % (threads, name, lo, hi, out))
+            check(out == 0, "%s: %d grains crossed a side wall" % (name, out))
 
 
 DATA_DECK = """units si
