@@ -11,6 +11,9 @@
 **   - the simulated time is the same bits whichever way the run was cut
 **     (one call, chunks of 100 for the observer, a checkpoint), and is
 **     step x dt exactly.
+** The same with flat side walls (friction 0.3), grains thrown at them:
+** the walls' contact histories cross the checkpoint (grains touch a wall
+** there) and the resume is bit-identical.
 ** Two threads on one list across the checkpoint: the resume keeps the
 ** build's split of the rows between the threads.
 ** The clock (1 thread): after a change of dt at step k the time is
@@ -65,6 +68,12 @@ static int observe(void *user, dem_sim *sim, cr_error *err) {
   return 0;
 }
 
+/* 1: make() builds the walled variant (side walls, friction 0.3). */
+static int g_walls;
+/* The walled box: the gas of the periodic one, moved clear of the walls
+** by WALL_MARGIN_M (about R_max), in a box 2 WALL_MARGIN_M wider in y. */
+#define WALL_MARGIN_M 0.0022
+
 /* skin_m 2e-5 with perturbation rebuilds every few steps; calm (level,
 ** no perturbation, skin_m 1e-3, a shallower box) settles into a packing
 ** that keeps one list for hundreds of steps. */
@@ -78,6 +87,17 @@ static dem_sim *make_with(int threads, int calm, cr_error *err) {
     if (s.z[i] < 0.004) s.type[i] = DEM_TYPE_FROZEN;
     else s.vz[i] = -0.3 * rand() / RAND_MAX;
   }
+  if (g_walls) {
+    double mid = 0.5 * s.hi[1];
+    for (size_t i = 0; i < s.n; i++) {
+      s.y[i] += WALL_MARGIN_M;
+      /* towards the nearer wall, up to 1 m/s */
+      if (s.type[i] != DEM_TYPE_FROZEN)
+        s.vy[i] = (s.y[i] < mid + WALL_MARGIN_M ? -1.0 : 1.0) * rand() /
+                  RAND_MAX;
+    }
+    s.hi[1] += 2 * WALL_MARGIN_M;
+  }
   dem_params p;
   dem_params_default(&p);
   p.contact.E_Pa = 5e6;
@@ -89,7 +109,21 @@ static dem_sim *make_with(int threads, int calm, cr_error *err) {
   p.perturbation_every = 3;
   p.seed = 77;
   p.threads = threads;
+  if (g_walls) {
+    p.side_walls.type = DEM_SIDE_WALLS_FLAT;
+    p.side_walls.friction = 0.3;
+  }
   return dem_sim_create(&p, &s, err);
+}
+
+/* Mobile grains overlapping a side wall (y - lo < R or hi - y < R). */
+static size_t on_side_walls(dem_sim *sim) {
+  const dem_state *s = dem_sim_state(sim);
+  size_t k = 0;
+  for (size_t i = 0; i < s->n; i++)
+    k += s->type[i] != DEM_TYPE_FROZEN &&
+         (s->y[i] - s->lo[1] < s->radius[i] || s->hi[1] - s->y[i] < s->radius[i]);
+  return k;
 }
 
 static dem_sim *make(int threads, cr_error *err) {
@@ -157,6 +191,12 @@ static int one_thread_count(int threads, const char *dir) {
   dem_sim *sc = make(threads, &err);
   REQUIRE_OK(sc == NULL, err);
   REQUIRE_OK(run(sc, STEPS / 2, &c, &err), err);
+  if (g_walls) {
+    size_t k = on_side_walls(sc);
+    printf("walls, threads %d: %zu grains on the side walls at the "
+           "checkpoint\n", threads, k);
+    CHECK(k > 0, "no grain touches a side wall at the checkpoint");
+  }
   dem_checkpoint_hook hook = {hook_write, hook_read, NULL};
   REQUIRE_OK(dem_checkpoint_write(sc, path, &hook, &err), err);
   dem_sim_destroy(sc);
@@ -303,6 +343,8 @@ int main(void) {
   if (!mkdtemp(dir)) return 1;
   int rc = one_thread_count(1, dir) | one_thread_count(2, dir) |
            check_partition_kept(dir) | check_clock(dir);
+  g_walls = 1;
+  rc |= one_thread_count(1, dir) | one_thread_count(2, dir);
   rmdir(dir);
   return rc || dem_test_failures ? 1 : 0;
 }
