@@ -37,6 +37,16 @@ static int load_packing(const cr_dem_kind_spec *s, dem_state *st,
   return 0;
 }
 
+/* The rules on the packing's box (dem_params_check_box, as the run applies
+** them); without side walls there are none, and the packing is not
+** summarised. */
+static int check_box(const dem_params *p, const dem_state *st, cr_error *err) {
+  if (p->side_walls.type == DEM_SIDE_WALLS_NONE) return 0;
+  dem_packing_summary sum;
+  if (dem_packing_summarize(st, &sum, err)) return -1;
+  return dem_params_check_box(p, sum.lo, sum.hi, sum.r_max_m, err);
+}
+
 static json_t *dem_validate(const json_t *params, const char *preset,
                             const cr_spec_opts *opts, cr_error *err) {
   if (preset) {
@@ -54,7 +64,8 @@ static json_t *dem_validate(const json_t *params, const char *preset,
       load_packing(s, &st, err) == 0) {
     double dt;
     char abs[PATH_MAX];
-    if (dem_timestep_resolve(&s->angle.sim, &st, &dt, err) == 0) {
+    if (check_box(&s->angle.sim, &st, err) == 0 &&
+        dem_timestep_resolve(&s->angle.sim, &st, &dt, err) == 0) {
       if (realpath(s->packing_path, abs))
         snprintf(s->packing_path, sizeof s->packing_path, "%s", abs);
       out = cr_dem_kind_spec_to_json(s);

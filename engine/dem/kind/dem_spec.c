@@ -249,6 +249,39 @@ int cr_dem_spec_read_analysis(const json_t *a, const char *path,
   return 0;
 }
 
+/* side_walls: absent (or null) = y periodic; {"type": "flat"} = planes at
+** the packing's y bounds, optional "friction" (>= 0, default the grains':
+** left NaN for the engine to resolve).  "rough" is refused until it is
+** built. */
+static int read_side_walls(const json_t *params, dem_side_walls *w,
+                           cr_error *err) {
+  static const char *const keys[] = {"type", "friction", NULL};
+  static const char *const types[] = {"flat", NULL};
+  const char *path = "params.side_walls";
+  const json_t *o;
+  w->type = DEM_SIDE_WALLS_NONE;
+  w->friction = NAN;
+  if (cr_spec_object(params, "params", "side_walls", 0, &o, err)) return -1;
+  if (!o) return 0;
+  int type = 0;
+  if (cr_spec_is_object(o, path, err) ||
+      cr_spec_no_unknown_keys(o, path, keys, err))
+    return -1;
+  const json_t *t = json_object_get(o, "type");
+  if (json_is_string(t) && strcmp(json_string_value(t), "rough") == 0)
+    return cr_error_set(err, CR_EINVAL, "params.side_walls.type",
+                        "\"rough\" side walls are not implemented yet; use "
+                        "\"flat\""),
+           -1;
+  if (cr_spec_enum(o, path, "type", 1, NULL, types, &type, err)) return -1;
+  w->type = DEM_SIDE_WALLS_FLAT;
+  const json_t *f = json_object_get(o, "friction");
+  if (f && !json_is_null(f) &&
+      number_in(o, path, "friction", 0, 0, 10, &w->friction, err))
+    return -1;
+  return 0;
+}
+
 /* packing: {"lammps_data": FILE} or {"hdf5": FILE}; resolved against
 ** base_dir, readable, and only when paths are allowed. */
 static int read_packing(const json_t *params, const cr_spec_opts *opts,
@@ -297,7 +330,7 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       "gravity_m_s2", "theta_deg", "steps", "skin_m", "average_last_steps",
       "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
       "stress_kinetic", "min_grains_per_bin", "perturbation_m",
-      "perturbation_every", "seed", "threads", "analysis", NULL};
+      "perturbation_every", "seed", "threads", "analysis", "side_walls", NULL};
   memset(s, 0, sizeof *s);
   cr_dem_angle_spec *a = &s->angle;
   const json_t *an;
@@ -305,6 +338,7 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       cr_spec_no_unknown_keys(params, "params", keys, err) ||
       read_packing(params, opts, s, err) ||
       cr_dem_spec_read_sim(params, "params", &a->sim, err) ||
+      read_side_walls(params, &a->sim.side_walls, err) ||
       cr_spec_number(params, "params", "theta_deg", 1, 0, &a->sim.theta_deg,
                      err) ||
       cr_rule_ge(a->sim.theta_deg, 0, "params.theta_deg", err) ||
@@ -373,6 +407,14 @@ static int merge_into(json_t *dst, json_t *src) {
   return rc;
 }
 
+/* {"type": "flat", "friction": mu_w} with the default resolved, or NULL
+** (and nothing written) without walls, so specs without them keep their
+** canonical form. */
+static json_t *side_walls_to_json(const dem_params *p) {
+  return json_pack("{s:s, s:f}", "type", "flat", "friction",
+                   dem_side_walls_friction(p));
+}
+
 json_t *cr_dem_kind_spec_to_json(const cr_dem_kind_spec *s) {
   const cr_dem_angle_spec *a = &s->angle;
   json_t *o = json_pack(
@@ -389,6 +431,13 @@ json_t *cr_dem_kind_spec_to_json(const cr_dem_kind_spec *s) {
   if (!an || json_object_set_new(o, "analysis", an)) {
     json_decref(o);
     return NULL;
+  }
+  if (a->sim.side_walls.type != DEM_SIDE_WALLS_NONE) {
+    json_t *w = side_walls_to_json(&a->sim);
+    if (!w || json_object_set_new(o, "side_walls", w)) {
+      json_decref(o);
+      return NULL;
+    }
   }
   return o;
 }

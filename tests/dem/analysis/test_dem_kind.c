@@ -8,7 +8,8 @@
 **     int_z^top phi dz', and -sigma_xz / sigma_zz equals tan(theta);
 **   - the same packing as LAMMPS data and as HDF5 gives identical results;
 **   - cancel mid-window, resume from the checkpoint: bit-identical profiles.
-** Bad specs and the daemon's path rule are tested too.
+** Bad specs, the daemon's path rule and the canonical side_walls are
+** tested too.
 */
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -244,6 +245,35 @@ static void bad_specs(void) {
   json_decref(p);
 }
 
+/* side_walls in the canonical form: the walls' friction resolved to the
+** grains' (0.5 here), or absent altogether without walls (so the canonical
+** form of every spec without them is what it was). */
+static void side_walls_canonical(void) {
+  cr_spec_opts opts = {.allow_paths = 1, .base_dir = "."};
+  cr_error err = {0};
+  json_t *p = params_for("lammps_data", "packing.data", 10, 2000);
+  json_t *c = cr_kind_dem.validate(p, NULL, &opts, &err);
+  CHECK(c != NULL && json_object_get(c, "side_walls") == NULL);
+  json_decref(c);
+  json_object_set_new(p, "side_walls", json_pack("{s:s}", "type", "flat"));
+  c = cr_kind_dem.validate(p, NULL, &opts, &err);
+  const json_t *w = c ? json_object_get(c, "side_walls") : NULL;
+  CHECK(w && strcmp(json_string_value(json_object_get(w, "type")), "flat") == 0 &&
+        num(w, "friction") == 0.5);
+  json_decref(c);
+  json_object_set_new(p, "side_walls",
+                      json_pack("{s:s, s:f}", "type", "flat", "friction", 0.25));
+  c = cr_kind_dem.validate(p, NULL, &opts, &err);
+  w = c ? json_object_get(c, "side_walls") : NULL;
+  CHECK(w && num(w, "friction") == 0.25);
+  /* the canonical form reads back to itself */
+  json_t *again = c ? cr_kind_dem.validate(c, NULL, &opts, &err) : NULL;
+  CHECK(again && json_equal(again, c));
+  json_decref(again);
+  json_decref(c);
+  json_decref(p);
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   cr_h5_quiet();
@@ -260,5 +290,6 @@ int main(void) {
   json_decref(r);
   checkpoint_resume();
   bad_specs();
+  side_walls_canonical();
   return check_report("test_dem_kind");
 }
