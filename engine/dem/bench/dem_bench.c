@@ -2,12 +2,14 @@
 ** dem_bench: times the native DEM engine on one LAMMPS data file, with the
 ** benchmark's contact law (hertz_mindlin, damping tsuji, as the LAMMPS
 ** runs it is compared with) and prints one line of figures:
-**   dem_bench DATA STEPS THREADS [E_Pa dt_s theta_deg]
+**   dem_bench DATA STEPS THREADS [E_Pa dt_s theta_deg [flat]]
+** (flat: the two flat side walls at the box's y bounds, y not periodic)
 ** Output: grains, steps, threads, wall seconds of the timed steps (after
 ** the setup evaluation), particle-steps/s, peak RSS (MiB), contacts.
 */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -16,7 +18,7 @@
 
 int main(int argc, char **argv) {
   if (argc < 4) {
-    fprintf(stderr, "usage: dem_bench DATA STEPS THREADS [E dt theta]\n");
+    fprintf(stderr, "usage: dem_bench DATA STEPS THREADS [E dt theta [flat]]\n");
     return 2;
   }
   dem_params p;
@@ -26,6 +28,8 @@ int main(int argc, char **argv) {
   p.timestep_s = argc > 5 ? atof(argv[5]) : 7e-8;
   p.theta_deg = argc > 6 ? atof(argv[6]) : 26;
   p.threads = atoi(argv[3]);
+  if (argc > 7 && strcmp(argv[7], "flat") == 0)
+    p.side_walls.type = DEM_SIDE_WALLS_FLAT;
   long steps = atol(argv[2]);
   cr_error err = {0};
   dem_state s;
@@ -47,10 +51,11 @@ int main(int argc, char **argv) {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   size_t n = dem_sim_state(sim)->n;
-  printf("grains %zu steps %ld threads %d wall_s %.4f "
+  printf("grains %zu steps %ld threads %d side_walls %s wall_s %.4f "
          "particle_steps_per_s %.4g peak_rss_MiB %.1f contacts %zu "
          "rebuilds %lld\n",
-         n, steps, p.threads, wall, (double)n * steps / wall,
+         n, steps, p.threads,
+         p.side_walls.type == DEM_SIDE_WALLS_FLAT ? "flat" : "none", wall, (double)n * steps / wall,
          ru.ru_maxrss / 1024.0, dem_sim_contacts(sim, NULL),
          dem_sim_rebuild_count(sim));
   dem_sim_destroy(sim);
