@@ -10,7 +10,8 @@ target_include_directories(dem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 add_executable(dem_tool dem_tool.c)
 target_link_libraries(dem_tool PRIVATE dem_test_support)
 
-foreach(t test_dem_energy test_dem_neighbor test_dem_checkpoint test_dem_io test_dem_perturb)
+foreach(t test_dem_energy test_dem_neighbor test_dem_checkpoint test_dem_io
+    test_dem_perturb test_dem_walls)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE dem_test_support)
   add_test(NAME ${t} COMMAND ${t})
@@ -28,7 +29,7 @@ set_tests_properties(test_dem_oom PROPERTIES LABELS "sanitize;dem" TIMEOUT 300)
 
 if(CREEPD_LAMMPS_TESTS)
   set(DEM_LAMMPS_WORK ${CMAKE_CURRENT_BINARY_DIR}/lammps_work)
-  foreach(c prep forces trajectory floor data restitution)
+  foreach(c prep forces trajectory floor walls data restitution)
     add_test(NAME dem_lammps_${c}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dem_lammps.py
               --tool $<TARGET_FILE:dem_tool> --work ${DEM_LAMMPS_WORK} ${c})
@@ -37,7 +38,7 @@ if(CREEPD_LAMMPS_TESTS)
     if(c STREQUAL "prep")
       set_tests_properties(dem_lammps_prep PROPERTIES
                            FIXTURES_SETUP dem_lammps_packing)
-    elseif(NOT c STREQUAL "restitution")
+    elseif(NOT c STREQUAL "restitution" AND NOT c STREQUAL "walls")
       set_tests_properties(dem_lammps_${c} PROPERTIES
                            FIXTURES_REQUIRED dem_lammps_packing)
     endif()
