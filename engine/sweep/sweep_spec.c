@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "contact.h"
+#include "json_build.h"
 #include "prepare.h"
 #include "spec_reader.h"
 
@@ -728,19 +729,22 @@ void cr_sweep_spec_run_pair(const cr_sweep_spec *s, size_t k, double *theta,
 
 /* ------------------------------------------------------------- canonical */
 
-static json_t *span_json(json_t *obj, const char *key_s, const char *key_steps,
-                         const cr_sweep_span *sp) {
+/* Every builder below clears *ok on a failed step (json_build.h), so the
+** canonical params are whole or NULL, never an object with a member
+** silently missing (its hash would name another spec). */
+static void span_json(json_t *obj, const char *key_s, const char *key_steps,
+                      const cr_sweep_span *sp, int *ok) {
   if (sp->in_steps)
-    json_object_set_new(obj, key_steps, json_integer(sp->steps));
+    cr_json_set(obj, key_steps, json_integer(sp->steps), ok);
   else
-    json_object_set_new(obj, key_s, json_real(sp->seconds));
-  return obj;
+    cr_json_set(obj, key_s, json_real(sp->seconds), ok);
 }
 
 static json_t *array_json(const double *v, size_t n) {
   json_t *a = json_array();
-  for (size_t i = 0; i < n; i++) json_array_append_new(a, json_real(v[i]));
-  return a;
+  int ok = a != NULL;
+  for (size_t i = 0; ok && i < n; i++) cr_json_append(a, json_real(v[i]), &ok);
+  return cr_json_done(a, ok);
 }
 
 static json_t *packing_json(const cr_sweep_spec *s) {
@@ -753,66 +757,66 @@ static json_t *packing_json(const cr_sweep_spec *s) {
                            p->insert_packing_fraction, "ke_ratio", p->ke_ratio,
                            "base_height_d", p->base_height_d, "seed",
                            (json_int_t)p->seed);
-  span_json(prep, "settle_s", "settle_steps", &p->settle);
-  return json_pack("{s:o}", "prepare", prep);
+  int ok = prep != NULL;
+  if (ok) span_json(prep, "settle_s", "settle_steps", &p->settle, &ok);
+  prep = cr_json_done(prep, ok);
+  return prep ? json_pack("{s:o}", "prepare", prep) : NULL;
+}
+
+/* grains and box: only for a packing this sweep prepares. */
+static void geometry_json(json_t *o, const cr_sweep_spec *s, int *ok) {
+  json_t *g = json_pack("{s:[f,f],s:f,s:f}", "diameter_m", s->d_min_m,
+                        s->d_max_m, "density_kg_m3", s->density_kg_m3,
+                        "layer_packing_fraction", s->layer_packing_fraction);
+  if (s->grains_by_depth)
+    cr_json_set(g, "layer_depth_d", json_real(s->layer_depth_d), ok);
+  else
+    cr_json_set(g, "count", json_integer(s->grain_count), ok);
+  cr_json_set(o, "grains", g, ok);
+  json_t *b = json_pack("{s:f,s:f}", "L_x_d", s->L_x_d, "L_y_d", s->L_y_d);
+  if (s->L_z_d > 0) cr_json_set(b, "L_z_d", json_real(s->L_z_d), ok);
+  cr_json_set(o, "box", b, ok);
 }
 
 json_t *cr_sweep_spec_to_json(const cr_sweep_spec *s) {
   json_t *o = json_object();
-  if (s->packing == CR_SWEEP_PACKING_PREPARE) {
-    json_t *g = json_pack("{s:[f,f],s:f,s:f}", "diameter_m", s->d_min_m,
-                          s->d_max_m, "density_kg_m3", s->density_kg_m3,
-                          "layer_packing_fraction", s->layer_packing_fraction);
-    if (s->grains_by_depth)
-      json_object_set_new(g, "layer_depth_d", json_real(s->layer_depth_d));
-    else
-      json_object_set_new(g, "count", json_integer(s->grain_count));
-    json_object_set_new(o, "grains", g);
-    json_t *b = json_pack("{s:f,s:f}", "L_x_d", s->L_x_d, "L_y_d", s->L_y_d);
-    if (s->L_z_d > 0) json_object_set_new(b, "L_z_d", json_real(s->L_z_d));
-    json_object_set_new(o, "box", b);
-  }
-  json_t *contact = dem_contact_to_json(&s->contact);
-  if (!contact || json_object_set_new(o, "contact", contact)) {
-    json_decref(o);
-    return NULL;
-  }
-  json_object_set_new(o, "floor_wall", json_boolean(s->floor_wall));
-  json_object_set_new(o, "gravity_m_s2", json_real(s->gravity_m_s2));
+  int ok = o != NULL;
+  if (!ok) return NULL;
+  if (s->packing == CR_SWEEP_PACKING_PREPARE) geometry_json(o, s, &ok);
+  cr_json_set(o, "contact", dem_contact_to_json(&s->contact), &ok);
+  cr_json_set(o, "floor_wall", json_boolean(s->floor_wall), &ok);
+  cr_json_set(o, "gravity_m_s2", json_real(s->gravity_m_s2), &ok);
   if (s->timestep_auto) {
-    json_object_set_new(o, "timestep_s", json_string("auto"));
-    json_object_set_new(o, "timestep_fraction", json_real(s->timestep_fraction));
+    cr_json_set(o, "timestep_s", json_string("auto"), &ok);
+    cr_json_set(o, "timestep_fraction", json_real(s->timestep_fraction), &ok);
   } else {
-    json_object_set_new(o, "timestep_s", json_real(s->timestep_s));
+    cr_json_set(o, "timestep_s", json_real(s->timestep_s), &ok);
   }
-  json_object_set_new(o, s->skin_in_m ? "skin_m" : "skin_d", json_real(s->skin));
-  json_object_set_new(o, "packing", packing_json(s));
-  json_object_set_new(o, "theta_deg", array_json(s->theta_deg, s->n_theta));
-  span_json(o, "run_s", "run_steps", &s->run);
-  span_json(o, "average_last_s", "average_last_steps", &s->average);
+  cr_json_set(o, s->skin_in_m ? "skin_m" : "skin_d", json_real(s->skin), &ok);
+  cr_json_set(o, "packing", packing_json(s), &ok);
+  cr_json_set(o, "theta_deg", array_json(s->theta_deg, s->n_theta), &ok);
+  span_json(o, "run_s", "run_steps", &s->run, &ok);
+  span_json(o, "average_last_s", "average_last_steps", &s->average, &ok);
   if (s->samples_by_interval)
-    json_object_set_new(o, "sample_every", json_integer(s->sample_every));
+    cr_json_set(o, "sample_every", json_integer(s->sample_every), &ok);
   else
-    json_object_set_new(o, "samples", json_integer(s->samples));
-  json_object_set_new(o, "blocks", json_integer(s->blocks));
-  json_object_set_new(o, "bin_weighting",
-                      json_string(s->bin_weighting ? "centre" : "volume"));
-  json_object_set_new(o, "stress_kinetic", json_boolean(s->stress_kinetic));
-  json_object_set_new(o, "min_grains_per_bin", json_real(s->min_grains_per_bin));
+    cr_json_set(o, "samples", json_integer(s->samples), &ok);
+  cr_json_set(o, "blocks", json_integer(s->blocks), &ok);
+  cr_json_set(o, "bin_weighting", json_string(s->bin_weighting ? "centre" : "volume"), &ok);
+  cr_json_set(o, "stress_kinetic", json_boolean(s->stress_kinetic), &ok);
+  cr_json_set(o, "min_grains_per_bin", json_real(s->min_grains_per_bin), &ok);
   if (s->bins_by_width)
-    json_object_set_new(o, "bin_width_d", json_real(s->bin_width_d));
+    cr_json_set(o, "bin_width_d", json_real(s->bin_width_d), &ok);
   else
-    json_object_set_new(o, "bins", json_integer(s->bins));
-  json_object_set_new(o, "perturbation_m",
-                      array_json(s->perturbation_m, s->n_perturbation));
-  json_object_set_new(o, "perturbation_every", json_integer(s->perturbation_every));
-  json_object_set_new(o, "seed", json_integer(s->seed));
-  json_object_set_new(o, "engine", json_string(engine_names[s->engine]));
-  json_object_set_new(o, "threads_per_angle", json_integer(s->threads_per_angle));
-  json_object_set_new(o, "mpi_ranks", json_integer(s->mpi_ranks));
+    cr_json_set(o, "bins", json_integer(s->bins), &ok);
+  cr_json_set(o, "perturbation_m", array_json(s->perturbation_m, s->n_perturbation), &ok);
+  cr_json_set(o, "perturbation_every", json_integer(s->perturbation_every), &ok);
+  cr_json_set(o, "seed", json_integer(s->seed), &ok);
+  cr_json_set(o, "engine", json_string(engine_names[s->engine]), &ok);
+  cr_json_set(o, "threads_per_angle", json_integer(s->threads_per_angle), &ok);
+  cr_json_set(o, "mpi_ranks", json_integer(s->mpi_ranks), &ok);
   if (s->checkpoint_interval_s > 0)
-    json_object_set_new(o, "checkpoint_interval_s",
-                        json_real(s->checkpoint_interval_s));
-  json_object_set_new(o, "analysis", cr_dem_analysis_to_json(&s->analysis));
-  return o;
+    cr_json_set(o, "checkpoint_interval_s", json_real(s->checkpoint_interval_s), &ok);
+  cr_json_set(o, "analysis", cr_dem_analysis_to_json(&s->analysis), &ok);
+  return cr_json_done(o, ok);
 }

@@ -17,10 +17,14 @@
 #include "check.h"
 #include "sweep_fixture.h"
 
+/* Long enough that angle 1 checkpoints well before it ends: the chunk a
+** checkpoint waits for grows to ~0.25 s of wall time (CHUNK_WALL_S), and at 30,000 steps
+** (~0.35 s an angle on an idle core) the first checkpoint of angle 1 often
+** came with its last step, leaving nothing to kill. */
 static json_t *slow_params(void) {
   json_t *p = fixture_params(NULL);
-  json_object_set_new(p, "run_steps", json_integer(30000));
-  json_object_set_new(p, "average_last_steps", json_integer(15000));
+  json_object_set_new(p, "run_steps", json_integer(150000));
+  json_object_set_new(p, "average_last_steps", json_integer(75000));
   return p;
 }
 

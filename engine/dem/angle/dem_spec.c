@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "contact.h"
+#include "json_build.h"
 #include "profiles.h"
 #include "spec_reader.h"
 
@@ -335,10 +336,10 @@ json_t *cr_dem_measure_to_json(const cr_dem_measure_spec *m) {
       (json_int_t)m->sample_every, "blocks", (json_int_t)m->blocks,
       "bin_weighting", weighting_names[m->weighting == CR_DEM_WEIGHT_CENTRE],
       "stress_kinetic", m->stress_kinetic, "min_grains_per_bin", m->min_grains);
-  if (!o) return NULL;
-  if (m->bin_width_d > 0) json_object_set_new(o, "bin_width_d", json_real(m->bin_width_d));
-  else json_object_set_new(o, "bins", json_integer((json_int_t)m->bins));
-  return o;
+  int ok = o != NULL;
+  if (m->bin_width_d > 0) cr_json_set(o, "bin_width_d", json_real(m->bin_width_d), &ok);
+  else cr_json_set(o, "bins", json_integer((json_int_t)m->bins), &ok);
+  return cr_json_done(o, ok);
 }
 
 json_t *cr_dem_analysis_to_json(const cr_dem_analysis_spec *a) {
