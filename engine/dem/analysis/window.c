@@ -64,6 +64,7 @@ void cr_dem_window_destroy(cr_dem_window *w) {
   free(w->block_dur);
   free(w->block_ns);
   free(w->block_nss);
+  cr_dem_since_tilt_destroy(w->since_tilt);
   free(w);
 }
 
@@ -353,6 +354,8 @@ int cr_dem_window_sample(cr_dem_window *w, const cr_dem_frame *f,
     add_grain(w, f, i, w->mobile[s]);
   }
   if (f->virial && w->opts.stress_kinetic) add_kinetic(w);
+  if (w->since_tilt && cr_dem_since_tilt_sample(w->since_tilt, f, err) != 0)
+    return -1;
   w->t_last = f->t_s;
   w->pending++;
   if (f->virial) w->pending_stress++;
@@ -362,6 +365,15 @@ int cr_dem_window_sample(cr_dem_window *w, const cr_dem_frame *f,
 
 int cr_dem_window_finish(cr_dem_window *w, cr_error *err) {
   return w->pending ? close_block(w, err) : 0;
+}
+
+void cr_dem_window_adopt_since_tilt(cr_dem_window *w, cr_dem_since_tilt *t) {
+  cr_dem_since_tilt_destroy(w->since_tilt);
+  w->since_tilt = t;
+}
+
+cr_dem_since_tilt *cr_dem_window_since_tilt(const cr_dem_window *w) {
+  return w->since_tilt;
 }
 
 const cr_dem_bins *cr_dem_window_bins(const cr_dem_window *w) {

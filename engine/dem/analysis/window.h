@@ -49,6 +49,7 @@
 #include "cr_error.h"
 #include "depth_bins.h"
 #include "frame.h"
+#include "since_tilt.h"
 
 typedef struct cr_dem_window_opts {
   size_t n_bins;           /* used when bin_width_m <= 0 */
@@ -115,6 +116,13 @@ size_t cr_dem_window_block_count(const cr_dem_window *w); /* closed blocks */
 int cr_dem_window_get_block(const cr_dem_window *w, size_t b,
                         cr_dem_window_block *out);
 size_t cr_dem_window_pending_samples(const cr_dem_window *w);
+
+/* Whole-run velocities (velocity_window "since_tilt", since_tilt.h): the
+** window takes the tracker over (it is destroyed with the window), feeds it
+** every sample after its own, and carries it through checkpoints and the
+** finished angle's file.  NULL when none was adopted. */
+void cr_dem_window_adopt_since_tilt(cr_dem_window *w, cr_dem_since_tilt *t);
+cr_dem_since_tilt *cr_dem_window_since_tilt(const cr_dem_window *w);
 
 /* Saves / restores the complete accumulator (for checkpoints) in an open
 ** HDF5 group; the caller holds cr_h5_lock.  A restored window continues

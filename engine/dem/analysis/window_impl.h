@@ -36,6 +36,7 @@ struct cr_dem_window {
   double *block_sum;    /* n_blocks x CR_DEM_WQ_COUNT x n_bins */
   double *block_dur;
   size_t *block_ns, *block_nss;
+  cr_dem_since_tilt *since_tilt; /* adopted whole-run tracker, or NULL */
 };
 
 /* Allocates the per-grain (n) and per-bin (w->bins.n) arrays. */

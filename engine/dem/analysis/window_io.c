@@ -10,7 +10,10 @@
 #include "h5util.h"
 #include "window_impl.h"
 
-#define WINDOW_FORMAT 2 /* 2: per-grain friction sums (CR_DEM_WQ_W_GRAIN, MU_GRAIN) */
+/* 2: per-grain friction sums (CR_DEM_WQ_W_GRAIN, MU_GRAIN); 3: may hold a
+** "since_tilt" group (since_tilt.h).  Format 2 files are still read. */
+#define WINDOW_FORMAT 3
+#define WINDOW_FORMAT_OLDEST 2
 
 static int put_attrs(const cr_dem_window *w, hid_t g) {
   const cr_dem_window_opts *o = &w->opts;
@@ -67,6 +70,10 @@ int cr_dem_window_write_h5(const cr_dem_window *w, hid_t g, cr_error *err) {
                               NULL);
   if (rc == 0) rc |= put_sizes(g, "block_ns", w->block_ns, w->n_blocks);
   if (rc == 0) rc |= put_sizes(g, "block_nss", w->block_nss, w->n_blocks);
+  if (rc == 0 && cr_dem_since_tilt_put(g, w->since_tilt, err) != 0) {
+    free(mob);
+    return -1;
+  }
   free(mob);
   if (rc) return cr_error_set(err, CR_EIO, "", "window: checkpoint write failed"), -1;
   return 0;
@@ -103,7 +110,7 @@ static int get_attrs(cr_dem_window *w, hid_t g, size_t *n) {
   rc |= get_size(g, "pending_stress", &w->pending_stress);
   rc |= get_size(g, "n_blocks", &w->n_blocks);
   rc |= get_size(g, "n_grains", n);
-  if (rc || fmt != WINDOW_FORMAT || w->bins.n < 1 || o->samples_per_block < 1 ||
+  if (rc || fmt < WINDOW_FORMAT_OLDEST || fmt > WINDOW_FORMAT || w->bins.n < 1 || o->samples_per_block < 1 ||
       (weighting != CR_DEM_WEIGHT_VOLUME && weighting != CR_DEM_WEIGHT_CENTRE))
     return -1;
   o->weighting = (cr_dem_weighting)weighting;
@@ -190,6 +197,7 @@ cr_dem_window *cr_dem_window_read_h5(hid_t g, cr_error *err) {
     for (size_t i = 0; i < n; i++) rmax = fmax(rmax, w->radius[i]);
     rc = cr_dem_window_scratch_(w, rmax, err) ? -2 : 0;
   }
+  if (rc == 0 && cr_dem_since_tilt_get(g, &w->since_tilt, err) != 0) rc = -2;
   if (rc != 0) {
     if (rc == -1)
       cr_error_set(err, CR_EIO, "", "window: checkpoint is incomplete or corrupt");

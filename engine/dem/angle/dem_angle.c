@@ -17,6 +17,8 @@ typedef struct angle_run {
   cr_run_ctx quiet;          /* ctx without progress (the engine's is per run) */
   dem_sim *sim;
   cr_dem_window *win;        /* NULL until the window opens */
+  cr_dem_since_tilt *tilt;   /* since_tilt before the window opens (then
+                             ** the window owns it); NULL otherwise */
   const char *ckpt;
   double last_ckpt_wall;
   cr_error *err;
@@ -34,7 +36,7 @@ static int hook_write(void *user, hid_t group, cr_error *err) {
   angle_run *r = user;
   if (cr_h5_attr_int(group, "window_open", r->win != NULL) != 0)
     return cr_error_set(err, CR_EIO, "", "checkpoint: attribute write failed");
-  if (!r->win) return 0;
+  if (!r->win) return cr_dem_since_tilt_put(group, r->tilt, err);
   hid_t g = cr_h5_group(group, "window");
   if (g < 0) return cr_error_set(err, CR_EIO, "", "checkpoint: group failed");
   int rc = cr_dem_window_write_h5(r->win, g, err);
@@ -47,7 +49,7 @@ static int hook_read(void *user, hid_t group, cr_error *err) {
   long long open = 0;
   if (cr_h5_read_attr_int(group, "window_open", &open) != 0)
     return cr_error_set(err, CR_EIO, "", "checkpoint: no window record");
-  if (!open) return 0;
+  if (!open) return cr_dem_since_tilt_get(group, &r->tilt, err);
   hid_t g = H5Gopen2(group, "window", H5P_DEFAULT);
   if (g < 0) return cr_error_set(err, CR_EIO, "", "checkpoint: no window group");
   r->win = cr_dem_window_read_h5(g, err);
@@ -69,12 +71,22 @@ static int observe(void *user, dem_sim *sim, cr_error *err) {
   return cr_dem_window_sample(r->win, &f, err) ? err->code : 0;
 }
 
+/* Before the window opens: the since-tilt samples only (no virial). */
+static int observe_tilt(void *user, dem_sim *sim, cr_error *err) {
+  angle_run *r = user;
+  cr_dem_frame f = cr_dem_frame_of_state(dem_sim_state(sim), dem_sim_time_s(sim), 0);
+  return cr_dem_since_tilt_sample(r->tilt, &f, err) ? err->code : 0;
+}
+
 static int open_window(angle_run *r) {
   const dem_state *s = dem_sim_state(r->sim);
   cr_dem_frame f = cr_dem_frame_of_state(s, dem_sim_time_s(r->sim), 0);
   r->win = cr_dem_angle_open_window(r->spec, &f, dem_sim_params(r->sim)->floor_z_m,
                                     r->err);
-  return r->win ? 0 : r->err->code;
+  if (!r->win) return r->err->code;
+  if (r->tilt) cr_dem_window_adopt_since_tilt(r->win, r->tilt);
+  r->tilt = NULL;
+  return 0;
 }
 
 /* Runs until the engine's step counter reaches `until`, in chunks of about
@@ -113,11 +125,17 @@ static int start_sim(angle_run *r, dem_state *packing, int *resumed) {
     r->sim = dem_checkpoint_read(r->ckpt, r->spec->sim.threads, &hook, r->err);
     dem_state_free(packing);
     *resumed = 1;
-    return r->sim ? 0 : r->err->code;
+    if (!r->sim) return r->err->code;
+    return cr_dem_angle_check_resumed(r->spec, r->win, r->tilt, r->err);
   }
   r->sim = dem_sim_create(&r->spec->sim, packing, r->err);
-  if (!r->sim) dem_state_free(packing);
-  return r->sim ? 0 : r->err->code;
+  if (!r->sim) {
+    dem_state_free(packing);
+    return r->err->code;
+  }
+  cr_dem_frame f = cr_dem_frame_of_state(dem_sim_state(r->sim),
+                                         dem_sim_time_s(r->sim), 0);
+  return cr_dem_angle_open_since_tilt(r->spec, &f, &r->tilt, r->err);
 }
 
 /* ---- analysis (dem_angle_measure.h) */
@@ -143,7 +161,9 @@ static int run_all(angle_run *r, dem_state *packing, cr_dem_angle_result *res) {
   res->timestep_s = dem_sim_timestep(r->sim);
   count_grains(dem_sim_state(r->sim), res);
   long long start = sp->steps - sp->measure.average_last_steps;
-  if (!r->win && (rc = run_until(r, start, NULL)) != 0) return rc;
+  dem_observer tilt = {.every = (long)sp->measure.sample_every, .need_virial = 0,
+                       .fn = observe_tilt, .user = r};
+  if (!r->win && (rc = run_until(r, start, r->tilt ? &tilt : NULL)) != 0) return rc;
   if (!r->win && (rc = open_window(r)) != 0) return rc;
   dem_observer obs = {.every = (long)sp->measure.sample_every,
                       .need_virial = 1, .fn = observe, .user = r};
@@ -165,6 +185,7 @@ int cr_dem_angle_run(const cr_dem_angle_spec *spec, dem_state *packing,
   if (rc == 0 && final_out) dem_sim_release_state(r.sim, final_out);
   else dem_sim_destroy(r.sim);
   cr_dem_window_destroy(r.win);
+  cr_dem_since_tilt_destroy(r.tilt);
   if (rc == 0 && checkpoint_path) unlink(checkpoint_path);
   if (rc) cr_dem_angle_result_free(res);
   else cr_run_progress(ctx, 1.0, "dem: done");

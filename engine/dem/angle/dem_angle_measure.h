@@ -21,6 +21,7 @@
 #include "dem_spec.h"
 #include "frame.h"
 #include "profiles.h"
+#include "since_tilt.h"
 #include "transition.h"
 #include "window.h"
 
@@ -38,7 +39,16 @@ typedef struct cr_dem_angle_result {
   long long steps;
   size_t n_grains, n_mobile;
   int resumed;                      /* 1 when it continued a checkpoint */
+  /* whole-run velocities (velocity_window "since_tilt", since_tilt.h): on
+  ** the profile's bins, NULL when not measured; velocity_window says which
+  ** u_x profile the transition (z_c, u_x(z_c), mu_c) and the collapse used */
+  cr_dem_velocity_window velocity_window;
+  double *u_x_since_tilt_m_s, *u_x_since_tilt_err_m_s;
+  double since_tilt_s;              /* simulated time from tilt to the end */
 } cr_dem_angle_result;
+
+/* The u_x profile the transition and the collapse use (profile.n bins). */
+const double *cr_dem_angle_u_x_used(const cr_dem_angle_result *res);
 
 /* Window options of the angle's measurement spec for frame f: n_bins bins
 ** of bin_width_d mobile-grain diameters from floor_z_m up, weighting,
@@ -55,6 +65,20 @@ int cr_dem_angle_window_opts(const cr_dem_angle_spec *spec,
 cr_dem_window *cr_dem_angle_open_window(const cr_dem_angle_spec *spec,
                                         const cr_dem_frame *start,
                                         double floor_z_m, cr_error *err);
+
+/* With velocity_window "since_tilt", the whole-run tracker of spec's run
+** from the tilt frame (steps / sample_every samples in `blocks` blocks) in
+** *out; NULL in *out otherwise.  0 or a cr_code. */
+int cr_dem_angle_open_since_tilt(const cr_dem_angle_spec *spec,
+                                 const cr_dem_frame *tilt,
+                                 cr_dem_since_tilt **out, cr_error *err);
+
+/* After a resume: CR_EIO when spec asks for since_tilt but the checkpoint
+** carried no since-tilt record (in the open window w, or as tilt before
+** it opened), else 0. */
+int cr_dem_angle_check_resumed(const cr_dem_angle_spec *spec,
+                               const cr_dem_window *w,
+                               const cr_dem_since_tilt *tilt, cr_error *err);
 
 /* Finishes w and analyses it.  d_mean_m and rho_kg_m3 are the mobile
 ** grains' mean diameter and density (cr_dem_frame_grain_means), given

@@ -18,6 +18,8 @@
 #include "spec_reader.h"
 
 static const char *const weighting_names[] = {"volume", "centre", NULL};
+const char *const cr_dem_velocity_window_names[] = {"average_last", "since_tilt",
+                                                    NULL};
 
 void cr_dem_measure_spec_default(cr_dem_measure_spec *m) {
   m->average_last_steps = 0; /* half the run, set by the reader */
@@ -28,6 +30,7 @@ void cr_dem_measure_spec_default(cr_dem_measure_spec *m) {
   m->weighting = CR_DEM_WEIGHT_VOLUME;
   m->stress_kinetic = 1;
   m->min_grains = 1.0;
+  m->velocity_window = CR_DEM_VELOCITY_AVERAGE_LAST;
 }
 
 void cr_dem_analysis_spec_default(cr_dem_analysis_spec *a) {
@@ -213,6 +216,16 @@ int cr_dem_spec_read_analysis(const json_t *a, const char *path,
   return 0;
 }
 
+int cr_dem_spec_read_velocity_window(const json_t *obj, const char *path,
+                                     cr_dem_velocity_window *v, cr_error *err) {
+  int i = 0;
+  if (cr_spec_enum(obj, path, "velocity_window", 0, "average_last",
+                   cr_dem_velocity_window_names, &i, err))
+    return -1;
+  *v = (cr_dem_velocity_window)i;
+  return 0;
+}
+
 /* side_walls: absent (or null) = y periodic; {"type": "flat"} = planes at
 ** the packing's y bounds, optional "friction" (>= 0, default the grains':
 ** left NaN for the engine to resolve).  "rough" is refused until it is
@@ -294,7 +307,8 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       "gravity_m_s2", "theta_deg", "steps", "skin_m", "average_last_steps",
       "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
       "stress_kinetic", "min_grains_per_bin", "perturbation_m",
-      "perturbation_every", "seed", "threads", "analysis", "side_walls", NULL};
+      "perturbation_every", "seed", "threads", "analysis", "side_walls",
+      "velocity_window", NULL};
   memset(s, 0, sizeof *s);
   cr_dem_angle_spec *a = &s->angle;
   const json_t *an;
@@ -310,6 +324,8 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       integer_in(params, "params", "steps", 1, 0, 1, 10000000000000LL,
                  &a->steps, err) ||
       cr_dem_spec_read_measure(params, "params", a->steps, &a->measure, err) ||
+      cr_dem_spec_read_velocity_window(params, "params",
+                                       &a->measure.velocity_window, err) ||
       cr_spec_object(params, "params", "analysis", 0, &an, err) ||
       cr_dem_spec_read_analysis(an, "params.analysis", &a->analysis, err) ||
       dem_params_check(&a->sim, err))
@@ -339,6 +355,9 @@ json_t *cr_dem_measure_to_json(const cr_dem_measure_spec *m) {
   int ok = o != NULL;
   if (m->bin_width_d > 0) cr_json_set(o, "bin_width_d", json_real(m->bin_width_d), &ok);
   else cr_json_set(o, "bins", json_integer((json_int_t)m->bins), &ok);
+  if (m->velocity_window != CR_DEM_VELOCITY_AVERAGE_LAST)
+    cr_json_set(o, "velocity_window",
+                json_string(cr_dem_velocity_window_names[m->velocity_window]), &ok);
   return cr_json_done(o, ok);
 }
 

@@ -25,6 +25,17 @@
 #include "kind.h"
 #include "transition.h"
 
+/* Which u_x profile z_c, u_x(z_c), mu_c and the collapse use (issue 13
+** item 4): the averaging window's (today's) or the whole-run, since-tilt
+** one (engine/dem/analysis/since_tilt.h). */
+typedef enum {
+  CR_DEM_VELOCITY_AVERAGE_LAST = 0,
+  CR_DEM_VELOCITY_SINCE_TILT = 1
+} cr_dem_velocity_window;
+
+/* "average_last", "since_tilt" (NULL-terminated, in enum order). */
+extern const char *const cr_dem_velocity_window_names[];
+
 typedef struct cr_dem_measure_spec {
   long long average_last_steps; /* window length, steps (<= steps) */
   long long sample_every;       /* steps between samples */
@@ -34,6 +45,9 @@ typedef struct cr_dem_measure_spec {
   cr_dem_weighting weighting;
   int stress_kinetic;           /* add m (v - <v>)(v - <v>) */
   double min_grains;            /* per bin and sample, for a defined value */
+  /* velocity_window (issue 13 item 4): read by
+  ** cr_dem_spec_read_velocity_window, not by cr_dem_spec_read_measure */
+  cr_dem_velocity_window velocity_window;
 } cr_dem_measure_spec;
 
 typedef struct cr_dem_analysis_spec {
@@ -73,13 +87,20 @@ int cr_dem_spec_read_measure(const json_t *obj, const char *path,
                              cr_error *err);
 int cr_dem_spec_read_analysis(const json_t *obj, const char *path,
                               cr_dem_analysis_spec *a, cr_error *err);
+/* The "velocity_window" key of obj: "average_last" (default) or
+** "since_tilt".  The one reader of the field for both kinds. */
+int cr_dem_spec_read_velocity_window(const json_t *obj, const char *path,
+                                     cr_dem_velocity_window *v, cr_error *err);
 
 /* The whole `dem` params object ("params").  With opts->allow_paths == 0 a
 ** packing path is refused. */
 int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
                           cr_dem_kind_spec *s, cr_error *err);
 
-/* Canonical JSON of the parts and of the whole (new references). */
+/* Canonical JSON of the parts and of the whole (new references).  Fields
+** added after the canonical form was fixed (side_walls, velocity_window)
+** are written only when they differ from their defaults, so that stored
+** specs keep their hashes. */
 json_t *cr_dem_sim_to_json(const dem_params *p);
 json_t *cr_dem_measure_to_json(const cr_dem_measure_spec *m);
 json_t *cr_dem_analysis_to_json(const cr_dem_analysis_spec *a);
