@@ -64,6 +64,7 @@ void cr_sweep_angle_spec_of(const cr_sweep_spec *s, size_t k,
   m->weighting = s->bin_weighting ? CR_DEM_WEIGHT_CENTRE : CR_DEM_WEIGHT_VOLUME;
   m->stress_kinetic = s->stress_kinetic;
   m->min_grains = s->min_grains_per_bin;
+  m->velocity_window = s->velocity_window;
   out->analysis = s->analysis;
 }
 

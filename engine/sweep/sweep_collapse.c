@@ -45,7 +45,7 @@ static int add_run(cr_sweep_collapse *c, const cr_dem_angle_result *r,
                    double theta, int k) {
   const cr_dem_profile *p = &r->profile;
   if (!r->transition.found || !(r->transition.mu_c > 0)) return 0;
-  size_t m = cr_dem_normalized_curve(p->val[CR_DEM_PF_U_X], p->val[r->mu_field], p->n,
+  size_t m = cr_dem_normalized_curve(cr_dem_angle_u_x_used(r), p->val[r->mu_field], p->n,
                                      &r->transition, c->x + c->n, c->y + c->n);
   for (size_t i = 0; i < m; i++) {
     c->point_theta_deg[c->n + i] = theta;
@@ -76,6 +76,7 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
                               cr_sweep_collapse *c, cr_error *err) {
   memset(c, 0, sizeof *c);
   c->perturbation_m = A;
+  c->velocity_window = s->velocity_window;
   size_t runs = cr_sweep_spec_runs(s), cap = 0;
   for (size_t k = 0; k < runs; k++)
     if (res[k]) cap += res[k]->profile.n;
@@ -153,7 +154,7 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
                              cr_dem_json_number(c->repose.theta_deg), "below_deg",
                              cr_dem_json_number(c->repose.below_deg), "estimate_deg",
                              cr_dem_json_number(c->repose.estimate_deg));
-  return json_pack(
+  json_t *o = json_pack(
       "{s:f,s:o,s:o,s:o,s:o,s:I,s:I,s:o,s:o,s:o,s:o,s:o,s:o,s:o}", "perturbation_m",
       c->perturbation_m, "beta", cr_dem_json_number(c->flow_ok ? c->flow.beta : nan),
       "beta_err", cr_dem_json_number(beta_err(c)), "mu_c", cr_dem_json_number(c->mu_c),
@@ -163,6 +164,12 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
       "creep_fit", creep, "mu_over_mu_c_vs_inertial",
       pairs(c->inertial, c->mu_ratio, c->n_inertial), "inertial_theta_deg",
       numbers(c->inertial_theta_deg, c->n_inertial), "repose", repose);
+  /* absent: "average_last" (results of specs without the field unchanged) */
+  int ok = o != NULL;
+  if (c->velocity_window != CR_DEM_VELOCITY_AVERAGE_LAST)
+    cr_json_set(o, "velocity_window",
+                json_string(cr_dem_velocity_window_names[c->velocity_window]), &ok);
+  return cr_json_done(o, ok);
 }
 
 int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
@@ -180,7 +187,9 @@ int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
            cr_h5_attr_int(g, "angles_used", (long long)c->runs_used) |
            cr_h5_attr_double(g, "repose_angle_deg", c->repose.theta_deg) |
            cr_h5_attr_double(g, "repose_below_deg", c->repose.below_deg) |
-           cr_h5_attr_double(g, "repose_estimate_deg", c->repose.estimate_deg);
+           cr_h5_attr_double(g, "repose_estimate_deg", c->repose.estimate_deg) |
+           cr_h5_attr_string(g, "velocity_window",
+                             cr_dem_velocity_window_names[c->velocity_window]);
   rc |= cr_h5_write_doubles(g, "mu_over_mu_c", c->x, c->n, "1",
                             "mu / mu_c of each usable bin of every angle");
   rc |= cr_h5_write_doubles(g, "u_over_u_c", c->y, c->n, "1",

@@ -48,6 +48,7 @@ typedef struct cr_sweep_collapse {
   int flow_ok;
   double mu_c, mu_c_err;
   cr_dem_repose repose;
+  cr_dem_velocity_window velocity_window; /* the u_x of z_c and the points */
 } cr_sweep_collapse;
 
 /* res[k] is run k's result or NULL (failed / not run); only the runs at

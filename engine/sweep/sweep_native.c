@@ -22,6 +22,7 @@ typedef struct native_run {
   const cr_sweep_angle_job *job;
   dem_sim *sim;
   cr_dem_window *window;
+  cr_dem_since_tilt *tilt;       /* since_tilt before the window opens */
   cr_sweep_angle_record rec;     /* grains and means once the window opens */
   char ckpt[CR_SWEEP_PATH_MAX + 32];
   double t_start, wall_before;   /* wall clock of this process, and before */
@@ -45,7 +46,7 @@ static int hook_write(void *user, hid_t g, cr_error *err) {
            cr_h5_attr_double(g, "d_mean_m", r->rec.d_mean_m) |
            cr_h5_attr_double(g, "rho_kg_m3", r->rec.rho_kg_m3);
   if (rc) return cr_error_set(err, CR_EIO, "", "checkpoint: attribute write failed");
-  if (!r->window) return 0;
+  if (!r->window) return cr_dem_since_tilt_put(g, r->tilt, err);
   hid_t w = cr_h5_group(g, "window");
   if (w < 0) return cr_error_set(err, CR_EIO, "", "checkpoint: group failed");
   rc = cr_dem_window_write_h5(r->window, w, err);
@@ -63,7 +64,7 @@ static int hook_read(void *user, hid_t g, cr_error *err) {
            cr_h5_read_attr_double(g, "d_mean_m", &r->rec.d_mean_m) |
            cr_h5_read_attr_double(g, "rho_kg_m3", &r->rec.rho_kg_m3);
   if (rc) return cr_error_set(err, CR_EIO, "", "checkpoint: no sweep record");
-  if (!open) return 0;
+  if (!open) return cr_dem_since_tilt_get(g, &r->tilt, err);
   hid_t w = H5Gopen2(g, "window", H5P_DEFAULT);
   if (w < 0) return cr_error_set(err, CR_EIO, "", "checkpoint: no window group");
   r->window = cr_dem_window_read_h5(w, err);
@@ -83,6 +84,13 @@ static int observe(void *user, dem_sim *sim, cr_error *err) {
   native_run *r = user;
   cr_dem_frame f = cr_dem_frame_of_state(dem_sim_state(sim), dem_sim_time_s(sim), 1);
   return cr_dem_window_sample(r->window, &f, err) ? err->code : 0;
+}
+
+/* Before the window opens: the since-tilt samples only (no virial). */
+static int observe_tilt(void *user, dem_sim *sim, cr_error *err) {
+  native_run *r = user;
+  cr_dem_frame f = cr_dem_frame_of_state(dem_sim_state(sim), dem_sim_time_s(sim), 0);
+  return cr_dem_since_tilt_sample(r->tilt, &f, err) ? err->code : 0;
 }
 
 static void report(native_run *r, double chunk_wall, long long chunk_steps) {
@@ -133,7 +141,10 @@ static int open_window(native_run *r) {
   for (size_t i = 0; i < s->n; i++) r->rec.n_mobile += s->type[i] != DEM_TYPE_FROZEN;
   r->window = cr_dem_angle_open_window(&r->job->angle, &f,
                                        dem_sim_params(r->sim)->floor_z_m, r->err);
-  return r->window ? 0 : r->err->code;
+  if (!r->window) return r->err->code;
+  if (r->tilt) cr_dem_window_adopt_since_tilt(r->window, r->tilt);
+  r->tilt = NULL;
+  return 0;
 }
 
 static int start_sim(native_run *r) {
@@ -141,13 +152,18 @@ static int start_sim(native_run *r) {
   if (access(r->ckpt, F_OK) == 0) {
     dem_checkpoint_hook hook = {hook_write, hook_read, r};
     r->sim = dem_checkpoint_read(r->ckpt, (int)job->angle.sim.threads, &hook, r->err);
-    if (r->sim) {
+    if (r->sim &&
+        cr_dem_angle_check_resumed(&job->angle, r->window, r->tilt, r->err) == 0) {
       r->rec.resumed = 1;
       return 0;
     }
     /* An unreadable checkpoint (e.g. from another build): start over. */
+    dem_sim_destroy(r->sim);
+    r->sim = NULL;
     cr_dem_window_destroy(r->window);
     r->window = NULL;
+    cr_dem_since_tilt_destroy(r->tilt);
+    r->tilt = NULL;
     r->wall_before = 0;
     cr_error_clear(r->err);
   }
@@ -158,7 +174,9 @@ static int start_sim(native_run *r) {
     dem_state_free(&s);
     return r->err->code;
   }
-  return 0;
+  cr_dem_frame f = cr_dem_frame_of_state(dem_sim_state(r->sim),
+                                         dem_sim_time_s(r->sim), 0);
+  return cr_dem_angle_open_since_tilt(&job->angle, &f, &r->tilt, r->err);
 }
 
 /* The test hook: checkpoint at exactly at_step, lose lose_steps, stop. */
@@ -187,10 +205,13 @@ static int run_all(native_run *r) {
   int interrupt = stop > dem_sim_step(r->sim) && stop < a->steps;
   dem_observer obs = {.every = (long)a->measure.sample_every, .need_virial = 1,
                       .fn = observe, .user = r};
+  dem_observer tilt = {.every = (long)a->measure.sample_every, .need_virial = 0,
+                       .fn = observe_tilt, .user = r};
+  const dem_observer *before = r->tilt ? &tilt : NULL;
   if (!r->window) {
     long long to = interrupt && stop < w0 ? stop : w0;
-    if ((rc = run_until(r, to, NULL)) != 0) return rc;
-    if (interrupt && stop < w0) return interrupt_here(r, NULL);
+    if ((rc = run_until(r, to, before)) != 0) return rc;
+    if (interrupt && stop < w0) return interrupt_here(r, before);
     if ((rc = open_window(r)) != 0) return rc;
   }
   if (interrupt && stop > dem_sim_step(r->sim)) {
@@ -225,5 +246,6 @@ int cr_native_angle_run(const cr_sweep_angle_job *job,
   }
   dem_sim_destroy(r.sim);
   cr_dem_window_destroy(r.window);
+  cr_dem_since_tilt_destroy(r.tilt);
   return rc;
 }

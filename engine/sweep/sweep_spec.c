@@ -496,6 +496,23 @@ static int read_execution(const json_t *params, const cr_sweep_limits *lim,
   return 0;
 }
 
+/* velocity_window: the dem kind's reader; "since_tilt" needs every grain
+** from the tilt on, and the LAMMPS backend dumps frames only over the
+** averaging window, so it is refused there rather than failing later. */
+static int read_velocity_window(const json_t *params, cr_sweep_spec *s,
+                                cr_error *err) {
+  if (cr_dem_spec_read_velocity_window(params, "params", &s->velocity_window,
+                                       err) < 0)
+    return -1;
+  if (s->engine == CR_SWEEP_ENGINE_LAMMPS &&
+      s->velocity_window == CR_DEM_VELOCITY_SINCE_TILT)
+    return fail(err, "params.velocity_window",
+                "\"since_tilt\" is not available with \"engine\": \"lammps\" "
+                "(its dumps cover only the averaging window); use the native "
+                "engine or \"average_last\"");
+  return 0;
+}
+
 /* ------------------------------------------------------------- entry */
 
 static const char *const top_keys[] = {
@@ -505,7 +522,7 @@ static const char *const top_keys[] = {
     "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
     "stress_kinetic", "min_grains_per_bin", "perturbation_m",
     "perturbation_every", "seed", "engine", "threads_per_angle", "mpi_ranks",
-    "checkpoint_interval_s", "analysis", NULL};
+    "checkpoint_interval_s", "analysis", "velocity_window", NULL};
 
 int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
                        const cr_sweep_limits *limits, cr_sweep_spec *s,
@@ -535,7 +552,8 @@ int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
              read_timestep(params, s, err) == 0 && read_skin(params, s, err) == 0 &&
              read_runs(params, limits, s, err) == 0 &&
              read_analysis(params, s, err) == 0 &&
-             read_execution(params, limits, s, err) == 0)
+             read_execution(params, limits, s, err) == 0 &&
+             read_velocity_window(params, s, err) == 0)
       rc = 0;
   }
   if (rc < 0) cr_sweep_spec_free(s);
@@ -818,5 +836,8 @@ json_t *cr_sweep_spec_to_json(const cr_sweep_spec *s) {
   if (s->checkpoint_interval_s > 0)
     cr_json_set(o, "checkpoint_interval_s", json_real(s->checkpoint_interval_s), &ok);
   cr_json_set(o, "analysis", cr_dem_analysis_to_json(&s->analysis), &ok);
+  if (s->velocity_window != CR_DEM_VELOCITY_AVERAGE_LAST)
+    cr_json_set(o, "velocity_window",
+                json_string(cr_dem_velocity_window_names[s->velocity_window]), &ok);
   return cr_json_done(o, ok);
 }

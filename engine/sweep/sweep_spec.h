@@ -113,6 +113,9 @@ typedef struct cr_sweep_spec {
   cr_sweep_engine engine;
   long long threads_per_angle, mpi_ranks;
   double checkpoint_interval_s;    /* 0: the daemon's (ctx), else 300 s */
+  /* velocity_window (issue 13 item 4): which u_x the transition and the
+  ** collapse use; since_tilt is native only (read_velocity_window) */
+  cr_dem_velocity_window velocity_window;
   cr_sweep_derived d;              /* after cr_sweep_spec_derive */
 } cr_sweep_spec;
 

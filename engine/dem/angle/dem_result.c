@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "h5util.h"
+#include "json_build.h"
 
 json_t *cr_dem_json_number(double v) {
   return isfinite(v) ? json_real(v) : json_null();
@@ -34,7 +35,7 @@ static int normalized(const cr_dem_angle_result *res, double **x, double **y,
     free(*y);
     return -1;
   }
-  *n = cr_dem_normalized_curve(p->val[CR_DEM_PF_U_X], p->val[res->mu_field],
+  *n = cr_dem_normalized_curve(cr_dem_angle_u_x_used(res), p->val[res->mu_field],
                                p->n, &res->transition, *x, *y);
   return 0;
 }
@@ -55,6 +56,16 @@ static int write_profile(hid_t loc, const cr_dem_angle_result *res) {
              fi->name);
     if (rc == 0) rc = cr_h5_write_doubles(g, name, p->err[q], p->n, fi->units, desc);
   }
+  if (rc == 0 && res->u_x_since_tilt_m_s)
+    rc = cr_h5_write_doubles(g, "u_x_since_tilt_m_s", res->u_x_since_tilt_m_s, p->n,
+                             "m/s", "net unwrapped x displacement from the tilt to "
+                             "the end / elapsed time, binned at each grain's mean "
+                             "height over the run") |
+         cr_h5_write_doubles(g, "u_x_since_tilt_m_s_err", res->u_x_since_tilt_err_m_s,
+                             p->n, "m/s", "standard error (delete-one-block "
+                             "jackknife over the run's time blocks) of "
+                             "u_x_since_tilt_m_s") |
+         cr_h5_attr_double(g, "since_tilt_s", res->since_tilt_s);
   if (rc == 0)
     rc = cr_h5_attr_double(g, "dz_m", p->dz_m) |
          cr_h5_attr_double(g, "z_lo_m", p->z_lo_m) |
@@ -87,7 +98,9 @@ static int write_transition(hid_t loc, const cr_dem_angle_result *res) {
            cr_h5_attr_double(g, "surface_u_x_m_s", res->surface_u_x_m_s) |
            cr_h5_attr_double(g, "surface_flow_thickness_m",
                              res->surface_flow_thickness_m) |
-           cr_h5_attr_int(g, "flowing", res->flowing);
+           cr_h5_attr_int(g, "flowing", res->flowing) |
+           cr_h5_attr_string(g, "velocity_window",
+                             cr_dem_velocity_window_names[res->velocity_window]);
   H5Gclose(g);
   if (rc) return -1;
   double *x, *y;
@@ -119,7 +132,8 @@ int cr_dem_result_write_h5(hid_t loc, const cr_dem_angle_spec *spec,
   return write_profile(loc, res) || write_transition(loc, res) ? -1 : 0;
 }
 
-static json_t *profile_json(const cr_dem_profile *p) {
+static json_t *profile_json(const cr_dem_angle_result *res) {
+  const cr_dem_profile *p = &res->profile;
   json_t *o = json_object();
   if (!o || json_object_set_new(o, "z_m", json_numbers(p->z_m, p->n))) goto fail;
   char name[96];
@@ -130,6 +144,12 @@ static json_t *profile_json(const cr_dem_profile *p) {
         json_object_set_new(o, name, json_numbers(p->err[q], p->n)))
       goto fail;
   }
+  if (res->u_x_since_tilt_m_s &&
+      (json_object_set_new(o, "u_x_since_tilt_m_s",
+                           json_numbers(res->u_x_since_tilt_m_s, p->n)) ||
+       json_object_set_new(o, "u_x_since_tilt_m_s_err",
+                           json_numbers(res->u_x_since_tilt_err_m_s, p->n))))
+    goto fail;
   return o;
 fail:
   json_decref(o);
@@ -173,7 +193,7 @@ static json_t *normalized_json(const cr_dem_angle_result *res) {
 json_t *cr_dem_result_to_json(const cr_dem_angle_spec *spec,
                               const cr_dem_angle_result *res) {
   const cr_dem_transition *t = &res->transition;
-  return json_pack(
+  json_t *o = json_pack(
       "{s:f, s:f, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:b, s:o, s:o, s:o, s:o}",
       "theta_deg", spec->sim.theta_deg, "perturbation_m", spec->sim.perturbation_m,
       "z_c_m", cr_dem_json_number(t->z_c_m), "z_c_err_m",
@@ -183,6 +203,14 @@ json_t *cr_dem_result_to_json(const cr_dem_angle_spec *spec,
       "mu_c_err", cr_dem_json_number(res->mu_c_err), "surface_u_x_m_s",
       cr_dem_json_number(res->surface_u_x_m_s), "surface_flow_thickness_m",
       cr_dem_json_number(res->surface_flow_thickness_m), "flowing", res->flowing,
-      "transition", transition_json(t), "profile", profile_json(&res->profile),
+      "transition", transition_json(t), "profile", profile_json(res),
       "normalized", normalized_json(res), "run", run_json(res));
+  /* absent: "average_last" (results of specs without the field unchanged) */
+  int ok = o != NULL;
+  if (res->velocity_window != CR_DEM_VELOCITY_AVERAGE_LAST) {
+    cr_json_set(o, "velocity_window",
+                json_string(cr_dem_velocity_window_names[res->velocity_window]), &ok);
+    cr_json_set(o, "since_tilt_s", json_real(res->since_tilt_s), &ok);
+  }
+  return cr_json_done(o, ok);
 }

@@ -28,3 +28,13 @@ add_test(NAME dem_kind_test_dem_kind COMMAND test_dem_kind
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dem_kind_test_dem_kind PROPERTIES LABELS sanitize TIMEOUT 600
                      FIXTURES_REQUIRED dem_packing)
+
+# velocity_window "since_tilt": free grains across the periodic boundary,
+# average_last unchanged, bit-identical resume (issue 13 item 4).
+add_executable(test_since_tilt test_since_tilt.c)
+target_link_libraries(test_since_tilt PRIVATE cr_dem_kind)
+target_include_directories(test_since_tilt PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+add_test(NAME dem_kind_test_since_tilt COMMAND test_since_tilt
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dem_kind_test_since_tilt PROPERTIES LABELS sanitize TIMEOUT 600
+                     FIXTURES_REQUIRED dem_packing)
