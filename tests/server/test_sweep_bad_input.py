@@ -44,6 +44,11 @@ CASES = [
      ["[0.001, 1]", "coeff_restitution", "0.0005"]),
     ("tsuji restitution 0", {"contact": {"E_Pa": 5e6, "damping": "tsuji", "restitution": 0}},
      "params.contact.restitution", ["(0, 1]"]),
+    ("unknown velocity window", {"velocity_window": "final"}, "params.velocity_window",
+     ["average_last", "since_tilt"]),
+    ("since_tilt with engine lammps (its dumps cover only the averaging window)",
+     {"engine": "lammps", "contact": {"E_Pa": 5e6, "damping": "tsuji"},
+      "velocity_window": "since_tilt"}, "params.velocity_window", ["since_tilt", "lammps"]),
     ("unknown field", {"thetas": [1]}, "params.thetas", []),
     ("no angles", {"theta_deg": None}, "params.theta_deg", []),
 ]
