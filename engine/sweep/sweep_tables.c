@@ -96,6 +96,10 @@ static const cr_kind_migration migrations[] = {
      "ALTER TABLE dem_sweep_bins ADD COLUMN mu_grain REAL;\n"
      "ALTER TABLE dem_sweep_bins ADD COLUMN mu_grain_err REAL;\n",
      7},
+    {3, "dem_sweep_bins: the whole-run (velocity_window since_tilt) u_x profile",
+     "ALTER TABLE dem_sweep_bins ADD COLUMN u_x_since_tilt_m_s REAL;\n"
+     "ALTER TABLE dem_sweep_bins ADD COLUMN u_x_since_tilt_m_s_err REAL;\n",
+     0},
 };
 
 static const cr_kind_column summary_cols[] = {
@@ -191,6 +195,9 @@ static const cr_kind_column bin_cols[] = {
     {"inertial_number_err", CR_COL_SERIES, "profile.inertial_number_err"},
     {"mu_grain", CR_COL_SERIES, "profile.mu_grain"},
     {"mu_grain_err", CR_COL_SERIES, "profile.mu_grain_err"},
+    /* NULL unless the sweep's velocity_window is since_tilt */
+    {"u_x_since_tilt_m_s", CR_COL_SERIES, "profile.u_x_since_tilt_m_s"},
+    {"u_x_since_tilt_m_s_err", CR_COL_SERIES, "profile.u_x_since_tilt_m_s_err"},
 };
 
 #define N(a) (sizeof a / sizeof a[0])

@@ -486,8 +486,10 @@ static void old_database(int upto) {
               upto >= 2);
   }
   if (sweep) {
-    CHECK_INT(kind_version("dem_sweep"), 2);
+    CHECK_INT(kind_version("dem_sweep"), 3); /* 3: u_x_since_tilt_m_s */
     CHECK(has_column("dem_sweep_bins", "mu_grain") && has_column("dem_sweep_bins", "mu_grain_err"));
+    CHECK(has_column("dem_sweep_bins", "u_x_since_tilt_m_s") &&
+          has_column("dem_sweep_bins", "u_x_since_tilt_m_s_err"));
     if (upto >= 7)
       CHECK_INT(raw_count("SELECT count(*) FROM dem_sweep_bins WHERE mu_grain = 0.5"), 1);
   }
