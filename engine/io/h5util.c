@@ -134,6 +134,16 @@ int cr_h5_read_doubles(hid_t loc, const char *name, double **out, size_t *n) {
                       (void **)out, n);
 }
 
+int cr_h5_read_doubles_exact(hid_t loc, const char *name, double *dst, size_t n) {
+  double *v;
+  size_t m;
+  if (cr_h5_read_doubles(loc, name, &v, &m) != 0) return -1;
+  int rc = m == n ? 0 : -1;
+  if (rc == 0 && n) memcpy(dst, v, sizeof(double) * n);
+  free(v);
+  return rc;
+}
+
 int cr_h5_read_ints(hid_t loc, const char *name, long long **out, size_t *n) {
   return read_dataset(loc, name, H5T_NATIVE_LLONG, sizeof(long long),
                       (void **)out, n);

@@ -37,6 +37,9 @@ int cr_h5_attr_int(hid_t loc, const char *name, long long value);
 /* Readers: allocate *out (malloc) and set *n; 0 on success. */
 int cr_h5_read_doubles(hid_t loc, const char *name, double **out, size_t *n);
 int cr_h5_read_ints(hid_t loc, const char *name, long long **out, size_t *n);
+/* A dataset of exactly n doubles into dst (caller's); -1 on any other
+** length (checkpoint restores, where a short array means a corrupt file). */
+int cr_h5_read_doubles_exact(hid_t loc, const char *name, double *dst, size_t n);
 int cr_h5_read_attr_double(hid_t loc, const char *name, double *out);
 int cr_h5_read_attr_int(hid_t loc, const char *name, long long *out);
 /* A string attribute into out (n bytes, NUL-terminated); fails when the

@@ -281,17 +281,6 @@ static int get_size(hid_t g, const char *name, size_t *out) {
   return 0;
 }
 
-/* A dataset of exactly n doubles into dst. */
-static int get_doubles(hid_t g, const char *name, double *dst, size_t n) {
-  double *v;
-  size_t m;
-  if (cr_h5_read_doubles(g, name, &v, &m) != 0) return -1;
-  int rc = m == n ? 0 : -1;
-  if (rc == 0 && n) memcpy(dst, v, sizeof(double) * n);
-  free(v);
-  return rc;
-}
-
 static int get_grains(cr_dem_since_tilt *t, hid_t g) {
   size_t n = t->n, B = t->n_blocks_planned, mi = 0, mm = 0;
   long long *ids = NULL, *mob = NULL;
@@ -303,13 +292,13 @@ static int get_grains(cr_dem_since_tilt *t, hid_t g) {
   }
   free(ids);
   free(mob);
-  return rc || get_doubles(g, "radius", t->radius, n) ||
-                 get_doubles(g, "x_tilt", t->x_tilt, n) ||
-                 get_doubles(g, "x_block", t->x_block, n) ||
-                 get_doubles(g, "x_last", t->x_last, n) ||
-                 get_doubles(g, "zsum", t->zsum, n) ||
-                 get_doubles(g, "disp", t->disp, n * B) ||
-                 get_doubles(g, "block_dur", t->block_dur, B)
+  return rc || cr_h5_read_doubles_exact(g, "radius", t->radius, n) ||
+                 cr_h5_read_doubles_exact(g, "x_tilt", t->x_tilt, n) ||
+                 cr_h5_read_doubles_exact(g, "x_block", t->x_block, n) ||
+                 cr_h5_read_doubles_exact(g, "x_last", t->x_last, n) ||
+                 cr_h5_read_doubles_exact(g, "zsum", t->zsum, n) ||
+                 cr_h5_read_doubles_exact(g, "disp", t->disp, n * B) ||
+                 cr_h5_read_doubles_exact(g, "block_dur", t->block_dur, B)
              ? -1
              : 0;
 }

@@ -119,17 +119,6 @@ static int get_attrs(cr_dem_window *w, hid_t g, size_t *n) {
   return 0;
 }
 
-/* Reads a dataset of exactly n doubles into dst. */
-static int get_doubles(hid_t g, const char *name, double *dst, size_t n) {
-  double *v;
-  size_t m;
-  if (cr_h5_read_doubles(g, name, &v, &m) != 0) return -1;
-  int rc = m == n ? 0 : -1;
-  if (rc == 0 && n) memcpy(dst, v, sizeof(double) * n);
-  free(v);
-  return rc;
-}
-
 static int get_ints(hid_t g, const char *name, long long **out, size_t n) {
   size_t m;
   if (cr_h5_read_ints(g, name, out, &m) != 0) return -1;
@@ -149,8 +138,8 @@ static int get_blocks(cr_dem_window *w, hid_t g) {
   if (!w->block_sum || !w->block_dur || !w->block_ns || !w->block_nss) return -1;
   w->blocks_cap = cap;
   long long *ns = NULL, *nss = NULL;
-  int rc = get_doubles(g, "block_sum", w->block_sum, q * nb);
-  rc |= get_doubles(g, "block_dur", w->block_dur, nb);
+  int rc = cr_h5_read_doubles_exact(g, "block_sum", w->block_sum, q * nb);
+  rc |= cr_h5_read_doubles_exact(g, "block_dur", w->block_dur, nb);
   if (rc == 0) rc |= get_ints(g, "block_ns", &ns, nb);
   if (rc == 0) rc |= get_ints(g, "block_nss", &nss, nb);
   for (size_t b = 0; rc == 0 && b < nb; b++) {
@@ -172,12 +161,12 @@ static int get_grains(cr_dem_window *w, hid_t g, size_t n) {
   }
   free(ids);
   free(mob);
-  if (rc == 0) rc |= get_doubles(g, "x0u", w->x0u, n);
-  if (rc == 0) rc |= get_doubles(g, "x_last", w->x_last, n);
-  if (rc == 0) rc |= get_doubles(g, "zsum", w->zsum, n);
-  if (rc == 0) rc |= get_doubles(g, "radius", w->radius, n);
+  if (rc == 0) rc |= cr_h5_read_doubles_exact(g, "x0u", w->x0u, n);
+  if (rc == 0) rc |= cr_h5_read_doubles_exact(g, "x_last", w->x_last, n);
+  if (rc == 0) rc |= cr_h5_read_doubles_exact(g, "zsum", w->zsum, n);
+  if (rc == 0) rc |= cr_h5_read_doubles_exact(g, "radius", w->radius, n);
   if (rc == 0)
-    rc |= get_doubles(g, "cur", w->cur, (size_t)CR_DEM_WQ_COUNT * w->bins.n);
+    rc |= cr_h5_read_doubles_exact(g, "cur", w->cur, (size_t)CR_DEM_WQ_COUNT * w->bins.n);
   return rc;
 }
 
