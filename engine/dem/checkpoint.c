@@ -29,6 +29,10 @@
 ** Format 4 added the side walls: params side_walls (type) and
 ** side_walls_friction (NaN: the grains'), and their histories in /sim.
 ** Older files had none.
+** Format 5 added params perturbation_fraction and perturbation_interval_s
+** (the sparse, timed kicks); older files read as 1 and 0, their meaning.
+** The chosen grains are a function of (seed, step, id): nothing else to
+** save.
 */
 #include <math.h>
 #include <stdlib.h>
@@ -40,7 +44,7 @@
 #include "h5_atomic.h"
 #include "h5util.h"
 
-#define CHECKPOINT_FORMAT 4
+#define CHECKPOINT_FORMAT 5
 #define CHECKPOINT_FORMAT_OLDEST 1
 #define SIM_BAD_FORMAT (-2) /* read_sim: a format this build does not read */
 
@@ -66,6 +70,10 @@ static int write_params(hid_t g, const dem_params *p) {
                                p->side_walls.friction);
   rc = rc || cr_h5_attr_double(g, "perturbation_m", p->perturbation_m);
   rc = rc || cr_h5_attr_int(g, "perturbation_every", p->perturbation_every);
+  rc = rc || cr_h5_attr_double(g, "perturbation_fraction",
+                               p->perturbation_fraction);
+  rc = rc || cr_h5_attr_double(g, "perturbation_interval_s",
+                               p->perturbation_interval_s);
   long long seed;
   memcpy(&seed, &p->seed, sizeof seed);
   rc = rc || cr_h5_attr_int(g, "seed", seed);
@@ -107,6 +115,12 @@ static int read_params(hid_t g, dem_params *p, char *model, size_t nmodel) {
   rc = rc || cr_h5_read_attr_double(g, "perturbation_m", &p->perturbation_m);
   rc = rc || cr_h5_read_attr_int(g, "perturbation_every", &v);
   p->perturbation_every = (long)v;
+  if (!rc && H5Aexists(g, "perturbation_fraction") > 0) { /* format >= 5 */
+    rc = cr_h5_read_attr_double(g, "perturbation_fraction",
+                                &p->perturbation_fraction);
+    rc = rc || cr_h5_read_attr_double(g, "perturbation_interval_s",
+                                      &p->perturbation_interval_s);
+  }
   rc = rc || cr_h5_read_attr_int(g, "seed", &v);
   memcpy(&p->seed, &v, sizeof v);
   rc = rc || cr_h5_read_attr_int(g, "threads", &v);

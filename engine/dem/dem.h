@@ -158,6 +158,17 @@ typedef struct dem_params {
   double perturbation_m;      /* A: every perturbation_every steps each mobile
                               ** grain moves by U[-A, A]^3; 0: off */
   long perturbation_every;    /* k >= 1 */
+  /* Sparse, timed perturbation (SI 3: "added to the locations of some
+  ** grains"; issue 13 item 2).  The defaults (1, 0) are the mode above, to
+  ** the bit. */
+  double perturbation_fraction;   /* (0, 1]: each kick displaces exactly
+                                  ** dem_perturbation_grains_per_kick()
+                                  ** mobile grains, a subset chosen anew at
+                                  ** every kick from (seed, step, id); 1 */
+  double perturbation_interval_s; /* > 0: a kick every
+                                  ** round(interval / dt) steps (nearest,
+                                  ** halves up), replacing perturbation_every;
+                                  ** 0: perturbation_every steps */
   uint64_t seed;              /* perturbation RNG seed */
   int threads;                /* 1 .. DEM_THREADS_MAX */
   int sort_every;             /* spatial sort every k-th neighbour rebuild
@@ -179,6 +190,16 @@ int dem_params_check_box(const dem_params *p, const double lo[3],
 /* The side walls' sliding friction (side_walls.friction or, when NaN, the
 ** grains'). */
 double dem_side_walls_friction(const dem_params *p);
+
+/* Steps between kicks at time step dt_s: perturbation_every, or with
+** perturbation_interval_s > 0, llround(interval / dt) (nearest, halves away
+** from zero).  An interval shorter than dt fails (field
+** "params.perturbation_interval_s"). */
+int dem_perturbation_every_steps(const dem_params *p, double dt_s,
+                                 long *every, cr_error *err);
+/* Mobile grains one kick displaces: n_mobile at fraction 1, else
+** floor(f n_mobile + 0.5), at least 1 when n_mobile > 0. */
+size_t dem_perturbation_grains_per_kick(const dem_params *p, size_t n_mobile);
 
 /* Rayleigh time pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2(1+nu)), s. */
 double dem_rayleigh_time_s(double radius_m, double density_kg_m3, double E_Pa,

@@ -93,6 +93,13 @@ typedef struct dem_worker {
   int cand_stale;         /* rows grew or were repartitioned: regather */
 } dem_worker;
 
+/* A grain's rank key in a sparse kick: (u, id), ordered by u then id, a
+** total order (ids are unique), so the chosen set does not depend on the
+** grain order or the thread count. */
+typedef struct dem_perturb_pick {
+  uint64_t u, id;
+} dem_perturb_pick;
+
 struct dem_sim {
   dem_params p;
   char model[32];
@@ -140,7 +147,13 @@ struct dem_sim {
   /* run-time flags read by the workers */
   int virial_this_step;
   size_t contacts_last;
-  long perturb_every_run;
+  long perturb_every_run;  /* steps between kicks, from perturbation_every
+                          ** or _interval_s at the resolved dt (prepare) */
+  /* sparse perturbation (perturb.c): the kick's cut, chosen by thread 0
+  ** before the barrier that precedes the grain phases, and its scratch */
+  dem_perturb_pick *perturb_pick;
+  size_t perturb_pick_cap;
+  dem_perturb_pick perturb_cut;
 };
 
 /* neighbor.c */
@@ -188,5 +201,18 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err);
 double dem_rng_uniform(uint64_t seed, uint64_t step, uint64_t id, unsigned k);
 uint64_t dem_rng_step_key(uint64_t seed, uint64_t step);
 double dem_rng_uniform_keyed(uint64_t step_key, uint64_t id, unsigned k);
+/* The 64 bits dem_rng_uniform_keyed draws its number from (component k of
+** 0..3; the displacement uses 0..2, the choice of grains 3). */
+uint64_t dem_rng_bits_keyed(uint64_t step_key, uint64_t id, unsigned k);
+
+/* perturb.c: the kick of SI 3.  dem_perturb_reserve sizes the scratch of a
+** sparse kick (before a run; -1 with err when out of memory);
+** dem_perturb_choose (one thread, between barriers) finds the cut of the
+** kick with key step_key; dem_perturb_grains displaces grains a0..a1: all
+** mobile ones at fraction 1, else those at or below the cut. */
+int dem_perturb_reserve(dem_sim *sim, cr_error *err);
+void dem_perturb_choose(dem_sim *sim, uint64_t step_key);
+void dem_perturb_grains(dem_sim *sim, size_t a0, size_t a1,
+                        uint64_t step_key);
 
 #endif

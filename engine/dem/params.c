@@ -23,6 +23,8 @@ void dem_params_default(dem_params *p) {
   p->side_walls.friction = NAN;
   p->perturbation_m = 0.0;
   p->perturbation_every = 1;
+  p->perturbation_fraction = 1.0;
+  p->perturbation_interval_s = 0.0;
   p->seed = 1;
   p->threads = 1;
   p->sort_every = 20;
@@ -61,6 +63,40 @@ int dem_params_check_box(const dem_params *p, const double lo[3],
   return 0;
 }
 
+static int check_sparse_perturbation(const dem_params *p, cr_error *err) {
+  double f = p->perturbation_fraction;
+  if (!isfinite(f) || !(f > 0) || f > 1)
+    return cr_error_set(err, CR_EINVAL, "params.perturbation_fraction",
+                        "must be in (0, 1], got %g", f);
+  return finite_ge(p->perturbation_interval_s, 0,
+                   "params.perturbation_interval_s", err);
+}
+
+int dem_perturbation_every_steps(const dem_params *p, double dt_s,
+                                 long *every, cr_error *err) {
+  if (p->perturbation_interval_s <= 0) {
+    *every = p->perturbation_every;
+    return 0;
+  }
+  double n = p->perturbation_interval_s / dt_s;
+  if (!(n >= 1))
+    return cr_error_set(err, CR_EINVAL, "params.perturbation_interval_s",
+                        "%g s is shorter than the time step %g s",
+                        p->perturbation_interval_s, dt_s);
+  if (n > 1e15)
+    return cr_error_set(err, CR_EINVAL, "params.perturbation_interval_s",
+                        "%g s is more than 1e15 time steps",
+                        p->perturbation_interval_s);
+  *every = lround(n);
+  return 0;
+}
+
+size_t dem_perturbation_grains_per_kick(const dem_params *p, size_t n_mobile) {
+  if (p->perturbation_fraction >= 1) return n_mobile;
+  size_t m = (size_t)floor(p->perturbation_fraction * (double)n_mobile + 0.5);
+  return m == 0 && n_mobile > 0 ? 1 : m;
+}
+
 int dem_params_check(const dem_params *p, cr_error *err) {
   /* The law's own rules, the same code as the spec readers'. */
   if (dem_contact_check(&p->contact, "params.contact", err)) return -1;
@@ -84,6 +120,7 @@ int dem_params_check(const dem_params *p, cr_error *err) {
   if (p->perturbation_every < 1)
     return cr_error_set(err, CR_EINVAL, "params.perturbation_every",
                         "must be >= 1, got %ld", p->perturbation_every);
+  if (check_sparse_perturbation(p, err)) return -1;
   if (p->threads < 1 || p->threads > DEM_THREADS_MAX)
     return cr_error_set(err, CR_EINVAL, "params.threads",
                         "must be in [1, %d], got %d", DEM_THREADS_MAX,

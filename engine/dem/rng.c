@@ -21,8 +21,12 @@ uint64_t dem_rng_step_key(uint64_t seed, uint64_t step) {
   return mix64(mix64(seed) ^ step);
 }
 
+uint64_t dem_rng_bits_keyed(uint64_t step_key, uint64_t id, unsigned k) {
+  return mix64(step_key ^ ((id << 2) | (k & 3u)));
+}
+
 double dem_rng_uniform_keyed(uint64_t step_key, uint64_t id, unsigned k) {
-  uint64_t u = mix64(step_key ^ ((id << 2) | (k & 3u)));
+  uint64_t u = dem_rng_bits_keyed(step_key, id, k);
   return (double)(u >> 11) * 0x1.0p-53;
 }
 

@@ -10,7 +10,8 @@
 **                        frozen grains' force and torque zeroed, then
 **                        gravity m g added to every grain (frozen included)
 **     final_integrate    v += dt/2 f/m; w += dt/2 T/(0.4 m r^2)
-**     perturbation       every k steps x += U[-A, A]^3 (mobile grains)
+**     perturbation       every k steps x += U[-A, A]^3 (mobile grains, or
+**                        a share of them chosen per kick: perturb.c)
 ** A run's first evaluation (setup) rebuilds the list and computes forces
 ** without advancing the contact history, as LAMMPS's setup does.
 **
@@ -219,6 +220,8 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
   sim->cutoff_max = 2 * rmax + p->skin_m;
   if (dem_params_check_box(p, sim->s.lo, sim->s.hi, rmax, err)) return -1;
   if (dem_timestep_resolve(p, &sim->s, &sim->dt, err)) return -1;
+  if (dem_perturbation_every_steps(p, sim->dt, &sim->perturb_every_run, err))
+    return -1;
   if (sim->law->setup(sim->coeffs, &p->contact, sim->dt, err)) return -1;
   if (setup_walls(sim, err)) return -1;
   set_gravity(sim);
@@ -248,6 +251,7 @@ void dem_sim_destroy(dem_sim *sim) {
   if (!sim) return;
   free_workers(sim);
   dem_nlist_free(&sim->nl);
+  free(sim->perturb_pick);
   free(sim->grain_slab);
   dem_state_free(&sim->s);
   free(sim);
@@ -723,18 +727,6 @@ static double turn_over(dem_sim *sim, size_t a0, size_t a1) {
   return maxsq;
 }
 
-static void perturb(dem_sim *sim, size_t a0, size_t a1, uint64_t key) {
-  const dem_state *s = &sim->s;
-  double A = sim->p.perturbation_m;
-  for (size_t i = a0; i < a1; i++) {
-    if (sim->frozen[i]) continue;
-    uint64_t id = (uint64_t)s->id[i];
-    double *x = sim->pos4 + 4 * i;
-    for (unsigned c = 0; c < 3; c++)
-      x[c] += A * (2.0 * dem_rng_uniform_keyed(key, id, c) - 1.0);
-  }
-}
-
 /* Grains per tile of the per-grain phases: the end of one step and the
 ** start of the next run tile by tile, so that a tile's arrays are still in
 ** cache from one phase to the next (at 32,256 grains they no longer fit in
@@ -768,7 +760,7 @@ static void grain_phases(dem_sim *sim, dem_worker *w, const step_plan *sp) {
     }
     walls += fixes_post_force(sim, t0, t1, 1);
     final_integrate(sim, t0, t1);
-    if (sp->perturb_now) perturb(sim, t0, t1, sp->perturb_key);
+    if (sp->perturb_now) dem_perturb_grains(sim, t0, t1, sp->perturb_key);
     if (!sp->start_next) continue;
     double m = initial_integrate(sim, t0, t1);
     maxsq = m > maxsq ? m : maxsq;
@@ -791,6 +783,7 @@ static void team_steps(void *arg, int tid) {
   dem_sim *sim = job->sim;
   dem_worker *w = &sim->workers[tid];
   int perturb_on = sim->p.perturbation_m > 0;
+  int sparse = sim->p.perturbation_fraction < 1;
   /* per-grain caches (after a checkpoint restore nothing else fills them;
   ** the team meets at a barrier before anyone reads another's grains) */
   dem_sim_refresh_kicks(sim, w->a0, w->a1);
@@ -812,11 +805,13 @@ static void team_steps(void *arg, int tid) {
     step_plan sp = {.virial_now = virial_at(job, step),
                     .virial_next = virial_at(job, step + 1),
                     .perturb_now = perturb_on &&
-                                   step % sim->p.perturbation_every == 0,
+                                   step % sim->perturb_every_run == 0,
                     .start_next = k + 1 < job->nsteps};
     if (sp.perturb_now)
       sp.perturb_key = dem_rng_step_key(sim->p.seed, (uint64_t)step);
     pair_forces(sim, tid, 1, sp.virial_now);
+    if (sp.perturb_now && sparse && tid == 0)
+      dem_perturb_choose(sim, sp.perturb_key);
     dem_pool_barrier(sim->pool);
     grain_phases(sim, w, &sp);
   }
@@ -858,6 +853,9 @@ int dem_sim_run(dem_sim *sim, long steps, const dem_observer *obs,
   long every = obs && obs->fn && obs->every > 0 ? obs->every : 0;
   long vevery = every && obs->need_virial ? every : 0;
   if (vevery && ensure_virial(sim, err)) return err->code;
+  if (sim->p.perturbation_m > 0 && sim->p.perturbation_fraction < 1 &&
+      dem_perturb_reserve(sim, err))
+    return err->code;
   if (sim->need_setup &&
       do_setup(sim, vevery && sim->step % vevery == 0 ? 1 : 0, err))
     return err->code;
