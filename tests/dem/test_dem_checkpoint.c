@@ -14,6 +14,9 @@
 ** The same with flat side walls (friction 0.3), grains thrown at them:
 ** the walls' contact histories cross the checkpoint (grains touch a wall
 ** there) and the resume is bit-identical.
+** The same with sparse, timed kicks (perturbation_fraction 0.3,
+** perturbation_interval_s 2.6 dt: 30% of the mobile grains every 3 steps,
+** a new set each kick): the resume is bit-identical.
 ** Two threads on one list across the checkpoint: the resume keeps the
 ** build's split of the rows between the threads.
 ** The clock (1 thread): after a change of dt at step k the time is
@@ -70,6 +73,8 @@ static int observe(void *user, dem_sim *sim, cr_error *err) {
 
 /* 1: make() builds the walled variant (side walls, friction 0.3). */
 static int g_walls;
+/* 1: make() kicks 30% of the mobile grains every 2.6 dt (3 steps). */
+static int g_sparse;
 /* The walled box: the gas of the periodic one, moved clear of the walls
 ** by WALL_MARGIN_M (about R_max), in a box 2 WALL_MARGIN_M wider in y. */
 #define WALL_MARGIN_M 0.0022
@@ -112,6 +117,16 @@ static dem_sim *make_with(int threads, int calm, cr_error *err) {
   if (g_walls) {
     p.side_walls.type = DEM_SIDE_WALLS_FLAT;
     p.side_walls.friction = 0.3;
+  }
+  if (g_sparse) {
+    double dt;
+    if (dem_timestep_resolve(&p, &s, &dt, err)) {
+      dem_state_free(&s);
+      return NULL;
+    }
+    p.perturbation_every = 1; /* the interval replaces it */
+    p.perturbation_fraction = 0.3;
+    p.perturbation_interval_s = 2.6 * dt;
   }
   return dem_sim_create(&p, &s, err);
 }
@@ -272,6 +287,11 @@ static int downgrade(const char *path, long long format) {
            cr_h5_attr_int(g, "format", format) != 0 ||
            H5Adelete(g, "time0_s") < 0 || H5Adelete(g, "step_time0") < 0;
   if (g >= 0) H5Gclose(g);
+  /* nor the format 5 params (read as their defaults) */
+  hid_t pg = rc ? -1 : H5Gopen2(f, "params", H5P_DEFAULT);
+  rc = rc || pg < 0 || H5Adelete(pg, "perturbation_fraction") < 0 ||
+       H5Adelete(pg, "perturbation_interval_s") < 0;
+  if (pg >= 0) H5Gclose(pg);
   if (H5Fclose(f) < 0) rc = 1;
   return rc ? -1 : 0;
 }
@@ -344,6 +364,9 @@ int main(void) {
   int rc = one_thread_count(1, dir) | one_thread_count(2, dir) |
            check_partition_kept(dir) | check_clock(dir);
   g_walls = 1;
+  rc |= one_thread_count(1, dir) | one_thread_count(2, dir);
+  g_walls = 0;
+  g_sparse = 1;
   rc |= one_thread_count(1, dir) | one_thread_count(2, dir);
   rmdir(dir);
   int failed = check_report("test_dem_checkpoint");

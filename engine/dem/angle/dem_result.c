@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "h5util.h"
+#include "json_build.h"
 
 json_t *cr_dem_json_number(double v) {
   return isfinite(v) ? json_real(v) : json_null();
@@ -104,6 +105,63 @@ static int write_transition(hid_t loc, const cr_dem_angle_result *res) {
   return rc ? -1 : 0;
 }
 
+/* The kicks of a sparse or timed perturbation (perturbation_fraction < 1 or
+** perturbation_interval_s given): the run counts its steps from 0, a kick
+** on every step that is a multiple of every_steps.  0 when the run used
+** neither (its result keeps the form it always had). */
+typedef struct kick_report {
+  long every_steps;
+  long long kicks, grains_per_kick;
+} kick_report;
+
+static int kick_report_of(const cr_dem_angle_spec *spec,
+                          const cr_dem_angle_result *res, kick_report *k) {
+  const dem_params *p = &spec->sim;
+  if (p->perturbation_fraction >= 1 && p->perturbation_interval_s <= 0)
+    return 0;
+  cr_error err = {0};
+  if (dem_perturbation_every_steps(p, res->timestep_s, &k->every_steps, &err))
+    k->every_steps = 0; /* not reached: the run resolved it */
+  int on = p->perturbation_m > 0 && k->every_steps > 0;
+  k->kicks = on ? res->steps / k->every_steps : 0;
+  k->grains_per_kick =
+      on ? (long long)dem_perturbation_grains_per_kick(p, res->n_mobile) : 0;
+  return 1;
+}
+
+static int write_kicks(hid_t loc, const cr_dem_angle_spec *spec,
+                       const cr_dem_angle_result *res) {
+  kick_report k;
+  if (!kick_report_of(spec, res, &k)) return 0;
+  hid_t g = cr_h5_group(loc, "perturbation");
+  if (g < 0) return -1;
+  int rc = cr_h5_attr_double(g, "fraction", spec->sim.perturbation_fraction) |
+           cr_h5_attr_double(g, "interval_s", spec->sim.perturbation_interval_s) |
+           cr_h5_attr_int(g, "every_steps", k.every_steps) |
+           cr_h5_attr_int(g, "kicks", k.kicks) |
+           cr_h5_attr_int(g, "grains_per_kick", k.grains_per_kick);
+  H5Gclose(g);
+  return rc ? -1 : 0;
+}
+
+/* {fraction, interval_s (null: in steps), every_steps, kicks,
+** grains_per_kick}, or NULL when kick_report_of has nothing to say. */
+static json_t *kicks_json(const cr_dem_angle_spec *spec,
+                          const cr_dem_angle_result *res, int *ok) {
+  kick_report k;
+  if (!kick_report_of(spec, res, &k)) return NULL;
+  const dem_params *p = &spec->sim;
+  json_t *o = json_pack(
+      "{s:f, s:o, s:I, s:I, s:I}", "fraction", p->perturbation_fraction,
+      "interval_s",
+      p->perturbation_interval_s > 0 ? json_real(p->perturbation_interval_s)
+                                     : json_null(),
+      "every_steps", (json_int_t)k.every_steps, "kicks", (json_int_t)k.kicks,
+      "grains_per_kick", (json_int_t)k.grains_per_kick);
+  if (!o) *ok = 0;
+  return o;
+}
+
 int cr_dem_result_write_h5(hid_t loc, const cr_dem_angle_spec *spec,
                            const cr_dem_angle_result *res) {
   int rc = cr_h5_attr_double(loc, "theta_deg", spec->sim.theta_deg) |
@@ -115,7 +173,7 @@ int cr_dem_result_write_h5(hid_t loc, const cr_dem_angle_spec *spec,
            cr_h5_attr_int(loc, "mobile_grains", (long long)res->n_mobile) |
            cr_h5_attr_double(loc, "d_mean_m", res->d_mean_m) |
            cr_h5_attr_double(loc, "rho_kg_m3", res->rho_kg_m3);
-  if (rc) return -1;
+  if (rc || write_kicks(loc, spec, res)) return -1;
   return write_profile(loc, res) || write_transition(loc, res) ? -1 : 0;
 }
 
@@ -147,9 +205,10 @@ static json_t *transition_json(const cr_dem_transition *t) {
                    "bins_above", (json_int_t)t->n_above);
 }
 
-static json_t *run_json(const cr_dem_angle_result *r) {
+static json_t *run_json(const cr_dem_angle_spec *spec,
+                        const cr_dem_angle_result *r) {
   const cr_dem_profile *p = &r->profile;
-  return json_pack(
+  json_t *o = json_pack(
       "{s:I, s:I, s:I, s:f, s:f, s:f, s:I, s:I, s:f, s:f, s:f, s:I, s:f, s:b}",
       "grains", (json_int_t)r->n_grains, "mobile_grains", (json_int_t)r->n_mobile,
       "steps", (json_int_t)r->steps, "timestep_s", r->timestep_s, "simulated_s",
@@ -157,6 +216,10 @@ static json_t *run_json(const cr_dem_angle_result *r) {
       "samples", (json_int_t)p->n_samples, "d_mean_m", r->d_mean_m, "rho_kg_m3",
       r->rho_kg_m3, "layer_top_m", p->top_m, "bins", (json_int_t)p->n, "dz_m",
       p->dz_m, "resumed", r->resumed);
+  int ok = o != NULL;
+  json_t *kicks = ok ? kicks_json(spec, r, &ok) : NULL;
+  if (kicks) cr_json_set(o, "perturbation", kicks, &ok);
+  return cr_json_done(o, ok);
 }
 
 static json_t *normalized_json(const cr_dem_angle_result *res) {
@@ -184,5 +247,5 @@ json_t *cr_dem_result_to_json(const cr_dem_angle_spec *spec,
       cr_dem_json_number(res->surface_u_x_m_s), "surface_flow_thickness_m",
       cr_dem_json_number(res->surface_flow_thickness_m), "flowing", res->flowing,
       "transition", transition_json(t), "profile", profile_json(&res->profile),
-      "normalized", normalized_json(res), "run", run_json(res));
+      "normalized", normalized_json(res), "run", run_json(spec, res));
 }

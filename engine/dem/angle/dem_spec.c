@@ -246,6 +246,57 @@ static int read_side_walls(const json_t *params, dem_side_walls *w,
   return 0;
 }
 
+/* perturbation_fraction ((0, 1], default 1) and perturbation_interval_s
+** (> 0 s, instead of perturbation_every; the step count at the resolved dt
+** is checked where dt is known, dem_perturbation_every_steps). */
+static int read_sparse_perturbation(const json_t *params, dem_params *p,
+                                    cr_error *err) {
+  const json_t *iv = json_object_get(params, "perturbation_interval_s");
+  const json_t *ev = json_object_get(params, "perturbation_every");
+  if (iv && !json_is_null(iv) && ev && !json_is_null(ev))
+    return cr_error_set(err, CR_EINVAL, "params.perturbation_interval_s",
+                        "give either perturbation_interval_s or "
+                        "perturbation_every, not both"),
+           -1;
+  if (cr_spec_number(params, "params", "perturbation_fraction", 0, 1.0,
+                     &p->perturbation_fraction, err) ||
+      cr_rule_gt(p->perturbation_fraction, 0, "params.perturbation_fraction",
+                 err) ||
+      cr_rule_le(p->perturbation_fraction, 1, "params.perturbation_fraction",
+                 err))
+    return -1;
+  p->perturbation_interval_s = 0;
+  if (!iv || json_is_null(iv)) return 0;
+  if (cr_spec_number(params, "params", "perturbation_interval_s", 1, 0,
+                     &p->perturbation_interval_s, err) ||
+      cr_rule_gt(p->perturbation_interval_s, 0,
+                 "params.perturbation_interval_s", err) ||
+      cr_rule_le(p->perturbation_interval_s, 1e7,
+                 "params.perturbation_interval_s", err))
+    return -1;
+  /* an explicit dt is known here already */
+  long every;
+  return p->timestep_s > 0 &&
+                 dem_perturbation_every_steps(p, p->timestep_s, &every, err)
+             ? -1
+             : 0;
+}
+
+/* The new perturbation fields, written only when not at their defaults so
+** that the canonical form (and hash) of a spec without them is unchanged. */
+static int sparse_perturbation_to_json(json_t *o, const dem_params *p) {
+  int ok = 1;
+  if (p->perturbation_fraction != 1.0)
+    cr_json_set(o, "perturbation_fraction",
+                json_real(p->perturbation_fraction), &ok);
+  if (p->perturbation_interval_s > 0) {
+    if (json_object_del(o, "perturbation_every")) ok = 0;
+    cr_json_set(o, "perturbation_interval_s",
+                json_real(p->perturbation_interval_s), &ok);
+  }
+  return ok ? 0 : -1;
+}
+
 /* packing: {"lammps_data": FILE} or {"hdf5": FILE}; resolved against
 ** base_dir, readable, and only when paths are allowed. */
 static int read_packing(const json_t *params, const cr_spec_opts *opts,
@@ -294,7 +345,8 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       "gravity_m_s2", "theta_deg", "steps", "skin_m", "average_last_steps",
       "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
       "stress_kinetic", "min_grains_per_bin", "perturbation_m",
-      "perturbation_every", "seed", "threads", "analysis", "side_walls", NULL};
+      "perturbation_every", "seed", "threads", "analysis", "side_walls",
+      "perturbation_fraction", "perturbation_interval_s", NULL};
   memset(s, 0, sizeof *s);
   cr_dem_angle_spec *a = &s->angle;
   const json_t *an;
@@ -303,6 +355,7 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       read_packing(params, opts, s, err) ||
       cr_dem_spec_read_sim(params, "params", &a->sim, err) ||
       read_side_walls(params, &a->sim.side_walls, err) ||
+      read_sparse_perturbation(params, &a->sim, err) ||
       cr_spec_number(params, "params", "theta_deg", 1, 0, &a->sim.theta_deg,
                      err) ||
       cr_rule_ge(a->sim.theta_deg, 0, "params.theta_deg", err) ||
@@ -395,6 +448,10 @@ json_t *cr_dem_kind_spec_to_json(const cr_dem_kind_spec *s) {
       json_decref(o);
       return NULL;
     }
+  }
+  if (sparse_perturbation_to_json(o, &a->sim)) {
+    json_decref(o);
+    return NULL;
   }
   return o;
 }

@@ -63,9 +63,11 @@ static json_t *dem_validate(const json_t *params, const char *preset,
   if (cr_dem_kind_spec_read(params, opts, s, err) == 0 &&
       load_packing(s, &st, err) == 0) {
     double dt;
+    long kick_every;
     char abs[PATH_MAX];
     if (check_box(&s->angle.sim, &st, err) == 0 &&
-        dem_timestep_resolve(&s->angle.sim, &st, &dt, err) == 0) {
+        dem_timestep_resolve(&s->angle.sim, &st, &dt, err) == 0 &&
+        dem_perturbation_every_steps(&s->angle.sim, dt, &kick_every, err) == 0) {
       if (realpath(s->packing_path, abs))
         snprintf(s->packing_path, sizeof s->packing_path, "%s", abs);
       out = cr_dem_kind_spec_to_json(s);
