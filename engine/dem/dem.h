@@ -197,6 +197,9 @@ double dem_side_walls_friction(const dem_params *p);
 ** "params.perturbation_interval_s"). */
 int dem_perturbation_every_steps(const dem_params *p, double dt_s,
                                  long *every, cr_error *err);
+/* The rule above for an interval alone (the sweep spec's derive uses it). */
+int dem_perturbation_interval_steps(double interval_s, double dt_s,
+                                    long *steps, cr_error *err);
 /* Mobile grains one kick displaces: n_mobile at fraction 1, else
 ** floor(f n_mobile + 0.5), at least 1 when n_mobile > 0. */
 size_t dem_perturbation_grains_per_kick(const dem_params *p, size_t n_mobile);

@@ -72,22 +72,26 @@ static int check_sparse_perturbation(const dem_params *p, cr_error *err) {
                    "params.perturbation_interval_s", err);
 }
 
-int dem_perturbation_every_steps(const dem_params *p, double dt_s,
-                                 long *every, cr_error *err) {
-  if (p->perturbation_interval_s <= 0) {
-    *every = p->perturbation_every;
-    return 0;
-  }
-  double n = p->perturbation_interval_s / dt_s;
+int dem_perturbation_interval_steps(double interval_s, double dt_s,
+                                    long *steps, cr_error *err) {
+  double n = interval_s / dt_s;
   if (!(n >= 1))
     return cr_error_set(err, CR_EINVAL, "params.perturbation_interval_s",
-                        "%g s is shorter than the time step %g s",
-                        p->perturbation_interval_s, dt_s);
+                        "%g s is shorter than the time step %g s", interval_s,
+                        dt_s);
   if (n > 1e15)
     return cr_error_set(err, CR_EINVAL, "params.perturbation_interval_s",
-                        "%g s is more than 1e15 time steps",
-                        p->perturbation_interval_s);
-  *every = lround(n);
+                        "%g s is more than 1e15 time steps", interval_s);
+  *steps = lround(n);
+  return 0;
+}
+
+int dem_perturbation_every_steps(const dem_params *p, double dt_s,
+                                 long *every, cr_error *err) {
+  if (p->perturbation_interval_s > 0)
+    return dem_perturbation_interval_steps(p->perturbation_interval_s, dt_s,
+                                           every, err);
+  *every = p->perturbation_every;
   return 0;
 }
 

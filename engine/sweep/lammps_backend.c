@@ -290,6 +290,13 @@ static int consume_frames(angle_run *ar, long long log_step, int exited,
 
 /* ------------------------------------------------------------- segments */
 
+/* Steps between kicks: perturbation_every, or the interval in steps at the
+** resolved dt (cr_sweep_spec_derive, the rule the native engine applies). */
+static long long kick_every(const cr_sweep_spec *s) {
+  return s->perturbation_interval_steps > 0 ? s->perturbation_interval_steps
+                                            : s->perturbation_every;
+}
+
 static long long plan_segment_end(const angle_run *ar) {
   const cr_dem_angle_spec *a = ar->a;
   const cr_sweep_spec *s = ar->job->spec;
@@ -305,7 +312,7 @@ static long long plan_segment_end(const angle_run *ar) {
   /* Keep the perturbation schedule (chunks of k steps counted from 0 before
   ** the window, from the window start inside it) across segments. */
   long long w0 = a->steps - a->measure.average_last_steps;
-  long long k = a->sim.perturbation_every;
+  long long k = kick_every(s);
   if (a->sim.perturbation_m > 0 && k > 1) {
     long long origin = end <= w0 ? 0 : w0;
     end = origin + (end - origin + k - 1) / k * k;
@@ -341,7 +348,7 @@ static void fill_deck(const angle_run *ar, long long end, cr_lammps_deck *dk,
   dk->window_start_step = ar->a->steps - ar->a->measure.average_last_steps;
   dk->sample_every_steps = ar->a->measure.sample_every;
   dk->perturbation_m = p->perturbation_m;
-  dk->perturbation_every_steps = p->perturbation_every;
+  dk->perturbation_every_steps = kick_every(ar->job->spec);
   dk->seed = (long long)(p->seed % 899999999ULL);
   long long thermo = (end - ar->step) / 50;
   dk->thermo_every_steps = thermo > 0 ? thermo : 1;

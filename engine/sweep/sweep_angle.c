@@ -51,6 +51,8 @@ void cr_sweep_angle_spec_of(const cr_sweep_spec *s, size_t k,
   p->floor_z_m = 0;
   p->perturbation_m = amp;
   p->perturbation_every = (long)s->perturbation_every;
+  p->perturbation_fraction = s->perturbation_fraction;
+  p->perturbation_interval_s = s->perturbation_interval_s;
   p->seed = cr_sweep_run_seed(s, theta, amp);
   p->threads = (int)s->threads_per_angle;
   out->steps = s->d.run_steps;

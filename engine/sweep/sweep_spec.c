@@ -496,6 +496,61 @@ static int read_execution(const json_t *params, const cr_sweep_limits *lim,
   return 0;
 }
 
+/* perturbation_fraction and perturbation_interval_s (the engine's rules,
+** dem.h).  After read_execution: the LAMMPS backend kicks a whole group
+** (displace_atoms), so it cannot kick a share chosen per kick. */
+static int read_sparse_perturbation(const json_t *params, cr_sweep_spec *s,
+                                    cr_error *err) {
+  if (present(params, "perturbation_interval_s") &&
+      present(params, "perturbation_every"))
+    return fail(err, "params.perturbation_interval_s",
+                "give either perturbation_interval_s or perturbation_every, "
+                "not both");
+  if (number_in(params, "params", "perturbation_fraction", 1.0, 0, 1, 1, 0,
+                &s->perturbation_fraction, err) < 0)
+    return -1;
+  s->perturbation_interval_s = 0;
+  if (present(params, "perturbation_interval_s") &&
+      number_in(params, "params", "perturbation_interval_s", 0, 0, 1, 1e7, 0,
+                &s->perturbation_interval_s, err) < 0)
+    return -1;
+  if (s->engine == CR_SWEEP_ENGINE_LAMMPS && s->perturbation_fraction < 1)
+    return fail(err, "params.perturbation_fraction",
+                "engine \"lammps\" displaces every mobile grain at a kick "
+                "(displace_atoms on a group); a fraction below 1 needs "
+                "\"engine\": \"native\"");
+  return 0;
+}
+
+/* The interval in steps at the resolved dt (dem_perturbation_interval_steps:
+** nearest, halves up; shorter than dt is refused). */
+static int derive_sparse_perturbation(cr_sweep_spec *s, double dt,
+                                      cr_error *err) {
+  s->perturbation_interval_steps = 0;
+  if (s->perturbation_interval_s <= 0) return 0;
+  long steps;
+  if (dem_perturbation_interval_steps(s->perturbation_interval_s, dt, &steps,
+                                      err))
+    return -1;
+  s->perturbation_interval_steps = steps;
+  return 0;
+}
+
+/* Written only when not at their defaults, so that the canonical params
+** (and hash) of a spec without them are unchanged; an interval replaces
+** perturbation_every. */
+static void sparse_perturbation_json(json_t *o, const cr_sweep_spec *s,
+                                     int *ok) {
+  if (s->perturbation_fraction != 1.0)
+    cr_json_set(o, "perturbation_fraction",
+                json_real(s->perturbation_fraction), ok);
+  if (s->perturbation_interval_s > 0) {
+    if (json_object_del(o, "perturbation_every")) *ok = 0;
+    cr_json_set(o, "perturbation_interval_s",
+                json_real(s->perturbation_interval_s), ok);
+  }
+}
+
 /* ------------------------------------------------------------- entry */
 
 static const char *const top_keys[] = {
@@ -505,7 +560,8 @@ static const char *const top_keys[] = {
     "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
     "stress_kinetic", "min_grains_per_bin", "perturbation_m",
     "perturbation_every", "seed", "engine", "threads_per_angle", "mpi_ranks",
-    "checkpoint_interval_s", "analysis", NULL};
+    "checkpoint_interval_s", "analysis", "perturbation_fraction",
+    "perturbation_interval_s", NULL};
 
 int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
                        const cr_sweep_limits *limits, cr_sweep_spec *s,
@@ -535,7 +591,8 @@ int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
              read_timestep(params, s, err) == 0 && read_skin(params, s, err) == 0 &&
              read_runs(params, limits, s, err) == 0 &&
              read_analysis(params, s, err) == 0 &&
-             read_execution(params, limits, s, err) == 0)
+             read_execution(params, limits, s, err) == 0 &&
+             read_sparse_perturbation(params, s, err) == 0)
       rc = 0;
   }
   if (rc < 0) cr_sweep_spec_free(s);
@@ -705,6 +762,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
                  &d->settle_steps, err) < 0)
     return -1;
   d->bin_width_m = s->bins_by_width ? s->bin_width_d * geo->d_mean_m : 0;
+  if (derive_sparse_perturbation(s, d->timestep_s, err) < 0) return -1;
   for (size_t i = 0; i < s->n_perturbation; i++) {
     char item[CR_PATH_MAX];
     cr_path_index(item, "params.perturbation_m", i);
@@ -818,5 +876,6 @@ json_t *cr_sweep_spec_to_json(const cr_sweep_spec *s) {
   if (s->checkpoint_interval_s > 0)
     cr_json_set(o, "checkpoint_interval_s", json_real(s->checkpoint_interval_s), &ok);
   cr_json_set(o, "analysis", cr_dem_analysis_to_json(&s->analysis), &ok);
+  sparse_perturbation_json(o, s, &ok);
   return cr_json_done(o, ok);
 }

@@ -97,6 +97,12 @@ typedef struct cr_sweep_spec {
   double *perturbation_m;
   size_t n_perturbation;
   long long perturbation_every;    /* steps */
+  /* sparse, timed perturbation (issue 13 item 2; read_sparse_perturbation):
+  ** dem_params.perturbation_fraction and _interval_s of every run */
+  double perturbation_fraction;    /* (0, 1]; 1: every mobile grain */
+  double perturbation_interval_s;  /* > 0: a kick every this many s instead
+                                   ** of perturbation_every; 0: steps */
+  long long perturbation_interval_steps; /* derive: round(interval / dt) */
   cr_sweep_span run, average;
   int samples_by_interval;         /* 1: sample_every given, else samples */
   long long samples;               /* samples per window ... */

@@ -6,7 +6,11 @@ and for a bad one the field the engine names (or an ancestor below params)
 is among the places the schema's errors point at.  Cross-field rules the
 schema cannot express (d_min > d_max, window longer than the run, grains
 that do not fit, cost and server limits) are the bad-input table of
-test_sweep_spec.c.
+test_sweep_spec.c.  A bad example may also be wrapped, as
+schemas/examples/README.md describes ({"spec": ..., "field": F,
+"rule_contains": T, "schema_rejects": false}): the engine must name F
+exactly with a message containing T, and for a rule that needs the resolved
+time step (perturbation_interval_s below dt) the schema must accept it.
 
 usage: test_sweep_schema.py SCHEMAS_DIR VALIDATOR WORK_DIR
 """
@@ -51,6 +55,19 @@ def engine_paths(field):
     return out
 
 
+def unwrap(path, work):
+    """(spec path the validator reads, spec, expectation or None): wrapped
+    bad examples are written out to WORK_DIR, unwrapped."""
+    with open(path) as f:
+        doc = json.load(f)
+    if "spec" not in doc:
+        return path, doc, None
+    out = os.path.join(work, "unwrapped-" + os.path.basename(path))
+    with open(out, "w") as f:
+        json.dump(doc["spec"], f)
+    return out, doc["spec"], doc
+
+
 def main():
     schemas, validator, work = sys.argv[1:4]
     os.makedirs(work, exist_ok=True)
@@ -65,14 +82,16 @@ def main():
     good = sorted(glob.glob(os.path.join(schemas, "examples", "dem_sweep-*.json")))
     bad = sorted(glob.glob(os.path.join(schemas, "examples", "bad", "dem_sweep-*.json")))
     assert len(good) >= 4 and len(bad) >= 15, (good, bad)
+    unwrapped = {p: unwrap(p, work) for p in bad}
     out = subprocess.run([validator, "--make-packing", os.path.join(work, "packing.h5"),
-                          "--base-dir", work, *good, *bad],
+                          "--base-dir", work, *good, *[unwrapped[p][0] for p in bad]],
                          check=True, capture_output=True, text=True).stdout
     verdicts = {}
     for line in out.splitlines():
         parts = line.split("\t")
         verdicts[parts[0]] = (parts[1], parts[2] if len(parts) > 2 else "",
                               parts[3] if len(parts) > 3 else "")
+    verdicts.update({p: verdicts[unwrapped[p][0]] for p in bad})
     failures = []
     for path in good:
         with open(path) as f:
@@ -82,14 +101,23 @@ def main():
         if verdicts[path][0] != "OK":
             failures.append(f"{path}: engine rejects: {verdicts[path][2]}")
     for path in bad:
-        with open(path) as f:
-            errors = list(check.iter_errors(json.load(f)))
+        _, spec, want = unwrapped[path]
+        errors = list(check.iter_errors(spec))
         eng = verdicts[path]
-        if not errors:
+        schema_rejects = want is None or want.get("schema_rejects", True)
+        if schema_rejects and not errors:
             failures.append(f"{path}: schema accepts it")
+        if not schema_rejects and errors:
+            failures.append(f"{path}: marked schema_rejects false, but the "
+                            f"schema rejects it: {errors[0].message}")
         if eng[0] != "ERR":
             failures.append(f"{path}: engine accepts it")
             continue
+        if want is not None and (eng[1] != want["field"] or
+                                 want.get("rule_contains", "") not in eng[2]):
+            failures.append(f"{path}: engine says {eng[1]!r}: {eng[2]!r}, "
+                            f"want {want['field']!r} containing "
+                            f"{want.get('rule_contains', '')!r}")
         blamed = set().union(*(schema_error_paths(e) for e in errors)) if errors else set()
         if errors and not (engine_paths(eng[1]) & blamed):
             failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "

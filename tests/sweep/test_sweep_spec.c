@@ -236,9 +236,10 @@ static const bad_case bad_cases[] = {
     {"{\"skin_m\": 0.001, \"skin_d\": 0.3}", "params.skin_d", "not both"},
     {NULL, NULL, NULL}};
 
-static void test_bad_table(const json_t *base) {
+/* Every case of table refused as it says; returns the count. */
+static int check_bad_cases(const json_t *base, const bad_case *table) {
   int n = 0;
-  for (const bad_case *c = bad_cases; c->patch; c++, n++) {
+  for (const bad_case *c = table; c->patch; c++, n++) {
     json_error_t jerr;
     json_t *p = json_loads(c->patch, 0, &jerr);
     CHECK_MSG(p != NULL, "case %d does not parse: %s", n, jerr.text);
@@ -257,6 +258,11 @@ static void test_bad_table(const json_t *base) {
     json_decref(params);
     json_decref(p);
   }
+  return n;
+}
+
+static void test_bad_table(const json_t *base) {
+  int n = check_bad_cases(base, bad_cases);
   /* Not an object at all. */
   json_t *arr = json_array();
   cr_sweep_spec s;
@@ -265,6 +271,65 @@ static void test_bad_table(const json_t *base) {
   json_decref(arr);
   CHECK(validate(NULL, 0, &s, &err) < 0 && strcmp(err.field, "params") == 0);
   fprintf(stderr, "test_sweep_spec: %d bad inputs checked\n", n);
+}
+
+/* Sparse, timed perturbation (issue 13 item 2): absent, the canonical
+** params are those of before (no new key); given, the interval becomes
+** round(interval / dt) steps (3.4 dt: 3), the canonical form carries both
+** fields instead of perturbation_every and reads back to itself; the bad
+** inputs name their field. */
+static const bad_case sparse_bad_cases[] = {
+    {"{\"perturbation_fraction\": 0}", "params.perturbation_fraction", "> 0"},
+    {"{\"perturbation_fraction\": 1.5}", "params.perturbation_fraction", "<= 1"},
+    {"{\"perturbation_interval_s\": 0.001, \"perturbation_every\": 5}",
+     "params.perturbation_interval_s", "not both"},
+    {"{\"perturbation_interval_s\": 1e-9}", "params.perturbation_interval_s",
+     "shorter than the time step"},
+    {"{\"engine\": \"lammps\", \"contact\": {\"damping\": \"tsuji\"},"
+     " \"perturbation_fraction\": 0.5}", "params.perturbation_fraction",
+     "\"native\""},
+    {NULL, NULL, NULL}};
+
+static void test_sparse_perturbation(const json_t *base) {
+  cr_sweep_spec s;
+  cr_error err;
+  CHECK_MSG(validate(base, 0, &s, &err) == 0, "%s", err.message);
+  if (err.code != CR_OK) return;
+  json_t *canon = cr_sweep_spec_to_json(&s);
+  CHECK(canon && json_object_get(canon, "perturbation_every") &&
+        !json_object_get(canon, "perturbation_fraction") &&
+        !json_object_get(canon, "perturbation_interval_s"));
+  CHECK(s.perturbation_fraction == 1 && s.perturbation_interval_s == 0 &&
+        s.perturbation_interval_steps == 0);
+  double dt = s.d.timestep_s;
+  json_decref(canon);
+  cr_sweep_spec_free(&s);
+  json_t *p = json_pack("{s:f, s:f}", "perturbation_fraction", 0.05,
+                        "perturbation_interval_s", 3.4 * dt);
+  json_t *params = patched(base, p);
+  CHECK_MSG(validate(params, 0, &s, &err) == 0, "sparse: %s", err.message);
+  if (err.code == CR_OK) {
+    CHECK_INT(s.perturbation_interval_steps, 3);
+    canon = cr_sweep_spec_to_json(&s);
+    CHECK(canon && !json_object_get(canon, "perturbation_every") &&
+          json_real_value(json_object_get(canon, "perturbation_fraction")) == 0.05 &&
+          json_real_value(json_object_get(canon, "perturbation_interval_s")) ==
+              3.4 * dt);
+    cr_sweep_spec s2;
+    CHECK_MSG(validate(canon, 0, &s2, &err) == 0, "sparse canon: %s", err.message);
+    if (err.code == CR_OK) {
+      json_t *canon2 = cr_sweep_spec_to_json(&s2);
+      CHECK_MSG(json_equal(canon, canon2), "sparse canonical not a fixed point");
+      json_decref(canon2);
+      cr_sweep_spec_free(&s2);
+    }
+    json_decref(canon);
+    cr_sweep_spec_free(&s);
+  }
+  json_decref(params);
+  json_decref(p);
+  int n = check_bad_cases(base, sparse_bad_cases);
+  fprintf(stderr, "test_sweep_spec: %d sparse-perturbation bad inputs checked\n", n);
 }
 
 static void test_file_packing(const json_t *base) {
@@ -293,6 +358,7 @@ int main(void) {
   test_good_variants(base);
   test_bad_table(base);
   test_file_packing(base);
+  test_sparse_perturbation(base);
   json_decref(base);
   return check_report("test_sweep_spec");
 }
