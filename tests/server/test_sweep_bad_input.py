@@ -48,6 +48,20 @@ CASES = [
     ("no angles", {"theta_deg": None}, "params.theta_deg", []),
 ]
 
+# Sparse, timed perturbation (issue 13 item 2).
+SPARSE_PERTURBATION_CASES = [
+    ("perturbation fraction 0", {"perturbation_fraction": 0}, "params.perturbation_fraction", ["> 0"]),
+    ("perturbation fraction 1.5", {"perturbation_fraction": 1.5}, "params.perturbation_fraction",
+     ["<= 1"]),
+    ("kick interval below the time step", {"perturbation_interval_s": 1e-12},
+     "params.perturbation_interval_s", ["shorter than the time step"]),
+    ("kick interval and kick steps", {"perturbation_interval_s": 1e-3, "perturbation_every": 5},
+     "params.perturbation_interval_s", ["not both"]),
+    ("sparse kicks on LAMMPS", {"engine": "lammps", "contact": {"damping": "tsuji"},
+                                "perturbation_fraction": 0.5},
+     "params.perturbation_fraction", ['"native"']),
+]
+
 
 def spec_for(over):
     spec = sweep_spec(name="bad")
@@ -72,7 +86,7 @@ def test(binary, *_unused):
     d.start()
     require_sweep_kind(d)
     try:
-        for what, over, field, words in CASES:
+        for what, over, field, words in CASES + SPARSE_PERTURBATION_CASES:
             status, body, _ = d.post_json(spec_for(over))
             check(status == 422, "%s: %d %r" % (what, status, body))
             err = body["error"]

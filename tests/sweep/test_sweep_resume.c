@@ -13,6 +13,11 @@
 **    back unchanged) and resumes the other from its cancel checkpoint; the
 **    final angles again equal the uninterrupted run's bit for bit.  The
 **    cancel latency is printed (a figure, not an assertion).
+** 3. Sparse, timed kicks (perturbation_fraction 0.2, perturbation_interval_s
+**    4.1e-5 s = 6.83 dt: every 7 steps): interrupted inside the window, the
+**    resumed sweep equals the uninterrupted one bit for bit; its run
+**    section reports the kicks (3000 / 7 = 428) and round(0.2 N_mobile)
+**    grains per kick; and the kicks changed the result.
 */
 #include <math.h>
 #include <pthread.h>
@@ -141,6 +146,38 @@ static void test_cancel(const json_t *params, const json_t *ref, const char *dir
   json_decref(res);
 }
 
+static void test_sparse_resume(const json_t *unperturbed, const char *tmp) {
+  json_t *params = by_id(fixture_params(
+      "\"perturbation_m\": 1e-5, \"perturbation_fraction\": 0.2,"
+      " \"perturbation_interval_s\": 4.1e-5"));
+  char d_ref[512], d_in[512];
+  snprintf(d_ref, sizeof d_ref, "%s/sparse-ref", tmp);
+  snprintf(d_in, sizeof d_in, "%s/sparse-in-window", tmp);
+  json_t *ref;
+  cr_error err;
+  int rc = fixture_run(params, d_ref, 1, NULL, NULL, NULL, &ref, &err);
+  CHECK_MSG(rc == 0, "sparse reference: %s", err.message);
+  if (rc == 0) {
+    json_t *run = json_object_get(json_array_get(json_object_get(ref, "angles"), 0), "run");
+    json_t *k = json_object_get(run, "perturbation");
+    long long mobile = json_integer_value(json_object_get(run, "mobile_grains"));
+    CHECK_MSG(k != NULL, "no run.perturbation in the sparse result");
+    CHECK_INT(json_integer_value(json_object_get(k, "every_steps")), 7);
+    CHECK_INT(json_integer_value(json_object_get(k, "kicks")), 3000 / 7);
+    CHECK_INT(json_integer_value(json_object_get(k, "grains_per_kick")),
+              (long long)floor(0.2 * (double)mobile + 0.5));
+    CHECK(json_object_get(json_object_get(json_array_get(json_object_get(unperturbed, "angles"), 0),
+                                          "run"), "perturbation") == NULL);
+    json_t *x = fixture_science(ref), *y = fixture_science(unperturbed);
+    CHECK_MSG(!json_equal(x, y), "the sparse kicks changed nothing");
+    json_decref(x);
+    json_decref(y);
+    test_hook_interrupt(params, ref, d_in, 2200, "sparse kicks, inside the window");
+  }
+  json_decref(ref);
+  json_decref(params);
+}
+
 int main(void) {
   cr_h5_quiet();
   char *tmp = fixture_tmpdir("test_sweep_resume");
@@ -162,6 +199,7 @@ int main(void) {
   if (rc == 0) {
     test_hook_interrupt(params, ref, d_in, 2200, "inside the window");
     test_hook_interrupt(params, ref, d_pre, 800, "before the window");
+    test_sparse_resume(ref, tmp);
   }
   /* Cancel needs angles long enough to be caught running. */
   json_t *slow = by_id(fixture_params(NULL));
