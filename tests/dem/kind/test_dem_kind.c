@@ -8,8 +8,8 @@
 **     int_z^top phi dz', and -sigma_xz / sigma_zz equals tan(theta);
 **   - the same packing as LAMMPS data and as HDF5 gives identical results;
 **   - cancel mid-window, resume from the checkpoint: bit-identical profiles.
-** Bad specs, the daemon's path rule and the canonical side_walls are
-** tested too.
+** Bad specs, the daemon's path rule, the canonical side_walls and the
+** canonical sparse-perturbation fields are tested too.
 */
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -274,6 +274,34 @@ static void side_walls_canonical(void) {
   json_decref(p);
 }
 
+/* perturbation_fraction and perturbation_interval_s in the canonical form:
+** absent at their defaults (the canonical form of older specs is what it
+** was), present when given, the interval then instead of
+** perturbation_every; the canonical form reads back to itself. */
+static void sparse_perturbation_canonical(void) {
+  cr_spec_opts opts = {.allow_paths = 1, .base_dir = "."};
+  cr_error err = {0};
+  json_t *p = params_for("lammps_data", "packing.data", 10, 2000);
+  json_object_set_new(p, "perturbation_m", json_real(1e-5));
+  json_t *c = cr_kind_dem.validate(p, NULL, &opts, &err);
+  CHECK(c && !json_object_get(c, "perturbation_fraction") &&
+        !json_object_get(c, "perturbation_interval_s") &&
+        json_object_get(c, "perturbation_every"));
+  json_decref(c);
+  json_object_set_new(p, "perturbation_fraction", json_real(0.25));
+  json_object_set_new(p, "perturbation_interval_s", json_real(1e-4));
+  c = cr_kind_dem.validate(p, NULL, &opts, &err);
+  CHECK_MSG(c != NULL, "sparse spec refused: %s", err.message);
+  CHECK(c && num(c, "perturbation_fraction") == 0.25 &&
+        num(c, "perturbation_interval_s") == 1e-4 &&
+        !json_object_get(c, "perturbation_every"));
+  json_t *again = c ? cr_kind_dem.validate(c, NULL, &opts, &err) : NULL;
+  CHECK(again && json_equal(again, c));
+  json_decref(again);
+  json_decref(c);
+  json_decref(p);
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   cr_h5_quiet();
@@ -291,5 +319,6 @@ int main(void) {
   checkpoint_resume();
   bad_specs();
   side_walls_canonical();
+  sparse_perturbation_canonical();
   return check_report("test_dem_kind");
 }
