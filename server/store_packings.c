@@ -33,7 +33,8 @@ int store_packing_id_parse(const char *s, size_t n, int64_t *id) {
   return 1;
 }
 
-int store_packing_insert_tx(sqlite3 *db, store_packing *p) {
+int store_packing_insert_tx(store_conn *c, store_packing *p) {
+  sqlite3 *db = c->db;
   static const char sql[] =
       "INSERT INTO packings (source, job_id, format, path, grains, "
       "mobile_grains, box_lo_x_m, box_lo_y_m, box_lo_z_m, box_hi_x_m, "
@@ -87,14 +88,14 @@ static int update_path(sqlite3 *db, const store_packing *p) {
 }
 
 int store_packing_insert(store_packing *p, store_place_fn place, void *user) {
-  sqlite3 *db = store_thread_db();
-  if (!db || store_write_begin(db) < 0) return -1;
-  int rc = store_packing_insert_tx(db, p);
+  store_conn *c = store_conn_get();
+  if (!c || store_tx_begin(c) < 0) return -1;
+  int rc = store_packing_insert_tx(c, p);
   /* The file takes its final name while the row is uncommitted: a crash
   ** now leaves a file no row names, which the next packing of that number
   ** (AUTOINCREMENT reuses a rolled-back number) simply replaces. */
-  if (rc == 0 && place) rc = place(user, p->id, p) == 0 ? update_path(db, p) : -1;
-  return store_write_end(db, rc);
+  if (rc == 0 && place) rc = place(user, p->id, p) == 0 ? update_path(c->db, p) : -1;
+  return store_tx_end(c, rc);
 }
 
 static void read_packing(sqlite3_stmt *s, store_packing *p) {
