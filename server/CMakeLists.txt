@@ -15,17 +15,13 @@ target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON
 # The kind registry and the engine libraries that provide kinds, all always
 # built: landscape (cr_landscape), flux_fit (cr_flux_fit), the CLI-only "dem"
 # kind (cr_dem_kind), dem_sweep (cr_sweep).  Its own library: creepctl links
-# it too, for the kinds' result summaries.  The CREEPD_HAVE_* definitions are
-# what the sources test.
+# it too, for the kinds' result summaries.
 add_library(creepd_kinds STATIC kinds.c)
 target_include_directories(creepd_kinds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(creepd_kinds PUBLIC cr_common PkgConfig::JANSSON
   cr_landscape cr_flux_fit cr_dem_kind cr_sweep)
-target_compile_definitions(creepd_kinds PRIVATE CREEPD_HAVE_LANDSCAPE=1
-  CREEPD_HAVE_DEM_KIND=1 CREEPD_HAVE_SWEEP=1)
 # The DEM core's readers validate uploaded packings.
 target_link_libraries(creepd_core PUBLIC creepd_kinds cr_dem cr_lammps)
-target_compile_definitions(creepd_core PRIVATE CREEPD_HAVE_DEM=1)
 
 add_executable(creepd main.c)
 target_link_libraries(creepd PRIVATE creepd_core)

@@ -17,11 +17,6 @@
 #include "store.h"
 
 void api_packings_create(const api_request *rq, api_response *rs) {
-  if (!packings_available()) {
-    api_error(rs, 404, "not_found", NULL,
-              "packings need the DEM engine, and this creepd is built without it");
-    return;
-  }
   packing_format fmt = packings_content_format(rq->content_type);
   if (fmt == PACKING_FORMAT_NONE) {
     api_error(rs, 415, "unsupported_media_type", NULL,

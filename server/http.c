@@ -340,7 +340,7 @@ static void start_upload(struct MHD_Connection *c, req *r) {
   r->limit = max_upload_g;
   const char *ct = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE);
   snprintf(r->content_type, sizeof r->content_type, "%s", ct ? ct : "");
-  if (packings_content_format(ct) == PACKING_FORMAT_NONE || !packings_available()) {
+  if (packings_content_format(ct) == PACKING_FORMAT_NONE) {
     r->discard = 1;
     return;
   }

@@ -1,22 +1,17 @@
 /*
 ** kinds: kind registry (see kinds.h).  Adding a kind is its adapter file in
-** an engine library plus one registry line below (with the guarded include
-** and its library in server/CMakeLists.txt when it is a new engine).
+** an engine library plus one registry line below (with its header's include
+** and, when it is a new engine, its library in server/CMakeLists.txt).
 */
 #include "kinds.h"
 
 #include <stdio.h>
 #include <string.h>
 
-#ifdef CREEPD_HAVE_LANDSCAPE
-#include "landscape_kind.h"
-#endif
-#ifdef CREEPD_HAVE_DEM_KIND
 #include "dem_kind.h"
-#endif
-#ifdef CREEPD_HAVE_SWEEP
+#include "flux_fit_kind.h"
+#include "landscape_kind.h"
 #include "sweep_kind.h"
-#endif
 
 #define KINDS_MAX 32
 
@@ -41,17 +36,10 @@ int kinds_register(const cr_kind *kind, unsigned flags) {
 void kinds_init(void) {
   if (builtins_done) return;
   builtins_done = 1;
-#ifdef CREEPD_HAVE_LANDSCAPE
   kinds_register(&cr_kind_landscape, 0);
   kinds_register(&cr_kind_flux_fit, 0);
-#endif
-#ifdef CREEPD_HAVE_DEM_KIND
-  /* One angle from a packing file on the server: `creepd run` only. */
-  kinds_register(&cr_kind_dem, KIND_CLI_ONLY);
-#endif
-#ifdef CREEPD_HAVE_SWEEP
+  kinds_register(&cr_kind_dem, KIND_CLI_ONLY); /* a packing file on the server */
   kinds_register(&cr_kind_dem_sweep, 0);
-#endif
 }
 
 static entry *entry_of(const cr_kind *kind) {

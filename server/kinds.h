@@ -4,9 +4,8 @@
 ** kind.  Everything else the daemon and creepctl know of a kind comes from
 ** what its cr_kind declares (engine/common/kind.h).
 **
-** Built-in kinds are compiled in only when their engine library is built
-** (CREEPD_HAVE_<ENGINE> compile definitions set by server/CMakeLists.txt).
-** Each entry carries flags; a CLI-only kind (one whose spec names files on
+** Every engine library is always built and linked, so every built-in kind
+** is registered (kinds_init: one line per kind).  Each entry carries flags; a CLI-only kind (one whose spec names files on
 ** the server, such as the DEM single-angle kind "dem") is runnable with
 ** `creepd run` but refused over HTTP.  The registry is its own library
 ** (creepd_kinds) so that creepctl finds the kinds' summaries in it too.

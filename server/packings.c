@@ -17,15 +17,12 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "dem.h"
 #include "h5util.h"
 #include "log.h"
 #include "job_runner.h"
 #include "sha256.h"
 #include "timeutil.h"
-
-#ifdef CREEPD_HAVE_DEM
-#include "dem.h"
-#endif
 
 #define FIELD "body"
 /* A LAMMPS Atoms line ("id type diameter density x y z") is longer than
@@ -45,14 +42,6 @@ int packings_init(const char *data_dir, long long max_grains) {
   int n = result_remove_stale_tmp(dir);
   if (n > 0) log_info(0, "packings: removed %d temporary file(s) of interrupted uploads", n);
   return 0;
-}
-
-int packings_available(void) {
-#ifdef CREEPD_HAVE_DEM
-  return 1;
-#else
-  return 0;
-#endif
 }
 
 /* Does ct start with type, followed by nothing or parameters? */
@@ -85,8 +74,6 @@ void packings_abs_path(const store_packing *p, char *out, size_t n) {
 }
 
 /* ---- reading and checking ------------------------------------------- */
-
-#ifdef CREEPD_HAVE_DEM
 
 static int has_hdf5_signature(const char *path) {
   static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
@@ -340,23 +327,6 @@ int packings_describe(const char *rel_path, store_packing *out, cr_error *err) {
   snprintf(out->format, sizeof out->format, "hdf5");
   return rc == 0 ? 0 : -1;
 }
-
-#else /* no DEM core: nothing can be read */
-
-int packings_ingest(const char *path, packing_format fmt, store_packing *out,
-                    cr_error *err) {
-  (void)path, (void)fmt;
-  memset(out, 0, sizeof *out);
-  return cr_error_set(err, CR_EINTERNAL, NULL, "this creepd is built without the DEM engine"), -1;
-}
-
-int packings_describe(const char *rel_path, store_packing *out, cr_error *err) {
-  (void)rel_path;
-  memset(out, 0, sizeof *out);
-  return cr_error_set(err, CR_EINTERNAL, NULL, "this creepd is built without the DEM engine"), -1;
-}
-
-#endif
 
 /* ---- lookup and JSON ------------------------------------------------ */
 

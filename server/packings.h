@@ -29,8 +29,6 @@ typedef enum { PACKING_FORMAT_NONE = -1, PACKING_LAMMPS = 0, PACKING_HDF5 = 1 } 
 /* Creates DATA_DIR/packings and removes temporary files an interrupted
 ** upload left there; max_grains bounds what an upload may declare. */
 int packings_init(const char *data_dir, long long max_grains);
-/* 1 if the DEM core is built in (else uploads are refused). */
-int packings_available(void);
 
 /* The format a Content-Type names: text/plain or application/x-lammps-data
 ** -> LAMMPS data, application/x-hdf5 -> HDF5 (parameters allowed). */

@@ -10,11 +10,11 @@
 #include <unistd.h>
 
 #include "flux_fit.h"
+#include "flux_fit_kind.h"
 #include "h5util.h"
 #include "integrate.h"
 #include "json_build.h"
 #include "json_util.h"
-#include "landscape_kind.h"
 #include "landscape_params.h"
 
 #ifndef CREEPD_VERSION

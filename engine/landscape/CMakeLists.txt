@@ -1,6 +1,7 @@
 # engine/landscape: 1D hillslope evolution under the glassy (and classic)
-# flux laws: the "landscape" kind (landscape_kind.h; the "flux_fit" kind
-# declared there is engine/flux_fit).  Pure computation; output through cr_io.
+# flux laws: the "landscape" kind (landscape_kind.h; the "flux_fit" kind,
+# which uses its flux laws and spec readers, is engine/flux_fit).  Pure
+# computation; output through cr_io.
 add_library(cr_landscape STATIC
   flux_law.c hillslope.c landscape_params.c landscape_presets.c json_util.c
   stepper.c stepper_implicit.c integrate.c steady_exact.c field_compare.c

@@ -1,6 +1,6 @@
 /*
 ** spec_util: shared by the landscape test programs: read a spec file and
-** find its kind among the two this engine provides.
+** find its kind (landscape or flux_fit).
 */
 #ifndef CR_TEST_SPEC_UTIL_H
 #define CR_TEST_SPEC_UTIL_H
@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cr_error.h"
+#include "flux_fit_kind.h"
 #include "kind.h"
 #include "landscape_kind.h"
 #include "spec_reader.h"

@@ -16,6 +16,7 @@
 
 #include "check.h"
 #include "cr_error.h"
+#include "flux_fit_kind.h"
 #include "landscape_kind.h"
 
 /* A scratch directory, removed (with the files we put in it) at exit. */
