@@ -1,7 +1,9 @@
 /*
 ** spec_resolve: references from a submitted spec to other jobs, replaced by
 ** the data they name before the kind validates the spec.  Only the daemon
-** can do this (it has the store); engines never see a job id.
+** can do this (it has the store); engines never see a job id.  Which
+** member may be a reference, and what replaces it, the kind declares
+** (cr_kind.job_ref, engine/common/kind.h).  Today only landscape does:
 **
 **   landscape  params.initial = {"type": "job", "job_id": N}
 **              -> {"type": "profile", "z_m": [final profile of job N]}

@@ -109,6 +109,20 @@ typedef struct cr_kind_keep {
   void *user;
 } cr_kind_keep;
 
+/* A params member that may name another job to start from instead of
+** holding the data: {"type": "job", "job_id": N}.  Only the host knows jobs,
+** so it replaces the member, before validate(), with {"type":
+** resolved_type, key: the array at dataset of job N's HDF5 result}; job N
+** must be a succeeded job of the same kind.  The job keeps the spec as
+** submitted, its canonical params (and hash) carry the data. */
+typedef struct cr_kind_job_ref {
+  const char *member;        /* in params: "initial" */
+  const char *dataset;       /* in job N's result: "/final/z_m" */
+  const char *resolved_type; /* "profile" */
+  const char *key;           /* "z_m" */
+  const char *what;          /* the member's data, for messages: "profile" */
+} cr_kind_job_ref;
+
 typedef struct cr_kind {
   const char *name;
   /* params: the spec's "params" (may be NULL); preset: the spec's "preset" or
@@ -143,6 +157,8 @@ typedef struct cr_kind {
   void *(*configure)(const json_t *settings, char *note, size_t note_size,
                      cr_error *err);
   void (*config_free)(void *config);
+  /* A params member that may start from another job's result. */
+  const cr_kind_job_ref *job_ref;
 } cr_kind;
 
 #endif

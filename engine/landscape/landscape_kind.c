@@ -100,10 +100,16 @@ static int landscape_run(const json_t *params, const cr_run_ctx *ctx,
   return rc;
 }
 
+/* A run may start from another landscape job's final profile (the
+** daemon resolves it; landscape_params.c refuses an unresolved one). */
+static const cr_kind_job_ref landscape_job_ref = {"initial", "/final/z_m", "profile", "z_m",
+                                                  "profile"};
+
 const cr_kind cr_kind_landscape = {
     .name = "landscape",
     .validate = landscape_validate,
     .run = landscape_run,
     .tables = &cr_landscape_tables,
     .format_result = cr_landscape_format_result,
+    .job_ref = &landscape_job_ref,
 };

@@ -58,6 +58,15 @@ def test(binary, *_unused):
         status, fres, _ = d.get("/v1/jobs/%d/result" % fit["id"])
         (n_points, S_c), = d.sql("SELECT n_points, S_c FROM flux_fit_summaries WHERE job_id = ?", (fit["id"],))
         check(n_points == 8 and S_c == fres["fits"]["glassy"]["params"]["S_c"], "flux_fit summary row")
+        # The reference must name a succeeded job of the same kind, and nothing beside it.
+        status, body, _ = d.post_json({"kind": "landscape", "preset": "ocr-fig5",
+                                       "params": {"initial": {"type": "job", "job_id": fit["id"]}}})
+        check(status == 422 and body["error"]["field"] == "params.initial.job_id"
+              and "succeeded landscape job" in body["error"]["message"], "initial from a flux_fit job -> %d %r"
+              % (status, body))
+        status, body, _ = d.post_json({"kind": "landscape", "preset": "ocr-fig5",
+                                       "params": {"initial": {"type": "job", "job_id": job["id"], "z_m": [0]}}})
+        check(status == 422 and body["error"]["field"] == "params.initial", "job reference with extras -> %d" % status)
 
         again = d.submit({}, kind="landscape", preset="ocr-fig5", reuse=True)
         check(again["state"] == "succeeded" and again["reused_from"] == job["id"], "reuse of ocr-fig5")
