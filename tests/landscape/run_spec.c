@@ -15,17 +15,11 @@ int main(int argc, char **argv) {
     fprintf(stderr, "usage: %s SPEC.json OUTDIR\n", argv[0]);
     return 64;
   }
-  json_error_t jerr;
-  json_t *spec = json_load_file(argv[1], 0, &jerr);
-  if (!spec) {
-    fprintf(stderr, "%s:%d: %s\n", argv[1], jerr.line, jerr.text);
-    return 2;
-  }
   cr_error err;
-  cr_error_clear(&err);
   const cr_kind *kind = NULL;
-  json_t *params = spec_validate(spec, &kind, &err);
-  json_decref(spec);
+  int unreadable;
+  json_t *params = spec_file_validate(argv[1], &kind, &unreadable, &err);
+  if (unreadable) return 2;
   if (!params) {
     fprintf(stderr, "%s: %s\n", cr_code_name(err.code), err.message);
     return 2;

@@ -55,4 +55,23 @@ static inline json_t *spec_validate(const json_t *spec, const cr_kind **kind,
                            &opts, err);
 }
 
+/* Reads the spec file at path and validates it (spec_validate).  NULL with
+** *unreadable = 1 (the reason on stderr) if it is not JSON, else NULL with
+** *err if it is invalid. */
+static inline json_t *spec_file_validate(const char *path, const cr_kind **kind,
+                                         int *unreadable, cr_error *err) {
+  json_error_t jerr;
+  json_t *spec = json_load_file(path, 0, &jerr);
+  *unreadable = !spec;
+  if (!spec) {
+    fprintf(stderr, "%s:%d: %s\n", path, jerr.line, jerr.text);
+    return NULL;
+  }
+  cr_error_clear(err);
+  *kind = NULL;
+  json_t *params = spec_validate(spec, kind, err);
+  json_decref(spec);
+  return params;
+}
+
 #endif

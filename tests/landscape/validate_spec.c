@@ -14,17 +14,11 @@ int main(int argc, char **argv) {
     fprintf(stderr, "usage: %s SPEC.json\n", argv[0]);
     return 2;
   }
-  json_error_t jerr;
-  json_t *spec = json_load_file(argv[1], 0, &jerr);
-  if (!spec) {
-    fprintf(stderr, "%s:%d: %s\n", argv[1], jerr.line, jerr.text);
-    return 2;
-  }
   cr_error err;
-  cr_error_clear(&err);
   const cr_kind *kind = NULL;
-  json_t *canonical = spec_validate(spec, &kind, &err);
-  json_decref(spec);
+  int unreadable;
+  json_t *canonical = spec_file_validate(argv[1], &kind, &unreadable, &err);
+  if (unreadable) return 2;
   if (!canonical) {
     printf("%s\t%s\n", err.field, err.message);
     return 1;

@@ -24,6 +24,7 @@ endif()
 # Schema and engine agree on schemas/examples/dem_sweep-*.json.
 add_executable(sweep_validate_spec sweep_validate_spec.c)
 target_link_libraries(sweep_validate_spec PRIVATE creepd_core cr_sweep)
+target_include_directories(sweep_validate_spec PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 add_test(NAME sweep.schema
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_schema.py
                  ${PROJECT_SOURCE_DIR}/schemas $<TARGET_FILE:sweep_validate_spec>

@@ -1,11 +1,7 @@
 /*
 ** sweep_validate_spec: validates dem_sweep job specs with the daemon's own
-** code (submission_validate: the envelope, then the kind's validation, with
-** paths allowed relative to --base-dir, as `creepd run` reads a spec), one
-** line per file:
-**     FILE<TAB>OK
-**     FILE<TAB>ERR<TAB>FIELD<TAB>MESSAGE
-** Packing ids resolve to --packing FILE, which --make-packing first creates
+** code, paths relative to --base-dir, one verdict line per file
+** (tests/common/spec_verdict.h).  Packing ids resolve to --packing FILE, which --make-packing first creates
 ** (a small random insertion: validation only needs the geometry).  The
 ** server limits are the defaults with max_mpi_ranks 4, so that verdicts do
 ** not depend on this machine's core count.  test_sweep_schema.py compares
@@ -18,7 +14,7 @@
 #include "h5util.h"
 #include "prepare.h"
 #include "kinds.h"
-#include "submission.h"
+#include "spec_verdict.h"
 #include "sweep_limits.h"
 
 static char packing[4096];
@@ -52,7 +48,6 @@ static int make_packing(const char *path) {
 
 int main(int argc, char **argv) {
   const char *base = ".";
-  int bad = 0;
   cr_h5_quiet();
   kinds_init();
   /* The daemon's way: settings through the registry, its resolver as host. */
@@ -77,26 +72,8 @@ int main(int argc, char **argv) {
       if (make && make_packing(packing) < 0) return 2;
       continue;
     }
-    json_error_t je;
-    cr_error err;
-    cr_error_clear(&err);
-    json_t *spec = json_load_file(argv[i], 0, &je);
-    submission sub;
-    int ok = 0;
-    if (!spec) cr_error_set(&err, CR_EINVAL, "", "not JSON: %s", je.text);
-    else {
-      cr_spec_opts opts = {.allow_paths = 1, .base_dir = base};
-      ok = submission_validate(spec, 0, &opts, &sub, &err) == 0;
-      if (ok) submission_free(&sub);
-    }
-    if (ok) printf("%s\tOK\n", argv[i]);
-    else {
-      printf("%s\tERR\t%s\t%s\n", argv[i], err.field, err.message);
-      bad++;
-    }
-    json_decref(spec);
+    spec_verdict(argv[i], base);
   }
-  (void)bad;
   kinds_unconfigure();
   return 0;
 }

@@ -5,6 +5,7 @@ set(DEM_SCHEMAS ${PROJECT_SOURCE_DIR}/schemas)
 # The engine-side spec validator of the schema test.
 add_executable(dem_validate_spec dem_validate_spec.c)
 target_link_libraries(dem_validate_spec PRIVATE creepd_core cr_dem_kind)
+target_include_directories(dem_validate_spec PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 
 # A small prepared packing (300 grains, soft modulus) shared by the kind
 # tests and the schema examples (packing.data / packing.h5 in this dir).
