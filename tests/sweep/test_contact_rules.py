@@ -26,8 +26,8 @@ import sys
 
 import jsonschema
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_sweep_schema import schema_error_paths  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from schema_verdicts import schema_error_paths  # noqa: E402
 
 
 # (contact object, None when accepted, else the field the rejection names)

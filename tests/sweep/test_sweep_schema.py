@@ -14,30 +14,12 @@ import glob
 import json
 import os
 import re
-import subprocess
 import sys
 
 import jsonschema
 
-
-def schema_error_paths(err):
-    """Dotted paths an error can be blamed on: its instance path, plus the
-    keys named by required / additionalProperties / not-required, and those
-    of its sub-errors (oneOf, anyOf)."""
-    base = ".".join(str(p) for p in err.absolute_path)
-    join = lambda k: f"{base}.{k}" if base else k
-    paths = {base}
-    v, inst = err.validator, err.instance
-    if v == "required":
-        paths |= {join(k) for k in err.validator_value if isinstance(inst, dict) and k not in inst}
-    elif v == "additionalProperties" and isinstance(inst, dict):
-        known = set(err.schema.get("properties", {}))
-        paths |= {join(k) for k in inst if k not in known}
-    elif v == "not" and isinstance(err.validator_value, dict) and "required" in err.validator_value:
-        paths |= {join(k) for k in err.validator_value["required"]}
-    for sub in err.context or []:
-        paths |= schema_error_paths(sub)
-    return paths
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from schema_verdicts import engine_verdicts, report, schema_error_paths  # noqa: E402
 
 
 def engine_paths(field):
@@ -65,14 +47,8 @@ def main():
     good = sorted(glob.glob(os.path.join(schemas, "examples", "dem_sweep-*.json")))
     bad = sorted(glob.glob(os.path.join(schemas, "examples", "bad", "dem_sweep-*.json")))
     assert len(good) >= 4 and len(bad) >= 15, (good, bad)
-    out = subprocess.run([validator, "--make-packing", os.path.join(work, "packing.h5"),
-                          "--base-dir", work, *good, *bad],
-                         check=True, capture_output=True, text=True).stdout
-    verdicts = {}
-    for line in out.splitlines():
-        parts = line.split("\t")
-        verdicts[parts[0]] = (parts[1], parts[2] if len(parts) > 2 else "",
-                              parts[3] if len(parts) > 3 else "")
+    verdicts = engine_verdicts([validator, "--make-packing", os.path.join(work, "packing.h5"),
+                                "--base-dir", work, *good, *bad])
     failures = []
     for path in good:
         with open(path) as f:
@@ -95,10 +71,7 @@ def main():
             failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
                             f"schema blames {sorted(blamed)}")
         print(f"{os.path.basename(path)}: {eng[2]}")
-    for f in failures:
-        print("FAIL", f)
-    print(f"{len(good)} good and {len(bad)} bad examples, {len(failures)} disagreements")
-    return 1 if failures else 0
+    return report(failures, good, bad)
 
 
 if __name__ == "__main__":

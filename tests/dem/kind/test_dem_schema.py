@@ -17,40 +17,12 @@ usage: test_dem_schema.py SCHEMAS_DIR VALIDATOR BASE_DIR
 import glob
 import json
 import os
-import subprocess
 import sys
 
 import jsonschema
 
-
-def schema_error_paths(err):
-    """Dotted JSON paths an error can be blamed on (its instance path, plus
-    the offending key for required / additionalProperties / not-required)."""
-    base = ".".join(str(p) for p in err.absolute_path)
-    join = lambda k: f"{base}.{k}" if base else k
-    paths = {base}
-    v, inst = err.validator, err.instance
-    if v == "required":
-        paths |= {join(k) for k in err.validator_value if k not in inst}
-    elif v == "additionalProperties" and isinstance(inst, dict):
-        known = set(err.schema.get("properties", {}))
-        paths |= {join(k) for k in inst if k not in known}
-    elif v == "not" and "required" in err.validator_value:
-        paths |= {join(k) for k in err.validator_value["required"]}
-    for sub in err.context or []:
-        paths |= schema_error_paths(sub)
-    return paths
-
-
-def engine_verdicts(validator, base, files):
-    out = subprocess.run([validator, "--base-dir", base, *files], check=True,
-                         capture_output=True, text=True).stdout
-    verdicts = {}
-    for line in out.splitlines():
-        parts = line.split("\t")
-        verdicts[parts[0]] = (parts[1], parts[2] if len(parts) > 2 else "",
-                              parts[3] if len(parts) > 3 else "")
-    return verdicts
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "common"))
+from schema_verdicts import engine_verdicts, report, schema_error_paths  # noqa: E402
 
 
 NARROW_DATA = """creepd test: a box narrower than 3 d_max = 0.0126 m in y
@@ -99,8 +71,8 @@ def main():
     with open(os.path.join(base, "narrow.data"), "w") as f:
         f.write(NARROW_DATA)
     unwrapped = {p: unwrap(p, base) for p in bad}
-    verdicts = engine_verdicts(validator, base,
-                               good + [unwrapped[p][0] for p in bad])
+    verdicts = engine_verdicts([validator, "--base-dir", base, *good,
+                                *[unwrapped[p][0] for p in bad]])
     verdicts.update({p: verdicts[unwrapped[p][0]] for p in bad})
     failures = []
     for path in good:
@@ -134,10 +106,7 @@ def main():
             failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
                             f"schema blames {sorted(blamed)}")
         print(f"{os.path.basename(path)}: {eng[2]}")
-    for f in failures:
-        print("FAIL", f)
-    print(f"{len(good)} good and {len(bad)} bad examples, {len(failures)} disagreements")
-    return 1 if failures else 0
+    return report(failures, good, bad)
 
 
 if __name__ == "__main__":
