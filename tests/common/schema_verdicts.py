@@ -2,6 +2,8 @@
 test_dem_schema.py, tests/sweep/test_sweep_schema.py): where a JSON Schema
 error can be blamed, the verdict lines of a validator tool
 (tests/common/spec_verdict.h) and the closing report."""
+import json
+import os
 import subprocess
 
 
@@ -34,6 +36,27 @@ def engine_verdicts(command):
         verdicts[parts[0]] = (parts[1], parts[2] if len(parts) > 2 else "",
                               parts[3] if len(parts) > 3 else "")
     return verdicts
+
+
+def check_good(check, good, verdicts, failures):
+    """Every good example passes both the schema and the engine."""
+    for path in good:
+        with open(path) as f:
+            errors = list(check.iter_errors(json.load(f)))
+        if errors:
+            failures.append(f"{path}: schema rejects: {errors[0].message}")
+        if verdicts[path][0] != "OK":
+            failures.append(f"{path}: engine rejects: {verdicts[path][2]}")
+
+
+def check_blame(path, errors, eng, agrees, failures):
+    """A bad example the engine rejects: the field it names must agree
+    (agrees(field, blamed paths)) with where the schema's errors point."""
+    blamed = set().union(*(schema_error_paths(e) for e in errors)) if errors else set()
+    if errors and not agrees(eng[1], blamed):
+        failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
+                        f"schema blames {sorted(blamed)}")
+    print(f"{os.path.basename(path)}: {eng[2]}")
 
 
 def report(failures, good, bad):

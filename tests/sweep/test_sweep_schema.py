@@ -19,7 +19,7 @@ import sys
 import jsonschema
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from schema_verdicts import engine_verdicts, report, schema_error_paths  # noqa: E402
+from schema_verdicts import check_blame, check_good, engine_verdicts, report  # noqa: E402
 
 
 def engine_paths(field):
@@ -50,13 +50,7 @@ def main():
     verdicts = engine_verdicts([validator, "--make-packing", os.path.join(work, "packing.h5"),
                                 "--base-dir", work, *good, *bad])
     failures = []
-    for path in good:
-        with open(path) as f:
-            errors = list(check.iter_errors(json.load(f)))
-        if errors:
-            failures.append(f"{path}: schema rejects: {errors[0].message}")
-        if verdicts[path][0] != "OK":
-            failures.append(f"{path}: engine rejects: {verdicts[path][2]}")
+    check_good(check, good, verdicts, failures)
     for path in bad:
         with open(path) as f:
             errors = list(check.iter_errors(json.load(f)))
@@ -66,11 +60,7 @@ def main():
         if eng[0] != "ERR":
             failures.append(f"{path}: engine accepts it")
             continue
-        blamed = set().union(*(schema_error_paths(e) for e in errors)) if errors else set()
-        if errors and not (engine_paths(eng[1]) & blamed):
-            failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
-                            f"schema blames {sorted(blamed)}")
-        print(f"{os.path.basename(path)}: {eng[2]}")
+        check_blame(path, errors, eng, lambda field, blamed: engine_paths(field) & blamed, failures)
     return report(failures, good, bad)
 
 

@@ -22,7 +22,7 @@ import sys
 import jsonschema
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "common"))
-from schema_verdicts import engine_verdicts, report, schema_error_paths  # noqa: E402
+from schema_verdicts import check_blame, check_good, engine_verdicts, report  # noqa: E402
 
 
 NARROW_DATA = """creepd test: a box narrower than 3 d_max = 0.0126 m in y
@@ -75,14 +75,7 @@ def main():
                                 *[unwrapped[p][0] for p in bad]])
     verdicts.update({p: verdicts[unwrapped[p][0]] for p in bad})
     failures = []
-    for path in good:
-        with open(path) as f:
-            errors = list(check.iter_errors(json.load(f)))
-        eng = verdicts[path]
-        if errors:
-            failures.append(f"{path}: schema rejects: {errors[0].message}")
-        if eng[0] != "OK":
-            failures.append(f"{path}: engine rejects: {eng[2]}")
+    check_good(check, good, verdicts, failures)
     for path in bad:
         _, spec, want = unwrapped[path]
         errors = list(check.iter_errors(spec))
@@ -101,11 +94,7 @@ def main():
             failures.append(f"{path}: engine says {eng[1]!r}: {eng[2]!r}, "
                             f"want {want['field']!r} containing "
                             f"{want.get('rule_contains', '')!r}")
-        blamed = set().union(*(schema_error_paths(e) for e in errors)) if errors else set()
-        if errors and eng[1] not in blamed:
-            failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
-                            f"schema blames {sorted(blamed)}")
-        print(f"{os.path.basename(path)}: {eng[2]}")
+        check_blame(path, errors, eng, lambda field, blamed: field in blamed, failures)
     return report(failures, good, bad)
 
 
