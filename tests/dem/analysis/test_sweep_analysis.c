@@ -12,17 +12,7 @@
 
 #include "check.h"
 #include "sweep_analysis.h"
-
-static uint64_t rng_state = 0x853c49e6748fea9bull;
-static double uniform01(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return ((double)(rng_state >> 11) + 0.5) / 9007199254740992.0;
-}
-static double normal(void) {
-  return sqrt(-2 * log(uniform01())) * cos(2 * M_PI * uniform01());
-}
+#include "test_rng.h"
 
 #define RUNS 4
 #define PER 40
@@ -125,6 +115,7 @@ static void inertial_and_repose(void) {
 }
 
 int main(void) {
+  rng_state = 0x853c49e6748fea9bull;
   fits_and_errors();
   fit_ranges();
   inertial_and_repose();

@@ -10,22 +10,12 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "test_rng.h"
 #include "transition.h"
 
 #define NB 100
 static const double d = 0.0033, H = 20 * 0.0033;
 
-/* Deterministic normal deviates (xorshift64 + Box-Muller). */
-static uint64_t rng_state;
-static double uniform01(void) {
-  rng_state ^= rng_state << 13;
-  rng_state ^= rng_state >> 7;
-  rng_state ^= rng_state << 17;
-  return ((double)(rng_state >> 11) + 0.5) / 9007199254740992.0;
-}
-static double normal(void) {
-  return sqrt(-2 * log(uniform01())) * cos(2 * M_PI * uniform01());
-}
 
 static void grid(double *z) {
   for (int k = 0; k < NB; k++) z[k] = (k + 0.5) * H / NB;
