@@ -26,6 +26,12 @@ def check(cond, what):
         raise Failure(what)
 
 
+def check_clean_stop(d):
+    """The daemon exits 0 on SIGTERM and leaves no temporary files."""
+    check(d.stop() == 0, "clean exit\n" + d.log_text())
+    check(not d.tmp_files(), "temporary files left: %r" % d.tmp_files())
+
+
 class Daemon:
     def __init__(self, binary, workers=2, data_dir=None, extra=(), env=None):
         self.binary = binary

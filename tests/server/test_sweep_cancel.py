@@ -14,7 +14,7 @@ here only bounds it loosely, not as a timing test)."""
 import os
 import time
 
-from harness import Daemon, check, main
+from harness import Daemon, check, check_clean_stop, main
 from sweep_util import require_sweep_kind, submit, sweep_spec
 
 # Long angles: cancelled long before they could end.
@@ -91,8 +91,7 @@ def test(binary, *_unused):
         d.wait_until("the work directory removed", lambda: not os.path.exists(work_dir))
         status, body, _ = d.delete("/v1/jobs/%d" % job_id)
         check(status == 409, "cancel of a cancelled job: %d" % status)
-        check(d.stop() == 0, "clean exit\n" + d.log_text())
-        check(not d.tmp_files(), "temporary files left: %r" % d.tmp_files())
+        check_clean_stop(d)
     finally:
         d.cleanup()
 

@@ -23,7 +23,7 @@ import subprocess
 import h5py
 import numpy
 
-from harness import Daemon, check, main
+from harness import Daemon, check, check_clean_stop, main
 from sweep_util import first_difference, require_sweep_kind, science, submit, sweep_spec
 
 PROFILE_KEYS = ("z_m", "u_x_m_s", "u_x_inst_m_s", "mu", "packing_fraction", "inertial_number",
@@ -200,8 +200,7 @@ def test(binary, doc_path=None, *_unused):
         check(diff is None, "the angles from %s differ from the first sweep's: %s" % (pid, diff))
         if doc_path:
             check_documented(d, doc_path, [job_id, job2["id"]], res, pid)
-        check(d.stop() == 0, "clean exit\n" + d.log_text())
-        check(not d.tmp_files(), "temporary files left: %r" % d.tmp_files())
+        check_clean_stop(d)
     finally:
         d.cleanup()
 

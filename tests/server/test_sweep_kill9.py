@@ -14,7 +14,7 @@ import tempfile
 import h5py
 import numpy
 
-from harness import Daemon, check, main
+from harness import Daemon, check, check_clean_stop, main
 from sweep_util import first_difference, require_sweep_kind, science, submit, sweep_spec
 
 # About 4 s per angle in a release build: long enough to be killed mid-run
@@ -90,8 +90,7 @@ def test(binary, *_unused):
         work_dir = os.path.join(result_dir, "checkpoint")
         d.wait_until("the work directory removed", lambda: not os.path.exists(work_dir))
         check(os.path.exists(os.path.join(result_dir, "packing.h5")), "prepared packing kept")
-        check(d.stop() == 0, "clean exit\n" + d.log_text())
-        check(not d.tmp_files(), "temporary files left: %r" % d.tmp_files())
+        check_clean_stop(d)
         check(d.sqlite3_shell("PRAGMA integrity_check").strip() == "ok", "integrity_check")
     finally:
         d.cleanup()
