@@ -29,6 +29,20 @@ typedef struct { char *buf; size_t len; FILE *f; } capture;
 static FILE *cap_open(capture *c) { c->f = open_memstream(&c->buf, &c->len); return c->f; }
 static char *cap_close(capture *c) { fclose(c->f); return c->buf; }
 
+/* creepctl's summary of result r (kind NULL: taken from r); caller frees.
+** Takes r's reference. */
+static char *format_text(const char *kind, json_t *r) {
+  capture c;
+  ctl_format_result(cap_open(&c), kind, r);
+  json_decref(r);
+  return cap_close(&c);
+}
+
+/* The summary of the result in the data file name. */
+static char *format_file(const char *name, const char *kind) {
+  return format_text(kind, load(name));
+}
+
 static void test_duration_and_time(void) {
   char b[64];
   ctl_format_duration(b, sizeof b, 0); CHECK_STR(b, "0s");
@@ -144,10 +158,7 @@ static void test_http_error(void) {
 }
 
 static void test_landscape(void) {
-  capture c;
-  json_t *r = load("result_landscape.json");
-  ctl_format_result(cap_open(&c), "landscape", r);
-  char *s = cap_close(&c);
+  char *s = format_file("result_landscape.json", "landscape");
   /* exact relief is 30.0 - 4.5 = 25.5 m; final 30.5 m is (30.5-25.5)/25.5 = +19.6% */
   CHECK_STR(s,
             "landscape result\n"
@@ -162,20 +173,14 @@ static void test_landscape(void) {
             "  steps                1234 (5 rejected)\n"
             "  snapshots            3 at t = 1e+05, 1e+06, 2e+07 yr\n");
   free(s);
-  json_decref(r);
-  r = load("result_landscape_nosteady.json");
-  ctl_format_result(cap_open(&c), NULL, r); /* kind taken from the result */
-  s = cap_close(&c);
+  s = format_file("result_landscape_nosteady.json", NULL); /* kind taken from the result */
   CHECK_HAS(s, "  x_c (S > S_c from)   none: S stays below S_c\n");
   CHECK_HAS(s, "  steady               no\n");
   CHECK_HAS(s, "  exact steady state   none: the law has no steady state here\n");
   CHECK_HAS(s, "  snapshots            0\n");
   free(s);
-  json_decref(r);
   /* a real `creepd run` result of the ocr-fig5 preset */
-  r = load("result_landscape_ocr.json");
-  ctl_format_result(cap_open(&c), "landscape", r);
-  s = cap_close(&c);
+  s = format_file("result_landscape_ocr.json", "landscape");
   CHECK_STR(s,
             "landscape result (glassy law, implicit scheme)\n"
             "  final time           20000000 yr\n"
@@ -189,20 +194,14 @@ static void test_landscape(void) {
             "  steps                316 (71 rejected)\n"
             "  snapshots            3 at t = 1e+05, 1e+06, 2e+07 yr\n");
   free(s);
-  json_decref(r);
-  json_t *thin = json_pack("{s:s,s:{s:[i,i],s:i}}", "kind", "landscape", "final", "x_m", 1, 2, "stride", 500);
-  ctl_format_result(cap_open(&c), "landscape", thin);
-  s = cap_close(&c);
+  s = format_text("landscape", json_pack("{s:s,s:{s:[i,i],s:i}}", "kind", "landscape", "final",
+                                         "x_m", 1, 2, "stride", 500));
   CHECK_HAS(s, "  profile points       2 (every 500 cells)\n");
   free(s);
-  json_decref(thin);
 }
 
 static void test_flux_fit(void) {
-  capture c;
-  json_t *r = load("result_flux_fit.json");
-  ctl_format_result(cap_open(&c), "flux_fit", r);
-  char *s = cap_close(&c);
+  char *s = format_file("result_flux_fit.json", "flux_fit");
   CHECK_STR(s,
             "flux_fit result: 40 points, uncertainties from q_err, creep form zero_at_flat\n"
             "glassy fit (converged, chi2/dof 1.13)\n"
@@ -218,14 +217,10 @@ static void test_flux_fit(void) {
             "linear fit failed: too few points with S > 0\n"
             "collapse: 3 points (S/S_c, q/q_sc), scaled by the glassy fit\n");
   free(s);
-  json_decref(r);
 }
 
 static void test_dem_sweep(void) {
-  capture c;
-  json_t *r = load("result_dem_sweep.json");
-  ctl_format_result(cap_open(&c), "dem_sweep", r);
-  char *s = cap_close(&c);
+  char *s = format_file("result_dem_sweep.json", "dem_sweep");
   CHECK_STR(s,
             "dem_sweep result: 2 angles\n"
             "  theta_deg     perturb_m       z_c_m   u_x(z_c) m/s      mu_c surface u_x m/s\n"
@@ -237,30 +232,22 @@ static void test_dem_sweep(void) {
             "  points               3\n"
             "  repose angle         25.5 deg\n");
   free(s);
-  json_decref(r);
 }
 
 static void test_unknown_kind(void) {
-  capture c;
-  json_t *r = json_pack("{s:s,s:{s:f}}", "kind", "mystery", "x", "y", 0.5);
-  ctl_format_result(cap_open(&c), "mystery", r);
-  char *s = cap_close(&c);
+  char *s = format_text("mystery", json_pack("{s:s,s:{s:f}}", "kind", "mystery", "x", "y", 0.5));
   CHECK_STR(s, "{\n  \"kind\": \"mystery\",\n  \"x\": {\n    \"y\": 0.5\n  }\n}\n");
   free(s);
-  json_decref(r);
 }
 
 /* A kind creepctl was never told of (the test daemon's selftest kind,
 ** registered as a kind's one registry line would): its own summary. */
 static void test_registered_kind(void) {
   selftest_register_kinds();
-  capture c;
-  json_t *r = json_pack("{s:s,s:i,s:i}", "kind", "selftest", "n", 7, "sum_squares", 91);
-  ctl_format_result(cap_open(&c), "selftest", r);
-  char *s = cap_close(&c);
+  char *s = format_text("selftest", json_pack("{s:s,s:i,s:i}", "kind", "selftest", "n", 7,
+                                              "sum_squares", 91));
   CHECK_STR(s, "selftest result: n 7, sum of squares 91\n");
   free(s);
-  json_decref(r);
 }
 
 int main(int argc, char **argv) {
