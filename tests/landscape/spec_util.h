@@ -1,6 +1,6 @@
 /*
 ** spec_util: shared by the landscape test programs: read a spec file and
-** find its kind among the two this engine provides.
+** find its kind (landscape or flux_fit).
 */
 #ifndef CR_TEST_SPEC_UTIL_H
 #define CR_TEST_SPEC_UTIL_H
@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cr_error.h"
+#include "flux_fit_kind.h"
 #include "kind.h"
 #include "landscape_kind.h"
 #include "spec_reader.h"
@@ -52,6 +53,25 @@ static inline json_t *spec_validate(const json_t *spec, const cr_kind **kind,
   cr_spec_opts opts = {.allow_paths = 0};
   return (*kind)->validate(params, preset ? json_string_value(preset) : NULL,
                            &opts, err);
+}
+
+/* Reads the spec file at path and validates it (spec_validate).  NULL with
+** *unreadable = 1 (the reason on stderr) if it is not JSON, else NULL with
+** *err if it is invalid. */
+static inline json_t *spec_file_validate(const char *path, const cr_kind **kind,
+                                         int *unreadable, cr_error *err) {
+  json_error_t jerr;
+  json_t *spec = json_load_file(path, 0, &jerr);
+  *unreadable = !spec;
+  if (!spec) {
+    fprintf(stderr, "%s:%d: %s\n", path, jerr.line, jerr.text);
+    return NULL;
+  }
+  cr_error_clear(err);
+  *kind = NULL;
+  json_t *params = spec_validate(spec, kind, err);
+  json_decref(spec);
+  return params;
 }
 
 #endif

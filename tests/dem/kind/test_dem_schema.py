@@ -17,40 +17,12 @@ usage: test_dem_schema.py SCHEMAS_DIR VALIDATOR BASE_DIR
 import glob
 import json
 import os
-import subprocess
 import sys
 
 import jsonschema
 
-
-def schema_error_paths(err):
-    """Dotted JSON paths an error can be blamed on (its instance path, plus
-    the offending key for required / additionalProperties / not-required)."""
-    base = ".".join(str(p) for p in err.absolute_path)
-    join = lambda k: f"{base}.{k}" if base else k
-    paths = {base}
-    v, inst = err.validator, err.instance
-    if v == "required":
-        paths |= {join(k) for k in err.validator_value if k not in inst}
-    elif v == "additionalProperties" and isinstance(inst, dict):
-        known = set(err.schema.get("properties", {}))
-        paths |= {join(k) for k in inst if k not in known}
-    elif v == "not" and "required" in err.validator_value:
-        paths |= {join(k) for k in err.validator_value["required"]}
-    for sub in err.context or []:
-        paths |= schema_error_paths(sub)
-    return paths
-
-
-def engine_verdicts(validator, base, files):
-    out = subprocess.run([validator, "--base-dir", base, *files], check=True,
-                         capture_output=True, text=True).stdout
-    verdicts = {}
-    for line in out.splitlines():
-        parts = line.split("\t")
-        verdicts[parts[0]] = (parts[1], parts[2] if len(parts) > 2 else "",
-                              parts[3] if len(parts) > 3 else "")
-    return verdicts
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "common"))
+from schema_verdicts import check_blame, check_good, engine_verdicts, report  # noqa: E402
 
 
 NARROW_DATA = """creepd test: a box narrower than 3 d_max = 0.0126 m in y
@@ -99,18 +71,11 @@ def main():
     with open(os.path.join(base, "narrow.data"), "w") as f:
         f.write(NARROW_DATA)
     unwrapped = {p: unwrap(p, base) for p in bad}
-    verdicts = engine_verdicts(validator, base,
-                               good + [unwrapped[p][0] for p in bad])
+    verdicts = engine_verdicts([validator, "--base-dir", base, *good,
+                                *[unwrapped[p][0] for p in bad]])
     verdicts.update({p: verdicts[unwrapped[p][0]] for p in bad})
     failures = []
-    for path in good:
-        with open(path) as f:
-            errors = list(check.iter_errors(json.load(f)))
-        eng = verdicts[path]
-        if errors:
-            failures.append(f"{path}: schema rejects: {errors[0].message}")
-        if eng[0] != "OK":
-            failures.append(f"{path}: engine rejects: {eng[2]}")
+    check_good(check, good, verdicts, failures)
     for path in bad:
         _, spec, want = unwrapped[path]
         errors = list(check.iter_errors(spec))
@@ -129,15 +94,8 @@ def main():
             failures.append(f"{path}: engine says {eng[1]!r}: {eng[2]!r}, "
                             f"want {want['field']!r} containing "
                             f"{want.get('rule_contains', '')!r}")
-        blamed = set().union(*(schema_error_paths(e) for e in errors)) if errors else set()
-        if errors and eng[1] not in blamed:
-            failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
-                            f"schema blames {sorted(blamed)}")
-        print(f"{os.path.basename(path)}: {eng[2]}")
-    for f in failures:
-        print("FAIL", f)
-    print(f"{len(good)} good and {len(bad)} bad examples, {len(failures)} disagreements")
-    return 1 if failures else 0
+        check_blame(path, errors, eng, lambda field, blamed: field in blamed, failures)
+    return report(failures, good, bad)
 
 
 if __name__ == "__main__":
