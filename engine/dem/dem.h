@@ -297,10 +297,24 @@ int dem_packing_read_h5_loc(hid_t loc, dem_state *s, cr_error *err);
 ** also stores it as attributes summary_* of /packing, so that a daemon can
 ** size a job on a packing it stored without reading every grain
 ** (dem_packing_read_summary_h5: -1 when the file has no summary). */
+/* What a packing was built for in y: periodic, between two flat planes
+** (grains rained between them, so none overlaps a plane), or between rough
+** walls (the same planes with a layer of frozen, type-2 grains glued to
+** each, prepare.h).  Stored as the attribute side_walls ("none", "flat",
+** "rough") of a packing file's /packing group, with lammps_boundary
+** ("p p fm" or "p f fm"); a file without it is periodic (older packings). */
+typedef enum {
+  DEM_WALLS_NONE = 0,
+  DEM_WALLS_FLAT = 1,
+  DEM_WALLS_ROUGH = 2
+} dem_walls_kind;
+const char *dem_walls_kind_name(dem_walls_kind k);
+
 typedef struct dem_packing_summary {
   long long n, n_mobile;
   double r_min_m, r_max_m, mobile_d_mean_m, density_r_min_kg_m3;
   double lo[3], hi[3];
+  dem_walls_kind side_walls;  /* from the file; summarize: none */
 } dem_packing_summary;
 /* CR_EINVAL (field "params.packing") for a grain without positive radius
 ** and mass; n_mobile may be 0 (callers decide). */
@@ -308,6 +322,13 @@ int dem_packing_summarize(const dem_state *s, dem_packing_summary *out,
                           cr_error *err);
 int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
                                 cr_error *err);
+/* dem_packing_write_h5 for a packing built for side walls (the
+** attributes above; dem_packing_write_h5 writes DEM_WALLS_NONE), and the
+** kind a packing file records (DEM_WALLS_NONE without the attribute). */
+int dem_packing_write_h5_walls(const char *path, const dem_state *s,
+                               dem_walls_kind walls, cr_error *err);
+int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
+                              cr_error *err);
 
 /* Checkpoints: full state (forces included), params, contact and wall
 ** (floor, side walls) history, neighbour list, step counter, time and RNG state, written

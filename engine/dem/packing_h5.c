@@ -8,7 +8,9 @@
 ** The checkpoint writes the same group plus forces and torques.  A packing
 ** file's group also carries the summary (dem.h) as attributes summary_n,
 ** summary_n_mobile, summary_r_min_m, summary_r_max_m,
-** summary_mobile_d_mean_m, summary_density_r_min_kg_m3.
+** summary_mobile_d_mean_m, summary_density_r_min_kg_m3, and what it was
+** built for in y: side_walls ("none", "flat", "rough") and lammps_boundary
+** ("p p fm" or "p f fm"), the boundary text saying the same in words.
 */
 #include <math.h>
 #include <stdio.h>
@@ -247,7 +249,51 @@ static int read_summary(hid_t g, dem_packing_summary *m) {
   return rc ? -1 : 0;
 }
 
+static const char *const walls_names[] = {"none", "flat", "rough"};
+
+const char *dem_walls_kind_name(dem_walls_kind k) {
+  return k >= DEM_WALLS_NONE && k <= DEM_WALLS_ROUGH ? walls_names[k] : "none";
+}
+
+/* The side_walls and lammps_boundary attributes; with walls the boundary
+** text of dem_packing_write_h5_loc is replaced (it describes y periodic). */
+static int write_walls(hid_t g, dem_walls_kind walls) {
+  int rc = cr_h5_attr_string(g, "side_walls", dem_walls_kind_name(walls));
+  rc = rc || cr_h5_attr_string(g, "lammps_boundary",
+                               walls == DEM_WALLS_NONE ? "p p fm" : "p f fm");
+  if (rc || walls == DEM_WALLS_NONE) return rc;
+  if (H5Adelete(g, "boundary") < 0) return -1;
+  return cr_h5_attr_string(
+      g, "boundary",
+      walls == DEM_WALLS_ROUGH
+          ? "x periodic; y between rough walls (frozen type-2 grains on planes "
+            "at box_lo_y and box_hi_y); z open above a floor at box_lo_z"
+          : "x periodic; y between flat walls at box_lo_y and box_hi_y; z open "
+            "above a floor at box_lo_z");
+}
+
+/* side_walls of an open /packing group; none when absent. */
+static int read_walls(hid_t g, dem_walls_kind *out) {
+  *out = DEM_WALLS_NONE;
+  htri_t has = H5Aexists(g, "side_walls");
+  if (has < 0) return -1;
+  if (!has) return 0;
+  char name[16];
+  if (cr_h5_read_attr_string(g, "side_walls", name, sizeof name)) return -1;
+  for (int k = DEM_WALLS_NONE; k <= DEM_WALLS_ROUGH; k++)
+    if (strcmp(name, walls_names[k]) == 0) {
+      *out = (dem_walls_kind)k;
+      return 0;
+    }
+  return -1;
+}
+
 int dem_packing_write_h5(const char *path, const dem_state *s, cr_error *err) {
+  return dem_packing_write_h5_walls(path, s, DEM_WALLS_NONE, err);
+}
+
+int dem_packing_write_h5_walls(const char *path, const dem_state *s,
+                               dem_walls_kind walls, cr_error *err) {
   dem_packing_summary sum;
   cr_error ignored = {0};
   int have_summary = dem_packing_summarize(s, &sum, &ignored) == 0;
@@ -258,6 +304,8 @@ int dem_packing_write_h5(const char *path, const dem_state *s, cr_error *err) {
                  : dem_packing_write_h5_loc(g, s, err);
   if (!rc && have_summary && write_summary(g, &sum))
     rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the packing summary");
+  if (!rc && write_walls(g, walls))
+    rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the side_walls attribute");
   if (g >= 0) H5Gclose(g);
   if (rc) {
     cr_h5_atomic_abort(&a);
@@ -295,11 +343,33 @@ int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
     hid_t g = H5Gopen2(f, "packing", H5P_DEFAULT);
     if (g >= 0) {
       rc = read_summary(g, out);
+      if (!rc) rc = read_walls(g, &out->side_walls);
       H5Gclose(g);
     }
     H5Fclose(f);
   }
   cr_h5_unlock();
   if (rc) cr_error_set(err, CR_EIO, "params.packing", "%s has no packing summary", path);
+  return rc;
+}
+
+int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
+                              cr_error *err) {
+  *out = DEM_WALLS_NONE;
+  cr_h5_lock();
+  hid_t f = cr_h5_open_read(path);
+  int rc = -1;
+  if (f >= 0) {
+    hid_t g = H5Gopen2(f, "packing", H5P_DEFAULT);
+    if (g >= 0) {
+      rc = read_walls(g, out);
+      H5Gclose(g);
+    }
+    H5Fclose(f);
+  }
+  cr_h5_unlock();
+  if (rc)
+    cr_error_set(err, CR_EIO, "params.packing",
+                 "%s: no /packing group or an unknown side_walls attribute", path);
   return rc;
 }

@@ -13,22 +13,28 @@
 /* Seeds of LAMMPS's RanPark must lie in [1, 900000000). */
 #define LAMMPS_SEED_SPAN 899999999LL
 
-int cr_lammps_contact_string(const cr_lammps_deck *d, char *out, size_t n) {
+/* The law with sliding friction mu (the grains', or the side walls'). */
+static int law_string(const cr_lammps_deck *d, double mu, char *out, size_t n) {
   int w = snprintf(out, n,
                    "hertz/material %.17g %.17g %.17g damping tsuji tangential "
                    "mindlin NULL %.17g %.17g%s",
                    d->E_Pa, d->restitution, d->poisson, d->tangential_damping,
-                   d->friction, d->limit_damping ? " limit_damping" : "");
+                   mu, d->limit_damping ? " limit_damping" : "");
   return (w < 0 || (size_t)w >= n) ? -1 : 0;
 }
 
-static void write_setup(FILE *f, const cr_lammps_deck *d, const char *contact) {
+int cr_lammps_contact_string(const cr_lammps_deck *d, char *out, size_t n) {
+  return law_string(d, d->friction, out, n);
+}
+
+static void write_setup(FILE *f, const cr_lammps_deck *d, const char *contact,
+                        const char *wall_law) {
   fprintf(f, "units           si\n"
              "atom_style      sphere\n"
              "atom_modify     map array\n"
-             "boundary        p p fm\n"
+             "boundary        p %s fm\n"
              "comm_modify     vel yes\n"
-             "processors      * * 1\n");
+             "processors      * * 1\n", d->side_walls ? "f" : "p");
   if (d->restart_in) {
     fprintf(f, "read_restart    %s\n", d->restart_in);
   } else {
@@ -44,6 +50,9 @@ static void write_setup(FILE *f, const cr_lammps_deck *d, const char *contact) {
   if (d->floor_wall)
     fprintf(f, "fix             wall all wall/gran granular %s zplane 0.0 NULL\n",
             contact);
+  if (d->side_walls)
+    fprintf(f, "fix             wally all wall/gran granular %s yplane %.17g %.17g\n",
+            wall_law, d->side_wall_lo_m, d->side_wall_hi_m);
   double th = d->theta_deg * M_PI / 180.0;
   fprintf(f, "fix             frz base freeze\n"
              "fix             int mobile nve/sphere\n"
@@ -96,8 +105,9 @@ static void write_schedule(FILE *f, const cr_lammps_deck *d) {
 
 int cr_lammps_deck_write(const char *path, const cr_lammps_deck *d,
                          cr_error *err) {
-  char contact[512];
-  if (cr_lammps_contact_string(d, contact, sizeof contact) < 0)
+  char contact[512], wall_law[512];
+  if (cr_lammps_contact_string(d, contact, sizeof contact) < 0 ||
+      law_string(d, d->side_wall_friction, wall_law, sizeof wall_law) < 0)
     return cr_error_set(err, CR_EINTERNAL, "", "contact string too long"), -1;
   if (d->end_step <= d->start_step || d->sample_every_steps < 1 ||
       (d->perturbation_m > 0 && d->perturbation_every_steps < 1) ||
@@ -111,7 +121,7 @@ int cr_lammps_deck_write(const char *path, const cr_lammps_deck *d,
   fprintf(f, "# creepd dem_sweep: one segment of one angle (generated; "
              "steps %lld to %lld, theta %.17g deg)\n",
           d->start_step, d->end_step, d->theta_deg);
-  write_setup(f, d, contact);
+  write_setup(f, d, contact, wall_law);
   write_schedule(f, d);
   if (fclose(f) != 0) {
     free(buf);

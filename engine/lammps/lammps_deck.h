@@ -10,6 +10,11 @@
 **   [limit_damping], the same law on the floor (fix wall/gran ... zplane 0.0
 **   NULL), fix freeze on the base, fix nve/sphere on the rest, gravity tilted
 **   by theta (g sin theta along +x, -g cos theta along z).
+** With side walls: boundary p f fm and, right after the floor (the order
+** of the native engine's forces), fix wall/gran granular with the same law
+** and the walls' friction, yplane ylo yhi (docs/dem-engine.md "Side
+** walls").  Rough walls are the same planes: their frozen grains are type
+** 2 grains of the data file, frozen with the base.
 ** A run is cut into segments (each one process start) so that the angle can
 ** be checkpointed between them: a segment runs from its start step up to
 ** end_step, in two phases, before and inside the averaging window; inside
@@ -39,6 +44,10 @@ typedef struct cr_lammps_deck {
   double E_Pa, poisson, friction, restitution, tangential_damping;
   int limit_damping;
   int floor_wall;
+  /* side walls: planes at y = side_wall_lo_m and side_wall_hi_m (the data
+  ** file's ylo yhi) with friction side_wall_friction; 0: y periodic */
+  int side_walls;
+  double side_wall_friction, side_wall_lo_m, side_wall_hi_m;
   double gravity_m_s2, theta_deg;
   double timestep_s, skin_m;
   /* the schedule, in steps counted from the start of the angle */

@@ -42,6 +42,7 @@ typedef struct angle_run {
   long long n_grains, n_mobile;
   double d_mean_m, rho_kg_m3; /* of the mobile grains, at the window start */
   int resumed;
+  double box_lo_y_m, box_hi_y_m; /* the packing's, where side walls stand */
 } angle_run;
 
 static void sleep_s(double s) {
@@ -332,6 +333,11 @@ static void fill_deck(const angle_run *ar, long long end, cr_lammps_deck *dk,
   dk->tangential_damping = p->contact.tangential_damping;
   dk->limit_damping = p->contact.limit_damping;
   dk->floor_wall = p->floor_wall;
+  /* the planes at the packing's y bounds, as the native engine puts them */
+  dk->side_walls = p->side_walls.type != DEM_SIDE_WALLS_NONE;
+  dk->side_wall_friction = dem_side_walls_friction(p);
+  dk->side_wall_lo_m = ar->box_lo_y_m;
+  dk->side_wall_hi_m = ar->box_hi_y_m;
   dk->gravity_m_s2 = p->gravity_m_s2;
   dk->theta_deg = p->theta_deg;
   dk->timestep_s = p->timestep_s;
@@ -481,6 +487,16 @@ int cr_lammps_angle_run(const cr_sweep_angle_job *job,
     ar.resumed = 0;
   }
   clean_lammps_dir(ar.lmp_dir, ar.step);
+  if (ar.a->sim.side_walls.type != DEM_SIDE_WALLS_NONE) {
+    /* the staged packing (sweep_run.c) always has its summary */
+    dem_packing_summary sum;
+    if (dem_packing_read_summary_h5(job->packing_h5, &sum, err) != 0) {
+      cr_dem_window_destroy(ar.window);
+      return err->code;
+    }
+    ar.box_lo_y_m = sum.lo[1];
+    ar.box_hi_y_m = sum.hi[1];
+  }
   atomic_store(&job->status->total_steps, ar.a->steps);
   atomic_store(&job->status->step, ar.step);
   int rc = 0;

@@ -49,6 +49,8 @@ void cr_sweep_angle_spec_of(const cr_sweep_spec *s, size_t k,
   p->skin_m = s->d.skin_m;
   p->floor_wall = s->floor_wall;
   p->floor_z_m = 0;
+  /* flat walls, or the planes behind rough walls' grains */
+  cr_dem_side_walls_planes(&s->side_walls, &p->side_walls);
   p->perturbation_m = amp;
   p->perturbation_every = (long)s->perturbation_every;
   p->seed = cr_sweep_run_seed(s, theta, amp);

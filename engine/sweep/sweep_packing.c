@@ -50,6 +50,7 @@ static int geometry_of_summary(const dem_packing_summary *m,
   g->d_mean_m = m->mobile_d_mean_m;
   g->L_x_m = m->hi[0] - m->lo[0];
   g->L_y_m = m->hi[1] - m->lo[1];
+  g->side_walls = m->side_walls;
   return 0;
 }
 
@@ -74,6 +75,12 @@ int cr_sweep_packing_geometry_of_file(const char *path, const char *field,
     rc = cr_sweep_packing_geometry(&st, g, err);
     dem_state_free(&st);
   }
+  /* what it was built for in y: an HDF5 packing says so; a LAMMPS data
+  ** file cannot and counts as periodic */
+  cr_error mine = {0};
+  if (rc == 0 && is_hdf5(path) == 1 &&
+      dem_packing_read_walls_h5(path, &g->side_walls, &mine) != 0)
+    rc = cr_error_set(err, CR_EINVAL, field, "%s", mine.message);
   return rc;
 }
 
@@ -98,6 +105,10 @@ int cr_sweep_packing_prepare(const cr_sweep_spec *spec, const cr_run_ctx *ctx,
   p.settle_s = (double)d->settle_steps * d->timestep_s;
   p.ke_ratio = spec->prepare.ke_ratio;
   p.base_height_d = spec->prepare.base_height_d;
+  /* a.sim has the walls' planes (rained between them); rough walls freeze
+  ** the grains next to them after settling */
+  p.rough_wall_d = spec->side_walls.type == DEM_WALLS_ROUGH
+                       ? spec->side_walls.thickness_d : 0;
   p.seed = (uint64_t)spec->prepare.seed;
   return cr_dem_prepare(&p, ctx, out, rep, err) ? err->code : 0;
 }

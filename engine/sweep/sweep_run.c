@@ -237,7 +237,9 @@ static int stage_packing(sweep_run *r, cr_error *err) {
     if (rc) rc = err->code;
   }
   if (rc) return rc;
-  if (dem_packing_write_h5(r->packing_h5, &r->packing, err) != 0) return err->code;
+  if (dem_packing_write_h5_walls(r->packing_h5, &r->packing, r->spec->side_walls.type,
+                                 err) != 0)
+    return err->code;
   char ckpt[CR_SWEEP_PATH_MAX + 64];
   snprintf(ckpt, sizeof ckpt, "%s/" CR_DEM_PREPARE_CHECKPOINT, r->work);
   unlink(ckpt); /* the packing is stored: the preparation is over */
@@ -415,7 +417,7 @@ static void keep_packing(const sweep_run *r, const char *h5_path) {
   free(copy);
   cr_error e;
   cr_error_clear(&e);
-  dem_packing_write_h5(path, &r->packing, &e);
+  dem_packing_write_h5_walls(path, &r->packing, r->spec->side_walls.type, &e);
 }
 
 /* Success when at least one angle finished; else the first angle's error. */

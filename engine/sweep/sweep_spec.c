@@ -460,6 +460,12 @@ static int read_analysis(const json_t *params, cr_sweep_spec *s, cr_error *err) 
            : 0;
 }
 
+/* side_walls: the dem kind's reader (rough allowed: the preparation builds
+** them); the rules on the box are in check_side_walls. */
+static int read_side_walls(const json_t *params, cr_sweep_spec *s, cr_error *err) {
+  return cr_dem_spec_read_side_walls(params, 1, &s->side_walls, err);
+}
+
 static int read_execution(const json_t *params, const cr_sweep_limits *lim,
                           cr_sweep_spec *s, cr_error *err) {
   int engine;
@@ -505,7 +511,7 @@ static const char *const top_keys[] = {
     "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
     "stress_kinetic", "min_grains_per_bin", "perturbation_m",
     "perturbation_every", "seed", "engine", "threads_per_angle", "mpi_ranks",
-    "checkpoint_interval_s", "analysis", NULL};
+    "checkpoint_interval_s", "analysis", "side_walls", NULL};
 
 int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
                        const cr_sweep_limits *limits, cr_sweep_spec *s,
@@ -535,6 +541,7 @@ int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
              read_timestep(params, s, err) == 0 && read_skin(params, s, err) == 0 &&
              read_runs(params, limits, s, err) == 0 &&
              read_analysis(params, s, err) == 0 &&
+             read_side_walls(params, s, err) == 0 &&
              read_execution(params, limits, s, err) == 0)
       rc = 0;
   }
@@ -581,6 +588,7 @@ void cr_sweep_spec_planned_geometry(const cr_sweep_spec *s, cr_sweep_geometry *g
   g->n_grains = g->n_mobile = planned_count(s);
   g->L_x_m = s->L_x_d * g->d_mean_m;
   g->L_y_m = s->L_y_d * g->d_mean_m;
+  g->side_walls = s->side_walls.type; /* the preparation builds them */
 }
 
 /* Steps of a span at time step dt; field names the span's key. */
@@ -630,6 +638,38 @@ static int check_box(const cr_sweep_spec *s, const cr_sweep_geometry *g,
   return 0;
 }
 
+/* Side walls need a box 3 d_max wide (the engine's rule,
+** dem_params_check_box), and a packing built for the same walls: grains
+** of a periodic packing straddle y = 0 and would overlap a plane, and one
+** built between walls would be cut at its edges in a periodic run. */
+static int check_side_walls(const cr_sweep_spec *s, const cr_sweep_geometry *g,
+                            cr_error *err) {
+  const cr_dem_side_walls_spec *w = &s->side_walls;
+  static const char *const words[] = {"periodic in y", "for flat side walls",
+                                       "for rough side walls"};
+  if (g->side_walls != w->type)
+    return fail(err, "params.side_walls",
+                "the packing was built %s, but the spec asks %s; use a packing "
+                "prepared with the same side_walls", words[g->side_walls],
+                w->type == DEM_WALLS_NONE ? "for y periodic (no side_walls)"
+                                          : words[w->type]);
+  if (w->type == DEM_WALLS_NONE) return 0;
+  dem_params p;
+  dem_params_default(&p);
+  cr_dem_side_walls_planes(w, &p.side_walls);
+  double lo[3] = {0, 0, 0}, hi[3] = {g->L_x_m, g->L_y_m, 0};
+  if (dem_params_check_box(&p, lo, hi, 0.5 * g->d_max_m, err)) return -1;
+  /* rough walls: room for three grains between the two frozen layers */
+  double free_y = g->L_y_m - 2 * w->thickness_d * g->d_mean_m;
+  if (w->type == DEM_WALLS_ROUGH && s->packing == CR_SWEEP_PACKING_PREPARE &&
+      free_y < 3 * g->d_max_m)
+    return fail(err, "params.side_walls.thickness_d",
+                "two wall layers %.6g d_mean thick leave %.6g m of the %.6g m "
+                "box for mobile grains, less than 3 d_max = %.6g m",
+                w->thickness_d, free_y, g->L_y_m, 3 * g->d_max_m);
+  return 0;
+}
+
 static int check_cost(const cr_sweep_spec *s, cr_sweep_derived *d,
                       const cr_sweep_limits *lim, cr_error *err) {
   double runs = (double)cr_sweep_spec_runs(s);
@@ -671,6 +711,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
                 d->rayleigh_time_s);
   d->skin_m = s->skin_in_m ? s->skin : s->skin * geo->d_mean_m;
   if (check_box(s, geo, d->skin_m, err) < 0) return -1;
+  if (check_side_walls(s, geo, err) < 0) return -1;
   if (span_steps(&s->run, d->timestep_s, "params.run_s", &d->run_steps, err) < 0)
     return -1;
   const char *avg_field = s->average.in_steps ? "params.average_last_steps"
@@ -818,5 +859,9 @@ json_t *cr_sweep_spec_to_json(const cr_sweep_spec *s) {
   if (s->checkpoint_interval_s > 0)
     cr_json_set(o, "checkpoint_interval_s", json_real(s->checkpoint_interval_s), &ok);
   cr_json_set(o, "analysis", cr_dem_analysis_to_json(&s->analysis), &ok);
+  /* only with walls: specs without them keep their canonical form (hash) */
+  if (s->side_walls.type != DEM_WALLS_NONE)
+    cr_json_set(o, "side_walls",
+                cr_dem_side_walls_to_json(&s->side_walls, s->contact.friction), &ok);
   return cr_json_done(o, ok);
 }

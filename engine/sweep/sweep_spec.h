@@ -53,6 +53,7 @@ typedef struct cr_sweep_geometry {
   double d_min_m, d_max_m, d_mean_m;
   double density_kg_m3;            /* of the smallest grain, for T_R */
   double L_x_m, L_y_m;
+  dem_walls_kind side_walls;       /* what the packing was built for in y */
 } cr_sweep_geometry;
 
 /* Numbers resolved from the spec and the geometry. */
@@ -109,6 +110,10 @@ typedef struct cr_sweep_spec {
   int stress_kinetic;              /* add the kinetic stress */
   double min_grains_per_bin;
   cr_dem_analysis_spec analysis;   /* params.analysis, the dem kind's rules */
+  /* params.side_walls (the dem kind's reader): none = y periodic; flat or
+  ** rough walls at y = 0 and L_y of a prepared packing, or at the y bounds
+  ** of a packing built for the same walls */
+  cr_dem_side_walls_spec side_walls;
   long long seed;
   cr_sweep_engine engine;
   long long threads_per_angle, mpi_ranks;

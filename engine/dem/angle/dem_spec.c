@@ -213,37 +213,73 @@ int cr_dem_spec_read_analysis(const json_t *a, const char *path,
   return 0;
 }
 
-/* side_walls: absent (or null) = y periodic; {"type": "flat"} = planes at
-** the packing's y bounds, optional "friction" (>= 0, default the grains':
-** left NaN for the engine to resolve).  "rough" is refused until it is
-** built. */
-static int read_side_walls(const json_t *params, dem_side_walls *w,
-                           cr_error *err) {
-  static const char *const keys[] = {"type", "friction", NULL};
-  static const char *const types[] = {"flat", NULL};
+/* side_walls, the one reader of the object for both kinds: absent (or
+** null) = y periodic; {"type": "flat"} = planes at the packing's y bounds,
+** optional "friction" (>= 0, default the grains': left NaN for the engine
+** to resolve); {"type": "rough"} = the same planes behind a layer of frozen
+** grains thickness_d mean diameters thick (default 1), which use the
+** grains' law, so "friction" is refused with them. */
+int cr_dem_spec_read_side_walls(const json_t *params, int allow_rough,
+                                cr_dem_side_walls_spec *w, cr_error *err) {
+  static const char *const keys[] = {"type", "friction", "thickness_d", NULL};
+  static const char *const types[] = {"flat", "rough", NULL};
   const char *path = "params.side_walls";
   const json_t *o;
-  w->type = DEM_SIDE_WALLS_NONE;
+  w->type = DEM_WALLS_NONE;
   w->friction = NAN;
+  w->thickness_d = CR_DEM_ROUGH_WALL_D;
   if (cr_spec_object(params, "params", "side_walls", 0, &o, err)) return -1;
   if (!o) return 0;
   int type = 0;
   if (cr_spec_is_object(o, path, err) ||
-      cr_spec_no_unknown_keys(o, path, keys, err))
+      cr_spec_no_unknown_keys(o, path, keys, err) ||
+      cr_spec_enum(o, path, "type", 1, NULL, types, &type, err))
     return -1;
-  const json_t *t = json_object_get(o, "type");
-  if (json_is_string(t) && strcmp(json_string_value(t), "rough") == 0)
+  int rough = type == 1;
+  if (rough && !allow_rough)
     return cr_error_set(err, CR_EINVAL, "params.side_walls.type",
-                        "\"rough\" side walls are not implemented yet; use "
-                        "\"flat\""),
+                        "the dem kind runs a packing as it is and cannot build "
+                        "\"rough\" walls (a dem_sweep's preparation does); for "
+                        "a packing whose frozen wall grains are in the file, "
+                        "use \"flat\": its planes are the ones behind them"),
            -1;
-  if (cr_spec_enum(o, path, "type", 1, NULL, types, &type, err)) return -1;
-  w->type = DEM_SIDE_WALLS_FLAT;
+  w->type = rough ? DEM_WALLS_ROUGH : DEM_WALLS_FLAT;
   const json_t *f = json_object_get(o, "friction");
+  const json_t *t = json_object_get(o, "thickness_d");
+  if (rough && f && !json_is_null(f))
+    return cr_error_set(err, CR_EINVAL, "params.side_walls.friction",
+                        "rough walls are grains with the grains' law "
+                        "(params.contact); friction is for flat walls"),
+           -1;
+  if (!rough && t && !json_is_null(t))
+    return cr_error_set(err, CR_EINVAL, "params.side_walls.thickness_d",
+                        "only for \"rough\" walls"),
+           -1;
   if (f && !json_is_null(f) &&
       number_in(o, path, "friction", 0, 0, 10, &w->friction, err))
     return -1;
+  if (rough && (number_in(o, path, "thickness_d", CR_DEM_ROUGH_WALL_D, 0, 5,
+                          &w->thickness_d, err) ||
+                cr_rule_gt(w->thickness_d, 0, "params.side_walls.thickness_d",
+                           err)))
+    return -1;
   return 0;
+}
+
+void cr_dem_side_walls_planes(const cr_dem_side_walls_spec *w,
+                              dem_side_walls *out) {
+  out->type = w->type == DEM_WALLS_NONE ? DEM_SIDE_WALLS_NONE
+                                        : DEM_SIDE_WALLS_FLAT;
+  out->friction = w->type == DEM_WALLS_FLAT ? w->friction : NAN;
+}
+
+json_t *cr_dem_side_walls_to_json(const cr_dem_side_walls_spec *w,
+                                  double grains_friction) {
+  if (w->type == DEM_WALLS_ROUGH)
+    return json_pack("{s:s, s:f}", "type", "rough", "thickness_d",
+                     w->thickness_d);
+  return json_pack("{s:s, s:f}", "type", "flat", "friction",
+                   isnan(w->friction) ? grains_friction : w->friction);
 }
 
 /* packing: {"lammps_data": FILE} or {"hdf5": FILE}; resolved against
@@ -287,6 +323,14 @@ static int read_packing(const json_t *params, const cr_spec_opts *opts,
   return 0;
 }
 
+/* The dem kind's walls: flat only (cr_dem_spec_read_side_walls). */
+static int read_side_walls(const json_t *params, dem_params *p, cr_error *err) {
+  cr_dem_side_walls_spec w;
+  if (cr_dem_spec_read_side_walls(params, 0, &w, err)) return -1;
+  cr_dem_side_walls_planes(&w, &p->side_walls);
+  return 0;
+}
+
 int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
                           cr_dem_kind_spec *s, cr_error *err) {
   static const char *const keys[] = {
@@ -302,7 +346,7 @@ int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,
       cr_spec_no_unknown_keys(params, "params", keys, err) ||
       read_packing(params, opts, s, err) ||
       cr_dem_spec_read_sim(params, "params", &a->sim, err) ||
-      read_side_walls(params, &a->sim.side_walls, err) ||
+      read_side_walls(params, &a->sim, err) ||
       cr_spec_number(params, "params", "theta_deg", 1, 0, &a->sim.theta_deg,
                      err) ||
       cr_rule_ge(a->sim.theta_deg, 0, "params.theta_deg", err) ||
@@ -364,14 +408,6 @@ static int merge_into(json_t *dst, json_t *src) {
   return rc;
 }
 
-/* {"type": "flat", "friction": mu_w} with the default resolved, or NULL
-** (and nothing written) without walls, so specs without them keep their
-** canonical form. */
-static json_t *side_walls_to_json(const dem_params *p) {
-  return json_pack("{s:s, s:f}", "type", "flat", "friction",
-                   dem_side_walls_friction(p));
-}
-
 json_t *cr_dem_kind_spec_to_json(const cr_dem_kind_spec *s) {
   const cr_dem_angle_spec *a = &s->angle;
   json_t *o = json_pack(
@@ -389,8 +425,11 @@ json_t *cr_dem_kind_spec_to_json(const cr_dem_kind_spec *s) {
     json_decref(o);
     return NULL;
   }
+  /* only with walls, so specs without them keep their canonical form */
   if (a->sim.side_walls.type != DEM_SIDE_WALLS_NONE) {
-    json_t *w = side_walls_to_json(&a->sim);
+    cr_dem_side_walls_spec ws = {DEM_WALLS_FLAT, a->sim.side_walls.friction,
+                                 CR_DEM_ROUGH_WALL_D};
+    json_t *w = cr_dem_side_walls_to_json(&ws, a->sim.contact.friction);
     if (!w || json_object_set_new(o, "side_walls", w)) {
       json_decref(o);
       return NULL;

@@ -74,6 +74,29 @@ int cr_dem_spec_read_measure(const json_t *obj, const char *path,
 int cr_dem_spec_read_analysis(const json_t *obj, const char *path,
                               cr_dem_analysis_spec *a, cr_error *err);
 
+/* params.side_walls, read by both kinds with this one reader (absent:
+** type DEM_WALLS_NONE, y periodic).  Flat walls: two planes with the
+** grains' law and friction (NaN: the grains').  Rough walls: the same
+** planes behind a layer of frozen grains, thickness_d mean diameters
+** thick, that a dem_sweep's preparation builds (prepare.h); the dem kind
+** passes allow_rough 0 and refuses them. */
+#define CR_DEM_ROUGH_WALL_D 1.0
+typedef struct cr_dem_side_walls_spec {
+  dem_walls_kind type;
+  double friction;     /* flat: >= 0, or NaN (the grains') */
+  double thickness_d;  /* rough: wall grains' layer, in d_mean, (0, 5] */
+} cr_dem_side_walls_spec;
+int cr_dem_spec_read_side_walls(const json_t *params, int allow_rough,
+                                cr_dem_side_walls_spec *w, cr_error *err);
+/* The engine's planes for w: none, or flat at the box's y bounds (for
+** rough walls behind the wall grains, with the grains' friction). */
+void cr_dem_side_walls_planes(const cr_dem_side_walls_spec *w,
+                              dem_side_walls *out);
+/* Canonical form of walls (type != none): {"type": "flat", "friction":
+** resolved} or {"type": "rough", "thickness_d": t}. */
+json_t *cr_dem_side_walls_to_json(const cr_dem_side_walls_spec *w,
+                                  double grains_friction);
+
 /* The whole `dem` params object ("params").  With opts->allow_paths == 0 a
 ** packing path is refused. */
 int cr_dem_kind_spec_read(const json_t *params, const cr_spec_opts *opts,

@@ -84,7 +84,7 @@ static size_t cell_of(const grid *g, double x, double y, double z) {
 
 /* Does a sphere at (x, y, z, r) overlap any placed grain? */
 static int overlaps(const grid *g, const dem_state *st, double Lx, double Ly,
-                    double x, double y, double z, double r) {
+                    int periodic_y, double x, double y, double z, double r) {
   long ci = (long)floor(x / g->cx), cj = (long)floor(y / g->cy);
   long ck = (long)floor(z / g->cz);
   for (long dk = -1; dk <= 1; dk++) {
@@ -93,12 +93,14 @@ static int overlaps(const grid *g, const dem_state *st, double Lx, double Ly,
     for (long dj = -1; dj <= 1; dj++)
       for (long di = -1; di <= 1; di++) {
         long i = ((ci + di) % (long)g->nx + (long)g->nx) % (long)g->nx;
-        long j = ((cj + dj) % (long)g->ny + (long)g->ny) % (long)g->ny;
+        long j = cj + dj;
+        if (!periodic_y && (j < 0 || j >= (long)g->ny)) continue;
+        j = (j % (long)g->ny + (long)g->ny) % (long)g->ny;
         for (long p = g->head[((size_t)k * g->ny + (size_t)j) * g->nx + (size_t)i];
              p >= 0; p = g->next[p]) {
           double dx = x - st->x[p], dy = y - st->y[p], dz = z - st->z[p];
           dx -= Lx * round(dx / Lx);
-          dy -= Ly * round(dy / Ly);
+          if (periodic_y) dy -= Ly * round(dy / Ly);
           double rr = r + st->radius[p];
           if (dx * dx + dy * dy + dz * dz < rr * rr) return 1;
         }
@@ -126,18 +128,28 @@ static int check_spec(const cr_dem_prepare_spec *s, cr_error *err) {
                         "must be in (0, 0.6)");
   if (!(s->density_kg_m3 > 0))
     return cr_error_set(err, CR_EINVAL, "density_kg_m3", "must be > 0");
+  if (!(s->rough_wall_d >= 0 && s->rough_wall_d <= 5))
+    return cr_error_set(err, CR_EINVAL, "rough_wall_d", "must be in [0, 5]");
+  if (s->rough_wall_d > 0 && s->sim.side_walls.type == DEM_SIDE_WALLS_NONE)
+    return cr_error_set(err, CR_EINVAL, "rough_wall_d",
+                        "rough walls need the planes behind them (sim.side_walls)");
   return 0;
 }
 
-/* Places grain i (radius r) at a random free spot; raises *H on failure. */
+/* Places grain i (radius r) at a random free spot; raises *H on failure.
+** Between side walls the centre stays in [r, L_y - r]: no grain starts
+** inside a wall (periodic y draws the same numbers as before walls). */
 static int place(const cr_dem_prepare_spec *s, dem_state *st, grid *g,
                  size_t i, double r, double *H, double zcap, uint64_t *rng) {
   double z0 = st->lo[2];
+  int walls = s->sim.side_walls.type != DEM_SIDE_WALLS_NONE;
   for (;;) {
     for (size_t a = 0; a < s->max_attempts; a++) {
-      double x = next_uniform(rng) * s->L_x_m, y = next_uniform(rng) * s->L_y_m;
+      double x = next_uniform(rng) * s->L_x_m;
+      double y = walls ? r + next_uniform(rng) * (s->L_y_m - 2 * r)
+                       : next_uniform(rng) * s->L_y_m;
       double z = z0 + r + next_uniform(rng) * fmax(0, *H - 2 * r);
-      if (overlaps(g, st, s->L_x_m, s->L_y_m, x, y, z - z0, r)) continue;
+      if (overlaps(g, st, s->L_x_m, s->L_y_m, !walls, x, y, z - z0, r)) continue;
       st->x[i] = x;
       st->y[i] = y;
       st->z[i] = z - z0; /* grid coordinates are relative to the floor */
@@ -195,13 +207,25 @@ int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, dem_state *st,
   return 0;
 }
 
+/* Rough side walls, built like the base: the settled grains whose centres
+** lie within rough_wall_d d_mean of a plane freeze where they rest against
+** it, a random one-grain-thick layer whose bumps are the grains' own size
+** (the wall of Taberlet et al. 2003 and of the paper's Fig. S4 setup). */
+static int in_rough_wall(const cr_dem_prepare_spec *s, const dem_state *st,
+                         size_t i, double d_mean_m) {
+  double t = s->rough_wall_d * d_mean_m;
+  return s->rough_wall_d > 0 && (st->y[i] < st->lo[1] + t || st->y[i] > st->hi[1] - t);
+}
+
 static void freeze_base(const cr_dem_prepare_spec *s, dem_state *st,
                         cr_dem_prepare_report *rep) {
   double zb = st->lo[2] + s->base_height_d * rep->d_mean_m, top = st->lo[2];
-  rep->frozen = 0;
+  rep->frozen = rep->frozen_wall = 0;
   for (size_t i = 0; i < st->n; i++) {
-    st->type[i] = st->z[i] < zb ? DEM_TYPE_FROZEN : DEM_TYPE_MOBILE;
+    int wall = st->z[i] >= zb && in_rough_wall(s, st, i, rep->d_mean_m);
+    st->type[i] = st->z[i] < zb || wall ? DEM_TYPE_FROZEN : DEM_TYPE_MOBILE;
     rep->frozen += st->type[i] == DEM_TYPE_FROZEN;
+    rep->frozen_wall += wall;
     st->vx[i] = st->vy[i] = st->vz[i] = 0;
     st->wx[i] = st->wy[i] = st->wz[i] = 0;
     top = fmax(top, st->z[i] + st->radius[i]);
@@ -237,7 +261,14 @@ static long long spec_hash(const cr_dem_prepare_spec *s) {
                    s->check_every, (long long)s->seed, (long long)c->damping,
                    c->limit_damping, s->sim.sort_every};
   uint64_t h = fnv1a(0xcbf29ce484222325ULL, d, sizeof d);
-  return (long long)fnv1a(h, k, sizeof k);
+  h = fnv1a(h, k, sizeof k);
+  /* only with walls, so a periodic preparation keeps its tag */
+  if (s->sim.side_walls.type != DEM_SIDE_WALLS_NONE) {
+    double w[] = {(double)s->sim.side_walls.type, s->sim.side_walls.friction,
+                  s->rough_wall_d};
+    h = fnv1a(h, w, sizeof w);
+  }
+  return (long long)h;
 }
 
 static int tag_write(void *user, hid_t g, cr_error *err) {

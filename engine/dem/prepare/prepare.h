@@ -16,6 +16,13 @@
 **   4. grains with centres below floor + base_height_d * d_mean become the
 **      frozen rough base (type 2), and every velocity and angular velocity is
 **      zeroed (in.incline does the same before write_data).
+** Side walls (sim.side_walls flat): insertion keeps every centre in
+** [R, L_y - R] and the rain and relaxation run between the two planes, so
+** the packing rests against them.  Rough walls (rough_wall_d > 0, with the
+** planes on): after step 3 the grains whose centres lie within
+** rough_wall_d * d_mean of either plane freeze too (type 2), a layer of
+** grains glued to each plane as the base is glued to the floor; the planes
+** stay behind them in the runs so that nothing leaks through the gaps.
 ** The result is a dem_state ready for dem_lammps_data_write /
 ** dem_packing_write_h5 (cr_dem_prepare_write does both).
 **
@@ -51,6 +58,8 @@ typedef struct cr_dem_prepare_spec {
   double ke_ratio;                 /* 1e-5 */
   long long check_every;           /* steps, 1000 */
   double base_height_d;            /* 1.2 */
+  double rough_wall_d;             /* > 0: rough side walls this thick (d_mean;
+                                   ** needs sim.side_walls); 0: none */
   uint64_t seed;
 } cr_dem_prepare_spec;
 
@@ -61,7 +70,8 @@ typedef struct cr_dem_prepare_report {
   double settle_time_s;
   double ke_per_grain_J, ke_threshold_J;
   int reached_ke;                  /* 0: stopped by the time limit */
-  size_t frozen;                   /* base grains */
+  size_t frozen;                   /* base and wall grains */
+  size_t frozen_wall;              /* of which rough side walls' */
   double layer_top_m;              /* max (z + r) */
   double d_mean_m;
 } cr_dem_prepare_report;
