@@ -16,9 +16,14 @@ sweep_test(test_sweep_spec "sanitize" 60)
 sweep_test(test_sweep_kind "sanitize" 300)
 sweep_test(test_sweep_resume "sanitize" 600)
 sweep_test(test_sweep_kill9 "fault" 300)
+sweep_test(test_sweep_walls "sanitize" 600)
 if(CREEPD_LAMMPS_TESTS)
   sweep_test(test_lammps_backend "lammps" 240)
   sweep_test(test_sweep_lammps "lammps" 300)
+  # the same comparison between flat side walls (boundary p f fm, yplane)
+  add_test(NAME sweep.test_sweep_lammps_walls COMMAND test_sweep_lammps walls)
+  set_tests_properties(sweep.test_sweep_lammps_walls PROPERTIES LABELS "lammps"
+                       TIMEOUT 300)
 endif()
 
 # Schema and engine agree on schemas/examples/dem_sweep-*.json.

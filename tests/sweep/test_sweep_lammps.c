@@ -18,6 +18,7 @@
 #include "check.h"
 #include "sweep_fixture.h"
 #include "sweep_limits.h"
+#include "sweep_run.h"
 
 static char kept[600];
 static int resolver(void *user, const char *id, char *path, size_t n, cr_error *err) {
@@ -67,14 +68,37 @@ static void compare(const json_t *a, const json_t *b, size_t angle, const char *
   CHECK_MSG(compared >= 3, "angle %zu %s: only %zu bins compared", angle, name, compared);
 }
 
-int main(void) {
+/* The deck of angle 0's last segment has the walls the spec asks for. */
+static void check_deck(const char *dir, int walls) {
+  char path[700], text[8192];
+  snprintf(path, sizeof path, "%s/checkpoint/angle-000/lammps/in.segment", dir);
+  FILE *f = fopen(path, "r");
+  CHECK_MSG(f != NULL, "no deck %s", path);
+  if (!f) return;
+  size_t n = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[n] = 0;
+  if (walls) {
+    CHECK_HAS(text, "boundary        p f fm\n");
+    CHECK_HAS(text, " mindlin NULL 1 0.29999999999999999 yplane 0 ");
+  } else {
+    CHECK_HAS(text, "boundary        p p fm\n");
+    CHECK(strstr(text, "yplane") == NULL);
+  }
+}
+
+/* argv[1] "walls": both engines between flat side walls (friction 0.3, not
+** the grains' 0.5, so that a wrong wall friction would show). */
+int main(int argc, char **argv) {
   cr_h5_quiet();
-  char *tmp = fixture_tmpdir("test_sweep_lammps");
+  int walls = argc > 1 && strcmp(argv[1], "walls") == 0;
+  const char *side = walls ? ", \"side_walls\": {\"type\": \"flat\", \"friction\": 0.3}" : "";
+  char *tmp = fixture_tmpdir(walls ? "test_sweep_lammps_walls" : "test_sweep_lammps");
   cr_sweep_limits lim;
   cr_sweep_limits_default(&lim);
   lim.max_mpi_ranks = 2;
   fixture_limits = &lim;
-  json_t *params = fixture_params(NULL);
+  json_t *params = fixture_params(walls ? side + 2 : NULL);
   char d_native[512], d_lammps[512];
   snprintf(d_native, sizeof d_native, "%s/native", tmp);
   snprintf(d_lammps, sizeof d_lammps, "%s/lammps", tmp);
@@ -86,16 +110,22 @@ int main(void) {
     snprintf(kept, sizeof kept, "%s/packing.h5", d_native);
     static const cr_kind_host host = {resolver, NULL};
     fixture_host = &host;
-    json_t *lp = fixture_params("\"engine\": \"lammps\", \"mpi_ranks\": 2,"
-                                " \"packing\": {\"id\": \"native-packing\"}");
+    char extra[512];
+    snprintf(extra, sizeof extra, "\"engine\": \"lammps\", \"mpi_ranks\": 2,"
+             " \"packing\": {\"id\": \"native-packing\"}%s", side);
+    json_t *lp = fixture_params(extra);
+    cr_sweep_test_hooks keep = {.keep_work = 1}; /* for check_deck */
+    cr_sweep_set_test_hooks(&keep);
     json_object_del(lp, "grains");
     json_object_del(lp, "box");
     json_object_del(lp, "prepare");
     rc = fixture_run(lp, d_lammps, 2, NULL, NULL, NULL, &rl, &err);
+    cr_sweep_set_test_hooks(NULL);
     CHECK_MSG(rc == 0, "lammps: %s", err.message);
     json_decref(lp);
   }
   if (rc == 0) {
+    check_deck(d_lammps, walls);
     CHECK_STR(json_string_value(json_object_get(rl, "engine")), "lammps");
     for (size_t i = 0; i < 2; i++) {
       const char *names[] = {"u_x_m_s", "sigma_zz_Pa", "mu", "packing_fraction"};

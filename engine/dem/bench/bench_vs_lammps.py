@@ -23,6 +23,13 @@ different moments of the same history; --steps N runs every size for N
 steps, from the same state per grain, which isolates the cost of size.
 The touching pairs (and floor contacts) per grain at the end of creepd's
 1-thread run are printed.
+
+Side walls: each size also runs creepd (1 thread) with two flat side walls
+(dem_bench ... flat: the same grains, the box widened in y by the largest
+radius on each side so that none starts inside a wall), printed next to
+the periodic run with their ratio; the issue's rule is walled >= 0.9 x
+periodic.  The periodic rows are the engine without walls (the walls add
+no work there: same code path, same bits).
 """
 import argparse
 import os
@@ -84,9 +91,10 @@ def time_rss(cmd, cwd):
     return p.stdout + p.stderr, rss
 
 
-def run_creepd(bench, data, steps, threads, work):
+def run_creepd(bench, data, steps, threads, work, walls=False):
     out, rss = time_rss(TIME + [bench, data, str(steps), str(threads),
-                                repr(E), repr(DT), repr(THETA)], work)
+                                repr(E), repr(DT), repr(THETA)]
+                        + (["flat"] if walls else []), work)
     m = re.search(r"wall_s (\S+)", out)
     c = re.search(r"contacts (\d+)", out)
     return float(m.group(1)), max(rss), int(c.group(1))
@@ -137,6 +145,8 @@ def main():
         for label, fn in [
             ("creepd 1 thread", lambda: run_creepd(a.bench, data, steps, 1,
                                                    a.work)),
+            ("creepd 1 thread, flat side walls",
+             lambda: run_creepd(a.bench, data, steps, 1, a.work, walls=True)),
             ("creepd 2 threads", lambda: run_creepd(a.bench, data, steps, 2,
                                                     a.work)),
             ("lmp serial", lambda: run_lammps(data, steps, 1, a.work)),
@@ -151,7 +161,8 @@ def main():
         contacts = res["creepd 1 thread"][2]
         for label, r in res.items():
             rows.append((n, steps, label, n * steps / r[0], r[1], contacts))
-        for k1, k2 in [("creepd 1 thread", "lmp serial"),
+        for k1, k2 in [("creepd 1 thread, flat side walls", "creepd 1 thread"),
+                       ("creepd 1 thread", "lmp serial"),
                        ("creepd 2 threads", "mpirun -np 2 lmp")]:
             rows.append((n, steps, "ratio %s / %s" % (k1, k2),
                          res[k2][0] / res[k1][0], None, None))

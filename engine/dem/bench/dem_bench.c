@@ -3,7 +3,10 @@
 ** benchmark's contact law (hertz_mindlin, damping tsuji, as the LAMMPS
 ** runs it is compared with) and prints one line of figures:
 **   dem_bench DATA STEPS THREADS [E_Pa dt_s theta_deg [flat]]
-** (flat: the two flat side walls at the box's y bounds, y not periodic)
+** (flat: the two flat side walls, y not periodic; the box is widened in y
+** by the largest radius on each side so that no grain of a periodic
+** packing starts inside a wall: the same grains, a walled run of the same
+** size, which bench_vs_lammps.py prints next to the periodic one)
 ** Output: grains, steps, threads, wall seconds of the timed steps (after
 ** the setup evaluation), particle-steps/s, peak RSS (MiB), contacts.
 */
@@ -36,6 +39,13 @@ int main(int argc, char **argv) {
   if (dem_lammps_data_read(argv[1], &s, &err)) {
     fprintf(stderr, "dem_bench: %s\n", err.message);
     return 1;
+  }
+  if (p.side_walls.type == DEM_SIDE_WALLS_FLAT) {
+    double r_max = 0;
+    for (size_t i = 0; i < s.n; i++)
+      if (s.radius[i] > r_max) r_max = s.radius[i];
+    s.lo[1] -= r_max;
+    s.hi[1] += r_max;
   }
   dem_sim *sim = dem_sim_create(&p, &s, &err);
   if (!sim || dem_sim_run(sim, 0, NULL, NULL, &err)) {
