@@ -6,7 +6,11 @@ and for a bad one the field the engine names (or an ancestor below params)
 is among the places the schema's errors point at.  Cross-field rules the
 schema cannot express (d_min > d_max, window longer than the run, grains
 that do not fit, cost and server limits) are the bad-input table of
-test_sweep_spec.c.
+test_sweep_spec.c.  A bad example may be wrapped as schemas/examples/README.md
+describes ({"spec", "field", "rule_contains", "schema_rejects"}): the engine
+must then name that field with those words, and with schema_rejects false
+(a rule that needs the packing, such as side walls on a periodic packing)
+the schema must accept it.
 
 usage: test_sweep_schema.py SCHEMAS_DIR VALIDATOR WORK_DIR
 """
@@ -65,8 +69,18 @@ def main():
     good = sorted(glob.glob(os.path.join(schemas, "examples", "dem_sweep-*.json")))
     bad = sorted(glob.glob(os.path.join(schemas, "examples", "bad", "dem_sweep-*.json")))
     assert len(good) >= 4 and len(bad) >= 15, (good, bad)
+    wrapped = {}
+    for path in bad:
+        with open(path) as f:
+            doc = json.load(f)
+        if "spec" in doc:
+            out_path = os.path.join(work, "unwrapped-" + os.path.basename(path))
+            with open(out_path, "w") as f:
+                json.dump(doc["spec"], f)
+            wrapped[path] = (out_path, doc)
+    read_as = {p: wrapped[p][0] if p in wrapped else p for p in bad}
     out = subprocess.run([validator, "--make-packing", os.path.join(work, "packing.h5"),
-                          "--base-dir", work, *good, *bad],
+                          "--base-dir", work, *good, *read_as.values()],
                          check=True, capture_output=True, text=True).stdout
     verdicts = {}
     for line in out.splitlines():
@@ -82,14 +96,23 @@ def main():
         if verdicts[path][0] != "OK":
             failures.append(f"{path}: engine rejects: {verdicts[path][2]}")
     for path in bad:
-        with open(path) as f:
+        want = wrapped[path][1] if path in wrapped else None
+        with open(read_as[path]) as f:
             errors = list(check.iter_errors(json.load(f)))
-        eng = verdicts[path]
-        if not errors:
+        eng = verdicts[read_as[path]]
+        schema_rejects = want is None or want.get("schema_rejects", True)
+        if schema_rejects and not errors:
             failures.append(f"{path}: schema accepts it")
+        if not schema_rejects and errors:
+            failures.append(f"{path}: marked schema_rejects false, but the schema "
+                            f"rejects it: {errors[0].message}")
         if eng[0] != "ERR":
             failures.append(f"{path}: engine accepts it")
             continue
+        if want is not None and (eng[1] != want["field"] or
+                                 want.get("rule_contains", "") not in eng[2]):
+            failures.append(f"{path}: engine says {eng[1]!r}: {eng[2]!r}, want "
+                            f"{want['field']!r} containing {want.get('rule_contains', '')!r}")
         blamed = set().union(*(schema_error_paths(e) for e in errors)) if errors else set()
         if errors and not (engine_paths(eng[1]) & blamed):
             failures.append(f"{path}: engine blames {eng[1]!r} ({eng[2]}), "
