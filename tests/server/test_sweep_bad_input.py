@@ -2,11 +2,13 @@
 HTTP, against a daemon whose config limits MPI ranks and cost: each is
 answered 422 validation_failed with `field` naming the offending field and
 a message that says what is wrong (the cost refusal gives its estimate);
-nothing is stored and the daemon stays up."""
+no job is stored (the one packing uploaded for the side-walls case is) and
+the daemon stays up."""
+import json
 import os
 
 from harness import Daemon, check, main
-from sweep_util import require_sweep_kind, sweep_spec
+from sweep_util import lattice_lammps_data, require_sweep_kind, sweep_spec
 
 LIMITS = "sweep_max_mpi_ranks = 2\nsweep_max_grain_steps = 1e9\n"
 FROM_ID = ("grains", "box", "prepare")  # a packing by id fixes these
@@ -44,6 +46,13 @@ CASES = [
      ["[0.001, 1]", "coeff_restitution", "0.0005"]),
     ("tsuji restitution 0", {"contact": {"E_Pa": 5e6, "damping": "tsuji", "restitution": 0}},
      "params.contact.restitution", ["(0, 1]"]),
+    ("side walls in a box narrower than 3 d_max",
+     {"grains": {"count": 200, "diameter_m": [0.001, 0.005]}, "side_walls": {"type": "flat"}},
+     "params.side_walls", ["narrower than 3 d_max"]),
+    ("unknown side wall type", {"side_walls": {"type": "smooth"}}, "params.side_walls.type",
+     ["\"flat\", \"rough\""]),
+    ("negative side wall friction", {"side_walls": {"type": "flat", "friction": -0.1}},
+     "params.side_walls.friction", ["[0, 10]"]),
     ("unknown field", {"thetas": [1]}, "params.thetas", []),
     ("no angles", {"theta_deg": None}, "params.theta_deg", []),
 ]
@@ -81,6 +90,18 @@ def test(binary, *_unused):
             check(err["message"].startswith(field + ":"), "%s: message %r" % (what, err["message"]))
             for w in words:
                 check(w in err["message"], "%s: %r not in %r" % (what, w, err["message"]))
+        # side walls on a packing stored periodic: its grains straddle y = 0
+        text, _ = lattice_lammps_data(nx=8, ny=6, nz=4)
+        status, hdrs, data = d.request("POST", "/v1/packings", text.encode(),
+                                       {"Content-Type": "application/x-lammps-data"})
+        check(status == 201, "upload: %d %r" % (status, data))
+        pid = json.loads(data)["id"]
+        status, body, _ = d.post_json(spec_for({"packing": {"id": pid},
+                                                "side_walls": {"type": "flat"}}))
+        err = body.get("error", {}) if isinstance(body, dict) else {}
+        check(status == 422 and err.get("field") == "params.side_walls" and
+              "built periodic in y" in err.get("message", ""),
+              "side walls on a periodic packing: %d %r" % (status, body))
         status, body, _ = d.post_json(dict(sweep_spec(), preset="paper"))
         check(status == 422 and body["error"]["field"] == "preset", "preset: %r" % body)
         check(d.sql("SELECT count(*) FROM jobs")[0][0] == 0, "nothing stored")
