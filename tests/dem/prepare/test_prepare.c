@@ -8,6 +8,9 @@
 ** Checkpoints: a preparation cancelled midway and called again continues
 ** from its checkpoint to a packing bitwise equal to an uninterrupted one; a
 ** checkpoint left by another preparation (other seed) is not continued.
+** Side walls: insertion keeps every centre in [R, L_y - R] with no overlap
+** (y not wrapped) and grains reach both walls; rough walls without the
+** planes are refused.
 */
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -67,6 +70,43 @@ static void insertion(void) {
   CHECK(n == (size_t)ceil(15 * 0.0034 * 0.1 * 0.02 * 0.6 / v));
   s.L_y_m = 0.005; /* narrower than 2 d_max */
   CHECK(cr_dem_prepare_insert(&s, &a, &ra, &err) != 0 && err.code == CR_EINVAL);
+}
+
+static void walled_insertion(void) {
+  cr_dem_prepare_spec s;
+  cr_dem_prepare_spec_default(&s);
+  s.grains = 600;
+  s.L_x_m = 10 * 0.0034;
+  s.L_y_m = 5 * 0.0034;
+  s.sim.side_walls.type = DEM_SIDE_WALLS_FLAT;
+  dem_state a;
+  cr_dem_prepare_report ra;
+  cr_error err = {0};
+  if (cr_dem_prepare_insert(&s, &a, &ra, &err) != 0) {
+    CHECK_MSG(0, "%s", err.message);
+    return;
+  }
+  int overlaps = 0, outside = 0, near_lo = 0, near_hi = 0;
+  for (size_t i = 0; i < a.n; i++) {
+    double r = a.radius[i];
+    outside += a.y[i] < r || a.y[i] > s.L_y_m - r;
+    near_lo += a.y[i] < 1.2 * r;
+    near_hi += a.y[i] > s.L_y_m - 1.2 * r;
+    for (size_t j = 0; j < i; j++) {
+      double dx = a.x[i] - a.x[j], dy = a.y[i] - a.y[j], dz = a.z[i] - a.z[j];
+      dx -= s.L_x_m * round(dx / s.L_x_m);
+      double rr = r + a.radius[j];
+      overlaps += dx * dx + dy * dy + dz * dz < rr * rr;
+    }
+  }
+  CHECK(overlaps == 0);
+  CHECK_MSG(outside == 0, "%d grains inside a wall", outside);
+  CHECK_MSG(near_lo > 0 && near_hi > 0, "no grain near a wall (%d, %d)", near_lo, near_hi);
+  dem_state_free(&a);
+  s.sim.side_walls.type = DEM_SIDE_WALLS_NONE;
+  s.rough_wall_d = 1;
+  CHECK(cr_dem_prepare_insert(&s, &a, &ra, &err) != 0 &&
+        strcmp(err.field, "rough_wall_d") == 0);
 }
 
 static void settle_small(void) {
@@ -182,6 +222,7 @@ static void checkpoint_resume(void) {
 
 int main(void) {
   insertion();
+  walled_insertion();
   settle_small();
   checkpoint_resume();
   return check_report("test_prepare");
