@@ -333,22 +333,36 @@ int dem_packing_read_h5(const char *path, dem_state *s, cr_error *err) {
   return rc;
 }
 
-int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
-                                cr_error *err) {
-  memset(out, 0, sizeof *out);
+/* Runs read(group, out) on the /packing group of the file at path, under
+** cr_h5_lock; -1 when the file or group cannot be opened or read fails. */
+static int read_packing_group(const char *path, int (*read)(hid_t, void *),
+                              void *out) {
   cr_h5_lock();
   hid_t f = cr_h5_open_read(path);
   int rc = -1;
   if (f >= 0) {
     hid_t g = H5Gopen2(f, "packing", H5P_DEFAULT);
     if (g >= 0) {
-      rc = read_summary(g, out);
-      if (!rc) rc = read_walls(g, &out->side_walls);
+      rc = read(g, out);
       H5Gclose(g);
     }
     H5Fclose(f);
   }
   cr_h5_unlock();
+  return rc;
+}
+
+static int read_summary_and_walls(hid_t g, void *out) {
+  dem_packing_summary *m = out;
+  return read_summary(g, m) || read_walls(g, &m->side_walls) ? -1 : 0;
+}
+
+static int read_walls_only(hid_t g, void *out) { return read_walls(g, out); }
+
+int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
+                                cr_error *err) {
+  memset(out, 0, sizeof *out);
+  int rc = read_packing_group(path, read_summary_and_walls, out);
   if (rc) cr_error_set(err, CR_EIO, "params.packing", "%s has no packing summary", path);
   return rc;
 }
@@ -356,18 +370,7 @@ int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
 int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
                               cr_error *err) {
   *out = DEM_WALLS_NONE;
-  cr_h5_lock();
-  hid_t f = cr_h5_open_read(path);
-  int rc = -1;
-  if (f >= 0) {
-    hid_t g = H5Gopen2(f, "packing", H5P_DEFAULT);
-    if (g >= 0) {
-      rc = read_walls(g, out);
-      H5Gclose(g);
-    }
-    H5Fclose(f);
-  }
-  cr_h5_unlock();
+  int rc = read_packing_group(path, read_walls_only, out);
   if (rc)
     cr_error_set(err, CR_EIO, "params.packing",
                  "%s: no /packing group or an unknown side_walls attribute", path);
