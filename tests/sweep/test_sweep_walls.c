@@ -62,7 +62,7 @@ static void bad_input(void) {
        "less than 3 d_max"},
       {NULL, NULL, NULL}};
   for (const bad_case *c = cases; c->extra; c++) {
-    cr_error err;
+    cr_error err = {0};
     CHECK_MSG(validate(c->extra, &err) < 0, "accepted: %s", c->extra);
     CHECK_MSG(strcmp(err.field, c->field) == 0, "%s: field %s, want %s", c->extra,
               err.field, c->field);
@@ -74,7 +74,7 @@ static void bad_input(void) {
 static json_t *canonical(const char *extra) {
   json_t *p = fixture_params(extra);
   cr_spec_opts opts = {.config = fixture_limits, .host = fixture_host};
-  cr_error err;
+  cr_error err = {0};
   json_t *c = cr_kind_dem_sweep.validate(p, NULL, &opts, &err);
   CHECK_MSG(c != NULL, "%s: %s", extra ? extra : "(base)", err.message);
   json_decref(p);
@@ -90,7 +90,7 @@ static void canonical_form(void) {
   CHECK_STR(json_string_value(json_object_get(w, "type")), "flat");
   CHECK(json_number_value(json_object_get(w, "friction")) == 0.5); /* the grains' */
   cr_spec_opts opts = {.config = fixture_limits};
-  cr_error err;
+  cr_error err = {0};
   json_t *again = c ? cr_kind_dem_sweep.validate(c, NULL, &opts, &err) : NULL;
   CHECK_MSG(again && json_equal(again, c), "flat walls: the canonical form moved");
   json_decref(again);
@@ -138,7 +138,7 @@ static void packing_mismatch(void) {
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     json_t *p = by_id(cases[k].id, cases[k].extra);
     cr_spec_opts opts = {.config = fixture_limits, .host = &host};
-    cr_error err;
+    cr_error err = {0};
     json_t *c = cr_kind_dem_sweep.validate(p, NULL, &opts, &err);
     CHECK_MSG(c == NULL, "case %zu accepted", k);
     if (!c) {
@@ -151,7 +151,7 @@ static void packing_mismatch(void) {
   /* the matching ones pass */
   json_t *p = by_id("walled", "\"side_walls\": {\"type\": \"flat\"}");
   cr_spec_opts opts = {.config = fixture_limits, .host = &host};
-  cr_error err;
+  cr_error err = {0};
   json_t *c = cr_kind_dem_sweep.validate(p, NULL, &opts, &err);
   CHECK_MSG(c != NULL, "walled packing with flat walls: %s", err.message);
   json_decref(c);
@@ -171,7 +171,7 @@ static int angle_of(const json_t *params, size_t k, cr_dem_angle_spec *a) {
   cr_sweep_limits_default(&lim);
   cr_spec_opts opts = {0};
   cr_sweep_spec s;
-  cr_error err;
+  cr_error err = {0};
   cr_sweep_geometry g;
   if (cr_sweep_spec_read(params, &opts, &lim, &s, &err) < 0) return -1;
   cr_sweep_spec_planned_geometry(&s, &g);
@@ -197,7 +197,7 @@ static int watch_y(void *user, dem_sim *sim, cr_error *err) {
 
 static dem_sim *sim_of(const char *packing, const cr_dem_angle_spec *a) {
   dem_state st;
-  cr_error err;
+  cr_error err = {0};
   if (dem_packing_read_h5(packing, &st, &err)) {
     CHECK_MSG(0, "%s: %s", packing, err.message);
     return NULL;
@@ -210,7 +210,7 @@ static dem_sim *sim_of(const char *packing, const cr_dem_angle_spec *a) {
 
 static void check_packing_walls(const char *h5, dem_walls_kind want, double *L_y) {
   dem_walls_kind got = DEM_WALLS_NONE;
-  cr_error err;
+  cr_error err = {0};
   CHECK_MSG(dem_packing_read_walls_h5(h5, &got, &err) == 0, "%s", err.message);
   CHECK_INT(got, want);
   dem_state st;
@@ -237,7 +237,7 @@ static void flat_sweep(const char *tmp) {
   json_t *params = fixture_params(extra), *res = NULL;
   char dir[600], h5[700];
   snprintf(dir, sizeof dir, "%s/flat", tmp);
-  cr_error err;
+  cr_error err = {0};
   int rc = fixture_run(params, dir, 2, NULL, NULL, NULL, &res, &err);
   CHECK_MSG(rc == 0, "flat sweep: %s", err.message);
   snprintf(h5, sizeof h5, "%s/packing.h5", dir);
@@ -321,7 +321,7 @@ static void rough_sweep(const char *tmp) {
   json_t *params = fixture_params(extra), *res = NULL;
   char dir[600], h5[700], ckpt[700];
   snprintf(dir, sizeof dir, "%s/rough", tmp);
-  cr_error err;
+  cr_error err = {0};
   int rc = fixture_run(params, dir, 1, NULL, NULL, NULL, &res, &err);
   CHECK_MSG(rc == 0, "rough sweep: %s", err.message);
   snprintf(h5, sizeof h5, "%s/packing.h5", dir);
@@ -408,7 +408,7 @@ static void periodic_packing(const char *tmp) {
   json_t *res = NULL;
   char dir[600];
   snprintf(dir, sizeof dir, "%s/periodic", tmp);
-  cr_error err;
+  cr_error err = {0};
   int rc = fixture_run(params, dir, 1, NULL, NULL, NULL, &res, &err);
   CHECK_MSG(rc == 0, "periodic sweep: %s", err.message);
   if (rc == 0) {
