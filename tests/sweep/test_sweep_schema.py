@@ -9,8 +9,10 @@ that do not fit, cost and server limits) are the bad-input table of
 test_sweep_spec.c.  A bad example may also be wrapped, as
 schemas/examples/README.md describes ({"spec": ..., "field": F,
 "rule_contains": T, "schema_rejects": false}): the engine must name F
-exactly with a message containing T, and for a rule that needs the resolved
-time step (perturbation_interval_s below dt) the schema must accept it.
+exactly with a message containing T, and with schema_rejects false (a rule
+that needs the resolved time step, such as perturbation_interval_s below dt,
+or the packing, such as side walls on a periodic packing) the schema must
+accept it.
 
 usage: test_sweep_schema.py SCHEMAS_DIR VALIDATOR WORK_DIR
 """
