@@ -29,6 +29,9 @@
 ** Format 4 added the side walls: params side_walls (type) and
 ** side_walls_friction (NaN: the grains'), and their histories in /sim.
 ** Older files had none.
+** A run with a gravity ramp (dem_params.tilt_ramp) adds the params
+** tilt_ramp_steps, tilt_ramp_step0 and tilt_ramp_from_deg; files without
+** them have no ramp (every file of a run without one stays as it was).
 */
 #include <math.h>
 #include <stdlib.h>
@@ -64,6 +67,11 @@ static int write_params(hid_t g, const dem_params *p) {
   rc = rc || cr_h5_attr_int(g, "side_walls", (long long)p->side_walls.type);
   rc = rc || cr_h5_attr_double(g, "side_walls_friction",
                                p->side_walls.friction);
+  if (p->tilt_ramp.steps > 0) { /* only with a ramp: other files unchanged */
+    rc = rc || cr_h5_attr_int(g, "tilt_ramp_steps", p->tilt_ramp.steps);
+    rc = rc || cr_h5_attr_int(g, "tilt_ramp_step0", p->tilt_ramp.step0);
+    rc = rc || cr_h5_attr_double(g, "tilt_ramp_from_deg", p->tilt_ramp.from_deg);
+  }
   rc = rc || cr_h5_attr_double(g, "perturbation_m", p->perturbation_m);
   rc = rc || cr_h5_attr_int(g, "perturbation_every", p->perturbation_every);
   long long seed;
@@ -103,6 +111,12 @@ static int read_params(hid_t g, dem_params *p, char *model, size_t nmodel) {
     p->side_walls.type = (dem_side_walls_type)v;
     rc = rc || cr_h5_read_attr_double(g, "side_walls_friction",
                                       &p->side_walls.friction);
+  }
+  if (!rc && H5Aexists(g, "tilt_ramp_steps") > 0) {
+    rc = cr_h5_read_attr_int(g, "tilt_ramp_steps", &p->tilt_ramp.steps);
+    rc = rc || cr_h5_read_attr_int(g, "tilt_ramp_step0", &p->tilt_ramp.step0);
+    rc = rc || cr_h5_read_attr_double(g, "tilt_ramp_from_deg",
+                                      &p->tilt_ramp.from_deg);
   }
   rc = rc || cr_h5_read_attr_double(g, "perturbation_m", &p->perturbation_m);
   rc = rc || cr_h5_read_attr_int(g, "perturbation_every", &v);

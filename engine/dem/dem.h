@@ -135,6 +135,17 @@ typedef enum {
   DEM_SIDE_WALLS_FLAT = 1
 } dem_side_walls_type;
 
+/* A gravity ramp (a dem_sweep's tilt "ramp", docs/sweep.md): the slope
+** goes linearly from from_deg at step step0 to theta_deg at step step0 +
+** steps and then stays there; the force evaluation of step n (and a setup
+** at step n) uses dem_params_theta_at(p, n).  steps 0 (the default): no
+** ramp, theta_deg throughout, and the time loop never looks at it. */
+typedef struct dem_tilt_ramp {
+  long long steps;            /* >= 0 */
+  long long step0;            /* >= 0 */
+  double from_deg;            /* in [-90, 90] */
+} dem_tilt_ramp;
+
 /* The side walls, one struct so that a caller passes them on whole. */
 typedef struct dem_side_walls {
   dem_side_walls_type type;
@@ -155,6 +166,7 @@ typedef struct dem_params {
   int floor_wall;             /* 1: frictional floor at z = floor_z_m */
   double floor_z_m;           /* 0 */
   dem_side_walls side_walls;  /* default none (y periodic) */
+  dem_tilt_ramp tilt_ramp;    /* default none (theta_deg from the start) */
   double perturbation_m;      /* A: every perturbation_every steps each mobile
                               ** grain moves by U[-A, A]^3; 0: off */
   long perturbation_every;    /* k >= 1 */
@@ -176,6 +188,8 @@ int dem_params_check(const dem_params *p, cr_error *err);
 ** only a dem_packing_summary call it with its fields. */
 int dem_params_check_box(const dem_params *p, const double lo[3],
                          const double hi[3], double r_max_m, cr_error *err);
+/* The slope of step `step` (the ramp's value there, else theta_deg). */
+double dem_params_theta_at(const dem_params *p, long long step);
 /* The side walls' sliding friction (side_walls.friction or, when NaN, the
 ** grains'). */
 double dem_side_walls_friction(const dem_params *p);
@@ -216,6 +230,14 @@ void dem_sim_state_changed(dem_sim *sim);
 ** The next run starts with a setup force evaluation. */
 int dem_sim_set_params(dem_sim *sim, const dem_params *p, cr_error *err);
 int dem_sim_set_theta(dem_sim *sim, double theta_deg, cr_error *err);
+
+/* Starts the step counter and the clock again from 0 (a chained sweep
+** angle continues the previous angle's state as a run of its own: its
+** steps, samples and perturbation keys count from 0).  Nothing in the
+** dynamics but the perturbation keys and the ramp reads the step. */
+void dem_sim_restart_clock(dem_sim *sim);
+/* The gravity acceleration of the last force evaluation, m/s^2. */
+void dem_sim_gravity(const dem_sim *sim, double g_m_s2[3]);
 
 double dem_sim_timestep(const dem_sim *sim);   /* s, resolved */
 long long dem_sim_step(const dem_sim *sim);    /* steps done so far */

@@ -33,6 +33,24 @@ static int finite_ge(double v, double lo, const char *f, cr_error *err) {
   return cr_rule_ge(v, lo, f, err);
 }
 
+double dem_params_theta_at(const dem_params *p, long long step) {
+  const dem_tilt_ramp *r = &p->tilt_ramp;
+  if (r->steps <= 0 || step >= r->step0 + r->steps) return p->theta_deg;
+  if (step <= r->step0) return r->from_deg;
+  double f = (double)(step - r->step0) / (double)r->steps;
+  return r->from_deg + (p->theta_deg - r->from_deg) * f;
+}
+
+static int check_tilt_ramp(const dem_tilt_ramp *r, cr_error *err) {
+  if (r->steps < 0 || r->step0 < 0)
+    return cr_error_set(err, CR_EINVAL, "params.tilt_ramp",
+                        "steps and step0 must be >= 0");
+  if (r->steps > 0 && (!isfinite(r->from_deg) || r->from_deg < -90 || r->from_deg > 90))
+    return cr_error_set(err, CR_EINVAL, "params.tilt_ramp",
+                        "from_deg must be in [-90, 90]");
+  return 0;
+}
+
 static int check_side_walls(const dem_side_walls *w, cr_error *err) {
   if (w->type != DEM_SIDE_WALLS_NONE && w->type != DEM_SIDE_WALLS_FLAT)
     return cr_error_set(err, CR_EINVAL, "params.side_walls.type",
@@ -80,6 +98,7 @@ int dem_params_check(const dem_params *p, cr_error *err) {
   if (!isfinite(p->floor_z_m))
     return cr_error_set(err, CR_EINVAL, "params.floor_z_m", "must be finite");
   if (check_side_walls(&p->side_walls, err)) return -1;
+  if (check_tilt_ramp(&p->tilt_ramp, err)) return -1;
   if (finite_ge(p->perturbation_m, 0, "params.perturbation_m", err)) return -1;
   if (p->perturbation_every < 1)
     return cr_error_set(err, CR_EINVAL, "params.perturbation_every",

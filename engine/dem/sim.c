@@ -46,15 +46,29 @@
 
 /* ------------------------------------------------------------ helpers */
 
-static void set_gravity(dem_sim *sim) {
+/* Gravity at slope theta_deg (the ramp's value of a step, else the
+** params' theta). */
+static void set_gravity_theta(dem_sim *sim, double theta_deg) {
   /* FixGravity "vector": the direction is normalised, as LAMMPS does. */
-  double th = sim->p.theta_deg * M_PI / 180.0;
+  double th = theta_deg * M_PI / 180.0;
   double xdir = sin(th), ydir = 0.0, zdir = -cos(th);
   double length = sqrt(xdir * xdir + ydir * ydir + zdir * zdir);
   double g = sim->p.gravity_m_s2;
   sim->g_acc[0] = g * (xdir / length);
   sim->g_acc[1] = g * (ydir / length);
   sim->g_acc[2] = g * (zdir / length);
+}
+
+/* The gravity of step `step`: theta_deg exactly, unless a ramp is on. */
+static void set_gravity_at(dem_sim *sim, long long step) {
+  set_gravity_theta(sim, dem_params_theta_at(&sim->p, step));
+}
+
+/* Whether any of the steps step0+1 .. step0+n is inside the ramp. */
+static int ramp_in(const dem_sim *sim, long long step0, long n) {
+  const dem_tilt_ramp *r = &sim->p.tilt_ramp;
+  return r->steps > 0 && n > 0 && step0 + 1 <= r->step0 + r->steps &&
+         step0 + n > r->step0;
 }
 
 int dem_sim_alloc_grain_arrays(dem_sim *sim, size_t n, cr_error *err) {
@@ -221,7 +235,7 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
   if (dem_timestep_resolve(p, &sim->s, &sim->dt, err)) return -1;
   if (sim->law->setup(sim->coeffs, &p->contact, sim->dt, err)) return -1;
   if (setup_walls(sim, err)) return -1;
-  set_gravity(sim);
+  set_gravity_at(sim, sim->step);
   if (make_workers(sim, err)) return -1;
   return size_buffers(sim, err);
 }
@@ -271,6 +285,16 @@ long long dem_sim_rebuild_count(const dem_sim *sim) {
   return sim->rebuild_count;
 }
 void dem_sim_request_setup(dem_sim *sim) { sim->need_setup = 1; }
+
+void dem_sim_restart_clock(dem_sim *sim) {
+  sim->step = sim->step_t0 = 0;
+  sim->t0_s = 0;
+  set_gravity_at(sim, 0);
+}
+
+void dem_sim_gravity(const dem_sim *sim, double g_m_s2[3]) {
+  for (int c = 0; c < 3; c++) g_m_s2[c] = sim->g_acc[c];
+}
 
 void dem_sim_state_changed(dem_sim *sim) {
   for (size_t i = 0; i < sim->s.n; i++)
@@ -791,6 +815,9 @@ static void team_steps(void *arg, int tid) {
   dem_sim *sim = job->sim;
   dem_worker *w = &sim->workers[tid];
   int perturb_on = sim->p.perturbation_m > 0;
+  /* a ramp's gravity changes every step: thread 0 sets it between the
+  ** barriers, where nobody reads it (only the fixes after the second do) */
+  int ramp_on = ramp_in(sim, job->step0, job->nsteps);
   /* per-grain caches (after a checkpoint restore nothing else fills them;
   ** the team meets at a barrier before anyone reads another's grains) */
   dem_sim_refresh_kicks(sim, w->a0, w->a1);
@@ -809,6 +836,7 @@ static void team_steps(void *arg, int tid) {
       w = &sim->workers[tid];
     }
     update_reach(sim, w);
+    if (ramp_on && tid == 0) set_gravity_at(sim, step);
     step_plan sp = {.virial_now = virial_at(job, step),
                     .virial_next = virial_at(job, step + 1),
                     .perturb_now = perturb_on &&
@@ -858,6 +886,7 @@ int dem_sim_run(dem_sim *sim, long steps, const dem_observer *obs,
   long every = obs && obs->fn && obs->every > 0 ? obs->every : 0;
   long vevery = every && obs->need_virial ? every : 0;
   if (vevery && ensure_virial(sim, err)) return err->code;
+  if (sim->p.tilt_ramp.steps > 0) set_gravity_at(sim, sim->step);
   if (sim->need_setup &&
       do_setup(sim, vevery && sim->step % vevery == 0 ? 1 : 0, err))
     return err->code;

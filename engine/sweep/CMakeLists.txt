@@ -11,6 +11,7 @@ add_library(cr_sweep STATIC
   sweep_packing.c
   sweep_progress.c
   sweep_collapse.c
+  sweep_hysteresis.c
   sweep_result.c
   sweep_run.c
   sweep_kind.c

@@ -53,6 +53,11 @@ void cr_sweep_angle_spec_of(const cr_sweep_spec *s, size_t k,
   p->perturbation_every = (long)s->perturbation_every;
   p->seed = cr_sweep_run_seed(s, theta, amp);
   p->threads = (int)s->threads_per_angle;
+  /* tilt "ramp": from the previous angle of a chain (or level) to theta
+  ** over the run's first steps; each run's clock starts at 0 */
+  p->tilt_ramp.steps = cr_sweep_spec_ramp_steps(s, k);
+  p->tilt_ramp.step0 = 0;
+  p->tilt_ramp.from_deg = p->tilt_ramp.steps > 0 ? cr_sweep_spec_start_theta(s, k) : 0;
   out->steps = s->d.run_steps;
   cr_dem_measure_spec *m = &out->measure;
   cr_dem_measure_spec_default(m);

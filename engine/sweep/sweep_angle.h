@@ -65,7 +65,17 @@ typedef struct cr_sweep_angle_job {
   const atomic_int *cancel;
   cr_sweep_angle_status *status;
   cr_sweep_interrupt interrupt;   /* tests only; zero otherwise */
+  /* tilt history (params.tilt.chain): the previous angle's final state
+  ** (its DIR/final.h5; "": start from the packing), and whether this
+  ** angle writes its own for the next one */
+  char start_h5[CR_SWEEP_PATH_MAX + 32];
+  int save_final;
 } cr_sweep_angle_job;
+
+/* A chained angle's final state, in its directory: a dem checkpoint
+** (positions, velocities, angular velocities, forces, contact and wall
+** histories), written atomically before the angle's result.h5. */
+#define CR_SWEEP_FINAL_STATE "final.h5"
 
 /* What a finished angle keeps besides its closed window. */
 typedef struct cr_sweep_angle_record {

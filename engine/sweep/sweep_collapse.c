@@ -89,12 +89,15 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
     cr_sweep_collapse_free(c);
     return cr_error_set(err, CR_ENOMEM, "", "out of memory");
   }
-  size_t n_flag = 0;
+  size_t n_flag = 0, chain_done = 0;
+  int chain_whole = 1; /* a chain's result holds its finished prefix */
   for (size_t k = 0; k < runs; k++) {
     double th, amp;
     cr_sweep_spec_run_pair(s, k, &th, &amp);
     if (amp != A) continue;
     c->n_runs++;
+    chain_whole = chain_whole && res[k] != NULL;
+    chain_done += chain_whole;
     if (!res[k]) continue;
     theta[n_flag] = th;
     flowing[n_flag++] = res[k]->flowing;
@@ -105,6 +108,8 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
   c->flow_ok = cr_dem_fit_flow_branch(c->x, c->y, c->point_run, c->n,
                                       CR_SWEEP_FLOW_X_LO, INFINITY, &c->flow) == 0;
   cr_dem_repose_angle(theta, flowing, n_flag, &c->repose);
+  /* with a chain, the runs at A are its angles in chain order */
+  cr_sweep_hysteresis_of(s->tilt.chain, theta, flowing, chain_done, &c->hysteresis);
   free(mu_c);
   free(theta);
   free(flowing);
@@ -153,7 +158,7 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
                              cr_dem_json_number(c->repose.theta_deg), "below_deg",
                              cr_dem_json_number(c->repose.below_deg), "estimate_deg",
                              cr_dem_json_number(c->repose.estimate_deg));
-  return json_pack(
+  json_t *out = json_pack(
       "{s:f,s:o,s:o,s:o,s:o,s:I,s:I,s:o,s:o,s:o,s:o,s:o,s:o,s:o}", "perturbation_m",
       c->perturbation_m, "beta", cr_dem_json_number(c->flow_ok ? c->flow.beta : nan),
       "beta_err", cr_dem_json_number(beta_err(c)), "mu_c", cr_dem_json_number(c->mu_c),
@@ -163,6 +168,13 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
       "creep_fit", creep, "mu_over_mu_c_vs_inertial",
       pairs(c->inertial, c->mu_ratio, c->n_inertial), "inertial_theta_deg",
       numbers(c->inertial_theta_deg, c->n_inertial), "repose", repose);
+  if (!out || c->hysteresis.chain == CR_SWEEP_CHAIN_NONE) return out;
+  json_t *h = cr_sweep_hysteresis_to_json(&c->hysteresis);
+  if (!h || json_object_set_new(out, "hysteresis", h) != 0) {
+    json_decref(out);
+    return NULL;
+  }
+  return out;
 }
 
 int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
@@ -193,5 +205,7 @@ int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
                             "1", "mu / mu_c of the same bins");
   rc |= cr_h5_write_doubles(g, "inertial_theta_deg", c->inertial_theta_deg,
                             c->n_inertial, "deg", "inclination of each bin's angle");
+  if (c->hysteresis.chain != CR_SWEEP_CHAIN_NONE)
+    rc |= cr_sweep_hysteresis_write_h5(g, &c->hysteresis);
   return rc ? -1 : 0;
 }

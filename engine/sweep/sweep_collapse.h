@@ -15,7 +15,9 @@
 **     surface flow layer (the dem kind's criterion: inertial number >=
 **     analysis.flow_inertial_min over at least analysis.flow_min_thickness_d
 **     mean diameters from the top down), with the largest angle below it
-**     without one and their midpoint.
+**     without one and their midpoint;
+**   - with params.tilt.chain, theta_start (up) or theta_stop (down) of the
+**     chain at this amplitude, by the same flags (sweep_hysteresis.h).
 */
 #ifndef CR_SWEEP_COLLAPSE_H
 #define CR_SWEEP_COLLAPSE_H
@@ -26,6 +28,7 @@
 #include "cr_error.h"
 #include "dem_angle.h"
 #include "sweep_analysis.h"
+#include "sweep_hysteresis.h"
 #include "sweep_spec.h"
 
 /* Lower end of the flow-branch fit in mu/mu_c (sweep_analysis.h: just above
@@ -48,6 +51,7 @@ typedef struct cr_sweep_collapse {
   int flow_ok;
   double mu_c, mu_c_err;
   cr_dem_repose repose;
+  cr_sweep_hysteresis hysteresis;  /* tilt.chain: theta_start / theta_stop */
 } cr_sweep_collapse;
 
 /* res[k] is run k's result or NULL (failed / not run); only the runs at

@@ -71,11 +71,13 @@ static int sweep_run_kind(const json_t *params, const cr_run_ctx *ctx,
   return rc;
 }
 
-/* One worker slot per (theta, amplitude) run. */
+/* One worker slot per (theta, amplitude) run; with tilt.chain one per
+** amplitude (a chain's angles run one after another). */
 static int sweep_units(const json_t *params) {
   size_t theta = json_array_size(json_object_get(params, "theta_deg"));
   size_t amp = json_array_size(json_object_get(params, "perturbation_m"));
-  size_t runs = (theta ? theta : 1) * (amp ? amp : 1);
+  int chained = json_object_get(json_object_get(params, "tilt"), "chain") != NULL;
+  size_t runs = (chained || !theta ? 1 : theta) * (amp ? amp : 1);
   return runs > 4096 ? 4096 : (int)runs;
 }
 

@@ -151,14 +151,38 @@ static int start_sim(native_run *r) {
     r->wall_before = 0;
     cr_error_clear(r->err);
   }
-  dem_state s;
-  if (dem_packing_read_h5(job->packing_h5, &s, r->err) != 0) return r->err->code;
-  r->sim = dem_sim_create(&job->angle.sim, &s, r->err);
-  if (!r->sim) {
-    dem_state_free(&s);
-    return r->err->code;
+  r->sim = cr_native_angle_start(job, r->err);
+  return r->sim ? 0 : r->err->code;
+}
+
+dem_sim *cr_native_angle_start(const cr_sweep_angle_job *job, cr_error *err) {
+  if (job->start_h5[0]) {
+    /* a new run on the previous angle's state, as LAMMPS's next `run`
+    ** after changing fix gravity: its first evaluation is a setup */
+    dem_sim *sim = dem_checkpoint_read(job->start_h5, (int)job->angle.sim.threads,
+                                       NULL, err);
+    if (!sim) return NULL;
+    dem_sim_restart_clock(sim);
+    if (dem_sim_set_params(sim, &job->angle.sim, err) != 0) {
+      dem_sim_destroy(sim);
+      return NULL;
+    }
+    return sim;
   }
-  return 0;
+  dem_state s;
+  if (dem_packing_read_h5(job->packing_h5, &s, err) != 0) return NULL;
+  dem_sim *sim = dem_sim_create(&job->angle.sim, &s, err);
+  if (!sim) dem_state_free(&s);
+  return sim;
+}
+
+/* The chain's next angle starts from this (atomic: a kill leaves the old
+** file or none, and result.h5 is written only after it). */
+static int save_final(native_run *r) {
+  if (!r->job->save_final) return 0;
+  char path[CR_SWEEP_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/" CR_SWEEP_FINAL_STATE, r->job->dir);
+  return dem_checkpoint_write(r->sim, path, NULL, r->err) ? r->err->code : 0;
 }
 
 /* The test hook: checkpoint at exactly at_step, lose lose_steps, stop. */
@@ -197,7 +221,8 @@ static int run_all(native_run *r) {
     if ((rc = run_until(r, stop, &obs)) != 0) return rc;
     return interrupt_here(r, &obs);
   }
-  return run_until(r, a->steps, &obs);
+  if ((rc = run_until(r, a->steps, &obs)) != 0) return rc;
+  return save_final(r);
 }
 
 int cr_native_angle_run(const cr_sweep_angle_job *job,

@@ -11,12 +11,21 @@
 ** velocities, forces, contact and floor history, neighbour list, step,
 ** RNG) plus, in the /user group, the window accumulator and the record of
 ** the run so far; a run that finds the file resumes from it and, with the
-** same thread count, continues bit for bit.
+** same thread count, continues bit for bit.  A chained angle (tilt.chain)
+** starts from the previous angle's final state instead of the packing and
+** leaves its own in DIR/final.h5 for the next one.
 */
 #ifndef CR_SWEEP_NATIVE_H
 #define CR_SWEEP_NATIVE_H
 
+#include "dem.h"
 #include "sweep_angle.h"
+
+/* The sim an angle starts from when it has no checkpoint of its own: the
+** sweep's packing, or with job->start_h5 the previous angle's final state
+** (contact history included) with this angle's params and its clock at
+** step 0.  NULL with err set on failure. */
+dem_sim *cr_native_angle_start(const cr_sweep_angle_job *job, cr_error *err);
 
 int cr_native_angle_run(const cr_sweep_angle_job *job,
                         cr_sweep_angle_record *rec, cr_dem_window **window,

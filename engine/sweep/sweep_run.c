@@ -246,6 +246,19 @@ static int stage_packing(sweep_run *r, cr_error *err) {
 
 /* ------------------------------------------------------------- angles */
 
+/* tilt.chain: run k starts from the previous run's final state, and keeps
+** its own when a run follows it. */
+static void chain_links(sweep_run *r, size_t k) {
+  cr_sweep_angle_job *j = &r->slots[k].job;
+  size_t prev = cr_sweep_spec_prev_run(r->spec, k);
+  j->start_h5[0] = 0;
+  if (prev != (size_t)-1)
+    snprintf(j->start_h5, sizeof j->start_h5, "%s/" CR_SWEEP_FINAL_STATE,
+             r->slots[prev].job.dir);
+  j->save_final = r->spec->tilt.chain != CR_SWEEP_CHAIN_NONE &&
+                  k + r->spec->n_perturbation < r->n;
+}
+
 static void setup_slots(sweep_run *r) {
   double interval = checkpoint_interval(r);
   for (size_t k = 0; k < r->n; k++) {
@@ -267,6 +280,7 @@ static void setup_slots(sweep_run *r) {
       j->interrupt.lose_steps = r->hooks.interrupt_lose_steps;
     }
     atomic_store(&sl->status.total_steps, r->spec->d.run_steps);
+    chain_links(r, k);
   }
 }
 
@@ -330,12 +344,51 @@ static void run_slot(sweep_run *r, slot *sl) {
   (void)r;
 }
 
+/* Work items: every run on its own, or with tilt.chain one chain per
+** amplitude (its runs one after another, in the order of theta_deg). */
+static size_t items(const sweep_run *r) {
+  return r->spec->tilt.chain != CR_SWEEP_CHAIN_NONE ? r->spec->n_perturbation : r->n;
+}
+
+/* The runs of chain a after a failed one cannot start: they fail too. */
+static void chain_broken(sweep_run *r, size_t from, const slot *failed) {
+  for (size_t k = from; k < r->n; k += r->spec->n_perturbation) {
+    slot *sl = &r->slots[k];
+    snprintf(sl->error, sizeof sl->error,
+             "not run: the previous angle of its chain (theta %.6g deg) failed",
+             failed->job.angle.sim.theta_deg);
+    atomic_store(&sl->status.state, CR_ANGLE_FAILED);
+  }
+}
+
+static void run_chain(sweep_run *r, size_t a) {
+  for (size_t k = a; k < r->n && !cancelled(r); k += r->spec->n_perturbation) {
+    slot *sl = &r->slots[k];
+    if (sl->done) continue;
+    run_slot(r, sl);
+    if (sl->done) continue;
+    if (atomic_load(&sl->status.state) == CR_ANGLE_FAILED)
+      chain_broken(r, k + r->spec->n_perturbation, sl);
+    return;
+  }
+}
+
+static int item_done(const sweep_run *r, size_t i) {
+  if (r->spec->tilt.chain == CR_SWEEP_CHAIN_NONE) return r->slots[i].done;
+  for (size_t k = i; k < r->n; k += r->spec->n_perturbation)
+    if (!r->slots[k].done) return 0;
+  return 1;
+}
+
 static void *worker(void *arg) {
   sweep_run *r = arg;
+  int chained = r->spec->tilt.chain != CR_SWEEP_CHAIN_NONE;
   while (!cancelled(r)) {
-    size_t k = atomic_fetch_add(&r->next, 1);
-    if (k >= r->n) break;
-    if (!r->slots[k].done) run_slot(r, &r->slots[k]);
+    size_t i = atomic_fetch_add(&r->next, 1);
+    if (i >= items(r)) break;
+    if (item_done(r, i)) continue;
+    if (chained) run_chain(r, i);
+    else run_slot(r, &r->slots[i]);
   }
   atomic_fetch_sub(&r->workers_left, 1);
   return NULL;
@@ -343,7 +396,7 @@ static void *worker(void *arg) {
 
 static int run_angles(sweep_run *r, cr_error *err) {
   size_t todo = 0;
-  for (size_t k = 0; k < r->n; k++) todo += !r->slots[k].done;
+  for (size_t i = 0; i < items(r); i++) todo += !item_done(r, i);
   int want = r->ctx && r->ctx->threads > 0 ? r->ctx->threads : 1;
   r->workers = todo < (size_t)want ? (int)todo : want;
   if (r->workers < 1) return 0;

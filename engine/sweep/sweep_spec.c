@@ -496,6 +496,114 @@ static int read_execution(const json_t *params, const cr_sweep_limits *lim,
   return 0;
 }
 
+/* ------------------------------------------------------------- tilt */
+
+static const char *const tilt_mode_names[] = {"sudden", "ramp", NULL};
+/* in cr_sweep_chain order after NONE */
+static const char *const chain_names[] = {"up", "down", NULL};
+
+/* A chain runs theta_deg in the order given, which must be its direction. */
+static int chain_order(const cr_sweep_spec *s, cr_error *err) {
+  int up = s->tilt.chain == CR_SWEEP_CHAIN_UP;
+  if (s->n_theta < 2)
+    return fail(err, "params.tilt.chain",
+                "a chain needs at least two angles in params.theta_deg, got %zu",
+                s->n_theta);
+  for (size_t i = 1; i < s->n_theta; i++)
+    if (up ? !(s->theta_deg[i] > s->theta_deg[i - 1])
+           : !(s->theta_deg[i] < s->theta_deg[i - 1])) {
+      char item[CR_PATH_MAX];
+      cr_path_index(item, "params.theta_deg", i);
+      return fail(err, item, "a chain \"%s\" runs the angles in the order given: "
+                  "list them %s (%.6g after %.6g)", chain_names[s->tilt.chain - 1],
+                  up ? "ascending" : "descending", s->theta_deg[i], s->theta_deg[i - 1]);
+    }
+  return 0;
+}
+
+/* params.tilt; needs the theta list and the engine (read_runs,
+** read_execution). */
+static int read_tilt(const json_t *params, cr_sweep_spec *s, cr_error *err) {
+  static const char *const keys[] = {"mode", "rate_deg_per_s", "chain", NULL};
+  const char *path = "params.tilt";
+  const json_t *t;
+  memset(&s->tilt, 0, sizeof s->tilt);
+  if (cr_spec_object(params, "params", "tilt", 0, &t, err) < 0) return -1;
+  if (!t) return 0;
+  if (cr_spec_no_unknown_keys(t, path, keys, err) < 0) return -1;
+  int mode;
+  if (cr_spec_enum(t, path, "mode", 0, "sudden", tilt_mode_names, &mode, err) < 0)
+    return -1;
+  s->tilt.mode = (cr_sweep_tilt_mode)mode;
+  int has_rate = present(t, "rate_deg_per_s");
+  if (s->tilt.mode == CR_SWEEP_TILT_RAMP && !has_rate)
+    return fail(err, "params.tilt.rate_deg_per_s", "is required with \"mode\": \"ramp\"");
+  if (s->tilt.mode != CR_SWEEP_TILT_RAMP && has_rate)
+    return fail(err, "params.tilt.rate_deg_per_s", "only used with \"mode\": \"ramp\"");
+  if (has_rate && number_in(t, path, "rate_deg_per_s", 0, 0, 1, 1e9, 0,
+                            &s->tilt.rate_deg_per_s, err) < 0)
+    return -1;
+  if (present(t, "chain")) {
+    int chain;
+    if (cr_spec_enum(t, path, "chain", 1, NULL, chain_names, &chain, err) < 0) return -1;
+    s->tilt.chain = (cr_sweep_chain)(chain + 1);
+    if (chain_order(s, err) < 0) return -1;
+  }
+  int history = s->tilt.mode != CR_SWEEP_TILT_SUDDEN || s->tilt.chain != CR_SWEEP_CHAIN_NONE;
+  if (history && s->engine == CR_SWEEP_ENGINE_LAMMPS)
+    return fail(err, "params.tilt",
+                "engine \"lammps\" tilts each angle suddenly from the packing's "
+                "data file (which holds no contact history); a ramp or a chain "
+                "needs \"engine\": \"native\"");
+  return 0;
+}
+
+size_t cr_sweep_spec_prev_run(const cr_sweep_spec *s, size_t k) {
+  if (s->tilt.chain == CR_SWEEP_CHAIN_NONE || k < s->n_perturbation) return (size_t)-1;
+  return k - s->n_perturbation; /* the same amplitude, the previous theta */
+}
+
+double cr_sweep_spec_start_theta(const cr_sweep_spec *s, size_t k) {
+  size_t prev = cr_sweep_spec_prev_run(s, k);
+  return prev == (size_t)-1 ? 0.0 : s->theta_deg[prev / s->n_perturbation];
+}
+
+long long cr_sweep_spec_ramp_steps(const cr_sweep_spec *s, size_t k) {
+  if (s->tilt.mode != CR_SWEEP_TILT_RAMP || !(s->d.timestep_s > 0)) return 0;
+  double dtheta = fabs(s->theta_deg[k / s->n_perturbation] - cr_sweep_spec_start_theta(s, k));
+  return llround(dtheta / (s->tilt.rate_deg_per_s * s->d.timestep_s));
+}
+
+/* The ramp is part of each run; the averaging window must start after it. */
+static int check_ramps(const cr_sweep_spec *s, cr_error *err) {
+  long long before_window = s->d.run_steps - s->d.average_steps;
+  for (size_t k = 0; k < cr_sweep_spec_runs(s); k++) {
+    long long n = cr_sweep_spec_ramp_steps(s, k);
+    if (n > before_window)
+      return fail(err, "params.tilt.rate_deg_per_s",
+                  "the ramp from %.6g to %.6g deg at %.6g deg/s takes %lld steps "
+                  "(%.6g s), more than the %lld steps before the averaging window; "
+                  "tilt faster, run longer or average over less",
+                  cr_sweep_spec_start_theta(s, k), s->theta_deg[k / s->n_perturbation],
+                  s->tilt.rate_deg_per_s, n, (double)n * s->d.timestep_s, before_window);
+  }
+  return 0;
+}
+
+/* Written only when not the default (sudden, no chain), so that the
+** canonical params and hashes of sweeps without it stay as they were. */
+static void tilt_json(json_t *o, const cr_sweep_spec *s, int *ok) {
+  if (s->tilt.mode == CR_SWEEP_TILT_SUDDEN && s->tilt.chain == CR_SWEEP_CHAIN_NONE) return;
+  json_t *t = json_object();
+  if (!t) *ok = 0;
+  cr_json_set(t, "mode", json_string(tilt_mode_names[s->tilt.mode]), ok);
+  if (s->tilt.mode == CR_SWEEP_TILT_RAMP)
+    cr_json_set(t, "rate_deg_per_s", json_real(s->tilt.rate_deg_per_s), ok);
+  if (s->tilt.chain != CR_SWEEP_CHAIN_NONE)
+    cr_json_set(t, "chain", json_string(chain_names[s->tilt.chain - 1]), ok);
+  cr_json_set(o, "tilt", t, ok);
+}
+
 /* ------------------------------------------------------------- entry */
 
 static const char *const top_keys[] = {
@@ -505,7 +613,7 @@ static const char *const top_keys[] = {
     "sample_every", "blocks", "bins", "bin_width_d", "bin_weighting",
     "stress_kinetic", "min_grains_per_bin", "perturbation_m",
     "perturbation_every", "seed", "engine", "threads_per_angle", "mpi_ranks",
-    "checkpoint_interval_s", "analysis", NULL};
+    "checkpoint_interval_s", "analysis", "tilt", NULL};
 
 int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
                        const cr_sweep_limits *limits, cr_sweep_spec *s,
@@ -535,7 +643,8 @@ int cr_sweep_spec_read(const json_t *params, const cr_spec_opts *opts,
              read_timestep(params, s, err) == 0 && read_skin(params, s, err) == 0 &&
              read_runs(params, limits, s, err) == 0 &&
              read_analysis(params, s, err) == 0 &&
-             read_execution(params, limits, s, err) == 0)
+             read_execution(params, limits, s, err) == 0 &&
+             read_tilt(params, s, err) == 0)
       rc = 0;
   }
   if (rc < 0) cr_sweep_spec_free(s);
@@ -714,6 +823,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
                   s->perturbation_m[i], geo->d_min_m);
   }
   if (check_fit(s, geo, err) < 0) return -1;
+  if (check_ramps(s, err) < 0) return -1;
   return check_cost(s, d, lim, err);
 }
 
@@ -818,5 +928,6 @@ json_t *cr_sweep_spec_to_json(const cr_sweep_spec *s) {
   if (s->checkpoint_interval_s > 0)
     cr_json_set(o, "checkpoint_interval_s", json_real(s->checkpoint_interval_s), &ok);
   cr_json_set(o, "analysis", cr_dem_analysis_to_json(&s->analysis), &ok);
+  tilt_json(o, s, &ok);
   return cr_json_done(o, ok);
 }

@@ -67,6 +67,21 @@ typedef struct cr_sweep_derived {
   double grain_steps;              /* the cost estimate */
 } cr_sweep_derived;
 
+/* Tilt history (params.tilt, docs/sweep.md "Tilt history"): how gravity
+** turns to each angle's theta, and whether the angles run as a chain, each
+** from the final state of the previous one in the list. */
+typedef enum { CR_SWEEP_TILT_SUDDEN = 0, CR_SWEEP_TILT_RAMP = 1 } cr_sweep_tilt_mode;
+typedef enum {
+  CR_SWEEP_CHAIN_NONE = 0,         /* independent angles, from the packing */
+  CR_SWEEP_CHAIN_UP = 1,           /* theta_deg ascending, one after another */
+  CR_SWEEP_CHAIN_DOWN = 2          /* theta_deg descending */
+} cr_sweep_chain;
+typedef struct cr_sweep_tilt {
+  cr_sweep_tilt_mode mode;
+  double rate_deg_per_s;           /* ramp: deg per simulated second */
+  cr_sweep_chain chain;
+} cr_sweep_tilt;
+
 #define CR_SWEEP_ID_MAX 128
 #define CR_SWEEP_PATH_MAX 4096
 
@@ -113,6 +128,8 @@ typedef struct cr_sweep_spec {
   cr_sweep_engine engine;
   long long threads_per_angle, mpi_ranks;
   double checkpoint_interval_s;    /* 0: the daemon's (ctx), else 300 s */
+  /* tilt history (read_tilt); default sudden, no chain: today's sweep */
+  cr_sweep_tilt tilt;
   cr_sweep_derived d;              /* after cr_sweep_spec_derive */
 } cr_sweep_spec;
 
@@ -138,6 +155,16 @@ json_t *cr_sweep_spec_to_json(const cr_sweep_spec *spec);
 size_t cr_sweep_spec_runs(const cr_sweep_spec *spec);
 void cr_sweep_spec_run_pair(const cr_sweep_spec *spec, size_t k,
                             double *theta_deg, double *perturbation_m);
+
+/* Tilt history of run k (tilt.chain: one chain per amplitude, its runs in
+** the order of theta_deg).  prev_run: the run whose final state run k
+** starts from, or (size_t)-1 when it starts from the packing; start_theta:
+** the slope gravity turns from (the previous run's theta, else 0: the
+** packing was settled level); ramp_steps (after derive): the steps of run
+** k's ramp, 0 for a sudden tilt. */
+size_t cr_sweep_spec_prev_run(const cr_sweep_spec *spec, size_t k);
+double cr_sweep_spec_start_theta(const cr_sweep_spec *spec, size_t k);
+long long cr_sweep_spec_ramp_steps(const cr_sweep_spec *spec, size_t k);
 
 /* Rayleigh time of a sphere, s (the formula of dem_rayleigh_time_s). */
 double cr_sweep_rayleigh_time_s(double radius_m, double density_kg_m3,
