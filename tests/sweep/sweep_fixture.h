@@ -85,6 +85,29 @@ static inline int fixture_run(const json_t *params, const char *out_dir,
   return rc;
 }
 
+/* Runs after a reference that start from its kept packing by id: the same
+** packing, and no preparation to pay for again.  Set fixture_kept to the
+** reference's DIR/packing.h5 and lend fixture_kept_host. */
+static char fixture_kept[600];
+static inline int fixture_kept_resolver(void *user, const char *id, char *path, size_t n,
+                                        cr_error *err) {
+  (void)user;
+  (void)id;
+  (void)err;
+  snprintf(path, n, "%s", fixture_kept);
+  return 0;
+}
+static const cr_kind_host fixture_kept_host = {fixture_kept_resolver, NULL};
+
+/* params with the packing named by id instead of prepared. */
+static inline json_t *fixture_by_id(json_t *p) {
+  json_object_del(p, "grains");
+  json_object_del(p, "box");
+  json_object_del(p, "prepare");
+  json_object_set_new(p, "packing", json_pack("{s:s}", "id", "ref"));
+  return p;
+}
+
 /* The angles' measured content, without wall times and resume flags. */
 static inline json_t *fixture_science(const json_t *result) {
   json_t *out = json_array();

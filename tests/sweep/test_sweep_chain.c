@@ -33,22 +33,7 @@
   "\"theta_deg\": [35, 20, 10], \"tilt\": {\"mode\": \"ramp\", "               \
   "\"rate_deg_per_s\": 5000, \"chain\": \"down\"}"
 
-static char kept[600];
-static int resolver(void *user, const char *id, char *path, size_t n, cr_error *err) {
-  (void)user;
-  (void)id;
-  (void)err;
-  snprintf(path, n, "%s", kept);
-  return 0;
-}
-
-static json_t *by_id(json_t *p) {
-  json_object_del(p, "grains");
-  json_object_del(p, "box");
-  json_object_del(p, "prepare");
-  json_object_set_new(p, "packing", json_pack("{s:s}", "id", "ref"));
-  return p;
-}
+#define by_id fixture_by_id
 
 static json_t *angle(const json_t *res, size_t i) {
   return json_array_get(json_object_get(res, "angles"), i);
@@ -230,9 +215,8 @@ int main(void) {
   int rc = fixture_run(chain, d_ref, 2, NULL, NULL, NULL, &ref, &err);
   cr_sweep_set_test_hooks(NULL);
   CHECK_MSG(rc == 0, "chain: %s", err.message);
-  snprintf(kept, sizeof kept, "%s/packing.h5", d_ref);
-  cr_kind_host host = {resolver, NULL};
-  fixture_host = &host;
+  snprintf(fixture_kept, sizeof fixture_kept, "%s/packing.h5", d_ref);
+  fixture_host = &fixture_kept_host;
   json_t *indep_p = by_id(fixture_params("\"theta_deg\": [10, 20, 35]"));
   json_t *indep = NULL;
   if (rc == 0) {

@@ -26,24 +26,9 @@
 #include "sweep_run.h"
 #include "mono_clock.h"
 
-/* Every run after the reference starts from its kept packing, by id: the
-** same packing, and no preparation to pay for again. */
-static char kept[600];
-static int resolver(void *user, const char *id, char *path, size_t n, cr_error *err) {
-  (void)user;
-  (void)id;
-  (void)err;
-  snprintf(path, n, "%s", kept);
-  return 0;
-}
-
-static json_t *by_id(json_t *p) {
-  json_object_del(p, "grains");
-  json_object_del(p, "box");
-  json_object_del(p, "prepare");
-  json_object_set_new(p, "packing", json_pack("{s:s}", "id", "ref"));
-  return p;
-}
+/* Every run after the reference starts from its kept packing, by id
+** (fixture_by_id, fixture_kept_host). */
+#define by_id fixture_by_id
 
 static void check_same(const json_t *a, const json_t *b, const char *what) {
   json_t *x = fixture_science(a), *y = fixture_science(b);
@@ -154,9 +139,8 @@ int main(void) {
   cr_error err;
   int rc = fixture_run(params, d_ref, 1, NULL, NULL, NULL, &ref, &err);
   CHECK_MSG(rc == 0, "reference: %s", err.message);
-  snprintf(kept, sizeof kept, "%s/packing.h5", d_ref);
-  cr_kind_host host = {resolver, NULL};
-  fixture_host = &host;
+  snprintf(fixture_kept, sizeof fixture_kept, "%s/packing.h5", d_ref);
+  fixture_host = &fixture_kept_host;
   json_decref(params);
   params = by_id(fixture_params(NULL));
   if (rc == 0) {
