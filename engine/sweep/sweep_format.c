@@ -1,7 +1,8 @@
 /*
 ** sweep_format: creepctl's readable summary of a dem_sweep result
 ** (cr_kind.format_result; tests/client/test_format.c): the angle table,
-** the collapse and the angle of repose.
+** the collapse, the angle of repose and, for a tilt chain, theta_start or
+** theta_stop.
 */
 #include <string.h>
 
@@ -52,6 +53,14 @@ void cr_sweep_format_result(const json_t *r, FILE *out) {
       snprintf(n, sizeof n, "%zu", json_array_size(pts));
       cr_format_row(out, "points", n);
     }
+  }
+  const json_t *hyst = json_object_get(collapse, "hysteresis");
+  if (json_is_object(hyst)) { /* tilt.chain: theta_start or theta_stop */
+    int up = json_object_get(hyst, "theta_start_deg") != NULL;
+    const json_t *v = json_object_get(hyst, up ? "theta_start_deg" : "theta_stop_deg");
+    const char *row = up ? "theta_start (up chain)" : "theta_stop (down chain)";
+    if (json_is_number(v)) cr_format_row_number(out, row, v, "deg");
+    else cr_format_row(out, row, up ? "not reached (no angle flows)" : "not reached (every angle flows)");
   }
   const json_t *repose = json_object_get(r, "repose_angle_deg");
   if (json_object_get(r, "repose_angle_deg")) {
