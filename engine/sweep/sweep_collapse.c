@@ -90,12 +90,15 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
     cr_sweep_collapse_free(c);
     return cr_error_set(err, CR_ENOMEM, "", "out of memory");
   }
-  size_t n_flag = 0;
+  size_t n_flag = 0, chain_done = 0;
+  int chain_whole = 1; /* a chain's result holds its finished prefix */
   for (size_t k = 0; k < runs; k++) {
     double th, amp;
     cr_sweep_spec_run_pair(s, k, &th, &amp);
     if (amp != A) continue;
     c->n_runs++;
+    chain_whole = chain_whole && res[k] != NULL;
+    chain_done += chain_whole;
     if (!res[k]) continue;
     theta[n_flag] = th;
     flowing[n_flag++] = res[k]->flowing;
@@ -106,6 +109,8 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
   c->flow_ok = cr_dem_fit_flow_branch(c->x, c->y, c->point_run, c->n,
                                       CR_SWEEP_FLOW_X_LO, INFINITY, &c->flow) == 0;
   cr_dem_repose_angle(theta, flowing, n_flag, &c->repose);
+  /* with a chain, the runs at A are its angles in chain order */
+  cr_sweep_hysteresis_of(s->tilt.chain, theta, flowing, chain_done, &c->hysteresis);
   free(mu_c);
   free(theta);
   free(flowing);
@@ -169,6 +174,9 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
   if (c->velocity_window != CR_DEM_VELOCITY_AVERAGE_LAST)
     cr_json_set(o, "velocity_window",
                 json_string(cr_dem_velocity_window_names[c->velocity_window]), &ok);
+  /* absent without a tilt chain, likewise */
+  if (c->hysteresis.chain != CR_SWEEP_CHAIN_NONE)
+    cr_json_set(o, "hysteresis", cr_sweep_hysteresis_to_json(&c->hysteresis), &ok);
   return cr_json_done(o, ok);
 }
 
@@ -202,5 +210,7 @@ int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
                             "1", "mu / mu_c of the same bins");
   rc |= cr_h5_write_doubles(g, "inertial_theta_deg", c->inertial_theta_deg,
                             c->n_inertial, "deg", "inclination of each bin's angle");
+  if (c->hysteresis.chain != CR_SWEEP_CHAIN_NONE)
+    rc |= cr_sweep_hysteresis_write_h5(g, &c->hysteresis);
   return rc ? -1 : 0;
 }
