@@ -15,6 +15,7 @@
 #include "log.h"
 #include "store_internal.h"
 #include "timeutil.h"
+#include "free_all.h"
 
 /* Columns every job read returns, in read_row's order; FULL adds the rest. */
 #define JOB_COLS                                                             \
@@ -219,12 +220,8 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
 
 void job_row_free(job_row *r) {
   if (!r) return;
-  free(r->name);
-  free(r->error_message);
-  free(r->result_dir);
-  free(r->progress_detail);
-  free(r->spec);
-  free(r->params);
+  CR_FREE_ALL(r->name, r->error_message, r->result_dir, r->progress_detail,
+              r->spec, r->params);
   memset(r, 0, sizeof *r);
 }
 

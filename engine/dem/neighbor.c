@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "dem_internal.h"
+#include "free_all.h"
 
 #define MAX_CELLS_PER_GRAIN 8
 
@@ -38,20 +39,9 @@ static int grow(void **p, size_t *cap, size_t need, size_t elsize) {
 }
 
 void dem_nlist_free(dem_nlist *nl) {
-  free(nl->first);
-  free(nl->jn);
-  free(nl->shift);
-  free(nl->touch);
-  free(nl->hist);
-  free(nl->gap);
-  free(nl->row_end);
-  free(nl->next_gap);
-  free(nl->xhold);
-  free(nl->yhold);
-  free(nl->zhold);
-  free(nl->cell_of);
-  free(nl->cell_start);
-  free(nl->cell_atoms);
+  CR_FREE_ALL(nl->first, nl->jn, nl->shift, nl->touch, nl->hist, nl->gap,
+              nl->row_end, nl->next_gap, nl->xhold, nl->yhold, nl->zhold,
+              nl->cell_of, nl->cell_start, nl->cell_atoms);
   memset(nl, 0, sizeof *nl);
 }
 

@@ -5,6 +5,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include "free_all.h"
 
 #define LINE_MAX_LEN 8192
 #define MAX_COLS 64
@@ -14,20 +15,8 @@ enum { C_ID, C_TYPE, C_X, C_Y, C_Z, C_IX, C_IY, C_IZ, C_VX, C_VY, C_VZ,
        C_COUNT };
 
 void cr_lammps_dump_frame_free(cr_lammps_dump_frame *fr) {
-  free(fr->id);
-  free(fr->type);
-  free(fr->x);
-  free(fr->y);
-  free(fr->z);
-  free(fr->ix);
-  free(fr->iy);
-  free(fr->iz);
-  free(fr->vx);
-  free(fr->vy);
-  free(fr->vz);
-  free(fr->radius);
-  free(fr->mass);
-  free(fr->stress);
+  CR_FREE_ALL(fr->id, fr->type, fr->x, fr->y, fr->z, fr->ix, fr->iy, fr->iz,
+              fr->vx, fr->vy, fr->vz, fr->radius, fr->mass, fr->stress);
   memset(fr, 0, sizeof *fr);
 }
 

@@ -13,15 +13,11 @@
 #include "json_build.h"
 #include "profiles.h"
 #include "transition.h"
+#include "free_all.h"
 
 void cr_sweep_collapse_free(cr_sweep_collapse *c) {
-  free(c->x);
-  free(c->y);
-  free(c->point_theta_deg);
-  free(c->point_run);
-  free(c->inertial);
-  free(c->mu_ratio);
-  free(c->inertial_theta_deg);
+  CR_FREE_ALL(c->x, c->y, c->point_theta_deg, c->point_run, c->inertial,
+              c->mu_ratio, c->inertial_theta_deg);
   memset(c, 0, sizeof *c);
 }
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "h5util.h"
+#include "free_all.h"
 
 #define SINCE_TILT_FORMAT 1
 
@@ -41,17 +42,8 @@ static long find_slot(const cr_dem_since_tilt *t, long long id) {
 
 void cr_dem_since_tilt_destroy(cr_dem_since_tilt *t) {
   if (!t) return;
-  free(t->ids);
-  free(t->mobile);
-  free(t->radius);
-  free(t->x_tilt);
-  free(t->x_block);
-  free(t->x_last);
-  free(t->zsum);
-  free(t->disp);
-  free(t->block_dur);
-  free(t->guess);
-  free(t);
+  CR_FREE_ALL(t->ids, t->mobile, t->radius, t->x_tilt, t->x_block, t->x_last,
+              t->zsum, t->disp, t->block_dur, t->guess, t);
 }
 
 static cr_dem_since_tilt *alloc_tracker(size_t n, size_t samples, size_t blocks,

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "window_impl.h"
+#include "free_all.h"
 
 void cr_dem_window_opts_default(cr_dem_window_opts *o) {
   o->n_bins = 200;
@@ -48,22 +49,9 @@ static double sphere_volume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 
 void cr_dem_window_destroy(cr_dem_window *w) {
   if (!w) return;
-  free(w->ids);
-  free(w->mobile);
-  free(w->x0u);
-  free(w->x_last);
-  free(w->zsum);
-  free(w->radius);
-  free(w->guess);
-  free(w->cur);
-  free(w->kin);
-  free(w->vmean);
-  free(w->wbin);
-  free(w->wval);
-  free(w->block_sum);
-  free(w->block_dur);
-  free(w->block_ns);
-  free(w->block_nss);
+  CR_FREE_ALL(w->ids, w->mobile, w->x0u, w->x_last, w->zsum, w->radius,
+              w->guess, w->cur, w->kin, w->vmean, w->wbin, w->wval,
+              w->block_sum, w->block_dur, w->block_ns, w->block_nss);
   cr_dem_since_tilt_destroy(w->since_tilt);
   free(w);
 }

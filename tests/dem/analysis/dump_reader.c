@@ -5,6 +5,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include "free_all.h"
 
 enum { C_ID, C_TYPE, C_X, C_Y, C_Z, C_IX, C_IY, C_VX, C_VY, C_VZ, C_RADIUS,
        C_DIAMETER, C_MASS, C_V1, C_V2, C_V3, C_V4, C_V5, C_V6, C_COUNT };
@@ -21,19 +22,8 @@ int dump_open(dump_reader *d, const char *path, cr_error *err) {
 
 void dump_close(dump_reader *d) {
   if (d->f) fclose(d->f);
-  free(d->id);
-  free(d->type);
-  free(d->ix);
-  free(d->iy);
-  free(d->radius);
-  free(d->mass);
-  free(d->x);
-  free(d->y);
-  free(d->z);
-  free(d->vx);
-  free(d->vy);
-  free(d->vz);
-  free(d->virial);
+  CR_FREE_ALL(d->id, d->type, d->ix, d->iy, d->radius, d->mass, d->x, d->y,
+              d->z, d->vx, d->vy, d->vz, d->virial);
   memset(d, 0, sizeof *d);
 }
 
