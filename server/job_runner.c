@@ -5,7 +5,6 @@
 
 #include <errno.h>
 #include <dirent.h>
-#include <ftw.h>
 #include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -98,18 +97,6 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
   }
   *result = res;
   return CR_OK;
-}
-
-static int remove_entry(const char *path, const struct stat *sb, int flag,
-                        struct FTW *ftw) {
-  (void)sb;
-  (void)ftw;
-  return flag == FTW_DP ? rmdir(path) : unlink(path);
-}
-
-int result_remove_tree(const char *dir) {
-  if (access(dir, F_OK) != 0) return 0;
-  return nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS) == 0 ? 0 : -1;
 }
 
 /* Depth-first walk without global state (workers clean up concurrently). */

@@ -38,9 +38,6 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
                             const atomic_int *discard_partial, json_t **result,
                             char sha256[65], cr_error *err);
 
-/* Removes dir and everything under it (a job's work directory). */
-int result_remove_tree(const char *dir);
-
 /* Removes every file whose name contains ".tmp." under dir (recursively).
 ** Returns the number removed, -1 if dir cannot be read (a missing dir is 0). */
 int result_remove_stale_tmp(const char *dir);

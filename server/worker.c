@@ -25,6 +25,7 @@
 #include "store.h"
 #include "summaries.h"
 #include "timeutil.h"
+#include "file_tree.h"
 
 typedef struct slot {
   pthread_t thread;
@@ -252,7 +253,7 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
   ** run again (re-queued) or failed (its files say why); a succeeded or
   ** cancelled job never runs again, and what it finished is in its result. */
   if (how == ENDED_SUCCEEDED || how == ENDED_CANCELLED) {
-    if (result_remove_tree(ckpt) < 0)
+    if (cr_remove_tree(ckpt) < 0)
       log_warn(cl->id, "cannot remove %s: %s", ckpt, strerror(errno));
   } else {
     rmdir(ckpt); /* only if the kind left it empty */

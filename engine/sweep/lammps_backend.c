@@ -22,6 +22,7 @@
 #include "lammps_log.h"
 #include "lammps_proc.h"
 #include "mono_clock.h"
+#include "file_tree.h"
 
 #define POLL_S 0.05
 #define MIN_SEGMENT_STEPS 200
@@ -52,27 +53,49 @@ static void sleep_s(double s) {
 
 /* ------------------------------------------------------------- command */
 
+int cr_lammps_via_mpirun(const cr_sweep_limits *lim, long long ranks) {
+  return ranks > 1 || lim->mpirun_single_rank;
+}
+
+/* Appends NAME=VALUE to env (NULL terminated, at most 3 entries). */
+static int add_env(char **env, int *n_env, char *env_buf, size_t env_buf_size,
+                   size_t *env_used, const char *name, const char *value) {
+  size_t left = env_buf_size - *env_used;
+  int w = snprintf(env_buf + *env_used, left, "%s=%s", name, value);
+  if (w < 0 || (size_t)w >= left || *n_env >= 3) return -1;
+  env[(*n_env)++] = env_buf + *env_used;
+  *env_used += (size_t)w + 1;
+  return 0;
+}
+
 int cr_lammps_command(const cr_sweep_limits *lim, long long ranks,
-                      const char *deck, const char *log, char *buf,
-                      size_t buf_size, char **argv, int max_argv, char **env,
-                      char *env_buf, size_t env_buf_size) {
+                      const char *deck, const char *log, const char *mpi_session_dir,
+                      char *buf, size_t buf_size, char **argv, int max_argv,
+                      char **env, char *env_buf, size_t env_buf_size) {
   int argc = 0;
-  size_t used = 0;
-  int via_mpirun = ranks > 1 || lim->mpirun_single_rank;
+  size_t used = 0, env_used = 0;
   int n_env = 0;
   env[0] = NULL;
-  if (via_mpirun) {
+  if (cr_lammps_via_mpirun(lim, ranks)) {
     if (cr_proc_split(lim->mpirun_command, buf, buf_size, argv, &argc, max_argv) < 0)
       return -1;
     used = strlen(lim->mpirun_command) + 1;
     if (geteuid() == 0 && lim->mpirun_allow_root) {
       argv[argc++] = "--allow-run-as-root";
-      int w = snprintf(env_buf, env_buf_size, "OMPI_ALLOW_RUN_AS_ROOT=1%cOMPI_"
-                       "ALLOW_RUN_AS_ROOT_CONFIRM=1", '\0');
-      if (w < 0 || (size_t)w >= env_buf_size) return -1;
-      env[n_env++] = env_buf;
-      env[n_env++] = env_buf + strlen(env_buf) + 1;
+      if (add_env(env, &n_env, env_buf, env_buf_size, &env_used,
+                  "OMPI_ALLOW_RUN_AS_ROOT", "1") < 0 ||
+          add_env(env, &n_env, env_buf, env_buf_size, &env_used,
+                  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1") < 0)
+        return -1;
     }
+    /* Open MPI 4 keeps every job's session files under one shared
+    ** /tmp/ompi.HOST.UID and removes it when its last job ends; a second
+    ** angle (or another user's run) starting in that instant fails in
+    ** orte_session_dir.  A private base per segment takes it out of reach. */
+    if (mpi_session_dir &&
+        add_env(env, &n_env, env_buf, env_buf_size, &env_used,
+                "OMPI_MCA_orte_tmpdir_base", mpi_session_dir) < 0)
+      return -1;
     if (lim->mpirun_oversubscribe) argv[argc++] = "--oversubscribe";
     if (lim->mpirun_hostfile[0]) {
       argv[argc++] = "--hostfile";
@@ -381,22 +404,15 @@ static void fail_message(const angle_run *ar, const cr_proc *p,
                out_tail[0] ? "; output: " : "", out_tail);
 }
 
-/* Runs one segment to `end`; 0, or a cr_code. */
-static int run_segment(angle_run *ar, long long end, cr_error *err) {
-  char deck_path[CR_SWEEP_PATH_MAX + 32], log_path[CR_SWEEP_PATH_MAX + 32];
-  char out_path[CR_SWEEP_PATH_MAX + 32], restart_in[64];
-  snprintf(deck_path, sizeof deck_path, "%s/in.segment", ar->lmp_dir);
-  snprintf(log_path, sizeof log_path, "%s/log.lammps", ar->lmp_dir);
-  snprintf(out_path, sizeof out_path, "%s/output.txt", ar->lmp_dir);
-  cr_lammps_deck dk;
-  fill_deck(ar, end, &dk, restart_in, sizeof restart_in);
-  if (cr_lammps_deck_write(deck_path, &dk, err) < 0) return err->code;
-  unlink(log_path);
-  unlink(out_path);
-  char buf[4 * CR_SWEEP_CMD_MAX + 64], env_buf[128], *argv[96], *env[4];
+/* Runs the segment's process with its session directory (NULL: none) and
+** follows it to the end; 0, or a cr_code. */
+static int spawn_and_follow(angle_run *ar, long long end, const char *session,
+                            const char *log_path, const char *out_path,
+                            cr_error *err) {
+  char buf[4 * CR_SWEEP_CMD_MAX + 64], env_buf[256], *argv[96], *env[4];
   if (cr_lammps_command(ar->job->limits, ar->job->spec->mpi_ranks, "in.segment",
-                        "log.lammps", buf, sizeof buf, argv, 96, env, env_buf,
-                        sizeof env_buf) < 0)
+                        "log.lammps", session, buf, sizeof buf, argv, 96, env,
+                        env_buf, sizeof env_buf) < 0)
     return cr_error_set(err, CR_EINVAL, "", "the configured LAMMPS/mpirun "
                         "command lines are too long");
   cr_proc p;
@@ -449,6 +465,29 @@ static int run_segment(angle_run *ar, long long end, cr_error *err) {
   atomic_store(&st->steps_per_s, ar->steps_per_s);
   ar->wall_s += wall;
   return 0;
+}
+
+/* Runs one segment to `end`; 0, or a cr_code. */
+static int run_segment(angle_run *ar, long long end, cr_error *err) {
+  char deck_path[CR_SWEEP_PATH_MAX + 32], log_path[CR_SWEEP_PATH_MAX + 32];
+  char out_path[CR_SWEEP_PATH_MAX + 32], restart_in[64];
+  snprintf(deck_path, sizeof deck_path, "%s/in.segment", ar->lmp_dir);
+  snprintf(log_path, sizeof log_path, "%s/log.lammps", ar->lmp_dir);
+  snprintf(out_path, sizeof out_path, "%s/output.txt", ar->lmp_dir);
+  cr_lammps_deck dk;
+  fill_deck(ar, end, &dk, restart_in, sizeof restart_in);
+  if (cr_lammps_deck_write(deck_path, &dk, err) < 0) return err->code;
+  unlink(log_path);
+  unlink(out_path);
+  char session[] = "/tmp/creepd-ompi.XXXXXX";
+  int own_session = cr_lammps_via_mpirun(ar->job->limits, ar->job->spec->mpi_ranks);
+  if (own_session && !mkdtemp(session))
+    return cr_error_set(err, CR_EIO, "", "cannot make an Open MPI session "
+                        "directory under /tmp: %s", strerror(errno));
+  int rc = spawn_and_follow(ar, end, own_session ? session : NULL, log_path,
+                            out_path, err);
+  if (own_session) cr_remove_tree(session);
+  return rc;
 }
 
 /* ------------------------------------------------------------- the angle */

@@ -31,12 +31,17 @@ int cr_lammps_angle_run(const cr_sweep_angle_job *job,
                         cr_sweep_angle_record *rec, cr_dem_window **window,
                         cr_error *err);
 
+/* Whether a run of `ranks` ranks goes through mpirun (else lmp alone). */
+int cr_lammps_via_mpirun(const cr_sweep_limits *lim, long long ranks);
+
 /* The command line of one segment (for tests and docs): writes argv (NULL
 ** terminated, words in buf) and the extra environment (env, NULL
-** terminated, strings in env_buf). */
+** terminated, at most 3 strings in env_buf).  mpi_session_dir, if not
+** NULL, is the private Open MPI session directory of this run. */
 int cr_lammps_command(const cr_sweep_limits *lim, long long ranks,
-                      const char *deck, const char *log, char *buf,
-                      size_t buf_size, char **argv, int max_argv,
-                      char **env, char *env_buf, size_t env_buf_size);
+                      const char *deck, const char *log,
+                      const char *mpi_session_dir, char *buf, size_t buf_size,
+                      char **argv, int max_argv, char **env, char *env_buf,
+                      size_t env_buf_size);
 
 #endif

@@ -6,7 +6,6 @@
 
 #include <dirent.h>
 #include <errno.h>
-#include <ftw.h>
 #include <libgen.h>
 #include <math.h>
 #include <pthread.h>
@@ -27,6 +26,7 @@
 #include "sweep_progress.h"
 #include "sweep_result.h"
 #include "mono_clock.h"
+#include "file_tree.h"
 
 #define REPORT_EVERY_S 0.2
 #define DEFAULT_CHECKPOINT_S 300.0
@@ -83,17 +83,6 @@ static int cancelled(const sweep_run *r) { return atomic_load(r->cancel) != 0; }
 
 /* ------------------------------------------------------------- files */
 
-static int remove_entry(const char *path, const struct stat *sb, int flag,
-                        struct FTW *ftw) {
-  (void)sb;
-  (void)ftw;
-  return flag == FTW_DP ? rmdir(path) : unlink(path);
-}
-
-static void remove_tree(const char *path) {
-  nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
 /* Removes what this kind keeps in the work directory. */
 static void clear_work(const sweep_run *r) {
   DIR *d = opendir(r->work);
@@ -106,7 +95,7 @@ static void clear_work(const sweep_run *r) {
     if (!mine) continue;
     char path[CR_SWEEP_PATH_MAX + 300];
     snprintf(path, sizeof path, "%s/%s", r->work, e->d_name);
-    remove_tree(path);
+    cr_remove_tree(path);
   }
   closedir(d);
 }
