@@ -150,6 +150,11 @@ int cr_spec_enum(const json_t *obj, const char *path, const char *key,
     }
     s = json_string_value(v);
   }
+  return cr_rule_one_of(s, choices, field, index, err);
+}
+
+int cr_rule_one_of(const char *s, const char *const *choices, const char *field,
+                   int *index, cr_error *err) {
   for (int i = 0; choices[i]; i++)
     if (s && strcmp(s, choices[i]) == 0) { *index = i; return 0; }
   char list[512] = "";

@@ -55,6 +55,10 @@ int cr_rule_lt(double v, double bound, const char *field, cr_error *err);
 int cr_rule_le(double v, double bound, const char *field, cr_error *err);
 /* lo <= v <= hi */
 int cr_rule_range(double v, double lo, double hi, const char *field, cr_error *err);
+/* s is one of choices (NULL-terminated); *index is its slot.  Otherwise
+** "FIELD: must be one of "a", "b", got "s"" (cr_spec_enum's words). */
+int cr_rule_one_of(const char *s, const char *const *choices, const char *field,
+                   int *index, cr_error *err);
 
 /* Deep merge for presets: a new object, base's keys overridden by over's;
 ** nested objects merge, anything else (arrays included) is replaced. */

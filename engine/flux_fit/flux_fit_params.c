@@ -10,6 +10,7 @@
 #include "flux_fit.h"
 #include "json_build.h"
 #include "json_util.h"
+#include "presets.h"
 #include "spec_reader.h"
 
 #define MAX_POINTS 1000000
@@ -19,54 +20,25 @@ static const char *const LAW_NAMES[CR_FIT_LAWS] = {"glassy", "nonlinear",
 static const char *const GLASSY_NAMES[4] = {"S_c", "q_sc", "A", "beta"};
 static const char *const NONLINEAR_NAMES[2] = {"K", "S_c"};
 
-typedef struct preset {
-  const char *name;
-  double S_c, q_sc;
-} preset;
-
-/* Table S1: by-eye critical gradient and flux at each field site. */
-static const preset PRESETS[] = {
-    {"table-s1-yoo2007", 0.229, 1.66e-4},     /* Frog's Hollow, NSW */
-    {"table-s1-gabet2003", 0.513, 1.11e-4},   /* Santa Ynez Valley, CA */
-    {"table-s1-martin2000a", 0.6, 6.5e-3},    /* Queen Charlotte Is., group A */
-    {"table-s1-martin2000b", 0.4, 1.23e-3},   /* Queen Charlotte Is., group B */
-    {"table-s1-roering1999", 0.487, 2.0e-3},  /* Oregon Coast Range */
-};
-#define N_PRESETS (sizeof PRESETS / sizeof *PRESETS)
-
+/* Table S1: by-eye critical gradient and flux at each field site; a preset
+** fixes the glassy law's S_c and q_sc (merged as every kind's presets are,
+** engine/common/presets.h). */
 const char *const cr_fit_preset_names[] = {
     "table-s1-yoo2007", "table-s1-gabet2003", "table-s1-martin2000a",
     "table-s1-martin2000b", "table-s1-roering1999", NULL};
+#define FIXED(S_c, q_sc) "{\"glassy\": {\"fixed\": {\"S_c\": " S_c ", \"q_sc\": " q_sc "}}}"
+static const char *const PRESET_TEXTS[] = {
+    FIXED("0.229", "1.66e-4"), /* Frog's Hollow, NSW */
+    FIXED("0.513", "1.11e-4"), /* Santa Ynez Valley, CA */
+    FIXED("0.6", "6.5e-3"),    /* Queen Charlotte Is., group A */
+    FIXED("0.4", "1.23e-3"),   /* Queen Charlotte Is., group B */
+    FIXED("0.487", "2.0e-3"),  /* Oregon Coast Range */
+};
+static const cr_preset_table PRESETS = {cr_fit_preset_names, PRESET_TEXTS, NULL, NULL};
 
 json_t *cr_fit_apply_preset(const json_t *params, const char *name,
                             cr_error *err) {
-  if (!name) {
-    if (!params) return cr_error_set(err, CR_EINVAL, "params", "is required"), NULL;
-    json_t *copy = json_deep_copy(params);
-    if (!copy) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
-    return copy;
-  }
-  for (size_t i = 0; i < N_PRESETS; i++) {
-    if (strcmp(PRESETS[i].name, name) != 0) continue;
-    json_t *base = json_pack("{s:{s:{s:f, s:f}}}", "glassy", "fixed", "S_c",
-                             PRESETS[i].S_c, "q_sc", PRESETS[i].q_sc);
-    if (!base) return cr_error_set(err, CR_ENOMEM, "params", "out of memory"), NULL;
-    if (!params) return base;
-    if (cr_spec_is_object(params, "params", err) < 0) {
-      json_decref(base);
-      return NULL;
-    }
-    json_t *merged = cr_json_merge(base, params);
-    json_decref(base);
-    if (!merged) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
-    return merged;
-  }
-  cr_error_set(err, CR_EINVAL, "preset",
-               "must be one of \"table-s1-yoo2007\", \"table-s1-gabet2003\", "
-               "\"table-s1-martin2000a\", \"table-s1-martin2000b\", "
-               "\"table-s1-roering1999\", got \"%.64s\"",
-               name);
-  return NULL;
+  return cr_preset_apply(&PRESETS, params, name, err);
 }
 
 static int positive_array(const json_t *params, const char *key, int required,
