@@ -480,10 +480,6 @@ static int read_execution(const json_t *params, const cr_sweep_limits *lim,
     return -1;
   if (s->mpi_ranks < 1)
     return fail(err, "params.mpi_ranks", "must be >= 1, got %lld", s->mpi_ranks);
-  if (s->mpi_ranks > lim->max_mpi_ranks)
-    return fail(err, "params.mpi_ranks",
-                "%lld MPI ranks requested; this server allows at most %d",
-                s->mpi_ranks, lim->max_mpi_ranks);
   if (s->engine == CR_SWEEP_ENGINE_NATIVE && s->mpi_ranks > 1)
     return fail(err, "params.mpi_ranks",
                 "only used with \"engine\": \"lammps\" (the native engine "
@@ -854,6 +850,10 @@ static int check_side_walls(const cr_sweep_spec *s, const cr_sweep_geometry *g,
   return 0;
 }
 
+/* The server's limits on grains, cost and MPI ranks, after the rules of
+** the spec itself.  The cost comes before the ranks: a sweep this server
+** cannot afford (the paper-fig2 preset on a small machine) is refused for
+** what it costs, not for the ranks it asks of a cluster. */
 static int check_cost(const cr_sweep_spec *s, cr_sweep_derived *d,
                       const cr_sweep_limits *lim, cr_error *err) {
   double runs = (double)cr_sweep_spec_runs(s);
@@ -874,6 +874,10 @@ static int check_cost(const cr_sweep_spec *s, cr_sweep_derived *d,
                 "amplitudes or a shorter run", d->geo.n_grains, steps,
                 d->settle_steps, runs, d->run_steps, d->grain_steps,
                 lim->max_grain_steps);
+  if (s->mpi_ranks > lim->max_mpi_ranks)
+    return fail(err, "params.mpi_ranks",
+                "%lld MPI ranks requested; this server allows at most %d",
+                s->mpi_ranks, lim->max_mpi_ranks);
   return 0;
 }
 

@@ -7,10 +7,11 @@
 ** the packing's geometry is known (from grains/box for a prepared packing,
 ** from the file for an uploaded one) and cr_sweep_spec_derive() resolves the
 ** time step, the step counts and the bin count, checks the rules that need
-** them (averaging window within the run, grains that fit, cost), and fills
-** spec->d.  cr_sweep_spec_to_json() writes the canonical, fully-defaulted
-** params (what the daemon stores and hashes); reading it back gives the same
-** spec.  Field names and units: docs/sweep.md, schemas/dem_sweep.schema.json.
+** them (averaging window within the run, grains that fit) and the server's
+** limits on cost and then on MPI ranks, and fills spec->d.
+** cr_sweep_spec_to_json() writes the canonical, fully-defaulted params (what
+** the daemon stores and hashes); reading it back gives the same spec.
+** Field names and units: docs/sweep.md, schemas/dem_sweep.schema.json.
 */
 #ifndef CR_SWEEP_SPEC_H
 #define CR_SWEEP_SPEC_H
