@@ -68,6 +68,9 @@ paths:
                 value: {kind: landscape, name: ocr-fig5, preset: ocr-fig5, params: {}}
               flux_fit:
                 value: {kind: flux_fit, params: {S: [0.1, 0.3, 0.6], q: [0.0002, 0.0009, 0.004]}}
+              dem_sweep_preset:
+                summary: The paper-fig2-small DEM sweep preset, at two of its angles
+                value: {kind: dem_sweep, name: fig2-small, preset: paper-fig2-small, params: {theta_deg: [24, 26]}}
               dem_sweep:
                 summary: A DEM inclination sweep (params in schemas/dem_sweep.schema.json)
                 value:
@@ -484,7 +487,18 @@ components:
           description: Answer from a succeeded job with the same spec_hash if one exists.
         preset:
           type: string
-          description: A named parameter set of the kind; fields in params override it.
+          description: |
+            A named parameter set of the kind; fields in params override it
+            (objects merge key by key; the kind's rules then apply to the
+            result as to any spec).  An unknown name is answered 422 on
+            `preset`, listing the kind's names.  landscape: `ocr-fig5`,
+            `santa-ynez-figS7`; flux_fit: `table-s1-yoo2007`,
+            `table-s1-gabet2003`, `table-s1-martin2000a`,
+            `table-s1-martin2000b`, `table-s1-roering1999`; dem_sweep:
+            `paper-fig2` (the paper's system, for a cluster: refused for its
+            cost under small limits), `paper-fig2-small` (docs/sweep.md,
+            "Presets").  Each kind's JSON Schema lists its names as an enum.
+          examples: [ocr-fig5, paper-fig2-small]
         params:
           type: object
           description: |

@@ -6,6 +6,7 @@
 add_library(cr_sweep STATIC
   sweep_limits.c
   sweep_spec.c
+  sweep_presets.c
   sweep_angle.c
   sweep_native.c
   sweep_packing.c

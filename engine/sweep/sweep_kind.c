@@ -39,15 +39,16 @@ static int read_full(const json_t *params, const cr_spec_opts *opts,
   return 0;
 }
 
+/* A preset is laid under the params and then read like any spec: one
+** reader, one set of rules. */
 static json_t *sweep_validate(const json_t *params, const char *preset,
                               const cr_spec_opts *opts, cr_error *err) {
-  if (preset) {
-    cr_error_set(err, CR_EINVAL, "preset", "dem_sweep has no presets, got \"%.64s\"",
-                 preset);
-    return NULL;
-  }
+  json_t *merged = cr_sweep_apply_preset(params, preset, err);
+  if (!merged) return NULL;
   cr_sweep_spec s;
-  if (read_full(params, opts, &s, err) < 0) return NULL;
+  int rc = read_full(merged, opts, &s, err);
+  json_decref(merged);
+  if (rc < 0) return NULL;
   json_t *canon = cr_sweep_spec_to_json(&s);
   cr_sweep_spec_free(&s);
   if (!canon) cr_error_set(err, CR_ENOMEM, "", "out of memory");

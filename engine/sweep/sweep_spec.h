@@ -165,6 +165,14 @@ int cr_sweep_spec_derive(cr_sweep_spec *spec, const cr_sweep_geometry *geo,
 /* Canonical params (new reference). */
 json_t *cr_sweep_spec_to_json(const cr_sweep_spec *spec);
 
+/* Presets (sweep_presets.c; docs/sweep.md, "Presets"): the params to read
+** for a spec's "preset" and "params" (engine/common/presets.h: no preset,
+** params as given; an unknown name, 422 on "preset" listing the names).
+** New reference, or NULL with *err. */
+json_t *cr_sweep_apply_preset(const json_t *params, const char *preset, cr_error *err);
+/* Their names, NULL-terminated. */
+extern const char *const cr_sweep_preset_names[];
+
 /* Number of (theta, amplitude) runs and the pair of run k: theta-major, so
 ** run k = i_theta * n_perturbation + i_amplitude. */
 size_t cr_sweep_spec_runs(const cr_sweep_spec *spec);

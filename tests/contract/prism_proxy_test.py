@@ -453,7 +453,8 @@ def drive_packings(r):
 
 def drive_sweep(r):
     """A dem_sweep: submitted, polled while running (progress.angles checked
-    against the document on every poll), its result and HDF5, a bad one."""
+    against the document on every poll), its result and HDF5, a bad one and
+    two refused presets."""
     status, _, data = r.request(r.daemon_port, "GET", "/v1/version")
     if "dem_sweep" not in json.loads(data)["kinds"]:
         r.record("dem_sweep (not built into this creepd: skipped)", [])
@@ -462,6 +463,15 @@ def drive_sweep(r):
              body={"kind": "dem_sweep", "params": dict(SWEEP_SPEC["params"], theta_deg=[20, 60])},
              check=lambda v, h, d: [] if v["error"].get("field") == "params.theta_deg[1]"
              else [f"field {v['error'].get('field')!r}"])
+    # presets: an unknown name, and the paper's system over the default cost limit
+    r.strict("unknown sweep preset", "POST", "/v1/jobs", 422,
+             body={"kind": "dem_sweep", "preset": "paper"},
+             check=lambda v, h, d: [] if v["error"].get("field") == "preset" and
+             "paper-fig2-small" in v["error"]["message"] else [f"error {v['error']!r}"])
+    r.strict("paper-fig2 preset over the cost limit", "POST", "/v1/jobs", 422,
+             body={"kind": "dem_sweep", "preset": "paper-fig2"},
+             check=lambda v, h, d: [] if v["error"].get("field") == "params" and
+             "estimated cost" in v["error"]["message"] else [f"error {v['error']!r}"])
     job, _, _ = r.strict("submit sweep", "POST", "/v1/jobs", 201, body=SWEEP_SPEC,
                          check=created_check("dem_sweep"))
     if not job:

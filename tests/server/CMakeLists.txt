@@ -40,10 +40,11 @@ set_tests_properties(server.landscape_e2e PROPERTIES LABELS "sanitize" TIMEOUT 3
 
 # Packings and DEM sweeps through the production daemon (docs/daemon.md,
 # "Packings" and "DEM sweeps").  Each sweep is 200 grains and two or three
-# angles of a few thousand steps; they fail in a creepd without the
+# angles of a few thousand steps (sweep_presets queues its sweeps behind a
+# landscape job and runs none); they fail in a creepd without the
 # dem_sweep kind.  The kill -9 and cancel tests need angles that run for
 # seconds, too slow for the unoptimised ASan build: label `fault` only.
-foreach(t packings sweep_e2e sweep_bad_input)
+foreach(t packings sweep_e2e sweep_bad_input sweep_presets)
   add_test(NAME server.${t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
                    $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/docs/daemon.md)

@@ -1,7 +1,8 @@
 """test_sweep_bad_input: issue 5's table of bad dem_sweep submissions over
 HTTP, against a daemon whose config limits MPI ranks and cost: each is
 answered 422 validation_failed with `field` naming the offending field and
-a message that says what is wrong (the cost refusal gives its estimate);
+a message that says what is wrong (the cost refusal gives its estimate;
+the paper-fig2 preset is refused for its cost too);
 no job is stored (the one packing uploaded for the side-walls case is) and
 the daemon stays up."""
 import json
@@ -135,8 +136,15 @@ def test(binary, *_unused):
         check(status == 422 and err.get("field") == "params.side_walls" and
               "built periodic in y" in err.get("message", ""),
               "side walls on a periodic packing: %d %r" % (status, body))
+        # presets (docs/sweep.md, "Presets"): an unknown name, and the paper's
+        # system over this daemon's cost limit
         status, body, _ = d.post_json(dict(sweep_spec(), preset="paper"))
-        check(status == 422 and body["error"]["field"] == "preset", "preset: %r" % body)
+        check(status == 422 and body["error"]["field"] == "preset" and
+              'must be one of "paper-fig2", "paper-fig2-small", got "paper"' in body["error"]["message"],
+              "preset: %r" % body)
+        status, body, _ = d.post_json({"kind": "dem_sweep", "preset": "paper-fig2"})
+        check(status == 422 and body["error"]["field"] == "params" and
+              "limit of 1e+09 grain-steps" in body["error"]["message"], "paper-fig2: %r" % body)
         check(d.sql("SELECT count(*) FROM jobs")[0][0] == 0, "nothing stored")
         check(d.get("/v1/health")[0] == 200, "the daemon is up")
         check(d.stop() == 0, "clean exit\n" + d.log_text())

@@ -21,6 +21,8 @@ sweep_test(test_sweep_chain "sanitize" 600)
 target_include_directories(test_sweep_chain PRIVATE ${PROJECT_SOURCE_DIR}/engine/dem)
 sweep_test(test_sweep_kill9 "fault" 300)
 sweep_test(test_sweep_walls "sanitize" 600)
+# the presets against specs written out by hand, and under small and raised limits
+sweep_test(test_sweep_presets "sanitize" 60)
 if(CREEPD_LAMMPS_TESTS)
   sweep_test(test_lammps_backend "lammps" 240)
   sweep_test(test_sweep_lammps "lammps" 300)

@@ -187,10 +187,11 @@ int main(void) {
   CHECK(strstr(err.message, "daemon") != NULL);
   json_decref(byid);
 
-  /* 4. Presets are not a thing here. */
+  /* 4. An unknown preset (test_sweep_presets has the known ones). */
   cr_error_clear(&err);
   CHECK(cr_kind_dem_sweep.validate(params, "paper", &opts, &err) == NULL);
   CHECK_STR(err.field, "preset");
+  CHECK_HAS(err.message, "paper-fig2-small");
 
   json_decref(r1);
   json_decref(r2);
