@@ -211,8 +211,11 @@ static int refuse(cr_error *err, const char *fmt, ...) {
   return -1;
 }
 
+/* The grains, and what the packing was built for in y: an HDF5 packing
+** says so in its side_walls attribute (none when absent); a LAMMPS data
+** file cannot, and counts as periodic, as the sweep reads it. */
 static int read_packing(const char *path, packing_format fmt, long long size,
-                        dem_state *s, cr_error *err) {
+                        dem_state *s, dem_walls_kind *walls, cr_error *err) {
   const char *what = fmt == PACKING_HDF5 ? "HDF5 packing" : "LAMMPS data file";
   int h5 = has_hdf5_signature(path);
   if (fmt == PACKING_HDF5 && !h5)
@@ -243,7 +246,12 @@ static int read_packing(const char *path, packing_format fmt, long long size,
                         declared, id_bound);
   cr_error mine;
   cr_error_clear(&mine);
+  *walls = DEM_WALLS_NONE;
   int rc = h5 ? dem_packing_read_h5(path, s, &mine) : dem_lammps_data_read(path, s, &mine);
+  if (rc == 0 && h5 && dem_packing_read_walls_h5(path, walls, &mine) != 0) {
+    dem_state_free(s);
+    rc = -1;
+  }
   if (rc != 0) {
     set_reader_error(err, path, what, &mine);
     return -1;
@@ -287,15 +295,18 @@ int packings_ingest(const char *path, packing_format fmt, store_packing *out,
   if (st.st_size == 0) return refuse(err, "the body is empty");
   dem_state s;
   memset(&s, 0, sizeof s);
-  if (read_packing(path, fmt, (long long)st.st_size, &s, err) < 0) return -1;
+  dem_walls_kind walls;
+  if (read_packing(path, fmt, (long long)st.st_size, &s, &walls, err) < 0) return -1;
   int rc = check_state(&s, out, err);
   char canon[1200], tmp[1400];
   snprintf(canon, sizeof canon, "%s/packings/new.h5", data_dir_g);
   if (rc == 0 && cr_tmp_path_for(canon, tmp, sizeof tmp) < 0)
     rc = cr_error_set(err, CR_EIO, NULL, "data directory path too long");
   /* Rewritten, not kept as sent: the stored file is exactly a packing
-  ** (nothing else an HDF5 upload may carry), whatever came in. */
-  if (rc == 0 && dem_packing_write_h5(tmp, &s, err) != 0) rc = -1;
+  ** (nothing else an HDF5 upload may carry), whatever came in, and the
+  ** side walls it was built for, which decide the sweeps it may start
+  ** (a walled one uploaded as periodic would be refused under its walls). */
+  if (rc == 0 && dem_packing_write_h5_walls(tmp, &s, walls, err) != 0) rc = -1;
   dem_state_free(&s);
   if (rc == 0) rc = file_facts(tmp, out, err);
   if (rc == 0) {

@@ -6,17 +6,20 @@ Content-Length and checksum) holding exactly the grains that were sent; the
 HDF5 download uploads again as the same packing.  Bodies that are not a
 packing, that lie about their size, that exceed max_upload_bytes or come
 with the wrong Content-Type are refused with their status and a message
-naming the problem, and leave nothing behind: no row, no file."""
+naming the problem, and leave nothing behind: no row, no file.  A packing a
+sweep prepared between flat side walls, downloaded and uploaded again, keeps
+its side_walls: a walled sweep by its id runs, a periodic one is refused."""
 import hashlib
 import json
 import os
 import subprocess
+import tempfile
 
 import h5py
 import numpy
 
 from harness import Daemon, check, main
-from sweep_util import lattice_lammps_data
+from sweep_util import lattice_lammps_data, sweep_params, sweep_spec
 
 LIMIT = 64 * 1024  # max_upload_bytes of the daemon under test
 LAMMPS = {"Content-Type": "application/x-lammps-data"}
@@ -84,7 +87,65 @@ def download(d, pid):
     return data
 
 
+def walls_of(data):
+    """The side_walls and lammps_boundary attributes of an HDF5 packing."""
+    path = os.path.join(tempfile.mkdtemp(prefix="creepd-walls-"), "p.h5")
+    try:
+        with open(path, "wb") as f:
+            f.write(data)
+        with h5py.File(path, "r") as f:
+            a = f["packing"].attrs
+            return tuple(a[k].decode() if isinstance(a[k], bytes) else str(a[k])
+                         for k in ("side_walls", "lammps_boundary"))
+    finally:
+        os.unlink(path)
+        os.rmdir(os.path.dirname(path))
+
+
+def by_id(pid, **over):
+    p = sweep_params(**over)
+    for k in ("grains", "box", "prepare"):
+        p.pop(k)
+    p["packing"] = {"id": pid}
+    return {"kind": "dem_sweep", "name": "by-id", "params": p}
+
+
+def walled_round_trip(binary):
+    """Uploading stores the side walls a packing was built for (the stored
+    file is rewritten, and once lost them: a walled packing came back
+    periodic)."""
+    d = Daemon(binary, workers=1).start()
+    try:
+        flat = {"type": "flat"}
+        status, job, _ = d.post_json(sweep_spec(name="walled", side_walls=flat))
+        check(status == 201, "walled sweep: %d %r" % (status, job))
+        done = d.wait_state(job["id"], ("succeeded", "failed"), timeout=300)
+        check(done["state"] == "succeeded", "walled sweep: %r" % done.get("error"))
+        status, res, _ = d.get("/v1/jobs/%d/result" % job["id"])
+        prepared = res["packing_id"]
+        data = download(d, prepared)
+        check(walls_of(data) == ("flat", "p f fm"), "the sweep's packing: %r" % (walls_of(data),))
+        status, pk, _ = upload(d, data, HDF5)
+        check(status == 201, "upload the walled packing: %d %r" % (status, pk))
+        again = download(d, pk["id"])
+        check(walls_of(again) == ("flat", "p f fm"), "uploaded again: %r" % (walls_of(again),))
+        # the sweep's rule: a packing by id must have been built for the same walls
+        status, body, _ = d.post_json(by_id(pk["id"]))
+        err = body.get("error", {})
+        check(status == 422 and err.get("field") == "params.side_walls" and
+              "built for flat side walls" in err.get("message", ""),
+              "periodic sweep on the walled packing: %d %r" % (status, body))
+        status, job, _ = d.post_json(by_id(pk["id"], side_walls=flat))
+        check(status == 201, "walled sweep by id: %d %r" % (status, job))
+        done = d.wait_state(job["id"], ("succeeded", "failed"), timeout=300)
+        check(done["state"] == "succeeded", "walled sweep by id: %r" % done.get("error"))
+        check(d.stop() == 0, "clean exit\n" + d.log_text())
+    finally:
+        d.cleanup()
+
+
 def test(binary, *_unused):
+    walled_round_trip(binary)
     d = Daemon(binary, workers=1, extra=["--max-upload-bytes", str(LIMIT)]).start()
     try:
         text, grains = lattice_lammps_data()
