@@ -7,10 +7,11 @@
 ** the packing's geometry is known (from grains/box for a prepared packing,
 ** from the file for an uploaded one) and cr_sweep_spec_derive() resolves the
 ** time step, the step counts and the bin count, checks the rules that need
-** them (averaging window within the run, grains that fit, cost), and fills
-** spec->d.  cr_sweep_spec_to_json() writes the canonical, fully-defaulted
-** params (what the daemon stores and hashes); reading it back gives the same
-** spec.  Field names and units: docs/sweep.md, schemas/dem_sweep.schema.json.
+** them (averaging window within the run, grains that fit) and the server's
+** limits on cost and then on MPI ranks, and fills spec->d.
+** cr_sweep_spec_to_json() writes the canonical, fully-defaulted params (what
+** the daemon stores and hashes); reading it back gives the same spec.
+** Field names and units: docs/sweep.md, schemas/dem_sweep.schema.json.
 */
 #ifndef CR_SWEEP_SPEC_H
 #define CR_SWEEP_SPEC_H
@@ -163,6 +164,14 @@ int cr_sweep_spec_derive(cr_sweep_spec *spec, const cr_sweep_geometry *geo,
 
 /* Canonical params (new reference). */
 json_t *cr_sweep_spec_to_json(const cr_sweep_spec *spec);
+
+/* Presets (sweep_presets.c; docs/sweep.md, "Presets"): the params to read
+** for a spec's "preset" and "params" (engine/common/presets.h: no preset,
+** params as given; an unknown name, 422 on "preset" listing the names).
+** New reference, or NULL with *err. */
+json_t *cr_sweep_apply_preset(const json_t *params, const char *preset, cr_error *err);
+/* Their names, NULL-terminated. */
+extern const char *const cr_sweep_preset_names[];
 
 /* Number of (theta, amplitude) runs and the pair of run k: theta-major, so
 ** run k = i_theta * n_perturbation + i_amplitude. */
