@@ -23,6 +23,8 @@ sweep_test(test_sweep_kill9 "fault" 300)
 sweep_test(test_sweep_walls "sanitize" 600)
 # the presets against specs written out by hand, and under small and raised limits
 sweep_test(test_sweep_presets "sanitize" 60)
+target_compile_definitions(test_sweep_presets PRIVATE
+  CREEPD_STUDY_SPEC="${PROJECT_SOURCE_DIR}/docs/paper-reproduction/specs/flat-walls-18d.json")
 if(CREEPD_LAMMPS_TESTS)
   sweep_test(test_lammps_backend "lammps" 240)
   sweep_test(test_sweep_lammps "lammps" 300)

@@ -146,6 +146,26 @@ static void paper_fig2_small(void) {
   json_decref(c);
 }
 
+/* The preset is the reproduction study's walled variant, the spec file
+** its numbers are quoted from (docs/paper-reproduction.md). */
+static void small_is_the_study_variant(void) {
+  json_error_t je;
+  json_t *spec = json_load_file(CREEPD_STUDY_SPEC, 0, &je);
+  CHECK_MSG(spec != NULL, "%s: %s", CREEPD_STUDY_SPEC, je.text);
+  if (!spec) return;
+  char *params = json_dumps(json_object_get(spec, "params"), 0);
+  cr_error err;
+  json_t *want = validate(params, NULL, TWO_CORES, &err);
+  CHECK_MSG(want != NULL, "the study's spec: %s", err.message);
+  json_t *got = validate(NULL, "paper-fig2-small", TWO_CORES, &err);
+  CHECK_MSG(want && got && json_equal(want, got),
+            "paper-fig2-small differs from %s", CREEPD_STUDY_SPEC);
+  json_decref(want);
+  json_decref(got);
+  free(params);
+  json_decref(spec);
+}
+
 static void rules(void) {
   cr_error err;
   check_refused(validate(NULL, "paper", NULL, &err), &err, "preset",
@@ -170,6 +190,7 @@ static void rules(void) {
 int main(void) {
   paper_fig2();
   paper_fig2_small();
+  small_is_the_study_variant();
   rules();
   return check_report("test_sweep_presets");
 }
