@@ -127,6 +127,7 @@ static int parse_option(int argc, char *const argv[], int *i, ctl_args *a,
     return 0;
   }
   if ((v = opt_value("--server", argc, argv, i, &missing))) { a->server = v; return 0; }
+  if ((v = opt_value("--token", argc, argv, i, &missing))) { a->token = v; return 0; }
   if ((v = opt_value("--output", argc, argv, i, &missing))) { ps->seen |= OPT_OUTPUT; a->output = v; return 0; }
   if ((v = opt_value("--state", argc, argv, i, &missing))) { ps->seen |= OPT_STATE; a->state = v; return 0; }
   if ((v = opt_value("--kind", argc, argv, i, &missing))) { ps->seen |= OPT_KIND; a->kind = v; return 0; }
@@ -209,7 +210,7 @@ int ctl_args_parse(int argc, char *const argv[], const char *env_url,
 
 const char *ctl_usage_text(void) {
   return
-"usage: creepctl [--server URL] [--json] COMMAND [ARGS]\n"
+"usage: creepctl [--server URL] [--token TOKEN] [--json] COMMAND [ARGS]\n"
 "\n"
 "Talks to a creepd daemon over its HTTP API (/v1).\n"
 "\n"
@@ -230,6 +231,9 @@ const char *ctl_usage_text(void) {
 "\n"
 "Options:\n"
 "  --server URL   the daemon (default: $CREEPD_URL, else " CTL_DEFAULT_SERVER ")\n"
+"  --token TOKEN  the bearer token (default: $CREEPD_TOKEN, else the file\n"
+"                 ~/.config/creepd/token, refused if group or others may\n"
+"                 read it); a token on the command line shows in ps\n"
 "  --json         print the server's JSON instead of a summary\n"
 "  --help, --version\n"
 "\n"

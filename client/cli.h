@@ -28,6 +28,7 @@ typedef enum {
 typedef struct ctl_args {
   ctl_command command;
   const char *server;  /* --server, else $CREEPD_URL, else the default */
+  const char *token;   /* --token; NULL: $CREEPD_TOKEN or the token file */
   int json;            /* --json: print the server's JSON, not a summary */
   int help;            /* --help / help: print usage, exit 0 */
   int version;         /* --version */

@@ -19,6 +19,7 @@ struct ctl_http {
   CURL *curl;
   char base[1024];
   char url[2048];
+  char token[256];
 };
 
 typedef struct {
@@ -48,6 +49,7 @@ ctl_http *ctl_http_new(const char *base_url) {
 
 void ctl_http_free(ctl_http *h) {
   if (!h) return;
+  memset(h->token, 0, sizeof h->token);
   curl_easy_cleanup(h->curl);
   free(h);
 }
@@ -109,6 +111,17 @@ static void set_common(ctl_http *h, const char *path, char *curl_err) {
   curl_easy_setopt(h->curl, CURLOPT_NOSIGNAL, 1L);
   curl_easy_setopt(h->curl, CURLOPT_USERAGENT, "creepctl/0.1");
   curl_easy_setopt(h->curl, CURLOPT_PROTOCOLS_STR, "http,https");
+  if (h->token[0]) {
+    curl_easy_setopt(h->curl, CURLOPT_HTTPAUTH, CURLAUTH_BEARER);
+    curl_easy_setopt(h->curl, CURLOPT_XOAUTH2_BEARER, h->token);
+  }
+}
+
+int ctl_http_set_token(ctl_http *h, const char *token) {
+  if (!token) token = "";
+  if (strlen(token) >= sizeof h->token) return -1;
+  snprintf(h->token, sizeof h->token, "%s", token);
+  return 0;
 }
 
 static ctl_http_rc transport_error(CURLcode rc, const char *curl_err,

@@ -33,6 +33,9 @@ typedef struct ctl_response {
 ** Returns NULL only when libcurl cannot make a handle. */
 ctl_http *ctl_http_new(const char *base_url);
 void ctl_http_free(ctl_http *h);
+/* Every later request carries "Authorization: Bearer token" (token copied;
+** "" or NULL: none).  0, or -1 if it is too long. */
+int ctl_http_set_token(ctl_http *h, const char *token);
 const char *ctl_http_base(const ctl_http *h);
 
 /* body may be NULL (no body); it is sent as application/json. */

@@ -10,6 +10,8 @@
 
 #include "commands.h"
 #include "exit_codes.h"
+#include "http.h"
+#include "token.h"
 
 static volatile sig_atomic_t interrupted;
 
@@ -42,6 +44,13 @@ int main(int argc, char **argv) {
     fprintf(stderr, "creepctl: libcurl failed to initialise\n");
     return CTL_EXIT_LOCAL;
   }
+  char token[256];
+  if (ctl_token_find(args.token, getenv("CREEPD_TOKEN"), getenv("HOME"), token, sizeof token,
+                     err, sizeof err) < 0) {
+    fprintf(stderr, "creepctl: %s\n", err);
+    curl_global_cleanup();
+    return CTL_EXIT_LOCAL;
+  }
   install_sigint();
   ctl_ctx ctx = {.client = {.http = ctl_http_new(args.server), .err = stderr},
                  .args = &args, .out = stdout, .interrupted = &interrupted};
@@ -49,8 +58,10 @@ int main(int argc, char **argv) {
     fprintf(stderr, "creepctl: libcurl could not make a handle\n");
     code = CTL_EXIT_LOCAL;
   } else {
+    ctl_http_set_token(ctx.client.http, token);
     code = ctl_run_command(&ctx);
   }
+  memset(token, 0, sizeof token);
   ctl_http_free(ctx.client.http);
   curl_global_cleanup();
   if (fflush(stdout) != 0 && code == CTL_EXIT_OK) code = CTL_EXIT_LOCAL;

@@ -109,6 +109,16 @@ stop_daemon
 start_daemon "$(pick_port)"
 url=$(cat "$urlfile")
 pid=$(cat "$pidfile")
+# The daemon's first start made the admin and wrote its token there (mode
+# 0600); creepctl reads CREEPD_TOKEN from the environment, so the token never
+# shows on a command line.
+if ! [ -r "$var/admin.token" ]; then
+  echo "no $var/admin.token (removed?); make a new admin token with:" >&2
+  echo "  $creepd user --data-dir $var token admin > $var/admin.token" >&2
+  exit 1
+fi
+CREEPD_TOKEN=$(cat "$var/admin.token")
+export CREEPD_TOKEN
 
 say "submitting deploy/examples/ocr-fig5.json and waiting for it"
 # -q: stdout carries only the job id; the progress bar is drawn on stderr.
@@ -131,6 +141,8 @@ cat <<MSG
 
 == creepd keeps running
   URL   $url   (export CREEPD_URL=$url for creepctl and deploy/examples/*.sh)
+  TOKEN the admin's, in $var/admin.token: export CREEPD_TOKEN=\$(cat $var/admin.token)
+        (more users: build/server/creepd user --data-dir $var add NAME)
   PID   $pid   log: $var/creepd.log, data: $var
   try   build/client/creepctl --server $url list
         build/client/creepctl --server $url fetch $id -o job-$id.h5

@@ -31,6 +31,44 @@ void api_response_free(api_response *rs) {
   api_response_init(rs);
 }
 
+/* GET /v1/health answers anyone: it is what a supervisor or a load
+** balancer polls, and it says only that creepd is up and how busy. */
+static int public_route(route_id r) { return r == ROUTE_HEALTH; }
+/* /metrics names routes, counts and (later) users: admins only. */
+static int admin_route(route_id r) { return r == ROUTE_METRICS; }
+
+static void unauthorized(api_response *rs, const char *message) {
+  api_error(rs, 401, "unauthorized", NULL, "%s", message);
+  rs->www_authenticate = 1;
+}
+
+/* 0 if the caller may use route; otherwise rs holds the refusal.  Every
+** missing, malformed, revoked or unknown token gets the same answer, so it
+** says nothing of which users exist. */
+static int authorize(const api_request *rq, route_id route, api_response *rs) {
+  for (size_t i = 0; i < rq->nargs; i++) {
+    if (auth_query_has_token(rq->args[i].key, rq->args[i].value)) {
+      unauthorized(rs, "tokens are not accepted in the query string (it ends up in logs); "
+                       "send the header Authorization: Bearer TOKEN");
+      return -1;
+    }
+  }
+  if (public_route(route)) return 0;
+  if (rq->auth == AUTH_ERROR) {
+    api_error(rs, 500, "internal_error", NULL, "cannot read the users");
+    return -1;
+  }
+  if (rq->auth != AUTH_OK || !rq->caller) {
+    unauthorized(rs, "a valid token is required: Authorization: Bearer TOKEN");
+    return -1;
+  }
+  if (admin_route(route) && !rq->caller->admin) {
+    api_error(rs, 403, "forbidden", NULL, "%s is for admins only", route_label(route));
+    return -1;
+  }
+  return 0;
+}
+
 void api_handle(const api_request *rq, api_response *rs) {
   route_match m;
   router_match(rq->method, rq->path, &m);
@@ -52,6 +90,8 @@ void api_handle(const api_request *rq, api_response *rs) {
     memcpy(rs->allow, m.allow, sizeof rs->allow);
     return;
   }
+  if (authorize(rq, m.route, rs) < 0) return;
+  auth_set_current(rq->caller);
   switch (m.route) {
   case ROUTE_JOBS:
     if (m.method == METHOD_POST) api_jobs_create(rq, rs);
@@ -71,5 +111,6 @@ void api_handle(const api_request *rq, api_response *rs) {
   case ROUTE_PACKING_H5: api_packing_h5(m.packing_id, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }
+  auth_set_current(NULL);
   if (rs->status == 0) api_error(rs, 500, "internal_error", NULL, "handler gave no answer");
 }

@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "auth.h"
 #include "router.h"
 
 typedef struct api_query_arg {
@@ -31,6 +32,11 @@ typedef struct api_request {
   ** removes it after the answer); NULL when it could not be kept. */
   const char *upload_path;
   uint64_t upload_len;
+  /* Who is calling (http.c resolves the Authorization header): caller is
+  ** set only when auth is AUTH_OK.  api_handle refuses the request unless
+  ** its route is public (auth.h). */
+  auth_result auth;
+  const user_info *caller;
 } api_request;
 
 typedef struct api_response {
@@ -46,6 +52,7 @@ typedef struct api_response {
   char allow[32];
   char disposition[96];
   char sha256[65];
+  int www_authenticate;      /* a 401: send WWW-Authenticate: Bearer */
 } api_response;
 
 typedef struct api_config {

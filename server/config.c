@@ -231,6 +231,7 @@ void config_usage(void) {
           "                    [--lammps CMD] [--mpirun CMD] [--hostfile FILE]\n"
           "                    [--max-mpi-ranks N]\n"
           "       creepd run SPEC.json --out DIR [--threads N]\n"
+          "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
           "       creepd --version\n"
           "Flags override the config file; see deploy/creepd.conf.example.\n");
 }

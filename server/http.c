@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "auth.h"
 #include "canon.h"
 #include "http_errors.h"
 #include "log.h"
@@ -51,6 +52,10 @@ typedef struct req {
   atomic_int deferred_ready;
   api_response deferred;
   struct MHD_Connection *conn;
+  /* The caller, resolved once when the headers are in (before an upload's
+  ** body is written anywhere). */
+  auth_result auth;
+  user_info caller;
 } req;
 
 static struct MHD_Daemon *daemon_g;
@@ -181,6 +186,8 @@ static struct MHD_Response *make_response(api_response *rs) {
   add_header(resp, "Content-Disposition", rs->disposition);
   add_header(resp, "X-Content-SHA256", rs->sha256);
   add_header(resp, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store");
+  if (rs->www_authenticate)
+    add_header(resp, MHD_HTTP_HEADER_WWW_AUTHENTICATE, "Bearer realm=\"creepd\"");
   return resp;
 }
 
@@ -199,6 +206,11 @@ static enum MHD_Result send_response(struct MHD_Connection *c, req *r,
   return ok;
 }
 
+static void set_caller(api_request *rq, const req *r) {
+  rq->auth = r->auth;
+  rq->caller = r->auth == AUTH_OK ? &r->caller : NULL;
+}
+
 /* The upload's answer, computed off the MHD thread; the connection is
 ** resumed when it is ready, and on_request sends it. */
 static void *upload_main(void *arg) {
@@ -212,6 +224,7 @@ static void *upload_main(void *arg) {
   upload_close(r, 1);
   rq.upload_path = r->upload_path[0] ? r->upload_path : NULL;
   rq.upload_len = r->len;
+  set_caller(&rq, r);
   api_response_init(&r->deferred);
   api_handle(&rq, &r->deferred);
   upload_close(r, 0);
@@ -252,6 +265,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   rq.body = r->body;
   rq.body_len = r->len;
   rq.body_too_large = r->too_large;
+  set_caller(&rq, r);
   if (r->is_upload) {
     upload_close(r, 1);
     rq.upload_path = r->upload_path[0] ? r->upload_path : NULL;
@@ -333,14 +347,15 @@ static int take_chunk(req *r, const char *data, size_t n) {
 }
 
 /* POST /v1/packings: the body goes to a temporary file under the data
-** directory, up to max_upload_bytes.  A body of the wrong type is read and
-** dropped; the handler answers 415. */
+** directory, up to max_upload_bytes.  A body of the wrong type, or from a
+** caller without a valid token, is read and dropped (nothing reaches the
+** disk); the handler answers 415 or 401. */
 static void start_upload(struct MHD_Connection *c, req *r) {
   r->is_upload = 1;
   r->limit = max_upload_g;
   const char *ct = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE);
   snprintf(r->content_type, sizeof r->content_type, "%s", ct ? ct : "");
-  if (packings_content_format(ct) == PACKING_FORMAT_NONE) {
+  if (r->auth != AUTH_OK || packings_content_format(ct) == PACKING_FORMAT_NONE) {
     r->discard = 1;
     return;
   }
@@ -361,6 +376,9 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
   if (!r && !(r = *con_cls = req_new())) return MHD_NO;
   if (!r->headers_seen) {
     r->headers_seen = 1;
+    r->auth = auth_resolve(MHD_lookup_connection_value(c, MHD_HEADER_KIND,
+                                                       MHD_HTTP_HEADER_AUTHORIZATION),
+                           &r->caller);
     if (strcmp(method, "POST") == 0 && strcmp(url, "/v1/packings") == 0) start_upload(c, r);
     const char *cl = MHD_lookup_connection_value(c, MHD_HEADER_KIND,
                                                  MHD_HTTP_HEADER_CONTENT_LENGTH);

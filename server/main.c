@@ -32,6 +32,7 @@
 #include "store.h"
 #include "submission.h"
 #include "timeutil.h"
+#include "user_admin.h"
 #include "worker.h"
 
 #ifdef CREEPD_EXTRA_KINDS
@@ -78,6 +79,10 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
                                         (void *)cfg->data_dir);
   if (recovered > 0) log_info(0, "recovered %d job(s) left running by the last stop", recovered);
   if (recovered < 0) log_error(0, "recovery of running jobs failed; continuing");
+  if (user_admin_bootstrap(cfg->data_dir) < 0) {
+    store_close();
+    return 1;
+  }
 
   if (packings_init(cfg->data_dir, cfg->sweep_max_grains) < 0)
     log_warn(0, "cannot prepare %s/packings: %s", cfg->data_dir, strerror(errno));
@@ -271,6 +276,7 @@ int main(int argc, char **argv) {
   }
   if (strcmp(argv[1], "serve") == 0) return cmd_serve(argc - 1, argv + 1);
   if (strcmp(argv[1], "run") == 0) return cmd_run(argc - 1, argv + 1);
+  if (strcmp(argv[1], "user") == 0) return user_admin_main(argc - 1, argv + 1);
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0) {
     config_usage();
     return 0;

@@ -2,7 +2,7 @@
 ** store_internal: the store's core (store.c: the calling thread's
 ** connection, its statement cache, write transactions under the daemon's
 ** write mutex, error logging) as its table files use it: store_jobs.c,
-** store_packings.c, store_rows.c.  Not for use outside the store.
+** store_packings.c, store_rows.c, users.c.  Not for use outside the store.
 */
 #ifndef CREEPD_STORE_INTERNAL_H
 #define CREEPD_STORE_INTERNAL_H
@@ -13,13 +13,15 @@
 #include "store.h"
 
 /* Slots of the statement cache.  The core's own come first; a table file
-** numbers its cached statements from its base (only the jobs table caches:
-** its statements run on every request and progress report). */
+** numbers its cached statements from its base: the jobs table (its
+** statements run on every request and progress report) and users.c (the
+** token lookup of every request). */
 enum {
   STORE_ST_BEGIN,
   STORE_ST_COMMIT,
   STORE_ST_ROLLBACK,
   STORE_ST_JOBS_BASE,
+  STORE_ST_USERS_BASE = 56, /* users.c: the token lookup of every request */
   STORE_ST_MAX = 64
 };
 

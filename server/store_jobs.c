@@ -140,7 +140,7 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_QUEUE_DEPTH] = "SELECT n FROM job_counts WHERE state = 'queued'",
 };
 
-_Static_assert((int)ST_COUNT <= (int)STORE_ST_MAX, "the jobs' statements fit the cache");
+_Static_assert((int)ST_COUNT <= (int)STORE_ST_USERS_BASE, "the jobs' statements fit the cache");
 
 /* The cached, reset statement; NULL on error. */
 static sqlite3_stmt *stmt(store_conn *c, stmt_id id) {

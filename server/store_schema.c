@@ -89,6 +89,23 @@ const store_migration store_migrations[] = {
      "CREATE TABLE kind_schema_legacy (store_version INTEGER NOT NULL);\n"
      "INSERT INTO kind_schema_legacy (store_version)\n"
      "  SELECT user_version FROM pragma_user_version;\n"},
+    /* Rows from before users existed keep owner_id NULL here; the daemon
+    ** gives them to the first admin at start (users_adopt_orphans), since
+    ** a migration runs before any user can exist. */
+    {9, "users and tokens; the owner of every job and packing",
+     "CREATE TABLE users (\n"
+     "  id INTEGER PRIMARY KEY AUTOINCREMENT,\n"
+     "  name TEXT NOT NULL UNIQUE,\n"
+     "  is_admin INTEGER NOT NULL DEFAULT 0,\n"
+     "  token_sha256 TEXT UNIQUE,\n"
+     "  created_at INTEGER NOT NULL,\n"
+     "  revoked_at INTEGER\n"
+     ");\n"
+     "ALTER TABLE jobs ADD COLUMN owner_id INTEGER REFERENCES users(id);\n"
+     "ALTER TABLE jobs ADD COLUMN shared INTEGER NOT NULL DEFAULT 0;\n"
+     "ALTER TABLE packings ADD COLUMN owner_id INTEGER REFERENCES users(id);\n"
+     "CREATE INDEX jobs_owner_id ON jobs(owner_id, id);\n"
+     "CREATE INDEX jobs_owner_state_id ON jobs(owner_id, state, id);\n"},
 };
 
 const int store_migrations_count =

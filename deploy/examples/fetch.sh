@@ -12,7 +12,7 @@ out=${2:-job-$1.h5}
 tmp=$(mktemp "$out.part.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
 
-code=$(curl -sS -o "$tmp" -w '%{http_code}' "$URL/v1/jobs/$1/result.h5") \
+code=$(creepd_curl -sS -o "$tmp" -w '%{http_code}' "$URL/v1/jobs/$1/result.h5") \
   || { echo "cannot reach creepd at $URL (or the download broke off)" >&2; exit 5; }
 if [ "$code" -ge 400 ]; then
   http_error "$code" <"$tmp"

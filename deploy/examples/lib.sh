@@ -3,6 +3,10 @@
 #     source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 #
 #   URL                the daemon: $CREEPD_URL, else http://127.0.0.1:8080
+#   CREEPD_TOKEN       the bearer token every request carries (the admin's is
+#                      DATA_DIR/admin.token; `creepd user add NAME` makes more)
+#   creepd_curl ARGS   curl with the token's Authorization header, passed as
+#                      a file (-H @FILE) so that it never shows in ps
 #   usage ARGS         prints "usage: SCRIPT ARGS" to stderr and exits 4
 #   api CURL-ARGS...   one request with curl -sS: prints the body of a 2xx
 #                      answer; exits 5 when creepd cannot be reached and 6
@@ -29,10 +33,18 @@ http_error() {
     || echo "creepd answered $1" >&2
 }
 
+creepd_curl() {
+  if [ -n "${CREEPD_TOKEN:-}" ]; then
+    curl -H @<(printf 'Authorization: Bearer %s\n' "$CREEPD_TOKEN") "$@"
+  else
+    curl "$@"
+  fi
+}
+
 api() {
   local out code
   # the status goes on a last line of its own, after the body
-  out=$(curl -sS -w '\n%{http_code}' "$@") || { echo "cannot reach creepd at $URL" >&2; exit 5; }
+  out=$(creepd_curl -sS -w '\n%{http_code}' "$@") || { echo "cannot reach creepd at $URL" >&2; exit 5; }
   code=${out##*$'\n'}
   out=${out%$'\n'*}
   if [ "$code" -ge 400 ]; then

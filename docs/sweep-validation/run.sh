@@ -20,16 +20,21 @@ export CREEPD_URL=http://127.0.0.1:$port
 daemon=$!
 trap 'kill $daemon 2>/dev/null; wait $daemon 2>/dev/null || true' EXIT
 for _ in $(seq 50); do curl -sf "$CREEPD_URL/v1/health" >/dev/null && break; sleep 0.1; done
+# the admin's token, which the daemon's first start wrote (creepctl reads it
+# from the environment; curl gets the header from a file descriptor)
+CREEPD_TOKEN=$(cat "$work/var/admin.token")
+export CREEPD_TOKEN
+auth() { printf 'Authorization: Bearer %s\n' "$CREEPD_TOKEN"; }
 
 # submit with plain curl, as a user would
-id=$(curl -sS -X POST -H 'Content-Type: application/json' \
+id=$(curl -sS -X POST -H @<(auth) -H 'Content-Type: application/json' \
        --data-binary @"$here/spec.json" "$CREEPD_URL/v1/jobs" | jq -r .id)
 echo "job $id submitted to $CREEPD_URL"
 start=$(date +%s)
 "$build/client/creepctl" wait "$id"
 echo "wall: $(( $(date +%s) - start )) s"
 "$build/client/creepctl" result "$id" | tee "$work/result.txt"
-curl -sS "$CREEPD_URL/v1/jobs/$id/result" > "$work/result.json"
+curl -sS -H @<(auth) "$CREEPD_URL/v1/jobs/$id/result" > "$work/result.json"
 "$build/client/creepctl" fetch "$id" -o "$work/sweep.h5"
 sqlite3 -header -column "$work/var/creepd.db" \
   "SELECT theta_deg, perturbation_m, flowing, round(surface_u_x_m_s, 9) AS u_surf,

@@ -82,6 +82,24 @@ static void conn_free(conn *c) {
   c->buf = NULL;
 }
 
+/* "Authorization: Bearer TOKEN\r\n" with the admin's token, once the
+** daemon has written DATA_DIR/admin.token ("" before: health is public).
+** Every request carries it, so the timings include authentication. */
+static char auth_line[160];
+
+static void read_admin_token(const char *dir) {
+  char path[400], token[100] = "";
+  snprintf(path, sizeof path, "%s/admin.token", dir);
+  FILE *f = fopen(path, "r");
+  if (!f || !fgets(token, sizeof token, f)) {
+    fprintf(stderr, "creepd_bench: cannot read %s\n", path);
+    exit(1);
+  }
+  fclose(f);
+  token[strcspn(token, "\r\n")] = '\0';
+  snprintf(auth_line, sizeof auth_line, "Authorization: Bearer %s\r\n", token);
+}
+
 /* Sends one request and reads the answer; returns the status (or -1) and
 ** copies up to body_cap-1 bytes of the body into body. */
 static int http_once(conn *c, const char *method, const char *path, const char *json,
@@ -90,10 +108,11 @@ static int http_once(conn *c, const char *method, const char *path, const char *
   char req[8192];
   size_t jl = json ? strlen(json) : 0;
   int n = json ? snprintf(req, sizeof req,
-                          "%s %s HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                          "%s %s HTTP/1.1\r\nHost: 127.0.0.1\r\n%sContent-Type: application/json\r\n"
                           "Content-Length: %zu\r\n\r\n%s",
-                          method, path, jl, json)
-               : snprintf(req, sizeof req, "%s %s HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", method, path);
+                          method, path, auth_line, jl, json)
+               : snprintf(req, sizeof req, "%s %s HTTP/1.1\r\nHost: 127.0.0.1\r\n%s\r\n", method, path,
+                          auth_line);
   if (n <= 0 || (size_t)n >= sizeof req) return -1;
   for (int off = 0; off < n;) {
     ssize_t w = send(c->fd, req + off, (size_t)(n - off), MSG_NOSIGNAL);
@@ -177,7 +196,10 @@ static double daemon_start(daemon_proc *d, const opts *o) {
       conn c = {.fd = -1, .port = d->port};
       int st = http_once(&c, "GET", "/v1/health", NULL, NULL, 0);
       conn_free(&c);
-      if (st == 200) return now_s() - t0;
+      if (st == 200) {
+        read_admin_token(d->dir);
+        return now_s() - t0;
+      }
     }
     int status;
     if (waitpid(d->pid, &status, WNOHANG) == d->pid) break;

@@ -75,6 +75,8 @@ class Daemon:
                 if info.get("pid") == str(self.proc.pid) and "port" in info:
                     self.url = "http://127.0.0.1:%s" % info["port"]
                     self.get("/v1/health")
+                    with open(os.path.join(self.dir, "admin.token")) as f:
+                        self.auth = {"Authorization": "Bearer " + f.read().strip()}
                     return
             except (OSError, ValueError):
                 pass
@@ -82,12 +84,13 @@ class Daemon:
         raise RuntimeError("creepd did not start")
 
     def get(self, path):
-        with urllib.request.urlopen(self.url + path, timeout=30) as r:
+        req = urllib.request.Request(self.url + path, headers=getattr(self, "auth", {}))
+        with urllib.request.urlopen(req, timeout=30) as r:
             return json.load(r)
 
     def run(self, sp):
         req = urllib.request.Request(self.url + "/v1/jobs", json.dumps(sp).encode(),
-                                     {"Content-Type": "application/json"})
+                                     dict(self.auth, **{"Content-Type": "application/json"}))
         t0 = time.monotonic()
         with urllib.request.urlopen(req, timeout=30) as r:
             job = json.load(r)

@@ -57,7 +57,7 @@ run "list --limit 1" 0 list --state succeeded --kind landscape --limit 1 && {
 }
 
 # the summary prints the server's own numbers
-curl -sS "$CREEPD_URL/v1/jobs/$id/result" >"$tmp/result.json"
+acurl -sS "$CREEPD_URL/v1/jobs/$id/result" >"$tmp/result.json"
 run "result" 0 result "$id" && {
   has "result names the kind" "$tmp/out" "job $id: landscape result (glassy law, implicit scheme)"
   has "result: cells" "$tmp/out" "  cells                40"
@@ -73,7 +73,7 @@ run "result" 0 result "$id" && {
 run "fetch" 0 fetch "$id" -o "$tmp/r.h5" && {
   h5dump -H "$tmp/r.h5" >"$tmp/h5" 2>&1 && pass "h5dump -H reads the file" || fail "h5dump -H: $(head -5 "$tmp/h5")"
   has "the file holds the final profile" "$tmp/h5" 'GROUP "final"'
-  want=$(curl -sS -D - -o /dev/null "$CREEPD_URL/v1/jobs/$id/result.h5" | tr -d '\r' | awk -F': ' 'tolower($1)=="x-content-sha256"{print $2}')
+  want=$(acurl -sS -D - -o /dev/null "$CREEPD_URL/v1/jobs/$id/result.h5" | tr -d '\r' | awk -F': ' 'tolower($1)=="x-content-sha256"{print $2}')
   got=$(sha256sum "$tmp/r.h5" | cut -d' ' -f1)
   [ -n "$want" ] && [ "$want" = "$got" ] && pass "fetched bytes match X-Content-SHA256" || fail "sha256 $got, server says '$want'"
   ls "$tmp"/r.h5.part.* >/dev/null 2>&1 && fail "fetch left a temporary file" || pass "no temporary file left"
@@ -108,7 +108,7 @@ slow=$(cat "$tmp/out")
 run "submit queued behind it" 0 submit -q "$spec"
 queued=$(cat "$tmp/out")
 for _ in $(seq 1 100); do
-  [ "$(curl -sS "$CREEPD_URL/v1/jobs/$slow" | jq -r .state)" = running ] && break
+  [ "$(acurl -sS "$CREEPD_URL/v1/jobs/$slow" | jq -r .state)" = running ] && break
   sleep 0.1
 done
 run "status of the queued job" 0 status "$queued" && has "it is queued" "$tmp/out" "  state        queued"

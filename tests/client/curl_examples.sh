@@ -44,14 +44,14 @@ ex "status" 0 status.sh "$id" &&
 ex "list" 0 list.sh && has "list has the job" "$tmp/out" "$id"$'\t'"succeeded"$'\t'"landscape"$'\t'"100%"$'\t'"ocr-fig5"
 ex "list filtered" 0 list.sh succeeded landscape 1 && has "one page" "$tmp/out" "$id"$'\t'"succeeded"
 ex "result" 0 result.sh "$id" && {
-  curl -sS "$CREEPD_URL/v1/jobs/$id/result" | jq . >"$tmp/direct.json"
+  acurl -sS "$CREEPD_URL/v1/jobs/$id/result" | jq . >"$tmp/direct.json"
   cmp -s "$tmp/out" "$tmp/direct.json" && pass "result is the server's result JSON" || fail "result differs"
 }
 ex "result field" 0 result.sh "$id" .relief_m &&
   { [ "$(cat "$tmp/out")" = "$(jq .relief_m "$tmp/direct.json")" ] && pass "jq filter" || fail "relief: $(cat "$tmp/out")"; }
 ex "fetch" 0 fetch.sh "$id" "$tmp/r.h5" && {
   h5dump -H "$tmp/r.h5" >/dev/null 2>&1 && pass "h5dump -H reads the fetched file" || fail "h5dump -H failed"
-  curl -sS -o "$tmp/direct.h5" "$CREEPD_URL/v1/jobs/$id/result.h5"
+  acurl -sS -o "$tmp/direct.h5" "$CREEPD_URL/v1/jobs/$id/result.h5"
   cmp -s "$tmp/r.h5" "$tmp/direct.h5" && pass "fetched bytes are the server's" || fail "fetched file differs"
   ls "$tmp"/r.h5.part.* >/dev/null 2>&1 && fail "fetch left a temporary file" || pass "no temporary file left"
 }
@@ -68,7 +68,7 @@ echo '{"kind": "landscape", "preset": "ocr-fig5", "params": {"cells": 4000, "sch
 ex "submit slow" 0 submit.sh "$tmp/slow.json" && slow=$(jq -r .id "$tmp/out")
 ex "submit behind it" 0 submit.sh "$ex/ocr-fig5.json" && queued=$(jq -r .id "$tmp/out")
 for _ in $(seq 1 100); do
-  [ "$(curl -sS "$CREEPD_URL/v1/jobs/$slow" | jq -r .state)" = running ] && break
+  [ "$(acurl -sS "$CREEPD_URL/v1/jobs/$slow" | jq -r .state)" = running ] && break
   sleep 0.1
 done
 ex "result before success is an HTTP error" 6 result.sh "$queued" && has "409" "$tmp/err" "creepd answered 409 conflict:"

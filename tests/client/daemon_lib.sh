@@ -1,6 +1,8 @@
 # Sourced by the client and curl-example end-to-end tests: starts the real
 # creepd on a free loopback port in a temporary data directory and stops it.
-#   start_creepd CREEPD DATA_DIR [WORKERS]   sets CREEPD_PID and CREEPD_URL
+#   start_creepd CREEPD DATA_DIR [WORKERS]   sets CREEPD_PID, CREEPD_URL and
+#                                            CREEPD_TOKEN (the admin's, from
+#                                            DATA_DIR/var/admin.token)
 #   stop_creepd                              SIGTERM, then the exit status
 free_port() {
   /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
@@ -20,7 +22,11 @@ start_creepd() {
     CREEPD_URL=http://127.0.0.1:$port
     export CREEPD_URL
     for _ in $(seq 1 300); do
-      curl -sf "$CREEPD_URL/v1/health" >/dev/null 2>&1 && return 0
+      if curl -sf "$CREEPD_URL/v1/health" >/dev/null 2>&1; then
+        CREEPD_TOKEN=$(cat "$dir/var/admin.token")
+        export CREEPD_TOKEN
+        return 0
+      fi
       kill -0 "$CREEPD_PID" 2>/dev/null || break
       sleep 0.1
     done
@@ -43,4 +49,9 @@ stop_creepd() {
   wait "$CREEPD_PID" || rc=$?
   CREEPD_PID=
   return "$rc"
+}
+
+# curl as the admin, for the tests' own direct requests.
+acurl() {
+  curl -H "Authorization: Bearer $CREEPD_TOKEN" "$@"
 }

@@ -69,6 +69,19 @@ SWEEP_SPEC = {
 }
 
 
+# The admin's bearer token (DATA_DIR/admin.token, written by the daemon's
+# first start), sent with every request unless a case sets its own
+# Authorization header, or None to send none.
+TOKEN = None
+
+
+def with_token(headers):
+    h = dict(headers or {})
+    if "Authorization" not in h and TOKEN:
+        h["Authorization"] = "Bearer " + TOKEN
+    return {k: v for k, v in h.items() if v is not None}
+
+
 def lattice_packing(n=3, d=0.003):
     """A LAMMPS data file: n^3 grains on a cubic lattice, the bottom layer
     frozen (type 2)."""
@@ -129,7 +142,7 @@ class Runner:
     def request(port, method, path, body=None, ctype="application/json",
                 headers=None, timeout=60):
         conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
-        h = dict(headers or {})
+        h = with_token(headers)
         if body is not None:
             if not isinstance(body, (bytes, bytearray)):
                 body = json.dumps(body).encode()
@@ -199,7 +212,8 @@ class Runner:
         if not isinstance(body, (bytes, bytearray)):
             body = json.dumps(body).encode()
         with socket.create_connection(("127.0.0.1", port), timeout=60) as s:
-            s.sendall((f"{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: {ctype}\r\n"
+            auth = "".join(f"{k}: {v}\r\n" for k, v in with_token({}).items())
+            s.sendall((f"{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: {ctype}\r\n{auth}"
                        f"Content-Length: {len(body)}\r\nExpect: 100-continue\r\n"
                        "Connection: close\r\n\r\n").encode())
             f = s.makefile("rb")
@@ -506,6 +520,9 @@ def start_creepd(binary, tmp):
                      os.path.join(tmp, f"creepd.log" if attempt == 0 else f"creepd.{attempt}.log"))
         try:
             wait_http(port, "/v1/health", proc, 30, "creepd")
+            global TOKEN
+            with open(os.path.join(tmp, "var", "admin.token")) as f:
+                TOKEN = f.read().strip()
             return proc, port
         except RuntimeError:
             if proc.poll() is None:

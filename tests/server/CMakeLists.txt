@@ -32,6 +32,11 @@ foreach(t ${SERVER_PY_TESTS})
                    $<TARGET_FILE:creepd-selftest> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
   set_tests_properties(server.${t} PROPERTIES LABELS "sanitize" TIMEOUT 300)
 endforeach()
+# Users, tokens and ownership (creepctl for its token file).
+add_test(NAME server.auth
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_auth.py
+                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
+set_tests_properties(server.auth PROPERTIES LABELS "sanitize" TIMEOUT 300)
 # The production binary, with its landscape kinds.
 add_test(NAME server.landscape_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_landscape_e2e.py

@@ -4,6 +4,11 @@ directory and talk HTTP to it, for the server integration tests.
 Every wait is bounded; a test that hangs fails with the daemon's log.  The
 daemon binds port 0 and reports the port it got in DATA_DIR/creepd.lock, so
 tests never race for ports.
+
+Every request carries the admin's token (DATA_DIR/admin.token, written by
+the daemon's first start) unless token= says otherwise: token=None sends
+no Authorization header, token="..." that token.  add_user makes more
+users with `creepd user add`.
 """
 import http.client
 import json
@@ -19,6 +24,10 @@ import time
 
 class Failure(AssertionError):
     pass
+
+
+# The default of request()'s token: the admin's.
+ADMIN = object()
 
 
 def check(cond, what):
@@ -45,6 +54,7 @@ class Daemon:
         self.log_path = os.path.join(os.path.dirname(os.path.abspath(self.data_dir)),
                                      os.path.basename(self.data_dir) + ".log")
         self.log = None
+        self.token = None
 
     # -- process -------------------------------------------------------
     def start(self, timeout=20.0):
@@ -69,7 +79,8 @@ class Daemon:
             if info.get("pid") == str(self.proc.pid) and "port" in info:
                 self.port = int(info["port"])
                 try:
-                    if self.get("/v1/health")[0] == 200:
+                    if self.get("/v1/health", token=None)[0] == 200:
+                        self.token = self.admin_token()
                         return self
                 except OSError:
                     pass
@@ -101,6 +112,22 @@ class Daemon:
         self.proc.wait()
         self.log.close()
 
+    def admin_token(self):
+        with open(os.path.join(self.data_dir, "admin.token")) as f:
+            return f.read().strip()
+
+    def user(self, *args):
+        """Runs `creepd user ARGS` on the data directory: (exit status, stdout, stderr)."""
+        out = subprocess.run([self.binary, "user", "--data-dir", self.data_dir] + list(args),
+                             capture_output=True, text=True, timeout=30)
+        return out.returncode, out.stdout, out.stderr
+
+    def add_user(self, name, admin=False):
+        """Makes a user and returns its token."""
+        rc, out, err = self.user("add", name, *(["--admin"] if admin else []))
+        check(rc == 0, "creepd user add %s -> %d: %s" % (name, rc, err))
+        return out.strip()
+
     def log_text(self):
         try:
             with open(self.log_path, "rb") as f:
@@ -120,12 +147,15 @@ class Daemon:
                 pass
 
     # -- HTTP ----------------------------------------------------------
-    def request(self, method, path, body=None, headers=None, timeout=30.0):
+    def request(self, method, path, body=None, headers=None, timeout=30.0, token=ADMIN):
         """Returns (status, headers dict (lower-case), body bytes)."""
         conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
         try:
             conn.putrequest(method, path, skip_accept_encoding=True)
             hdrs = dict(headers or {})
+            token = self.token if token is ADMIN else token
+            if token and "Authorization" not in hdrs:
+                hdrs["Authorization"] = "Bearer " + token
             if body is not None and "Content-Length" not in hdrs and "Transfer-Encoding" not in hdrs:
                 hdrs["Content-Length"] = str(len(body))
             for k, v in hdrs.items():
@@ -139,30 +169,31 @@ class Daemon:
         finally:
             conn.close()
 
-    def get(self, path):
-        status, headers, data = self.request("GET", path)
+    def get(self, path, token=ADMIN):
+        status, headers, data = self.request("GET", path, token=token)
         return status, (json.loads(data) if data and headers.get("content-type", "").startswith("application/json") else data), headers
 
-    def post_json(self, obj, path="/v1/jobs"):
+    def post_json(self, obj, path="/v1/jobs", token=ADMIN):
         body = json.dumps(obj).encode()
-        status, headers, data = self.request("POST", path, body, {"Content-Type": "application/json"})
+        status, headers, data = self.request("POST", path, body, {"Content-Type": "application/json"},
+                                             token=token)
         return status, json.loads(data), headers
 
-    def delete(self, path):
-        status, headers, data = self.request("DELETE", path)
+    def delete(self, path, token=ADMIN):
+        status, headers, data = self.request("DELETE", path, token=token)
         return status, json.loads(data), headers
 
-    def submit(self, params=None, **top):
+    def submit(self, params=None, token=ADMIN, **top):
         spec = {"kind": top.pop("kind", "selftest")}
         if params is not None:
             spec["params"] = params
         spec.update(top)
-        status, job, _ = self.post_json(spec)
+        status, job, _ = self.post_json(spec, token=token)
         check(status == 201, "submit %r -> %d %r" % (spec, status, job))
         return job
 
-    def job(self, job_id):
-        status, job, _ = self.get("/v1/jobs/%d" % job_id)
+    def job(self, job_id, token=ADMIN):
+        status, job, _ = self.get("/v1/jobs/%d" % job_id, token=token)
         check(status == 200, "GET job %d -> %d" % (job_id, status))
         return job
 

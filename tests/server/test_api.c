@@ -15,13 +15,17 @@
 #include "job_runner.h"
 #include "selftest_kind.h"
 #include "store.h"
+#include "users.h"
 #include "worker.h"
 
 static char dir[256], db_path[300];
+/* Every call is the admin's (users and tokens: test_auth.py over HTTP). */
+static user_info admin;
 
 static api_response call(const char *method, const char *path, const char *ct,
                          const char *body, const api_query_arg *args, size_t nargs) {
-  api_request rq = {method, path, ct, body, body ? strlen(body) : 0, 0, args, nargs, NULL, 0};
+  api_request rq = {method, path, ct, body, body ? strlen(body) : 0, 0, args, nargs, NULL, 0,
+                    AUTH_OK, &admin};
   api_response rs;
   api_response_init(&rs);
   api_handle(&rq, &rs);
@@ -188,7 +192,8 @@ static void bad_inputs(void) {
   CHECK_STR(err_message(&rs), "params.n: must be in [1, 100000], got 0");
   api_response_free(&rs);
   /* An oversized body (flagged by http.c) is 413. */
-  api_request big = {"POST", "/v1/jobs", "application/json", "{}", 2, 1, NULL, 0, NULL, 0};
+  api_request big = {"POST", "/v1/jobs", "application/json", "{}", 2, 1, NULL, 0, NULL, 0,
+                     AUTH_OK, &admin};
   api_response_init(&rs);
   api_handle(&big, &rs);
   CHECK_INT(rs.status, 413);
@@ -431,6 +436,9 @@ int main(void) {
   snprintf(cmd, sizeof cmd, "mkdir -p %s/results", dir);
   CHECK(system(cmd) == 0);
   CHECK(store_open(db_path, 0, 0, err, sizeof err) == 0);
+  char token[TOKEN_LEN + 1];
+  CHECK(users_add("admin", 1, token) == 0);
+  CHECK(users_find_by_token(token, TOKEN_LEN, &admin) == 1);
   api_config cfg = {dir, 4u << 20, 64u << 20};
   api_init(&cfg);
   submit_and_read();

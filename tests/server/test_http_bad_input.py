@@ -72,6 +72,11 @@ CASES = [
 ]
 
 
+def auth(d):
+    """The admin's Authorization header line, for requests written by hand."""
+    return ("Authorization: Bearer %s\r\n" % d.token).encode()
+
+
 def raw_exchange(d, head, body_chunks):
     """Sends a request by hand (for oversized and chunked bodies) and returns
     (status, body json).  The server may close before the whole body is sent."""
@@ -105,11 +110,11 @@ def raw_exchange(d, head, body_chunks):
 
 def oversized(d):
     big = b'{"kind": "selftest", "pad": "' + b"x" * (5 << 20) + b'"}'
-    head = (b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n"
+    head = (b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n" + auth(d) +
             b"Content-Length: %d\r\n\r\n" % len(big))
     status, body = raw_exchange(d, head, [big[i:i + 65536] for i in range(0, len(big), 65536)])
     check(status == 413 and body["error"]["code"] == "payload_too_large", "Content-Length 5 MiB -> %d" % status)
-    head = (b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n"
+    head = (b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n" + auth(d) +
             b"Transfer-Encoding: chunked\r\n\r\n")
     chunks = [b"%x\r\n%s\r\n" % (len(big[i:i + 65536]), big[i:i + 65536]) for i in range(0, len(big), 65536)]
     status, body = raw_exchange(d, head, chunks + [b"0\r\n\r\n"])
@@ -120,6 +125,7 @@ def oversized(d):
         f.write(big)
     try:
         out = subprocess.run(["curl", "-sS", "-o", "-", "-w", "\n%{http_code}", "-H", "Content-Type: application/json",
+                              "-H", "Authorization: Bearer " + d.token,
                               "--data-binary", "@" + path, "http://127.0.0.1:%d/v1/jobs" % d.port],
                              capture_output=True, timeout=60)
     finally:
@@ -139,7 +145,8 @@ def slow_clients(d):
     socks = []
     for _ in range(8):
         s = socket.create_connection(("127.0.0.1", d.port), timeout=5)
-        s.sendall(b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{\"ki")
+        s.sendall(b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n" + auth(d) +
+                  b"Content-Length: 100\r\n\r\n{\"ki")
         socks.append(s)
     for _ in range(20):
         status, health, _ = d.get("/v1/health")

@@ -33,7 +33,8 @@ def upload(d, body, headers):
 
 def curl_upload(d, path, headers):
     """POST a file with curl (which streams it); returns (status, answer)."""
-    args = ["curl", "-sS", "-o", "-", "-w", "\n%{http_code}", "--data-binary", "@" + path]
+    args = ["curl", "-sS", "-o", "-", "-w", "\n%{http_code}", "--data-binary", "@" + path,
+            "-H", "Authorization: Bearer " + d.token]
     for k, v in headers.items():
         args += ["-H", "%s: %s" % (k, v)]
     out = subprocess.run(args + ["http://127.0.0.1:%d/v1/packings" % d.port], capture_output=True, timeout=60)
