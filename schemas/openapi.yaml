@@ -27,8 +27,17 @@ info:
     * Request bodies are limited (default 4 MiB, configurable): 413 beyond it.
       Packing uploads have their own limit (`max_upload_bytes`, default
       64 MiB) and are streamed to disk, never held in memory.
+    * Every request but `GET /v1/health` carries a user's token:
+      `Authorization: Bearer TOKEN` (`creepd user add NAME` makes a user and
+      prints its token; the first start writes the admin's to
+      DATA_DIR/admin.token).  A missing, malformed, unknown or revoked token
+      is 401 with `WWW-Authenticate: Bearer`, one body for all; a token in
+      the query string is 401 too.  Users see and change their own jobs and
+      packings (another user's id is 404, as if absent); admins see all.
   license:
     name: see repository
+security:
+  - bearer: []
 servers:
   - url: http://127.0.0.1:8080
     description: default listen address of `creepd serve`
@@ -89,6 +98,7 @@ paths:
                     seed: 1
                     engine: native
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '201':
           description: Accepted (or answered from a reusable job).
           headers:
@@ -127,7 +137,13 @@ paths:
         - name: cursor
           in: query
           schema: {type: string}
+        - name: owner
+          in: query
+          description: Admins only (403 otherwise); the jobs of this user.  Without it a user lists their own jobs, an admin everyone's.
+          schema: {type: string, pattern: '^[a-z_][a-z0-9_-]{0,31}$'}
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '200':
           description: One page.
           content:
@@ -144,6 +160,7 @@ paths:
       operationId: getJob
       summary: One job
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
           description: The job.
           content:
@@ -166,6 +183,8 @@ paths:
         answered 409.  Cancelling a job that is already `cancelling` answers
         200 again.
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '200':
           description: The job after the request.
           content:
@@ -190,6 +209,7 @@ paths:
         `cancelled` dem_sweep that kept the angles it finished (its result
         says `"partial": true`).
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
           description: The result.
           content:
@@ -212,6 +232,7 @@ paths:
         as for `/result`).  The stored SHA-256 of the file is sent in the
         `X-Content-SHA256` header.
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
           description: The HDF5 file.
           headers:
@@ -259,6 +280,7 @@ paths:
           application/x-hdf5:
             schema: {type: string, contentMediaType: application/x-hdf5}
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '201':
           description: Stored.
           headers:
@@ -282,6 +304,7 @@ paths:
       operationId: getPacking
       summary: One packing's description
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
           description: The packing.
           content:
@@ -302,6 +325,7 @@ paths:
         SHA-256 in `X-Content-SHA256`.  The file has one group, `/packing`,
         which `POST /v1/packings` accepts back as it is.
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
           description: The HDF5 file.
           headers:
@@ -323,12 +347,15 @@ paths:
       tags: [system]
       operationId: getHealth
       summary: Liveness and load
+      security: []
+      description: Public (what a supervisor polls); a token in its query string is still refused (401).
       responses:
         '200':
           description: The daemon is serving.
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '500': {$ref: '#/components/responses/Internal'}
 
@@ -338,6 +365,7 @@ paths:
       operationId: getVersion
       summary: Daemon version and the kinds it accepts over HTTP
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
           description: Version.
           content:
@@ -355,6 +383,8 @@ paths:
         creepd_workers_busy, creepd_http_requests_total{route,status},
         creepd_http_request_duration_seconds{route} (histogram).
       responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '200':
           description: Metrics.
           content:
@@ -380,7 +410,30 @@ components:
         404.
       schema: {type: string, pattern: '^pk-[0-9]{4,18}$', examples: [pk-0001]}
 
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: |
+        A creepd user's token, `creepd_` and 64 hex digits (`creepd user add
+        NAME`, `creepd user token NAME`).  Never in the query string.
+
   responses:
+    Unauthorized:
+      description: No valid token (code `unauthorized`); the same answer for a missing, malformed, unknown or revoked one.
+      headers:
+        WWW-Authenticate:
+          schema: {type: string, examples: ['Bearer realm="creepd"']}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: unauthorized, message: "a valid token is required: Authorization: Bearer TOKEN"}}
+    Forbidden:
+      description: "The caller may not do this (code `forbidden`): an admin route, `owner=` from a user, cancelling a job only shared with them."
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: forbidden, message: "/metrics is for admins only"}}
     MalformedJson:
       description: The body is not valid JSON (code `malformed_json`).
       content:
@@ -388,7 +441,7 @@ components:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: malformed_json, message: "request body is not valid JSON: '[' or '{' expected near 'x' (line 1, column 1)"}}
     NotFound:
-      description: No such job or route (code `not_found`).
+      description: No such job, packing or route, or one of another user's (code `not_found`).
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
@@ -451,7 +504,7 @@ components:
             code:
               type: string
               description: |
-                Machine-readable: malformed_json, not_found, method_not_allowed,
+                Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
                 validation_failed, unavailable, internal_error, io_error.
                 In a job's `error` (a failed run) also cancelled,
@@ -484,7 +537,14 @@ components:
         reuse:
           type: boolean
           default: false
-          description: Answer from a succeeded job with the same spec_hash if one exists.
+          description: |
+            Answer from a succeeded job with the same spec_hash if one exists
+            that the submitter can read (their own, a shared one, or any for
+            an admin).
+        shared:
+          type: boolean
+          default: false
+          description: Make the job (spec, progress, result) readable by every user; only its owner and admins cancel it.
         preset:
           type: string
           description: |
@@ -583,7 +643,7 @@ components:
       type: object
       additionalProperties: false
       required: [id, kind, name, priority, state, progress, created_at, started_at,
-                 finished_at, spec_hash, error, reused_from, links]
+                 finished_at, spec_hash, error, reused_from, owner, shared, links]
       properties:
         id: {type: integer, minimum: 1}
         kind: {type: string}
@@ -600,6 +660,10 @@ components:
           description: SHA-256 of the canonical JSON of {"kind", "params"} (sorted keys, shortest round-trip numbers).
         error: {$ref: '#/components/schemas/JobError'}
         reused_from: {type: [integer, 'null'], minimum: 1}
+        owner:
+          type: [string, 'null']
+          description: The user who submitted the job (null only for a job from before users existed that no admin adopted).
+        shared: {type: boolean, description: 'Readable by every user ("shared": true at submission).'}
         links: {$ref: '#/components/schemas/JobLinks'}
 
     Job:
@@ -607,7 +671,7 @@ components:
       type: object
       additionalProperties: false
       required: [id, kind, name, priority, state, progress, created_at, started_at,
-                 finished_at, spec, params, spec_hash, error, reused_from, links]
+                 finished_at, spec, params, spec_hash, error, reused_from, owner, shared, links]
       properties:
         id: {type: integer, minimum: 1}
         kind: {type: string}
@@ -627,6 +691,10 @@ components:
         spec_hash: {type: string, pattern: '^[0-9a-f]{64}$'}
         error: {$ref: '#/components/schemas/JobError'}
         reused_from: {type: [integer, 'null'], minimum: 1}
+        owner:
+          type: [string, 'null']
+          description: The user who submitted the job (null only for a job from before users existed that no admin adopted).
+        shared: {type: boolean, description: 'Readable by every user ("shared": true at submission).'}
         links: {$ref: '#/components/schemas/JobLinks'}
 
     JobList:

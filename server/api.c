@@ -98,17 +98,17 @@ void api_handle(const api_request *rq, api_response *rs) {
     else api_jobs_list(rq, rs);
     break;
   case ROUTE_JOB:
-    if (m.method == METHOD_DELETE) api_job_cancel(m.job_id, rs);
-    else api_job_get(m.job_id, rs);
+    if (m.method == METHOD_DELETE) api_job_cancel(rq, m.job_id, rs);
+    else api_job_get(rq, m.job_id, rs);
     break;
-  case ROUTE_JOB_RESULT: api_job_result(m.job_id, rs); break;
-  case ROUTE_JOB_RESULT_H5: api_job_result_h5(m.job_id, rs); break;
+  case ROUTE_JOB_RESULT: api_job_result(rq, m.job_id, rs); break;
+  case ROUTE_JOB_RESULT_H5: api_job_result_h5(rq, m.job_id, rs); break;
   case ROUTE_HEALTH: api_health(rs); break;
   case ROUTE_VERSION: api_version(rs); break;
   case ROUTE_METRICS: api_metrics(rs); break;
   case ROUTE_PACKINGS: api_packings_create(rq, rs); break;
-  case ROUTE_PACKING: api_packing_get(m.packing_id, rs); break;
-  case ROUTE_PACKING_H5: api_packing_h5(m.packing_id, rs); break;
+  case ROUTE_PACKING: api_packing_get(rq, m.packing_id, rs); break;
+  case ROUTE_PACKING_H5: api_packing_h5(rq, m.packing_id, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }
   auth_set_current(NULL);

@@ -72,19 +72,21 @@ void api_response_free(api_response *rs);
 /* Routes and answers one request; always fills rs (status > 0). */
 void api_handle(const api_request *rq, api_response *rs);
 
-/* Handlers (api_jobs.c, api_system.c). */
+/* Handlers (api_jobs.c, api_system.c).  rq->caller is set for every route
+** but the public ones; a job or packing the caller may not read is
+** answered 404, as if absent (auth.h). */
 void api_jobs_create(const api_request *rq, api_response *rs);
 void api_jobs_list(const api_request *rq, api_response *rs);
-void api_job_get(int64_t id, api_response *rs);
-void api_job_cancel(int64_t id, api_response *rs);
-void api_job_result(int64_t id, api_response *rs);
-void api_job_result_h5(int64_t id, api_response *rs);
+void api_job_get(const api_request *rq, int64_t id, api_response *rs);
+void api_job_cancel(const api_request *rq, int64_t id, api_response *rs);
+void api_job_result(const api_request *rq, int64_t id, api_response *rs);
+void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs);
 void api_health(api_response *rs);
 void api_version(api_response *rs);
 void api_metrics(api_response *rs);
 void api_packings_create(const api_request *rq, api_response *rs);
-void api_packing_get(int64_t id, api_response *rs);
-void api_packing_h5(int64_t id, api_response *rs);
+void api_packing_get(const api_request *rq, int64_t id, api_response *rs);
+void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
 
 /* Shared by the handlers. */
 const api_config *api_cfg(void);

@@ -22,6 +22,7 @@
 #include "spec_resolve.h"
 #include "store.h"
 #include "submission.h"
+#include "users.h"
 #include "worker.h"
 
 #define LIST_LIMIT_DEFAULT 50
@@ -38,9 +39,19 @@ static int is_json_type(const char *ct) {
   return *ct == '\0' || *ct == ';';
 }
 
-static void answer_job(api_response *rs, int status, int64_t id) {
+/* Reads job id if the caller may read it (1); 0 (as if absent) or -1. */
+static int readable_job(const user_info *caller, int64_t id, int full, job_row *row) {
+  int found = store_get_job(id, full, row);
+  if (found == 1 && !auth_can_read(caller, row->owner_id, row->shared)) {
+    job_row_free(row);
+    found = 0;
+  }
+  return found;
+}
+
+static void answer_job(const user_info *caller, api_response *rs, int status, int64_t id) {
   job_row row;
-  int found = store_get_job(id, 1, &row);
+  int found = readable_job(caller, id, 1, &row);
   if (found <= 0) {
     if (found == 0) api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
     else api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
@@ -67,8 +78,9 @@ static json_t *parse_body(const api_request *rq, api_response *rs) {
   return spec;
 }
 
-static int store_submission(const json_t *spec, const submission *sub,
-                            int64_t *id, int *reused, job_row *row) {
+static int store_submission(const user_info *caller, const json_t *spec,
+                            const submission *sub, int64_t *id, int *reused,
+                            job_row *row) {
   char *spec_text = canon_dump(spec, 0, NULL);
   /* Params are stored in jansson's own form, which keeps reals real ("1.0"),
   ** so that the worker hands run() exactly the types validate() produced;
@@ -79,7 +91,8 @@ static int store_submission(const json_t *spec, const submission *sub,
   *reused = 0;
   if (spec_text && params_text) {
     store_new_job nj = {sub->kind->name, sub->name, sub->priority, spec_text,
-                        params_text, sub->spec_hash};
+                        params_text, sub->spec_hash, caller->id, sub->shared,
+                        caller->admin};
     rc = sub->reuse ? store_insert_reused(&nj, id, row) : 0;
     if (rc == 1) *reused = 1;
     else if (rc == 0) rc = store_insert_job(&nj, id, row);
@@ -124,11 +137,11 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
   int reused = 0;
   job_row row;
   memset(&row, 0, sizeof row);
-  if (store_submission(spec, &sub, &id, &reused, &row) < 0) {
+  if (store_submission(rq->caller, spec, &sub, &id, &reused, &row) < 0) {
     api_error(rs, 500, "internal_error", NULL, "could not store the job");
   } else {
-    log_info(id, "accepted kind=%s priority=%d%s", sub.kind->name, sub.priority,
-             reused ? " (reused)" : "");
+    log_info(id, "accepted kind=%s priority=%d user=%s%s", sub.kind->name, sub.priority,
+             rq->caller->name, reused ? " (reused)" : "");
     if (!reused) workers_notify();
     /* The answer is the row as committed (queued), even if a worker has
     ** already picked it up. */
@@ -161,10 +174,32 @@ static int parse_cursor(const char *v, int64_t *before) {
   return (v && v[0] == 'c' && router_parse_id(v + 1, strlen(v + 1), before)) ? 0 : -1;
 }
 
+/* ?owner=NAME, for admins; anyone else lists their own jobs only. */
+static int read_owner(const api_request *rq, const char *v, store_list_query *q,
+                      api_response *rs) {
+  if (!rq->caller->admin) {
+    api_error(rs, 403, "forbidden", "owner", "owner: only admins list other users' jobs");
+    return -1;
+  }
+  user_info u;
+  int found = users_name_valid(v) ? users_find_by_name(v, &u) : 0;
+  if (found < 0) {
+    api_error(rs, 500, "internal_error", NULL, "cannot read the users");
+    return -1;
+  }
+  if (found == 0) {
+    api_error(rs, 422, "validation_failed", "owner", "owner: no user \"%.64s\"", v);
+    return -1;
+  }
+  q->owner_id = u.id;
+  return 0;
+}
+
 static int read_list_query(const api_request *rq, store_list_query *q,
                            api_response *rs) {
   *q = (store_list_query){.state = -1, .kind = NULL, .before_id = 0,
-                          .limit = LIST_LIMIT_DEFAULT};
+                          .limit = LIST_LIMIT_DEFAULT,
+                          .owner_id = rq->caller->admin ? 0 : rq->caller->id};
   for (size_t i = 0; i < rq->nargs; i++) {
     const char *k = rq->args[i].key, *v = rq->args[i].value ? rq->args[i].value : "";
     if (strcmp(k, "state") == 0) {
@@ -194,9 +229,11 @@ static int read_list_query(const api_request *rq, store_list_query *q,
                   "cursor: not a cursor from a previous page (pass next_cursor back unchanged)");
         return -1;
       }
+    } else if (strcmp(k, "owner") == 0) {
+      if (read_owner(rq, v, q, rs) < 0) return -1;
     } else {
       api_error(rs, 422, "validation_failed", k,
-                "%.64s: unknown query parameter; known: state, kind, limit, cursor", k);
+                "%.64s: unknown query parameter; known: state, kind, limit, cursor, owner", k);
       return -1;
     }
   }
@@ -234,9 +271,28 @@ void api_jobs_list(const api_request *rq, api_response *rs) {
 
 /* ---- one job ------------------------------------------------------- */
 
-void api_job_get(int64_t id, api_response *rs) { answer_job(rs, 200, id); }
+void api_job_get(const api_request *rq, int64_t id, api_response *rs) {
+  answer_job(rq->caller, rs, 200, id);
+}
 
-void api_job_cancel(int64_t id, api_response *rs) {
+/* 0 if the caller may cancel job id: 404 if they cannot even read it, 403
+** for a job shared with them that is not theirs. */
+static int may_cancel(const user_info *caller, int64_t id, api_response *rs) {
+  job_row row;
+  int found = readable_job(caller, id, 0, &row);
+  if (found < 0) api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
+  if (found == 0) api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
+  if (found != 1) return -1;
+  int ok = auth_can_change(caller, row.owner_id);
+  job_row_free(&row);
+  if (!ok)
+    api_error(rs, 403, "forbidden", NULL, "job %lld is shared with you, not yours to cancel",
+              (long long)id);
+  return ok ? 0 : -1;
+}
+
+void api_job_cancel(const api_request *rq, int64_t id, api_response *rs) {
+  if (may_cancel(rq->caller, id, rs) < 0) return;
   cancel_outcome outcome;
   if (store_cancel(id, &outcome) < 0) {
     api_error(rs, 500, "internal_error", NULL, "cannot cancel job %lld", (long long)id);
@@ -256,15 +312,17 @@ void api_job_cancel(int64_t id, api_response *rs) {
     return;
   }
   if (outcome == CANCEL_REQUESTED) workers_cancel(id);
-  log_info(id, "%s", outcome == CANCEL_DONE ? "cancelled while queued" : "cancel requested");
-  answer_job(rs, 200, id);
+  log_info(id, "%s by %s", outcome == CANCEL_DONE ? "cancelled while queued" : "cancel requested",
+           rq->caller->name);
+  answer_job(rq->caller, rs, 200, id);
 }
 
 /* Reads the row of a job with a result: succeeded, or cancelled with the
 ** partial result its kind kept (a sweep's finished angles); answers 404/409
 ** otherwise. */
-static int succeeded_job(int64_t id, job_row *row, api_response *rs) {
-  int found = store_get_job(id, 0, row);
+static int succeeded_job(const user_info *caller, int64_t id, job_row *row,
+                         api_response *rs) {
+  int found = readable_job(caller, id, 0, row);
   if (found < 0) {
     api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
     return -1;
@@ -290,9 +348,9 @@ static void result_path(const job_row *row, const char *name, char *out, size_t 
   snprintf(out, n, "%s/%s/%s", api_cfg()->data_dir, row->result_dir, name);
 }
 
-void api_job_result(int64_t id, api_response *rs) {
+void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
-  if (succeeded_job(id, &row, rs) < 0) return;
+  if (succeeded_job(rq->caller, id, &row, rs) < 0) return;
   char path[2048];
   result_path(&row, RESULT_JSON_NAME, path, sizeof path);
   int64_t computed_by = row.reused_from > 0 ? row.reused_from : id;
@@ -324,9 +382,9 @@ void api_job_result(int64_t id, api_response *rs) {
   rs->status = 200;
 }
 
-void api_job_result_h5(int64_t id, api_response *rs) {
+void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
-  if (succeeded_job(id, &row, rs) < 0) return;
+  if (succeeded_job(rq->caller, id, &row, rs) < 0) return;
   char path[2048];
   result_path(&row, RESULT_H5_NAME, path, sizeof path);
   snprintf(rs->sha256, sizeof rs->sha256, "%s", row.result_sha256);

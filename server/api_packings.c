@@ -42,7 +42,7 @@ void api_packings_create(const api_request *rq, api_response *rs) {
   store_packing p;
   cr_error err;
   cr_error_clear(&err);
-  if (packings_ingest(rq->upload_path, fmt, &p, &err) < 0) {
+  if (packings_ingest(rq->upload_path, fmt, rq->caller->id, &p, &err) < 0) {
     if (err.code == CR_EINVAL) {
       api_error_from_cr(rs, &err);
     } else {
@@ -65,9 +65,11 @@ void api_packings_create(const api_request *rq, api_response *rs) {
   rs->status = 201;
 }
 
-/* Reads packing id; answers 404/500 otherwise. */
-static int find_packing(int64_t id, store_packing *p, api_response *rs) {
+/* Reads packing id, if the caller may; answers 404/500 otherwise. */
+static int find_packing(const api_request *rq, int64_t id, store_packing *p,
+                        api_response *rs) {
   int found = store_packing_get(id, p);
+  if (found == 1 && !auth_can_read(rq->caller, p->owner_id, 0)) found = 0;
   char idtext[PACKING_ID_MAX];
   store_packing_id_text(id, idtext);
   if (found < 0) api_error(rs, 500, "internal_error", NULL, "cannot read packing %s", idtext);
@@ -75,17 +77,17 @@ static int find_packing(int64_t id, store_packing *p, api_response *rs) {
   return found == 1 ? 0 : -1;
 }
 
-void api_packing_get(int64_t id, api_response *rs) {
+void api_packing_get(const api_request *rq, int64_t id, api_response *rs) {
   store_packing p;
-  if (find_packing(id, &p, rs) < 0) return;
+  if (find_packing(rq, id, &p, rs) < 0) return;
   rs->json = packing_to_json(&p);
   rs->status = rs->json ? 200 : 500;
   if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
 }
 
-void api_packing_h5(int64_t id, api_response *rs) {
+void api_packing_h5(const api_request *rq, int64_t id, api_response *rs) {
   store_packing p;
-  if (find_packing(id, &p, rs) < 0) return;
+  if (find_packing(rq, id, &p, rs) < 0) return;
   char path[1400], idtext[PACKING_ID_MAX];
   packings_abs_path(&p, path, sizeof path);
   store_packing_id_text(id, idtext);

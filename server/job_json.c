@@ -78,6 +78,8 @@ json_t *job_to_json(const job_row *r, int full) {
   cr_json_set(j, "error", error_object(r), &ok);
   cr_json_set(j, "reused_from", r->reused_from > 0 ? json_integer(r->reused_from) : json_null(),
               &ok);
+  cr_json_set(j, "owner", r->owner[0] ? json_string(r->owner) : json_null(), &ok);
+  cr_json_set(j, "shared", json_boolean(r->shared), &ok);
   cr_json_set(j, "links", links(r->id), &ok);
   return cr_json_done(j, ok);
 }

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "auth.h"
 #include "dem.h"
 #include "h5util.h"
 #include "log.h"
@@ -286,9 +287,10 @@ static int place_upload(void *user, int64_t id, store_packing *p) {
   return 0;
 }
 
-int packings_ingest(const char *path, packing_format fmt, store_packing *out,
-                    cr_error *err) {
+int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
+                    store_packing *out, cr_error *err) {
   memset(out, 0, sizeof *out);
+  out->owner_id = owner_id;
   struct stat st;
   if (stat(path, &st) < 0)
     return cr_error_set(err, CR_EIO, NULL, "upload vanished: %s", strerror(errno)), -1;
@@ -351,6 +353,9 @@ int packings_resolve(const char *id_text, char *path, size_t path_size,
                         "\"%.64s\" is not a packing id (ids look like pk-0001)", id_text), -1;
   int found = store_packing_get(id, &p);
   if (found < 0) return cr_error_set(err, CR_EINTERNAL, field, "cannot read the packings"), -1;
+  /* Another user's packing is answered as if absent (auth.h). */
+  const user_info *who = auth_current();
+  if (found == 1 && who && !auth_can_read(who, p.owner_id, 0)) found = 0;
   if (found == 0)
     return cr_error_set(err, CR_EINVAL, field,
                         "no packing with id \"%.64s\" (POST /v1/packings uploads one)",

@@ -39,10 +39,11 @@ packing_format packings_content_format(const char *content_type);
 int packings_upload_open(char *path, size_t n);
 
 /* Reads the upload at path as fmt, checks it, stores it (file, then row)
-** and fills *out.  On failure nothing is stored and *err says why
-** (CR_EINVAL: the body is not a usable packing; field "body"). */
-int packings_ingest(const char *path, packing_format fmt, store_packing *out,
-                    cr_error *err);
+** and fills *out; owner_id (users.id) owns it.  On failure nothing is
+** stored and *err says why (CR_EINVAL: the body is not a usable packing;
+** field "body"). */
+int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
+                    store_packing *out, cr_error *err);
 
 /* Registers DATA_DIR/<rel_path> (a job's prepared packing) as *out: reads
 ** it, fills grains, box, sizes and checksum.  0, or -1 with *err. */

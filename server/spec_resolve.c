@@ -12,6 +12,7 @@
 #include "h5util.h"
 #include "job_runner.h"
 #include "json_build.h"
+#include "auth.h"
 #include "kinds.h"
 #include "store.h"
 
@@ -22,6 +23,12 @@ static json_t *job_data(const cr_kind *k, long long job_id, const char *data_dir
   const cr_kind_job_ref *ref = k->job_ref;
   job_row row;
   int found = store_get_job(job_id, 0, &row);
+  /* A job the submitter cannot read is answered as if absent (auth.h). */
+  const user_info *who = auth_current();
+  if (found == 1 && who && !auth_can_read(who, row.owner_id, row.shared)) {
+    job_row_free(&row);
+    found = 0;
+  }
   if (found <= 0) {
     cr_error_set(err, found < 0 ? CR_EINTERNAL : CR_EINVAL, field,
                  found < 0 ? "cannot read job %lld" : "no job %lld", job_id);

@@ -49,6 +49,9 @@ typedef struct job_row {
   char *result_dir;         /* relative to the data dir; NULL until succeeded */
   char result_sha256[65];
   char *progress_detail;    /* JSON object text of the kind's detail, or NULL */
+  int64_t owner_id;         /* users.id; 0: none (rows from before users) */
+  int shared;               /* readable by every user */
+  char owner[40];           /* the owner's name; "" when none */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
 } job_row;
@@ -71,6 +74,11 @@ typedef struct store_new_job {
   const char *spec;     /* as submitted, JSON text */
   const char *params;   /* canonical JSON text */
   const char *spec_hash;
+  int64_t owner_id;     /* users.id; 0: none (store tests) */
+  int shared;
+  /* reuse: 1 takes any identical job (an admin's submission), 0 only the
+  ** owner's own and shared ones. */
+  int reuse_any;
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
@@ -89,6 +97,7 @@ typedef struct store_list_query {
   const char *kind;   /* NULL: any */
   int64_t before_id;  /* 0: from the newest */
   int limit;
+  int64_t owner_id;   /* 0: every owner's */
 } store_list_query;
 
 /* Newest first; *rows malloc'd (free each with job_row_free, then free);
@@ -165,6 +174,7 @@ typedef struct store_packing {
   long long bytes;           /* of the stored HDF5 file */
   char sha256[65];
   int64_t created_at_ms;     /* set by the store */
+  int64_t owner_id;          /* 0: the owner of job_id (a sweep's packing) */
 } store_packing;
 
 /* What a success commits besides the job row, all in one transaction. */

@@ -22,13 +22,16 @@
   "id, kind, name, priority, state, progress_fraction, progress_message, "  \
   "eta_s, cancel_requested, attempts, created_at, started_at, finished_at, " \
   "spec_hash, error_code, error_message, error_field, reused_from, "        \
-  "result_dir, result_sha256, progress_detail"
+  "result_dir, result_sha256, progress_detail, owner_id, shared, "          \
+  "(SELECT name FROM users WHERE users.id = jobs.owner_id)"
 #define JOB_COLS_FULL JOB_COLS ", spec, params"
 
 typedef enum {
   ST_INSERT = STORE_ST_JOBS_BASE, ST_FIND_REUSABLE, ST_INSERT_REUSED,
   ST_GET, ST_GET_FULL,
-  ST_LIST, ST_LIST_STATE, ST_LIST_KIND, ST_LIST_KIND_STATE,
+  /* ST_LIST + LIST_KIND | LIST_STATE | LIST_OWNER: one statement per
+  ** combination of filters, so that each uses its index. */
+  ST_LIST, ST_LIST_LAST = ST_LIST + 7,
   ST_CANCEL_READ, ST_CANCEL_QUEUED, ST_CANCEL_RUNNING,
   ST_CLAIM, ST_PROGRESS, ST_PROGRESS_DETAIL,
   ST_SUCCEEDED, ST_FAILED, ST_CANCELLED, ST_CANCELLED_PARTIAL, ST_REQUEUE,
@@ -37,32 +40,39 @@ typedef enum {
   ST_COUNT
 } stmt_id;
 
+enum { LIST_KIND = 1, LIST_STATE = 2, LIST_OWNER = 4 };
+
 static const char *const stmt_sql[ST_COUNT] = {
     [ST_INSERT] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
-        "spec_hash, progress_message, created_at) "
-        "VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, 'queued', ?7)",
+        "spec_hash, progress_message, created_at, owner_id, shared) "
+        "VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, 'queued', ?7, ?8, ?9)",
+    /* Only jobs the submitter can read are reused (?2 = 0: any). */
     [ST_FIND_REUSABLE] =
         "SELECT id, result_dir, result_sha256 FROM jobs "
         "WHERE spec_hash = ?1 AND state = 'succeeded' AND reused_from IS NULL "
-        "ORDER BY id LIMIT 1",
+        "AND (?2 = 0 OR owner_id = ?2 OR shared = 1) ORDER BY id LIMIT 1",
     [ST_INSERT_REUSED] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
         "spec_hash, progress_fraction, progress_message, eta_s, created_at, "
-        "started_at, finished_at, result_dir, result_sha256, reused_from) "
+        "started_at, finished_at, result_dir, result_sha256, reused_from, "
+        "owner_id, shared) "
         "VALUES (?1, ?2, ?3, 'succeeded', ?4, ?5, ?6, 1, ?7, 0, ?8, ?8, ?8, "
-        "?9, ?10, ?11)",
+        "?9, ?10, ?11, ?12, ?13)",
     [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1",
     [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1",
-    [ST_LIST] = "SELECT " JOB_COLS " FROM jobs WHERE id < ?1 "
-                "ORDER BY id DESC LIMIT ?2",
-    [ST_LIST_STATE] = "SELECT " JOB_COLS " FROM jobs WHERE state = ?3 AND "
-                      "id < ?1 ORDER BY id DESC LIMIT ?2",
-    [ST_LIST_KIND] = "SELECT " JOB_COLS " FROM jobs WHERE kind = ?4 AND "
-                     "id < ?1 ORDER BY id DESC LIMIT ?2",
-    [ST_LIST_KIND_STATE] = "SELECT " JOB_COLS " FROM jobs WHERE kind = ?4 "
-                           "AND state = ?3 AND id < ?1 ORDER BY id DESC "
-                           "LIMIT ?2",
+#define LIST_SQL(where) \
+    "SELECT " JOB_COLS " FROM jobs WHERE " where "id < ?1 ORDER BY id DESC LIMIT ?2"
+    [ST_LIST] = LIST_SQL(""),
+    [ST_LIST + LIST_KIND] = LIST_SQL("kind = ?4 AND "),
+    [ST_LIST + LIST_STATE] = LIST_SQL("state = ?3 AND "),
+    [ST_LIST + LIST_KIND + LIST_STATE] = LIST_SQL("kind = ?4 AND state = ?3 AND "),
+    [ST_LIST + LIST_OWNER] = LIST_SQL("owner_id = ?5 AND "),
+    [ST_LIST + LIST_OWNER + LIST_KIND] = LIST_SQL("owner_id = ?5 AND kind = ?4 AND "),
+    [ST_LIST + LIST_OWNER + LIST_STATE] = LIST_SQL("owner_id = ?5 AND state = ?3 AND "),
+    [ST_LIST + LIST_OWNER + LIST_KIND + LIST_STATE] =
+        LIST_SQL("owner_id = ?5 AND kind = ?4 AND state = ?3 AND "),
+#undef LIST_SQL
     [ST_CANCEL_READ] = "SELECT state FROM jobs WHERE id = ?1",
     [ST_CANCEL_QUEUED] =
         "UPDATE jobs SET state = 'cancelled', finished_at = ?2, "
@@ -210,9 +220,12 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
   r->result_dir = col_dup(s, 18);
   col_copy(s, 19, r->result_sha256, sizeof r->result_sha256);
   r->progress_detail = col_dup(s, 20);
+  r->owner_id = sqlite3_column_int64(s, 21);
+  r->shared = sqlite3_column_int(s, 22);
+  col_copy(s, 23, r->owner, sizeof r->owner);
   if (full) {
-    r->spec = col_dup(s, 21);
-    r->params = col_dup(s, 22);
+    r->spec = col_dup(s, 24);
+    r->params = col_dup(s, 25);
     if (!r->spec || !r->params) return -1;
   }
   return 0;
@@ -227,8 +240,15 @@ void job_row_free(job_row *r) {
 
 /* ---- submissions --------------------------------------------------- */
 
-static int bind_new_job(sqlite3_stmt *s, const store_new_job *j) {
-  return sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC) ||
+static int bind_int_or_null(sqlite3_stmt *s, int i, int64_t v) {
+  return v > 0 ? sqlite3_bind_int64(s, i, v) : sqlite3_bind_null(s, i);
+}
+
+/* ?1..?6, and the owner and shared flag at owner_at, owner_at + 1. */
+static int bind_new_job(sqlite3_stmt *s, const store_new_job *j, int owner_at) {
+  return bind_int_or_null(s, owner_at, j->owner_id) ||
+         sqlite3_bind_int(s, owner_at + 1, j->shared ? 1 : 0) ||
+         sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC) ||
          bind_text_or_null(s, 2, j->name) ||
          sqlite3_bind_int(s, 3, j->priority) ||
          sqlite3_bind_text(s, 4, j->spec, -1, SQLITE_STATIC) ||
@@ -253,7 +273,7 @@ int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_INSERT);
   if (!s || store_tx_begin(c) < 0) return -1;
-  int rc = bind_new_job(s, j) || sqlite3_bind_int64(s, 7, time_now_ms())
+  int rc = bind_new_job(s, j, 8) || sqlite3_bind_int64(s, 7, time_now_ms())
                ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
   if (rc == 0) rc = read_back(c, *id, row);
@@ -268,7 +288,8 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   sqlite3_stmt *find = stmt(c, ST_FIND_REUSABLE);
   sqlite3_stmt *ins = stmt(c, ST_INSERT_REUSED);
   if (!find || !ins || store_tx_begin(c) < 0) return -1;
-  if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC)) {
+  if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC) ||
+      sqlite3_bind_int64(find, 2, j->reuse_any ? 0 : j->owner_id)) {
     store_bind_failed(c, find);
     store_tx_end(c, -1);
     return -1;
@@ -283,7 +304,7 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   int64_t from = sqlite3_column_int64(find, 0);
   char message[64];
   snprintf(message, sizeof message, "reused the result of job %lld", (long long)from);
-  int bad = bind_new_job(ins, j) ||
+  int bad = bind_new_job(ins, j, 12) ||
             sqlite3_bind_text(ins, 7, message, -1, SQLITE_TRANSIENT) ||
             sqlite3_bind_int64(ins, 8, time_now_ms()) ||
             sqlite3_bind_value(ins, 9, sqlite3_column_value(find, 1)) ||
@@ -327,15 +348,16 @@ int store_list_jobs(const store_list_query *q, job_row **rows, size_t *n,
   *more = 0;
   store_conn *c = store_conn_get();
   if (!c) return -1;
-  stmt_id which = q->kind ? (q->state >= 0 ? ST_LIST_KIND_STATE : ST_LIST_KIND)
-                          : (q->state >= 0 ? ST_LIST_STATE : ST_LIST);
-  sqlite3_stmt *s = stmt(c, which);
+  int which = ST_LIST + (q->kind ? LIST_KIND : 0) + (q->state >= 0 ? LIST_STATE : 0) +
+              (q->owner_id > 0 ? LIST_OWNER : 0);
+  sqlite3_stmt *s = stmt(c, (stmt_id)which);
   if (!s) return -1;
   if (sqlite3_bind_int64(s, 1, q->before_id > 0 ? q->before_id : INT64_MAX) ||
       sqlite3_bind_int(s, 2, q->limit + 1) ||
       (q->state >= 0 && sqlite3_bind_text(s, 3, job_state_name((job_state)q->state),
                                           -1, SQLITE_STATIC)) ||
-      (q->kind && sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC)))
+      (q->kind && sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC)) ||
+      (q->owner_id > 0 && sqlite3_bind_int64(s, 5, q->owner_id)))
     return store_bind_failed(c, s);
   job_row *out = calloc((size_t)q->limit + 1, sizeof *out);
   if (!out) return -1;

@@ -12,7 +12,7 @@
 #define PACKING_COLS                                                        \
   "id, source, job_id, format, path, grains, mobile_grains, box_lo_x_m, "   \
   "box_lo_y_m, box_lo_z_m, box_hi_x_m, box_hi_y_m, box_hi_z_m, d_min_m, "   \
-  "d_max_m, d_mean_m, bytes, sha256, created_at"
+  "d_max_m, d_mean_m, bytes, sha256, created_at, owner_id"
 
 void store_packing_id_text(int64_t id, char out[PACKING_ID_MAX]) {
   snprintf(out, PACKING_ID_MAX, "pk-%04lld", (long long)id);
@@ -39,8 +39,10 @@ int store_packing_insert_tx(store_conn *c, store_packing *p) {
       "INSERT INTO packings (source, job_id, format, path, grains, "
       "mobile_grains, box_lo_x_m, box_lo_y_m, box_lo_z_m, box_hi_x_m, "
       "box_hi_y_m, box_hi_z_m, d_min_m, d_max_m, d_mean_m, bytes, sha256, "
-      "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
-      "?13, ?14, ?15, ?16, ?17, ?18)";
+      "created_at, owner_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+      "?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, "
+      /* a sweep's packing belongs to the sweep's owner */
+      "COALESCE(?19, (SELECT owner_id FROM jobs WHERE id = ?2)))";
   sqlite3_stmt *s;
   if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
     store_log_db_error(db, "insert packing");
@@ -63,7 +65,8 @@ int store_packing_insert_tx(store_conn *c, store_packing *p) {
         sqlite3_bind_double(s, 15, p->d_mean_m) ||
         sqlite3_bind_int64(s, 16, p->bytes) ||
         sqlite3_bind_text(s, 17, p->sha256, -1, SQLITE_STATIC) ||
-        sqlite3_bind_int64(s, 18, p->created_at_ms);
+        sqlite3_bind_int64(s, 18, p->created_at_ms) ||
+        (p->owner_id > 0 ? sqlite3_bind_int64(s, 19, p->owner_id) : sqlite3_bind_null(s, 19));
   int rc = !bad && sqlite3_step(s) == SQLITE_DONE ? 0 : -1;
   if (rc < 0) store_log_db_error(db, "insert packing");
   else p->id = sqlite3_last_insert_rowid(db);
@@ -117,6 +120,7 @@ static void read_packing(sqlite3_stmt *s, store_packing *p) {
   p->bytes = sqlite3_column_int64(s, 16);
   snprintf(p->sha256, sizeof p->sha256, "%s", (const char *)sqlite3_column_text(s, 17));
   p->created_at_ms = sqlite3_column_int64(s, 18);
+  p->owner_id = sqlite3_column_int64(s, 19);
 }
 
 static int get_one(const char *where, int64_t key, store_packing *out) {

@@ -68,7 +68,7 @@ int submission_validate(const json_t *spec, int via_http,
                         const cr_spec_opts *opts, submission *out,
                         cr_error *err) {
   static const char *const allowed[] = {"kind", "name", "priority", "reuse",
-                                        "preset", "params", NULL};
+                                        "shared", "preset", "params", NULL};
   memset(out, 0, sizeof *out);
   if (!json_is_object(spec)) {
     cr_error_set(err, CR_EINVAL, NULL, "the job spec must be a JSON object");
@@ -82,6 +82,7 @@ int submission_validate(const json_t *spec, int via_http,
     return -1;
   out->priority = (int)priority;
   if (cr_spec_bool(spec, "", "reuse", 0, 0, &out->reuse, err) < 0) return -1;
+  if (cr_spec_bool(spec, "", "shared", 0, 0, &out->shared, err) < 0) return -1;
   const json_t *preset = json_object_get(spec, "preset");
   if (preset && !json_is_null(preset) && !json_is_string(preset))
     return cr_error_set(err, CR_EINVAL, "preset", "must be a string"), -1;

@@ -1,7 +1,7 @@
 /*
 ** submission: the envelope every job spec shares, checked the same way for
 ** POST /v1/jobs and `creepd run`:
-**     {"kind", "name"?, "priority"?, "reuse"?, "preset"?, "params"?}
+**     {"kind", "name"?, "priority"?, "reuse"?, "shared"?, "preset"?, "params"?}
 ** then the kind's own validation of params, giving canonical params and the
 ** spec hash.  Errors name the field ("priority", "params.flux_law.beta").
 */
@@ -20,6 +20,7 @@ typedef struct submission {
   char *name;          /* NULL: no name */
   int priority;        /* -100..100, higher first */
   int reuse;
+  int shared;          /* readable by every user (docs/daemon.md) */
   json_t *params;      /* canonical params, own reference */
   char spec_hash[65];
 } submission;

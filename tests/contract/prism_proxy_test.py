@@ -73,6 +73,8 @@ SWEEP_SPEC = {
 # first start), sent with every request unless a case sets its own
 # Authorization header, or None to send none.
 TOKEN = None
+# A user who is not an admin (`creepd user add`), for the 403 and 404 cases.
+USER_TOKEN = None
 
 
 def with_token(headers):
@@ -156,9 +158,9 @@ class Runner:
         return out
 
     def strict(self, name, method, path, want, body=None, ctype="application/json",
-               check=None):
+               check=None, headers=None):
         """A request the document allows, through the --errors proxy."""
-        status, headers, data = self.request(self.strict_port, method, path, body, ctype)
+        status, headers, data = self.request(self.strict_port, method, path, body, ctype, headers)
         problems = []
         if "sl-violations" in headers:
             problems.append(f"violations: {headers['sl-violations']}")
@@ -180,10 +182,10 @@ class Runner:
         return parsed, headers, data
 
     def lenient(self, name, method, path, want, body=None, ctype="application/json",
-                field=None, allow=False, prism_sees_it=True):
+                field=None, allow=False, prism_sees_it=True, headers=None):
         """A request that breaks the document on purpose, through the plain
         proxy: the daemon's answer must still be the documented error."""
-        status, headers, data = self.request(self.lenient_port, method, path, body, ctype)
+        status, headers, data = self.request(self.lenient_port, method, path, body, ctype, headers)
         problems = []
         violations = json.loads(headers.get("sl-violations", "[]"))
         for v in violations:
@@ -319,6 +321,31 @@ def created_check(kind):
     return check
 
 
+def www_check(_, headers, data):
+    return [] if headers.get("www-authenticate", "").startswith("Bearer") else \
+        [f"WWW-Authenticate {headers.get('www-authenticate')!r}"]
+
+
+def drive_auth(r, fid):
+    """Tokens and owners: 401, 403 and another user's job as 404."""
+    user = {"Authorization": "Bearer " + USER_TOKEN}
+    wrong = {"Authorization": "Bearer creepd_" + "0" * 64}
+    r.strict("unknown token", "GET", "/v1/jobs", 401, headers=wrong, check=www_check)
+    r.strict("unknown token, job", "GET", f"/v1/jobs/{fid}", 401, headers=wrong, check=www_check)
+    r.strict("metrics as a user", "GET", "/metrics", 403, headers=user)
+    r.strict("owner= as a user", "GET", "/v1/jobs?owner=admin", 403, headers=user)
+    r.strict("another user's job", "GET", f"/v1/jobs/{fid}", 404, headers=user)
+    r.strict("another user's result", "GET", f"/v1/jobs/{fid}/result", 404, headers=user)
+    r.strict("cancel another user's job", "DELETE", f"/v1/jobs/{fid}", 404, headers=user)
+    r.strict("a user's own list", "GET", "/v1/jobs", 200, headers=user,
+             check=lambda v, h, d: [] if v["jobs"] == [] else [f"jobs {v['jobs']}"])
+    r.lenient("no token", "GET", "/v1/jobs", 401, headers={"Authorization": None})
+    r.lenient("no token, submit", "POST", "/v1/jobs", 401, body=FAST_SPEC,
+              headers={"Authorization": None})
+    r.lenient("token in the query", "GET", "/v1/jobs?access_token=" + USER_TOKEN, 401,
+              prism_sees_it=False)
+
+
 def drive(r, tmp):
     """Every endpoint, in an order that produces each state it needs."""
     # system endpoints
@@ -349,6 +376,7 @@ def drive(r, tmp):
              check=lambda v, h, d: [] if v.get("reused_from") == fid and v.get("state") == "succeeded"
              else [f"reused_from {v.get('reused_from')}, state {v.get('state')}"])
     r.strict("cancel a finished job", "DELETE", f"/v1/jobs/{fid}", 409)
+    drive_auth(r, fid)
 
     # a running job keeps the one worker busy; a second one waits queued
     slow, _, _ = r.strict("submit slow", "POST", "/v1/jobs", 201, body=SLOW_SPEC,
@@ -520,9 +548,12 @@ def start_creepd(binary, tmp):
                      os.path.join(tmp, f"creepd.log" if attempt == 0 else f"creepd.{attempt}.log"))
         try:
             wait_http(port, "/v1/health", proc, 30, "creepd")
-            global TOKEN
+            global TOKEN, USER_TOKEN
             with open(os.path.join(tmp, "var", "admin.token")) as f:
                 TOKEN = f.read().strip()
+            USER_TOKEN = subprocess.run([binary, "user", "--data-dir", os.path.join(tmp, "var"),
+                                         "add", "alice"], capture_output=True, text=True,
+                                        check=True).stdout.strip()
             return proc, port
         except RuntimeError:
             if proc.poll() is None:

@@ -2,8 +2,5 @@
 # the recommended ruleset; an error fails the test, warnings are printed.
 extends:
   - recommended
-rules:
-  # creepd has no authentication of its own: it listens on loopback unless
-  # told otherwise, and access control is the host's (deploy/ says how).  An
-  # operation-level `security` would document something that does not exist.
-  security-defined: off
+# security-defined passes: the document's global `security` (bearer) covers
+# every operation, and GET /v1/health says `security: []` (public).

@@ -8,7 +8,12 @@ tokens"), against one daemon with an admin and two users:
 * `creepd user add|list|revoke|token` act on a running daemon's database,
   and a revoked or replaced token fails at its very next request;
 * no token appears in plain text in the database file or the daemon's log;
-* creepctl refuses a token file that group or others may read.
+* creepctl refuses a token file that group or others may read;
+* ownership: a user lists, reads, fetches and cancels only their own jobs
+  and packings (others' ids are 404, as if absent), admins see all and
+  filter with ?owner=, "shared": true makes a job readable by all (not
+  cancellable), and reuse, job references and packing ids only reach what
+  the caller can read.
 
 Usage: test_auth.py CREEPD_SELFTEST_BINARY CREEPCTL_BINARY
 """
@@ -18,6 +23,7 @@ import subprocess
 import tempfile
 
 from harness import Daemon, check, check_clean_stop, main
+from sweep_util import lattice_lammps_data, sweep_params
 
 JSON = {"Content-Type": "application/json"}
 
@@ -135,6 +141,91 @@ def creepctl_token_file(d, creepctl, alice):
         subprocess.run(["rm", "-rf", home])
 
 
+def ids(d, token, query=""):
+    status, page, _ = d.get("/v1/jobs" + query, token=token)
+    check(status == 200, "list %s -> %d %r" % (query, status, page))
+    return {j["id"] for j in page["jobs"]}
+
+
+def readable(d, job_id, token, want):
+    for suffix in ("", "/result", "/result.h5"):
+        status, _, _ = d.request("GET", "/v1/jobs/%d%s" % (job_id, suffix), token=token)
+        check(status == want, "GET job %d%s -> %d, want %d" % (job_id, suffix, status, want))
+
+
+def job_isolation(d, alice, bob, carol):
+    quick = {"duration_s": 0.05, "n": 3}
+    a1 = d.submit(quick, token=alice)["id"]
+    a_long = d.submit({"duration_s": 60, "n": 5}, token=alice)["id"]
+    b1 = d.submit({"duration_s": 0.05, "n": 4}, token=bob)["id"]
+    a_shared = d.submit({"duration_s": 0.05, "n": 6}, token=alice, shared=True)
+    check(a_shared["shared"] is True and a_shared["owner"] == "alice", "shared job %r" % a_shared)
+    a_shared = a_shared["id"]
+    for j in (a1, b1, a_shared):
+        d.wait_state(j, "succeeded")
+    check(d.job(a1)["owner"] == "alice" and d.job(b1)["owner"] == "bob", "owners in the job object")
+    # Others' jobs are 404 everywhere; the owner and the admins read them.
+    readable(d, a1, bob, 404)
+    readable(d, a1, alice, 200)
+    readable(d, a1, carol, 200)
+    readable(d, a1, d.token, 200)
+    readable(d, b1, alice, 404)
+    readable(d, a_shared, bob, 200)
+    body404 = d.request("GET", "/v1/jobs/%d" % a1, token=bob)[2]
+    check(b"no job %d" % a1 in body404, "another's job reads as absent: %r" % body404)
+    # Cancel: another's job is 404 and left alone; a shared one is 403.
+    status, _, _ = d.delete("/v1/jobs/%d" % a_long, token=bob)
+    check(status == 404 and not d.job(a_long)["progress"]["message"].startswith("cancel"),
+          "bob cancelling alice's job -> %d" % status)
+    check(d.delete("/v1/jobs/%d" % a_shared, token=bob)[0] == 403, "bob cancelling a shared job")
+    # Lists: one's own; the admins all, or one owner's.
+    check(ids(d, bob) == {b1}, "bob's list %r" % ids(d, bob))
+    check(ids(d, alice) == {a1, a_long, a_shared}, "alice's list %r" % ids(d, alice))
+    check({a1, a_long, b1, a_shared} <= ids(d, carol), "an admin lists all")
+    check(ids(d, carol, "?owner=bob") == {b1}, "?owner=bob")
+    check(ids(d, d.token, "?owner=alice&state=succeeded") == {a1, a_shared}, "?owner&state")
+    check(d.get("/v1/jobs?owner=alice", token=bob)[0] == 403, "?owner= is for admins")
+    status, err, _ = d.get("/v1/jobs?owner=nobody", token=carol)
+    check(status == 422 and err["error"]["field"] == "owner", "?owner=nobody -> %d %r" % (status, err))
+    # Reuse only reaches readable jobs.
+    mine = d.submit(quick, token=bob, reuse=True)
+    check(mine["reused_from"] is None and mine["owner"] == "bob", "bob reused alice's private job %r" % mine)
+    shared = d.submit({"duration_s": 0.05, "n": 6}, token=bob, reuse=True)
+    check(shared["reused_from"] == a_shared and shared["state"] == "succeeded", "reuse of a shared job %r" % shared)
+    again = d.submit(quick, token=alice, reuse=True)
+    check(again["reused_from"] == a1, "alice reuses her own %r" % again)
+    # A job reference to another's job reads as no job.
+    spec = {"kind": "landscape", "preset": "ocr-fig5",
+            "params": {"initial": {"type": "job", "job_id": a1}}}
+    status, err, _ = d.post_json(spec, token=bob)
+    check(status == 422 and "no job %d" % a1 in err["error"]["message"], "bob's reference %r" % err)
+    status, err, _ = d.post_json(spec, token=alice)
+    check(status == 422 and "no job" not in err["error"]["message"], "alice's reference %r" % err)
+    check(d.delete("/v1/jobs/%d" % a_long, token=alice)[0] == 200, "alice cancels her own")
+    d.wait_state(a_long, "cancelled")
+    d.wait_state(mine["id"], "succeeded")
+
+
+def packing_isolation(d, alice, bob):
+    status, hdrs, data = d.request("POST", "/v1/packings", lattice_lammps_data()[0].encode(),
+                                   {"Content-Type": "application/x-lammps-data"}, token=alice)
+    check(status == 201, "alice's upload -> %d %r" % (status, data))
+    pid = json.loads(data)["id"]
+    for suffix in ("", ".h5"):
+        path = "/v1/packings/%s%s" % (pid, suffix)
+        check(d.request("GET", path, token=bob)[0] == 404, "bob GET %s" % path)
+        check(d.request("GET", path, token=alice)[0] == 200, "alice GET %s" % path)
+        check(d.request("GET", path)[0] == 200, "admin GET %s" % path)
+    owner = d.sql("SELECT u.name FROM packings p JOIN users u ON u.id = p.owner_id")
+    check(owner == [("alice",)], "the packing's owner %r" % owner)
+    p = sweep_params()
+    for k in ("grains", "box", "prepare"):
+        p.pop(k)
+    p["packing"] = {"id": pid}
+    status, err, _ = d.post_json({"kind": "dem_sweep", "params": p}, token=bob)
+    check(status == 422 and "no packing" in err["error"]["message"], "bob's sweep on alice's packing %r" % err)
+
+
 def test(binary, creepctl=None, *_unused):
     d = Daemon(binary, workers=2)
     try:
@@ -143,6 +234,8 @@ def test(binary, creepctl=None, *_unused):
         carol = d.add_user("carol", admin=True)
         refusals(d, alice)
         cli(d)
+        job_isolation(d, alice, bob, carol)
+        packing_isolation(d, alice, bob)
         bob = revocation(d, bob)
         if creepctl:
             creepctl_token_file(d, creepctl, alice)

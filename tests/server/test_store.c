@@ -15,13 +15,14 @@
 #include "kinds.h"
 #include "selftest_kind.h"
 #include "store.h"
+#include "users.h"
 #include "store_internal.h"
 #include "store_schema.h"
 
 static char db_path[256];
 
 static int64_t add_job(const char *kind, int priority, const char *hash) {
-  store_new_job j = {kind, NULL, priority, "{\"kind\":\"x\"}", "{\"n\":1}", hash};
+  store_new_job j = {kind, NULL, priority, "{\"kind\":\"x\"}", "{\"n\":1}", hash, 0, 0, 1};
   int64_t id = 0;
   CHECK(store_insert_job(&j, &id, NULL) == 0);
   return id;
@@ -94,8 +95,11 @@ static void migrations(void) {
   char err[512];
   CHECK(store_open(db_path, 0, 1, err, sizeof err) == 0);
   CHECK_INT(store_schema_version(), 1);
-  int64_t id = add_job("landscape", 0, "h-migrate");
   store_close();
+  /* A row as version 1 wrote it (today's INSERT names later columns). */
+  CHECK(raw_exec("INSERT INTO jobs (kind, state, spec, params, spec_hash, created_at) "
+                 "VALUES ('landscape', 'queued', '{}', '{}', 'h-migrate', 1)") == 0);
+  int64_t id = 1;
   CHECK_INT(raw_count("SELECT count(*) FROM sqlite_master WHERE name = 'landscape_summaries'"), 0);
 
   CHECK(store_open(db_path, 0, 0, err, sizeof err) == 0);
@@ -107,6 +111,17 @@ static void migrations(void) {
   CHECK_INT(counts[JOB_QUEUED], 1);
   CHECK_INT(counts[JOB_SUCCEEDED], 0);
   CHECK_STR(r.kind, "landscape");
+  CHECK_INT(r.owner_id, 0);
+  job_row_free(&r);
+  /* Rows from before users existed go to the first admin, once there is one. */
+  char token[TOKEN_LEN + 1];
+  CHECK_INT(users_adopt_orphans(), 0);
+  CHECK(users_add("plain", 0, token) == 0);
+  CHECK(users_add("root", 1, token) == 0);
+  CHECK_INT(users_adopt_orphans(), 1);
+  CHECK_INT(users_adopt_orphans(), 0);
+  r = get(id);
+  CHECK_STR(r.owner, "root");
   job_row_free(&r);
   store_close();
   CHECK_INT(raw_count("SELECT count(*) FROM sqlite_master WHERE name = 'landscape_summaries'"), 1);
@@ -129,7 +144,7 @@ static void migrations(void) {
 }
 
 static void insert_returns_row(void) {
-  store_new_job j = {"k", "named", 7, "{\"kind\":\"k\"}", "{\"n\":2}", "h-row"};
+  store_new_job j = {"k", "named", 7, "{\"kind\":\"k\"}", "{\"n\":2}", "h-row", 0, 0, 1};
   int64_t id = 0;
   job_row r;
   CHECK(store_insert_job(&j, &id, &r) == 0);
@@ -233,7 +248,7 @@ static void reuse(void) {
   int64_t orig = add_job("k", 0, "same-hash");
   CHECK_INT(claim(), orig);
   CHECK(store_finish_succeeded(orig, "results/x", "cafe", NULL) == 0);
-  store_new_job j = {"k", "again", 0, "{}", "{\"n\":1}", "same-hash"};
+  store_new_job j = {"k", "again", 0, "{}", "{\"n\":1}", "same-hash", 0, 0, 1};
   int64_t id = 0, id2 = 0;
   CHECK_INT(store_insert_reused(&j, &id, NULL), 1);
   job_row r = get(id);
@@ -249,7 +264,7 @@ static void reuse(void) {
   CHECK_INT(r.reused_from, orig);
   job_row_free(&r);
   long long before = raw_count("SELECT count(*) FROM jobs");
-  store_new_job k = {"k", NULL, 0, "{}", "{}", "no-such-hash"};
+  store_new_job k = {"k", NULL, 0, "{}", "{}", "no-such-hash", 0, 0, 1};
   CHECK_INT(store_insert_reused(&k, &id, NULL), 0);
   CHECK_INT(raw_count("SELECT count(*) FROM jobs"), before);
 }
@@ -365,10 +380,10 @@ static void bind_failures(void) {
   CHECK_STR(r.progress_detail, "{\"k\":1}");
   job_row_free(&r);
 
-  store_new_job j = {"bind", NULL, 0, big, "{}", "b2"};
+  store_new_job j = {"bind", NULL, 0, big, "{}", "b2", 0, 0, 1};
   int64_t id2 = 0;
   CHECK_INT(store_insert_job(&j, &id2, NULL), -1);
-  store_new_job k = {"bind", NULL, 0, "{}", "{}", big};
+  store_new_job k = {"bind", NULL, 0, "{}", "{}", big, 0, 0, 1};
   CHECK_INT(store_insert_reused(&k, &id2, NULL), -1);
   CHECK_INT(raw_count("SELECT count(*) FROM jobs"), 1);
 
