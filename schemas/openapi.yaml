@@ -34,6 +34,10 @@ info:
       is 401 with `WWW-Authenticate: Bearer`, one body for all; a token in
       the query string is 401 too.  Users see and change their own jobs and
       packings (another user's id is 404, as if absent); admins see all.
+    * Every answer carries `X-Request-Id`: the request's own when it sent a
+      valid one (1 to 64 of `[A-Za-z0-9._:-]`), else one creepd made.  It
+      is in the daemon's log lines of the request and of the job it made;
+      every state-changing request is also kept in the audit table.
   license:
     name: see repository
 security:

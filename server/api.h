@@ -37,6 +37,7 @@ typedef struct api_request {
   ** its route is public (auth.h). */
   auth_result auth;
   const user_info *caller;
+  const char *request_id;   /* X-Request-Id (request_id.h); may be NULL */
 } api_request;
 
 typedef struct api_response {

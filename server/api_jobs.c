@@ -78,9 +78,10 @@ static json_t *parse_body(const api_request *rq, api_response *rs) {
   return spec;
 }
 
-static int store_submission(const user_info *caller, const json_t *spec,
+static int store_submission(const api_request *rq, const json_t *spec,
                             const submission *sub, int64_t *id, int *reused,
                             job_row *row) {
+  const user_info *caller = rq->caller;
   char *spec_text = canon_dump(spec, 0, NULL);
   /* Params are stored in jansson's own form, which keeps reals real ("1.0"),
   ** so that the worker hands run() exactly the types validate() produced;
@@ -92,7 +93,7 @@ static int store_submission(const user_info *caller, const json_t *spec,
   if (spec_text && params_text) {
     store_new_job nj = {sub->kind->name, sub->name, sub->priority, spec_text,
                         params_text, sub->spec_hash, caller->id, sub->shared,
-                        caller->admin};
+                        caller->admin, rq->request_id};
     rc = sub->reuse ? store_insert_reused(&nj, id, row) : 0;
     if (rc == 1) *reused = 1;
     else if (rc == 0) rc = store_insert_job(&nj, id, row);
@@ -137,7 +138,7 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
   int reused = 0;
   job_row row;
   memset(&row, 0, sizeof row);
-  if (store_submission(rq->caller, spec, &sub, &id, &reused, &row) < 0) {
+  if (store_submission(rq, spec, &sub, &id, &reused, &row) < 0) {
     api_error(rs, 500, "internal_error", NULL, "could not store the job");
   } else {
     log_info(id, "accepted kind=%s priority=%d user=%s%s", sub.kind->name, sub.priority,

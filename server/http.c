@@ -18,12 +18,14 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "audit.h"
 #include "auth.h"
 #include "canon.h"
 #include "http_errors.h"
 #include "log.h"
 #include "metrics.h"
 #include "packings.h"
+#include "request_id.h"
 #include "timeutil.h"
 
 /* A body this many times over the limit is not worth reading to its end:
@@ -56,6 +58,11 @@ typedef struct req {
   ** body is written anywhere). */
   auth_result auth;
   user_info caller;
+  /* For the X-Request-Id answer header, the log lines and the audit. */
+  char request_id[REQUEST_ID_MAX + 1];
+  char client[INET6_ADDRSTRLEN];
+  char method[16];
+  char path[256];
 } req;
 
 static struct MHD_Daemon *daemon_g;
@@ -191,8 +198,30 @@ static struct MHD_Response *make_response(api_response *rs) {
   return resp;
 }
 
+/* The job a request made (Location) or named (its path); 0: none. */
+static int64_t audit_job(const req *r, const api_response *rs) {
+  int64_t id = 0;
+  if (strncmp(rs->location, "/v1/jobs/", 9) == 0 &&
+      router_parse_id(rs->location + 9, strlen(rs->location + 9), &id))
+    return id;
+  route_match m;
+  router_match(r->method, r->path, &m);
+  return m.route == ROUTE_JOB ? m.job_id : 0;
+}
+
+static void audit_answer(const req *r, const api_response *rs) {
+  const char *code = json_string_value(json_object_get(json_object_get(rs->json, "error"), "code"));
+  audit_entry e = {r->auth == AUTH_OK ? &r->caller : NULL, r->client, r->request_id,
+                   r->method, r->path, rs->status,
+                   rs->status < 400 ? "ok" : code ? code : "error", audit_job(r, rs)};
+  log_set_request(r->request_id);
+  audit_record(&e);
+  log_set_request(NULL);
+}
+
 static enum MHD_Result send_response(struct MHD_Connection *c, req *r,
                                      api_response *rs) {
+  if (audit_wanted(r->method)) audit_answer(r, rs);
   struct MHD_Response *resp = make_response(rs);
   if (!resp) {
     api_response_free(rs);
@@ -200,6 +229,7 @@ static enum MHD_Result send_response(struct MHD_Connection *c, req *r,
   }
   r->status = rs->status;
   r->route = rs->route;
+  add_header(resp, "X-Request-Id", r->request_id);
   enum MHD_Result ok = MHD_queue_response(c, (unsigned)rs->status, resp);
   MHD_destroy_response(resp);
   api_response_free(rs);
@@ -209,6 +239,7 @@ static enum MHD_Result send_response(struct MHD_Connection *c, req *r,
 static void set_caller(api_request *rq, const req *r) {
   rq->auth = r->auth;
   rq->caller = r->auth == AUTH_OK ? &r->caller : NULL;
+  rq->request_id = r->request_id;
 }
 
 /* The upload's answer, computed off the MHD thread; the connection is
@@ -225,10 +256,12 @@ static void *upload_main(void *arg) {
   rq.upload_path = r->upload_path[0] ? r->upload_path : NULL;
   rq.upload_len = r->len;
   set_caller(&rq, r);
+  log_set_request(r->request_id);
   api_response_init(&r->deferred);
   api_handle(&rq, &r->deferred);
   upload_close(r, 0);
   log_debug(0, "http: POST /v1/packings -> %d", r->deferred.status);
+  log_set_request(NULL);
   atomic_store(&r->deferred_ready, 1);
   MHD_resume_connection(c); /* r may be freed from here on */
   atomic_fetch_sub(&uploads_in_flight, 1);
@@ -280,10 +313,12 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   rq.nargs = b.n;
   api_response rs;
   api_response_init(&rs);
+  log_set_request(r->request_id);
   api_handle(&rq, &rs);
   free(b.args);
   if (r->is_upload) upload_close(r, 0);
   log_debug(0, "http: %s %s -> %d", method, url, rs.status);
+  log_set_request(NULL);
   return send_response(c, r, &rs);
 }
 
@@ -367,6 +402,24 @@ static void start_upload(struct MHD_Connection *c, req *r) {
   }
 }
 
+/* The request's id, peer address, method and path, for what follows. */
+static void note_request(struct MHD_Connection *c, req *r, const char *url,
+                         const char *method) {
+  request_id_pick(MHD_lookup_connection_value(c, MHD_HEADER_KIND, "X-Request-Id"),
+                  r->request_id);
+  snprintf(r->method, sizeof r->method, "%s", method);
+  snprintf(r->path, sizeof r->path, "%s", url);
+  const union MHD_ConnectionInfo *ci =
+      MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+  const struct sockaddr *sa = ci ? ci->client_addr : NULL;
+  r->client[0] = '\0';
+  if (sa && sa->sa_family == AF_INET)
+    inet_ntop(AF_INET, &((const struct sockaddr_in *)sa)->sin_addr, r->client, sizeof r->client);
+  else if (sa && sa->sa_family == AF_INET6)
+    inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)sa)->sin6_addr, r->client,
+              sizeof r->client);
+}
+
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
                                   const char *url, const char *method,
                                   const char *version, const char *upload_data,
@@ -376,6 +429,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
   if (!r && !(r = *con_cls = req_new())) return MHD_NO;
   if (!r->headers_seen) {
     r->headers_seen = 1;
+    note_request(c, r, url, method);
     r->auth = auth_resolve(MHD_lookup_connection_value(c, MHD_HEADER_KIND,
                                                        MHD_HTTP_HEADER_AUTHORIZATION),
                            &r->caller);

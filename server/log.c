@@ -12,6 +12,11 @@
 #include "timeutil.h"
 
 static atomic_int current_level = LOG_INFO;
+static _Thread_local char request_g[72];
+
+void log_set_request(const char *request_id) {
+  snprintf(request_g, sizeof request_g, "%s", request_id ? request_id : "");
+}
 
 void log_set_level(log_level level) { atomic_store(&current_level, (int)level); }
 log_level log_get_level(void) { return (log_level)atomic_load(&current_level); }
@@ -26,10 +31,12 @@ int log_parse_level(const char *name) {
 void log_msg(log_level level, int64_t job_id, const char *fmt, ...) {
   static const char *const tags[] = {"DEBUG", "INFO ", "WARN ", "ERROR"};
   if ((int)level < atomic_load(&current_level)) return;
-  char line[2048], when[32], job[32];
+  char line[2048], when[32];
   time_format_rfc3339(time_now_ms(), when);
+  char job[112];
   if (job_id > 0) snprintf(job, sizeof job, "job=%lld", (long long)job_id);
   else snprintf(job, sizeof job, "job=-");
+  if (request_g[0]) snprintf(job + strlen(job), sizeof job - strlen(job), " req=%s", request_g);
   int n = snprintf(line, sizeof line, "%s %s %s ", when, tags[level], job);
   va_list ap;
   va_start(ap, fmt);

@@ -1,7 +1,9 @@
 /*
 ** log: one line per event on stderr:
 **     2024-05-01T12:34:56.789Z INFO  job=42 started kind=landscape
-** The job field is "-" for events that concern no job.  Lines are written
+** The job field is "-" for events that concern no job.  While a thread
+** answers a request or runs a job that a request made, its lines also
+** carry req=<X-Request-Id> after the job field.  Lines are written
 ** with one write(2) each so that threads never interleave within a line.
 */
 #ifndef CREEPD_LOG_H
@@ -15,6 +17,10 @@ void log_set_level(log_level level);
 log_level log_get_level(void);
 /* "debug", "info", "warn", "error" -> level; -1 if unknown. */
 int log_parse_level(const char *name);
+
+/* The calling thread's request id for its next lines (copied; NULL or ""
+** for none). */
+void log_set_request(const char *request_id);
 
 /* job_id 0: no job. */
 void log_msg(log_level level, int64_t job_id, const char *fmt, ...)

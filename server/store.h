@@ -79,6 +79,7 @@ typedef struct store_new_job {
   /* reuse: 1 takes any identical job (an admin's submission), 0 only the
   ** owner's own and shared ones. */
   int reuse_any;
+  const char *request_id; /* the request that made it (log lines); may be NULL */
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
@@ -118,6 +119,7 @@ typedef struct job_claim {
   char kind[64];
   char *params;  /* malloc'd JSON text */
   int attempts;
+  char request_id[72]; /* of the request that made the job; "" if none */
 } job_claim;
 /* Takes the next queued job (priority DESC, then id ASC) and marks it
 ** running.  1 claimed, 0 queue empty. */

@@ -45,8 +45,8 @@ enum { LIST_KIND = 1, LIST_STATE = 2, LIST_OWNER = 4 };
 static const char *const stmt_sql[ST_COUNT] = {
     [ST_INSERT] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
-        "spec_hash, progress_message, created_at, owner_id, shared) "
-        "VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, 'queued', ?7, ?8, ?9)",
+        "spec_hash, progress_message, created_at, owner_id, shared, request_id) "
+        "VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, 'queued', ?7, ?8, ?9, ?10)",
     /* Only jobs the submitter can read are reused (?2 = 0: any). */
     [ST_FIND_REUSABLE] =
         "SELECT id, result_dir, result_sha256 FROM jobs "
@@ -56,9 +56,9 @@ static const char *const stmt_sql[ST_COUNT] = {
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
         "spec_hash, progress_fraction, progress_message, eta_s, created_at, "
         "started_at, finished_at, result_dir, result_sha256, reused_from, "
-        "owner_id, shared) "
+        "owner_id, shared, request_id) "
         "VALUES (?1, ?2, ?3, 'succeeded', ?4, ?5, ?6, 1, ?7, 0, ?8, ?8, ?8, "
-        "?9, ?10, ?11, ?12, ?13)",
+        "?9, ?10, ?11, ?12, ?13, ?14)",
     [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1",
     [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1",
 #define LIST_SQL(where) \
@@ -87,7 +87,7 @@ static const char *const stmt_sql[ST_COUNT] = {
         "progress_message = 'starting', eta_s = NULL, progress_detail = NULL "
         "WHERE id = (SELECT id FROM jobs WHERE state = 'queued' "
         "ORDER BY priority DESC, id LIMIT 1) "
-        "RETURNING id, kind, params, attempts",
+        "RETURNING id, kind, params, attempts, request_id",
     [ST_PROGRESS] =
         "UPDATE jobs SET progress_fraction = ?2, progress_message = CASE WHEN "
         "cancel_requested THEN 'cancelling' ELSE ?3 END, eta_s = ?4 "
@@ -244,10 +244,11 @@ static int bind_int_or_null(sqlite3_stmt *s, int i, int64_t v) {
   return v > 0 ? sqlite3_bind_int64(s, i, v) : sqlite3_bind_null(s, i);
 }
 
-/* ?1..?6, and the owner and shared flag at owner_at, owner_at + 1. */
+/* ?1..?6, and the owner, shared flag and request id from owner_at on. */
 static int bind_new_job(sqlite3_stmt *s, const store_new_job *j, int owner_at) {
   return bind_int_or_null(s, owner_at, j->owner_id) ||
          sqlite3_bind_int(s, owner_at + 1, j->shared ? 1 : 0) ||
+         bind_text_or_null(s, owner_at + 2, j->request_id) ||
          sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC) ||
          bind_text_or_null(s, 2, j->name) ||
          sqlite3_bind_int(s, 3, j->priority) ||
@@ -425,6 +426,7 @@ int store_claim_next(job_claim *out) {
     col_copy(s, 1, out->kind, sizeof out->kind);
     out->params = col_dup(s, 2);
     out->attempts = sqlite3_column_int(s, 3);
+    col_copy(s, 4, out->request_id, sizeof out->request_id);
     claimed = out->params ? 1 : 0;
     ok = out->params ? 0 : -1;
     rc = sqlite3_step(s); /* runs the statement to completion */

@@ -106,6 +106,22 @@ const store_migration store_migrations[] = {
      "ALTER TABLE packings ADD COLUMN owner_id INTEGER REFERENCES users(id);\n"
      "CREATE INDEX jobs_owner_id ON jobs(owner_id, id);\n"
      "CREATE INDEX jobs_owner_state_id ON jobs(owner_id, state, id);\n"},
+    {10, "audit: every state-changing request; the request that made a job",
+     "CREATE TABLE audit (\n"
+     "  id INTEGER PRIMARY KEY AUTOINCREMENT,\n"
+     "  at INTEGER NOT NULL,\n"
+     "  user_id INTEGER,\n"
+     "  user_name TEXT,\n"
+     "  client TEXT NOT NULL,\n"
+     "  request_id TEXT NOT NULL,\n"
+     "  method TEXT NOT NULL,\n"
+     "  path TEXT NOT NULL,\n"
+     "  status INTEGER NOT NULL,\n"
+     "  outcome TEXT NOT NULL,\n"
+     "  job_id INTEGER\n"
+     ");\n"
+     "CREATE INDEX audit_user_at ON audit(user_id, at);\n"
+     "ALTER TABLE jobs ADD COLUMN request_id TEXT;\n"},
 };
 
 const int store_migrations_count =

@@ -13,7 +13,7 @@
 
 /* getrandom may return fewer bytes than asked (and EINTR) only for requests
 ** over 256 bytes or before the pool is ready; loop anyway. */
-static int random_bytes(unsigned char *buf, size_t n) {
+int token_random(unsigned char *buf, size_t n) {
   size_t got = 0;
   while (got < n) {
     ssize_t r = getrandom(buf + got, n - got, 0);
@@ -27,7 +27,7 @@ static int random_bytes(unsigned char *buf, size_t n) {
 int token_new(char out[TOKEN_LEN + 1]) {
   static const char hex[] = "0123456789abcdef";
   unsigned char raw[TOKEN_BYTES];
-  if (random_bytes(raw, sizeof raw) < 0) return -1;
+  if (token_random(raw, sizeof raw) < 0) return -1;
   size_t p = strlen(TOKEN_PREFIX);
   memcpy(out, TOKEN_PREFIX, p);
   for (size_t i = 0; i < TOKEN_BYTES; i++) {

@@ -13,6 +13,8 @@
 #define TOKEN_PREFIX "creepd_"
 #define TOKEN_LEN 71 /* prefix + 64 hex digits */
 
+/* n bytes from the kernel's random source (getrandom); 0, or -1. */
+int token_random(unsigned char *buf, size_t n);
 /* A new token into out (NUL-terminated); 0, or -1 if the kernel's random
 ** source failed (errno set). */
 int token_new(char out[TOKEN_LEN + 1]);

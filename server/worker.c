@@ -214,6 +214,7 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint", dir);
   s->t_start_s = s->t_last_write_s = time_mono_s();
   atomic_store(&s->detailed, 0);
+  log_set_request(cl->request_id); /* the job's lines name the request that made it */
   int units = kinds_units(cl->kind, params);
   if (units > 1)
     log_info(cl->id, "started kind=%s attempt=%d slots=%d of %d parts", cl->kind,
@@ -314,6 +315,7 @@ static void *worker_main(void *arg) {
     pthread_mutex_unlock(&pool.mutex);
 
     run_job(s, &cl, params, &jerr);
+    log_set_request(NULL);
     json_decref(params);
     free(cl.params);
 

@@ -226,6 +226,37 @@ def packing_isolation(d, alice, bob):
     check(status == 422 and "no packing" in err["error"]["message"], "bob's sweep on alice's packing %r" % err)
 
 
+def request_ids_and_audit(d, alice):
+    _, hdrs, _ = d.request("GET", "/v1/health", headers={"X-Request-Id": "probe-1.a:b_c"})
+    check(hdrs.get("x-request-id") == "probe-1.a:b_c", "a valid id is echoed: %r" % hdrs)
+    made = set()
+    for bad in (None, "has space", "x" * 65, "semi;colon"):
+        _, hdrs, _ = d.request("GET", "/v1/health", headers={"X-Request-Id": bad} if bad else {})
+        rid = hdrs.get("x-request-id", "")
+        check(len(rid) == 32 and all(ch in "0123456789abcdef" for ch in rid), "made id %r for %r" % (rid, bad))
+        made.add(rid)
+    check(len(made) == 4, "made ids differ")
+    body = json.dumps({"kind": "selftest", "params": {"duration_s": 0.05, "n": 9}}).encode()
+    status, hdrs, data = d.request("POST", "/v1/jobs", body, dict(JSON, **{"X-Request-Id": "sub-42"}),
+                                   token=alice)
+    check(status == 201 and hdrs.get("x-request-id") == "sub-42", "submit with an id -> %d" % status)
+    job = json.loads(data)["id"]
+    d.wait_state(job, "succeeded")
+    log = d.log_text()
+    for what in ("accepted", "started", "succeeded", "audit user=alice"):
+        check(any("job=%d req=sub-42 " % job in l and what in l for l in log.splitlines()),
+              "log line '%s' of job %d with req=sub-42" % (what, job))
+    rows = d.sql("SELECT user_name, client, method, path, status, outcome, job_id FROM audit "
+                 "WHERE request_id = 'sub-42'")
+    check(rows == [("alice", "127.0.0.1", "POST", "/v1/jobs", 201, "ok", job)], "audit row %r" % rows)
+    status, hdrs, _ = d.request("DELETE", "/v1/jobs/%d" % job, headers={"X-Request-Id": "nobody-1"},
+                                token=None)
+    rows = d.sql("SELECT user_id, user_name, status, outcome, job_id FROM audit WHERE request_id = 'nobody-1'")
+    check(status == 401 and rows == [(None, None, 401, "unauthorized", job)], "refused delete audited %r" % rows)
+    reads = d.sql("SELECT count(*) FROM audit WHERE method IN ('GET', 'HEAD')")
+    check(reads == [(0,)], "reads are not audited: %r" % reads)
+
+
 def test(binary, creepctl=None, *_unused):
     d = Daemon(binary, workers=2)
     try:
@@ -236,6 +267,7 @@ def test(binary, creepctl=None, *_unused):
         cli(d)
         job_isolation(d, alice, bob, carol)
         packing_isolation(d, alice, bob)
+        request_ids_and_audit(d, alice)
         bob = revocation(d, bob)
         if creepctl:
             creepctl_token_file(d, creepctl, alice)
