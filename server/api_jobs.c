@@ -134,6 +134,15 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
     json_decref(spec);
     return;
   }
+  /* Priority orders a user's own jobs; above the default class only an
+  ** admin may put one (fair share would be moot otherwise). */
+  if (sub.priority > 0 && !rq->caller->admin) {
+    api_error(rs, 403, "forbidden", "priority",
+              "priority: only admins submit above 0, got %d", sub.priority);
+    submission_free(&sub);
+    json_decref(spec);
+    return;
+  }
   int64_t id = 0;
   int reused = 0;
   job_row row;

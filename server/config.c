@@ -91,6 +91,7 @@ static const key_def keys[] = {
     {"db_synchronous", T_SYNC, OFF(db_sync_full), 0, 0},
     {"shutdown_grace_s", T_DOUBLE, OFF(shutdown_grace_s), 0, 3600},
     {"max_attempts", T_INT, OFF(max_attempts), 1, 1000},
+    {"user_max_running_slots", T_INT, OFF(user_max_running_slots), 0, 100000},
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},

@@ -26,6 +26,7 @@ typedef struct creepd_config {
   int db_sync_full;              /* 1: synchronous=FULL (power-loss safe) */
   double shutdown_grace_s;       /* wait this long for workers on SIGTERM */
   int max_attempts;              /* a job interrupted this often fails */
+  int user_max_running_slots;    /* fair share: worker slots one user's jobs may hold; 0: all */
   int progress_interval_ms;      /* progress writes to the store at most this often */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */

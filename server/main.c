@@ -94,7 +94,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
   api_init(&acfg);
   worker_opts wo = {cfg->workers, cfg->threads_per_job, cfg->worker_nice,
                     cfg->progress_interval_ms, cfg->checkpoint_interval_s,
-                    cfg->data_dir};
+                    cfg->data_dir, cfg->user_max_running_slots};
   int port = 0;
   if (workers_start(&wo) < 0 || http_start(cfg, &port) < 0) {
     api_set_stopping(1);

@@ -120,10 +120,16 @@ typedef struct job_claim {
   char *params;  /* malloc'd JSON text */
   int attempts;
   char request_id[72]; /* of the request that made the job; "" if none */
+  int owner_slots;     /* slots the job's owner held before this claim */
 } job_claim;
-/* Takes the next queued job (priority DESC, then id ASC) and marks it
-** running.  1 claimed, 0 queue empty. */
-int store_claim_next(job_claim *out);
+/* Takes the next queued job and marks it running, holding one slot.  Fair
+** share: the job comes from the owner holding the fewest slots of running
+** jobs (owners below user_slot_cap only, when it is > 0); within an owner,
+** by priority, then age; between owners holding as many, by priority,
+** then age.  1 claimed, 0 none may start. */
+int store_claim_next(int user_slot_cap, job_claim *out);
+/* The slots a running job holds (a sweep granted several). */
+int store_job_slots(int64_t id, int slots);
 
 int store_progress(int64_t id, double fraction, const char *message,
                    int has_eta, double eta_s);

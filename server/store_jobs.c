@@ -33,7 +33,7 @@ typedef enum {
   ** combination of filters, so that each uses its index. */
   ST_LIST, ST_LIST_LAST = ST_LIST + 7,
   ST_CANCEL_READ, ST_CANCEL_QUEUED, ST_CANCEL_RUNNING,
-  ST_CLAIM, ST_PROGRESS, ST_PROGRESS_DETAIL,
+  ST_CLAIM_PICK, ST_CLAIM, ST_SLOTS, ST_PROGRESS, ST_PROGRESS_DETAIL,
   ST_SUCCEEDED, ST_FAILED, ST_CANCELLED, ST_CANCELLED_PARTIAL, ST_REQUEUE,
   ST_RUNNING_IDS, ST_RECOVER,
   ST_COUNTS, ST_QUEUE_DEPTH,
@@ -81,13 +81,25 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_CANCEL_RUNNING] =
         "UPDATE jobs SET cancel_requested = 1, progress_message = "
         "'cancelling' WHERE id = ?1 AND state = 'running'",
+    /* Per owner (every user, and NULL for rows no admin adopted): the
+    ** head of its queue and the slots its running jobs hold, both index
+    ** lookups, so the pick costs O(users log n), not a scan of the queue. */
+    [ST_CLAIM_PICK] =
+        "SELECT q.next, q.n FROM ("
+        " SELECT (SELECT id FROM jobs WHERE state = 'queued' AND owner_id IS o.id"
+        "         ORDER BY priority DESC, id LIMIT 1) AS next,"
+        "        (SELECT coalesce(sum(slots), 0) FROM jobs"
+        "         WHERE state = 'running' AND owner_id IS o.id) AS n"
+        " FROM (SELECT id FROM users UNION ALL SELECT NULL) AS o) AS q "
+        "JOIN jobs AS j ON j.id = q.next "
+        "WHERE ?1 = 0 OR q.n < ?1 ORDER BY q.n, j.priority DESC, j.id LIMIT 1",
     [ST_CLAIM] =
         "UPDATE jobs SET state = 'running', started_at = ?1, finished_at = "
         "NULL, attempts = attempts + 1, progress_fraction = 0, "
-        "progress_message = 'starting', eta_s = NULL, progress_detail = NULL "
-        "WHERE id = (SELECT id FROM jobs WHERE state = 'queued' "
-        "ORDER BY priority DESC, id LIMIT 1) "
+        "progress_message = 'starting', eta_s = NULL, progress_detail = NULL, "
+        "slots = 1 WHERE id = ?2 AND state = 'queued' "
         "RETURNING id, kind, params, attempts, request_id",
+    [ST_SLOTS] = "UPDATE jobs SET slots = ?2 WHERE id = ?1 AND state = 'running'",
     [ST_PROGRESS] =
         "UPDATE jobs SET progress_fraction = ?2, progress_message = CASE WHEN "
         "cancel_requested THEN 'cancelling' ELSE ?3 END, eta_s = ?4 "
@@ -413,35 +425,66 @@ int store_cancel(int64_t id, cancel_outcome *outcome) {
   return store_tx_end(c, ok);
 }
 
-int store_claim_next(job_claim *out) {
-  memset(out, 0, sizeof *out);
-  store_conn *c = store_conn_get();
-  if (!c) return -1;
+/* The job fair share starts next (*id 0: none) and its owner's slots. */
+static int claim_pick(store_conn *c, int cap, int64_t *id, int *owner_slots) {
+  sqlite3_stmt *s = stmt(c, ST_CLAIM_PICK);
+  if (!s) return -1;
+  if (sqlite3_bind_int(s, 1, cap > 0 ? cap : 0)) return store_bind_failed(c, s);
+  int rc = sqlite3_step(s);
+  *id = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : 0;
+  *owner_slots = rc == SQLITE_ROW ? sqlite3_column_int(s, 1) : 0;
+  sqlite3_reset(s);
+  if (rc == SQLITE_ROW || rc == SQLITE_DONE) return 0;
+  store_log_db_error(c->db, "claim: pick");
+  return -1;
+}
+
+/* Marks job id running; 1 with *out filled, 0 if it was not queued. */
+static int claim_take(store_conn *c, int64_t id, job_claim *out) {
   sqlite3_stmt *s = stmt(c, ST_CLAIM);
-  if (!s || store_tx_begin(c) < 0) return -1;
-  if (sqlite3_bind_int64(s, 1, time_now_ms())) return store_tx_end(c, store_bind_failed(c, s));
-  int rc = sqlite3_step(s), claimed = 0, ok = 0;
+  if (!s) return -1;
+  if (sqlite3_bind_int64(s, 1, time_now_ms()) || sqlite3_bind_int64(s, 2, id))
+    return store_bind_failed(c, s);
+  int rc = sqlite3_step(s), claimed = 0;
   if (rc == SQLITE_ROW) {
     out->id = sqlite3_column_int64(s, 0);
     col_copy(s, 1, out->kind, sizeof out->kind);
     out->params = col_dup(s, 2);
     out->attempts = sqlite3_column_int(s, 3);
     col_copy(s, 4, out->request_id, sizeof out->request_id);
-    claimed = out->params ? 1 : 0;
-    ok = out->params ? 0 : -1;
+    claimed = out->params ? 1 : -1;
     rc = sqlite3_step(s); /* runs the statement to completion */
   }
+  sqlite3_reset(s);
   if (rc != SQLITE_DONE) {
     store_log_db_error(c->db, "claim");
-    ok = -1;
+    claimed = -1;
   }
-  sqlite3_reset(s);
-  if (store_tx_end(c, ok) < 0) {
+  return claimed;
+}
+
+int store_claim_next(int user_slot_cap, job_claim *out) {
+  memset(out, 0, sizeof *out);
+  store_conn *c = store_conn_get();
+  if (!c || store_tx_begin(c) < 0) return -1;
+  int64_t id = 0;
+  int claimed = claim_pick(c, user_slot_cap, &id, &out->owner_slots);
+  if (claimed == 0 && id > 0) claimed = claim_take(c, id, out);
+  if (store_tx_end(c, claimed < 0 ? -1 : 0) < 0 || claimed < 0) {
     free(out->params);
     out->params = NULL;
     return -1;
   }
   return claimed;
+}
+
+int store_job_slots(int64_t id, int slots) {
+  store_conn *c = store_conn_get();
+  if (!c) return -1;
+  sqlite3_stmt *s = stmt(c, ST_SLOTS);
+  if (!s || store_tx_begin(c) < 0) return -1;
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int(s, 2, slots);
+  return store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s));
 }
 
 /* ST_PROGRESS, or ST_PROGRESS_DETAIL which also sets progress_detail. */

@@ -122,6 +122,10 @@ const store_migration store_migrations[] = {
      ");\n"
      "CREATE INDEX audit_user_at ON audit(user_id, at);\n"
      "ALTER TABLE jobs ADD COLUMN request_id TEXT;\n"},
+    {11, "fair share: worker slots a running job holds; each owner's queue",
+     "ALTER TABLE jobs ADD COLUMN slots INTEGER NOT NULL DEFAULT 0;\n"
+     "CREATE INDEX jobs_owner_queue ON jobs(owner_id, priority DESC, id)\n"
+     "  WHERE state = 'queued';\n"},
 };
 
 const int store_migrations_count =

@@ -263,14 +263,20 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
 }
 
 /* Slots for a claimed job: one is already held; a kind with parallel parts
-** takes every other free one it can use.  Called with pool.mutex held. */
-static void grant_slots(slot *s, int units) {
+** takes every other free one it can use, within what the per-user cap
+** leaves its owner (who held owner_slots before).  The store learns the
+** grant: fair share counts slots, not jobs.  Called with pool.mutex held. */
+static void grant_slots(slot *s, int64_t job_id, int units, int owner_slots) {
   int free_slots = pool.n - pool.slots_used;
+  int cap = pool.opts.user_max_running_slots;
+  if (cap > 0 && cap - owner_slots - 1 < free_slots) free_slots = cap - owner_slots - 1;
   int extra = units - 1 < free_slots ? units - 1 : free_slots;
   if (extra < 0) extra = 0;
   s->granted = 1 + extra;
   pool.slots_used += extra;
   atomic_store(&pool.busy, pool.slots_used);
+  if (s->granted > 1 && store_job_slots(job_id, s->granted) < 0)
+    log_warn(job_id, "cannot record the job's %d slots; fair share counts one", s->granted);
 }
 
 /* Workers yield to the HTTP threads: SCHED_BATCH tells the scheduler they
@@ -297,7 +303,8 @@ static void *worker_main(void *arg) {
   while (!pool.stopping) {
     job_claim cl;
     /* Every slot may be held by a sweep: this thread then waits. */
-    int got = pool.slots_used < pool.n ? store_claim_next(&cl) : 0;
+    int got = pool.slots_used < pool.n
+                  ? store_claim_next(pool.opts.user_max_running_slots, &cl) : 0;
     if (got <= 0) {
       struct timespec until;
       clock_gettime(CLOCK_REALTIME, &until);
@@ -311,7 +318,7 @@ static void *worker_main(void *arg) {
     json_error_t jerr;
     json_t *params = json_loads(cl.params, 0, &jerr);
     pool.slots_used++;
-    grant_slots(s, params ? kinds_units(cl.kind, params) : 1);
+    grant_slots(s, cl.id, params ? kinds_units(cl.kind, params) : 1, cl.owner_slots);
     pthread_mutex_unlock(&pool.mutex);
 
     run_job(s, &cl, params, &jerr);

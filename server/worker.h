@@ -30,6 +30,7 @@ typedef struct worker_opts {
   int progress_interval_ms;
   double checkpoint_interval_s;
   const char *data_dir;
+  int user_max_running_slots; /* fair share's cap per user; 0: none */
 } worker_opts;
 
 int workers_start(const worker_opts *o);

@@ -288,7 +288,7 @@ static void list_and_page(void) {
 static int64_t run_one_job(void) {
   /* What a worker does, done here by hand: claim, run, commit. */
   job_claim cl;
-  CHECK_INT(store_claim_next(&cl), 1);
+  CHECK_INT(store_claim_next(0, &cl), 1);
   json_t *params = json_loads(cl.params, 0, NULL);
   /* Stored params keep their JSON types: duration_s is still a real. */
   CHECK(json_is_real(json_object_get(params, "duration_s")));

@@ -44,7 +44,7 @@ static job_state state_of(int64_t id) {
 
 static int64_t claim(void) {
   job_claim cl;
-  int got = store_claim_next(&cl);
+  int got = store_claim_next(0, &cl);
   CHECK(got >= 0);
   int64_t id = got == 1 ? cl.id : 0;
   free(cl.params);
@@ -87,7 +87,7 @@ static void raw_text(const char *sql, char *out, size_t n) {
 
 /* The newest migration (store_schema.c appends them). */
 #define LATEST (store_migrations[store_migrations_count - 1].version)
-#define LATEST_TEXT "10"
+#define LATEST_TEXT "11"
 
 static void migrations(void) {
   CHECK_INT(LATEST, atoi(LATEST_TEXT));
@@ -416,7 +416,7 @@ static void *claimer(void *arg) {
   int t = (int)(intptr_t)arg;
   for (;;) {
     job_claim cl;
-    int got = store_claim_next(&cl);
+    int got = store_claim_next(0, &cl);
     if (got != 1) break;
     claimed_by[t][n_claimed[t]++] = cl.id;
     free(cl.params);
