@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "auth.h"
 #include "router.h"
 
 typedef struct api_query_arg {
@@ -31,6 +32,12 @@ typedef struct api_request {
   ** removes it after the answer); NULL when it could not be kept. */
   const char *upload_path;
   uint64_t upload_len;
+  /* Who is calling (http.c resolves the Authorization header): caller is
+  ** set only when auth is AUTH_OK.  api_handle refuses the request unless
+  ** its route is public (auth.h). */
+  auth_result auth;
+  const user_info *caller;
+  const char *request_id;   /* X-Request-Id (request_id.h); may be NULL */
 } api_request;
 
 typedef struct api_response {
@@ -46,6 +53,7 @@ typedef struct api_response {
   char allow[32];
   char disposition[96];
   char sha256[65];
+  int www_authenticate;      /* a 401: send WWW-Authenticate: Bearer */
 } api_response;
 
 typedef struct api_config {
@@ -65,19 +73,21 @@ void api_response_free(api_response *rs);
 /* Routes and answers one request; always fills rs (status > 0). */
 void api_handle(const api_request *rq, api_response *rs);
 
-/* Handlers (api_jobs.c, api_system.c). */
+/* Handlers (api_jobs.c, api_system.c).  rq->caller is set for every route
+** but the public ones; a job or packing the caller may not read is
+** answered 404, as if absent (auth.h). */
 void api_jobs_create(const api_request *rq, api_response *rs);
 void api_jobs_list(const api_request *rq, api_response *rs);
-void api_job_get(int64_t id, api_response *rs);
-void api_job_cancel(int64_t id, api_response *rs);
-void api_job_result(int64_t id, api_response *rs);
-void api_job_result_h5(int64_t id, api_response *rs);
+void api_job_get(const api_request *rq, int64_t id, api_response *rs);
+void api_job_cancel(const api_request *rq, int64_t id, api_response *rs);
+void api_job_result(const api_request *rq, int64_t id, api_response *rs);
+void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs);
 void api_health(api_response *rs);
 void api_version(api_response *rs);
 void api_metrics(api_response *rs);
 void api_packings_create(const api_request *rq, api_response *rs);
-void api_packing_get(int64_t id, api_response *rs);
-void api_packing_h5(int64_t id, api_response *rs);
+void api_packing_get(const api_request *rq, int64_t id, api_response *rs);
+void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
 
 /* Shared by the handlers. */
 const api_config *api_cfg(void);

@@ -49,6 +49,9 @@ typedef struct job_row {
   char *result_dir;         /* relative to the data dir; NULL until succeeded */
   char result_sha256[65];
   char *progress_detail;    /* JSON object text of the kind's detail, or NULL */
+  int64_t owner_id;         /* users.id; 0: none (rows from before users) */
+  int shared;               /* readable by every user */
+  char owner[40];           /* the owner's name; "" when none */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
 } job_row;
@@ -71,6 +74,12 @@ typedef struct store_new_job {
   const char *spec;     /* as submitted, JSON text */
   const char *params;   /* canonical JSON text */
   const char *spec_hash;
+  int64_t owner_id;     /* users.id; 0: none (store tests) */
+  int shared;
+  /* reuse: 1 takes any identical job (an admin's submission), 0 only the
+  ** owner's own and shared ones. */
+  int reuse_any;
+  const char *request_id; /* the request that made it (log lines); may be NULL */
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
@@ -89,6 +98,7 @@ typedef struct store_list_query {
   const char *kind;   /* NULL: any */
   int64_t before_id;  /* 0: from the newest */
   int limit;
+  int64_t owner_id;   /* 0: every owner's */
 } store_list_query;
 
 /* Newest first; *rows malloc'd (free each with job_row_free, then free);
@@ -109,10 +119,17 @@ typedef struct job_claim {
   char kind[64];
   char *params;  /* malloc'd JSON text */
   int attempts;
+  char request_id[72]; /* of the request that made the job; "" if none */
+  int owner_slots;     /* slots the job's owner held before this claim */
 } job_claim;
-/* Takes the next queued job (priority DESC, then id ASC) and marks it
-** running.  1 claimed, 0 queue empty. */
-int store_claim_next(job_claim *out);
+/* Takes the next queued job and marks it running, holding one slot.  Fair
+** share: the job comes from the owner holding the fewest slots of running
+** jobs (owners below user_slot_cap only, when it is > 0); within an owner,
+** by priority, then age; between owners holding as many, by priority,
+** then age.  1 claimed, 0 none may start. */
+int store_claim_next(int user_slot_cap, job_claim *out);
+/* The slots a running job holds (a sweep granted several). */
+int store_job_slots(int64_t id, int slots);
 
 int store_progress(int64_t id, double fraction, const char *message,
                    int has_eta, double eta_s);
@@ -165,6 +182,7 @@ typedef struct store_packing {
   long long bytes;           /* of the stored HDF5 file */
   char sha256[65];
   int64_t created_at_ms;     /* set by the store */
+  int64_t owner_id;          /* 0: the owner of job_id (a sweep's packing) */
 } store_packing;
 
 /* What a success commits besides the job row, all in one transaction. */

@@ -22,47 +22,57 @@
   "id, kind, name, priority, state, progress_fraction, progress_message, "  \
   "eta_s, cancel_requested, attempts, created_at, started_at, finished_at, " \
   "spec_hash, error_code, error_message, error_field, reused_from, "        \
-  "result_dir, result_sha256, progress_detail"
+  "result_dir, result_sha256, progress_detail, owner_id, shared, "          \
+  "(SELECT name FROM users WHERE users.id = jobs.owner_id)"
 #define JOB_COLS_FULL JOB_COLS ", spec, params"
 
 typedef enum {
   ST_INSERT = STORE_ST_JOBS_BASE, ST_FIND_REUSABLE, ST_INSERT_REUSED,
   ST_GET, ST_GET_FULL,
-  ST_LIST, ST_LIST_STATE, ST_LIST_KIND, ST_LIST_KIND_STATE,
+  /* ST_LIST + LIST_KIND | LIST_STATE | LIST_OWNER: one statement per
+  ** combination of filters, so that each uses its index. */
+  ST_LIST, ST_LIST_LAST = ST_LIST + 7,
   ST_CANCEL_READ, ST_CANCEL_QUEUED, ST_CANCEL_RUNNING,
-  ST_CLAIM, ST_PROGRESS, ST_PROGRESS_DETAIL,
+  ST_CLAIM_PICK, ST_CLAIM, ST_SLOTS, ST_PROGRESS, ST_PROGRESS_DETAIL,
   ST_SUCCEEDED, ST_FAILED, ST_CANCELLED, ST_CANCELLED_PARTIAL, ST_REQUEUE,
   ST_RUNNING_IDS, ST_RECOVER,
   ST_COUNTS, ST_QUEUE_DEPTH,
   ST_COUNT
 } stmt_id;
 
+enum { LIST_KIND = 1, LIST_STATE = 2, LIST_OWNER = 4 };
+
 static const char *const stmt_sql[ST_COUNT] = {
     [ST_INSERT] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
-        "spec_hash, progress_message, created_at) "
-        "VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, 'queued', ?7)",
+        "spec_hash, progress_message, created_at, owner_id, shared, request_id) "
+        "VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, 'queued', ?7, ?8, ?9, ?10)",
+    /* Only jobs the submitter can read are reused (?2 = 0: any). */
     [ST_FIND_REUSABLE] =
         "SELECT id, result_dir, result_sha256 FROM jobs "
         "WHERE spec_hash = ?1 AND state = 'succeeded' AND reused_from IS NULL "
-        "ORDER BY id LIMIT 1",
+        "AND (?2 = 0 OR owner_id = ?2 OR shared = 1) ORDER BY id LIMIT 1",
     [ST_INSERT_REUSED] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
         "spec_hash, progress_fraction, progress_message, eta_s, created_at, "
-        "started_at, finished_at, result_dir, result_sha256, reused_from) "
+        "started_at, finished_at, result_dir, result_sha256, reused_from, "
+        "owner_id, shared, request_id) "
         "VALUES (?1, ?2, ?3, 'succeeded', ?4, ?5, ?6, 1, ?7, 0, ?8, ?8, ?8, "
-        "?9, ?10, ?11)",
+        "?9, ?10, ?11, ?12, ?13, ?14)",
     [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1",
     [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1",
-    [ST_LIST] = "SELECT " JOB_COLS " FROM jobs WHERE id < ?1 "
-                "ORDER BY id DESC LIMIT ?2",
-    [ST_LIST_STATE] = "SELECT " JOB_COLS " FROM jobs WHERE state = ?3 AND "
-                      "id < ?1 ORDER BY id DESC LIMIT ?2",
-    [ST_LIST_KIND] = "SELECT " JOB_COLS " FROM jobs WHERE kind = ?4 AND "
-                     "id < ?1 ORDER BY id DESC LIMIT ?2",
-    [ST_LIST_KIND_STATE] = "SELECT " JOB_COLS " FROM jobs WHERE kind = ?4 "
-                           "AND state = ?3 AND id < ?1 ORDER BY id DESC "
-                           "LIMIT ?2",
+#define LIST_SQL(where) \
+    "SELECT " JOB_COLS " FROM jobs WHERE " where "id < ?1 ORDER BY id DESC LIMIT ?2"
+    [ST_LIST] = LIST_SQL(""),
+    [ST_LIST + LIST_KIND] = LIST_SQL("kind = ?4 AND "),
+    [ST_LIST + LIST_STATE] = LIST_SQL("state = ?3 AND "),
+    [ST_LIST + LIST_KIND + LIST_STATE] = LIST_SQL("kind = ?4 AND state = ?3 AND "),
+    [ST_LIST + LIST_OWNER] = LIST_SQL("owner_id = ?5 AND "),
+    [ST_LIST + LIST_OWNER + LIST_KIND] = LIST_SQL("owner_id = ?5 AND kind = ?4 AND "),
+    [ST_LIST + LIST_OWNER + LIST_STATE] = LIST_SQL("owner_id = ?5 AND state = ?3 AND "),
+    [ST_LIST + LIST_OWNER + LIST_KIND + LIST_STATE] =
+        LIST_SQL("owner_id = ?5 AND kind = ?4 AND state = ?3 AND "),
+#undef LIST_SQL
     [ST_CANCEL_READ] = "SELECT state FROM jobs WHERE id = ?1",
     [ST_CANCEL_QUEUED] =
         "UPDATE jobs SET state = 'cancelled', finished_at = ?2, "
@@ -71,13 +81,25 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_CANCEL_RUNNING] =
         "UPDATE jobs SET cancel_requested = 1, progress_message = "
         "'cancelling' WHERE id = ?1 AND state = 'running'",
+    /* Per owner (every user, and NULL for rows no admin adopted): the
+    ** head of its queue and the slots its running jobs hold, both index
+    ** lookups, so the pick costs O(users log n), not a scan of the queue. */
+    [ST_CLAIM_PICK] =
+        "SELECT q.next, q.n FROM ("
+        " SELECT (SELECT id FROM jobs WHERE state = 'queued' AND owner_id IS o.id"
+        "         ORDER BY priority DESC, id LIMIT 1) AS next,"
+        "        (SELECT coalesce(sum(slots), 0) FROM jobs"
+        "         WHERE state = 'running' AND owner_id IS o.id) AS n"
+        " FROM (SELECT id FROM users UNION ALL SELECT NULL) AS o) AS q "
+        "JOIN jobs AS j ON j.id = q.next "
+        "WHERE ?1 = 0 OR q.n < ?1 ORDER BY q.n, j.priority DESC, j.id LIMIT 1",
     [ST_CLAIM] =
         "UPDATE jobs SET state = 'running', started_at = ?1, finished_at = "
         "NULL, attempts = attempts + 1, progress_fraction = 0, "
-        "progress_message = 'starting', eta_s = NULL, progress_detail = NULL "
-        "WHERE id = (SELECT id FROM jobs WHERE state = 'queued' "
-        "ORDER BY priority DESC, id LIMIT 1) "
-        "RETURNING id, kind, params, attempts",
+        "progress_message = 'starting', eta_s = NULL, progress_detail = NULL, "
+        "slots = 1 WHERE id = ?2 AND state = 'queued' "
+        "RETURNING id, kind, params, attempts, request_id",
+    [ST_SLOTS] = "UPDATE jobs SET slots = ?2 WHERE id = ?1 AND state = 'running'",
     [ST_PROGRESS] =
         "UPDATE jobs SET progress_fraction = ?2, progress_message = CASE WHEN "
         "cancel_requested THEN 'cancelling' ELSE ?3 END, eta_s = ?4 "
@@ -140,7 +162,7 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_QUEUE_DEPTH] = "SELECT n FROM job_counts WHERE state = 'queued'",
 };
 
-_Static_assert((int)ST_COUNT <= (int)STORE_ST_MAX, "the jobs' statements fit the cache");
+_Static_assert((int)ST_COUNT <= (int)STORE_ST_USERS_BASE, "the jobs' statements fit the cache");
 
 /* The cached, reset statement; NULL on error. */
 static sqlite3_stmt *stmt(store_conn *c, stmt_id id) {
@@ -210,9 +232,12 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
   r->result_dir = col_dup(s, 18);
   col_copy(s, 19, r->result_sha256, sizeof r->result_sha256);
   r->progress_detail = col_dup(s, 20);
+  r->owner_id = sqlite3_column_int64(s, 21);
+  r->shared = sqlite3_column_int(s, 22);
+  col_copy(s, 23, r->owner, sizeof r->owner);
   if (full) {
-    r->spec = col_dup(s, 21);
-    r->params = col_dup(s, 22);
+    r->spec = col_dup(s, 24);
+    r->params = col_dup(s, 25);
     if (!r->spec || !r->params) return -1;
   }
   return 0;
@@ -227,8 +252,16 @@ void job_row_free(job_row *r) {
 
 /* ---- submissions --------------------------------------------------- */
 
-static int bind_new_job(sqlite3_stmt *s, const store_new_job *j) {
-  return sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC) ||
+static int bind_int_or_null(sqlite3_stmt *s, int i, int64_t v) {
+  return v > 0 ? sqlite3_bind_int64(s, i, v) : sqlite3_bind_null(s, i);
+}
+
+/* ?1..?6, and the owner, shared flag and request id from owner_at on. */
+static int bind_new_job(sqlite3_stmt *s, const store_new_job *j, int owner_at) {
+  return bind_int_or_null(s, owner_at, j->owner_id) ||
+         sqlite3_bind_int(s, owner_at + 1, j->shared ? 1 : 0) ||
+         bind_text_or_null(s, owner_at + 2, j->request_id) ||
+         sqlite3_bind_text(s, 1, j->kind, -1, SQLITE_STATIC) ||
          bind_text_or_null(s, 2, j->name) ||
          sqlite3_bind_int(s, 3, j->priority) ||
          sqlite3_bind_text(s, 4, j->spec, -1, SQLITE_STATIC) ||
@@ -253,7 +286,7 @@ int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_INSERT);
   if (!s || store_tx_begin(c) < 0) return -1;
-  int rc = bind_new_job(s, j) || sqlite3_bind_int64(s, 7, time_now_ms())
+  int rc = bind_new_job(s, j, 8) || sqlite3_bind_int64(s, 7, time_now_ms())
                ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
   if (rc == 0) rc = read_back(c, *id, row);
@@ -268,7 +301,8 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   sqlite3_stmt *find = stmt(c, ST_FIND_REUSABLE);
   sqlite3_stmt *ins = stmt(c, ST_INSERT_REUSED);
   if (!find || !ins || store_tx_begin(c) < 0) return -1;
-  if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC)) {
+  if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC) ||
+      sqlite3_bind_int64(find, 2, j->reuse_any ? 0 : j->owner_id)) {
     store_bind_failed(c, find);
     store_tx_end(c, -1);
     return -1;
@@ -283,7 +317,7 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   int64_t from = sqlite3_column_int64(find, 0);
   char message[64];
   snprintf(message, sizeof message, "reused the result of job %lld", (long long)from);
-  int bad = bind_new_job(ins, j) ||
+  int bad = bind_new_job(ins, j, 12) ||
             sqlite3_bind_text(ins, 7, message, -1, SQLITE_TRANSIENT) ||
             sqlite3_bind_int64(ins, 8, time_now_ms()) ||
             sqlite3_bind_value(ins, 9, sqlite3_column_value(find, 1)) ||
@@ -327,15 +361,16 @@ int store_list_jobs(const store_list_query *q, job_row **rows, size_t *n,
   *more = 0;
   store_conn *c = store_conn_get();
   if (!c) return -1;
-  stmt_id which = q->kind ? (q->state >= 0 ? ST_LIST_KIND_STATE : ST_LIST_KIND)
-                          : (q->state >= 0 ? ST_LIST_STATE : ST_LIST);
-  sqlite3_stmt *s = stmt(c, which);
+  int which = ST_LIST + (q->kind ? LIST_KIND : 0) + (q->state >= 0 ? LIST_STATE : 0) +
+              (q->owner_id > 0 ? LIST_OWNER : 0);
+  sqlite3_stmt *s = stmt(c, (stmt_id)which);
   if (!s) return -1;
   if (sqlite3_bind_int64(s, 1, q->before_id > 0 ? q->before_id : INT64_MAX) ||
       sqlite3_bind_int(s, 2, q->limit + 1) ||
       (q->state >= 0 && sqlite3_bind_text(s, 3, job_state_name((job_state)q->state),
                                           -1, SQLITE_STATIC)) ||
-      (q->kind && sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC)))
+      (q->kind && sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC)) ||
+      (q->owner_id > 0 && sqlite3_bind_int64(s, 5, q->owner_id)))
     return store_bind_failed(c, s);
   job_row *out = calloc((size_t)q->limit + 1, sizeof *out);
   if (!out) return -1;
@@ -390,34 +425,66 @@ int store_cancel(int64_t id, cancel_outcome *outcome) {
   return store_tx_end(c, ok);
 }
 
-int store_claim_next(job_claim *out) {
-  memset(out, 0, sizeof *out);
-  store_conn *c = store_conn_get();
-  if (!c) return -1;
+/* The job fair share starts next (*id 0: none) and its owner's slots. */
+static int claim_pick(store_conn *c, int cap, int64_t *id, int *owner_slots) {
+  sqlite3_stmt *s = stmt(c, ST_CLAIM_PICK);
+  if (!s) return -1;
+  if (sqlite3_bind_int(s, 1, cap > 0 ? cap : 0)) return store_bind_failed(c, s);
+  int rc = sqlite3_step(s);
+  *id = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : 0;
+  *owner_slots = rc == SQLITE_ROW ? sqlite3_column_int(s, 1) : 0;
+  sqlite3_reset(s);
+  if (rc == SQLITE_ROW || rc == SQLITE_DONE) return 0;
+  store_log_db_error(c->db, "claim: pick");
+  return -1;
+}
+
+/* Marks job id running; 1 with *out filled, 0 if it was not queued. */
+static int claim_take(store_conn *c, int64_t id, job_claim *out) {
   sqlite3_stmt *s = stmt(c, ST_CLAIM);
-  if (!s || store_tx_begin(c) < 0) return -1;
-  if (sqlite3_bind_int64(s, 1, time_now_ms())) return store_tx_end(c, store_bind_failed(c, s));
-  int rc = sqlite3_step(s), claimed = 0, ok = 0;
+  if (!s) return -1;
+  if (sqlite3_bind_int64(s, 1, time_now_ms()) || sqlite3_bind_int64(s, 2, id))
+    return store_bind_failed(c, s);
+  int rc = sqlite3_step(s), claimed = 0;
   if (rc == SQLITE_ROW) {
     out->id = sqlite3_column_int64(s, 0);
     col_copy(s, 1, out->kind, sizeof out->kind);
     out->params = col_dup(s, 2);
     out->attempts = sqlite3_column_int(s, 3);
-    claimed = out->params ? 1 : 0;
-    ok = out->params ? 0 : -1;
+    col_copy(s, 4, out->request_id, sizeof out->request_id);
+    claimed = out->params ? 1 : -1;
     rc = sqlite3_step(s); /* runs the statement to completion */
   }
+  sqlite3_reset(s);
   if (rc != SQLITE_DONE) {
     store_log_db_error(c->db, "claim");
-    ok = -1;
+    claimed = -1;
   }
-  sqlite3_reset(s);
-  if (store_tx_end(c, ok) < 0) {
+  return claimed;
+}
+
+int store_claim_next(int user_slot_cap, job_claim *out) {
+  memset(out, 0, sizeof *out);
+  store_conn *c = store_conn_get();
+  if (!c || store_tx_begin(c) < 0) return -1;
+  int64_t id = 0;
+  int claimed = claim_pick(c, user_slot_cap, &id, &out->owner_slots);
+  if (claimed == 0 && id > 0) claimed = claim_take(c, id, out);
+  if (store_tx_end(c, claimed < 0 ? -1 : 0) < 0 || claimed < 0) {
     free(out->params);
     out->params = NULL;
     return -1;
   }
   return claimed;
+}
+
+int store_job_slots(int64_t id, int slots) {
+  store_conn *c = store_conn_get();
+  if (!c) return -1;
+  sqlite3_stmt *s = stmt(c, ST_SLOTS);
+  if (!s || store_tx_begin(c) < 0) return -1;
+  int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int(s, 2, slots);
+  return store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s));
 }
 
 /* ST_PROGRESS, or ST_PROGRESS_DETAIL which also sets progress_detail. */

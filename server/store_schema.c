@@ -89,6 +89,43 @@ const store_migration store_migrations[] = {
      "CREATE TABLE kind_schema_legacy (store_version INTEGER NOT NULL);\n"
      "INSERT INTO kind_schema_legacy (store_version)\n"
      "  SELECT user_version FROM pragma_user_version;\n"},
+    /* Rows from before users existed keep owner_id NULL here; the daemon
+    ** gives them to the first admin at start (users_adopt_orphans), since
+    ** a migration runs before any user can exist. */
+    {9, "users and tokens; the owner of every job and packing",
+     "CREATE TABLE users (\n"
+     "  id INTEGER PRIMARY KEY AUTOINCREMENT,\n"
+     "  name TEXT NOT NULL UNIQUE,\n"
+     "  is_admin INTEGER NOT NULL DEFAULT 0,\n"
+     "  token_sha256 TEXT UNIQUE,\n"
+     "  created_at INTEGER NOT NULL,\n"
+     "  revoked_at INTEGER\n"
+     ");\n"
+     "ALTER TABLE jobs ADD COLUMN owner_id INTEGER REFERENCES users(id);\n"
+     "ALTER TABLE jobs ADD COLUMN shared INTEGER NOT NULL DEFAULT 0;\n"
+     "ALTER TABLE packings ADD COLUMN owner_id INTEGER REFERENCES users(id);\n"
+     "CREATE INDEX jobs_owner_id ON jobs(owner_id, id);\n"
+     "CREATE INDEX jobs_owner_state_id ON jobs(owner_id, state, id);\n"},
+    {10, "audit: every state-changing request; the request that made a job",
+     "CREATE TABLE audit (\n"
+     "  id INTEGER PRIMARY KEY AUTOINCREMENT,\n"
+     "  at INTEGER NOT NULL,\n"
+     "  user_id INTEGER,\n"
+     "  user_name TEXT,\n"
+     "  client TEXT NOT NULL,\n"
+     "  request_id TEXT NOT NULL,\n"
+     "  method TEXT NOT NULL,\n"
+     "  path TEXT NOT NULL,\n"
+     "  status INTEGER NOT NULL,\n"
+     "  outcome TEXT NOT NULL,\n"
+     "  job_id INTEGER\n"
+     ");\n"
+     "CREATE INDEX audit_user_at ON audit(user_id, at);\n"
+     "ALTER TABLE jobs ADD COLUMN request_id TEXT;\n"},
+    {11, "fair share: worker slots a running job holds; each owner's queue",
+     "ALTER TABLE jobs ADD COLUMN slots INTEGER NOT NULL DEFAULT 0;\n"
+     "CREATE INDEX jobs_owner_queue ON jobs(owner_id, priority DESC, id)\n"
+     "  WHERE state = 'queued';\n"},
 };
 
 const int store_migrations_count =

@@ -214,6 +214,7 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint", dir);
   s->t_start_s = s->t_last_write_s = time_mono_s();
   atomic_store(&s->detailed, 0);
+  log_set_request(cl->request_id); /* the job's lines name the request that made it */
   int units = kinds_units(cl->kind, params);
   if (units > 1)
     log_info(cl->id, "started kind=%s attempt=%d slots=%d of %d parts", cl->kind,
@@ -262,14 +263,20 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
 }
 
 /* Slots for a claimed job: one is already held; a kind with parallel parts
-** takes every other free one it can use.  Called with pool.mutex held. */
-static void grant_slots(slot *s, int units) {
+** takes every other free one it can use, within what the per-user cap
+** leaves its owner (who held owner_slots before).  The store learns the
+** grant: fair share counts slots, not jobs.  Called with pool.mutex held. */
+static void grant_slots(slot *s, int64_t job_id, int units, int owner_slots) {
   int free_slots = pool.n - pool.slots_used;
+  int cap = pool.opts.user_max_running_slots;
+  if (cap > 0 && cap - owner_slots - 1 < free_slots) free_slots = cap - owner_slots - 1;
   int extra = units - 1 < free_slots ? units - 1 : free_slots;
   if (extra < 0) extra = 0;
   s->granted = 1 + extra;
   pool.slots_used += extra;
   atomic_store(&pool.busy, pool.slots_used);
+  if (s->granted > 1 && store_job_slots(job_id, s->granted) < 0)
+    log_warn(job_id, "cannot record the job's %d slots; fair share counts one", s->granted);
 }
 
 /* Workers yield to the HTTP threads: SCHED_BATCH tells the scheduler they
@@ -296,7 +303,8 @@ static void *worker_main(void *arg) {
   while (!pool.stopping) {
     job_claim cl;
     /* Every slot may be held by a sweep: this thread then waits. */
-    int got = pool.slots_used < pool.n ? store_claim_next(&cl) : 0;
+    int got = pool.slots_used < pool.n
+                  ? store_claim_next(pool.opts.user_max_running_slots, &cl) : 0;
     if (got <= 0) {
       struct timespec until;
       clock_gettime(CLOCK_REALTIME, &until);
@@ -310,10 +318,11 @@ static void *worker_main(void *arg) {
     json_error_t jerr;
     json_t *params = json_loads(cl.params, 0, &jerr);
     pool.slots_used++;
-    grant_slots(s, params ? kinds_units(cl.kind, params) : 1);
+    grant_slots(s, cl.id, params ? kinds_units(cl.kind, params) : 1, cl.owner_slots);
     pthread_mutex_unlock(&pool.mutex);
 
     run_job(s, &cl, params, &jerr);
+    log_set_request(NULL);
     json_decref(params);
     free(cl.params);
 
