@@ -18,6 +18,7 @@ docs/dem-physics/summarize.py):
                             above; "not fit to the data" in the paper)
   figS2.svg                 Fig S2 (with --s2 BASE PERTURBED): the collapse of
                             the unperturbed and the perturbed angles
+  figS2_ux.svg              and their u_x(z) over the averaging window
 
 usage: figures.py WORK_DIR VARIANT... [--s2 BASE_VARIANT PERTURBED_VARIANT]
 """
@@ -141,7 +142,7 @@ def fits(plot, col):
 
 
 def figS2(base, perturbed, out):
-    p = Plot("Fig S2: collapse without (points 1) and with perturbation (points 2)",
+    p = Plot("Fig S2: collapse with and without the kicks (angles with a kink)",
              "mu / mu_c", "u_x / u_x(z_c)", ylog=True)
     amps = sorted({a["perturbation_m"] for a in perturbed["angles"]} - {0.0})
     thetas = {a["theta_deg"] for a in perturbed["angles"]}
@@ -155,6 +156,27 @@ def figS2(base, perturbed, out):
             add_collapse(p, c, f", A = {c['perturbation_m']:g} m", shift=3)
     p.hline(1.0, "gray")
     write(out, "figS2.svg", p)
+    figS2_profiles(base, perturbed, thetas, out)
+
+
+def figS2_profiles(base, perturbed, thetas, out):
+    """u_x(z) over the last window at the perturbed angles, with and without
+    the kicks: the creep below the flow is where the paper sees the change."""
+    p = Plot("Fig S2 (profiles): u_x(z) in the averaging window, A = 0 (line) and A > 0 (points)",
+             "u_x (m/s)", "z (d_mean)", xlog=True)
+    for i, t in enumerate(sorted(thetas)):
+        c = COLORS[i % len(COLORS)]
+        for res, line in ((base, True), (perturbed, False)):
+            for a in res["angles"]:
+                if a["theta_deg"] != t or a.get("state") != "done":
+                    continue
+                if line != (a["perturbation_m"] == 0):
+                    continue
+                d = a["run"]["d_mean_m"]
+                prof = a["profile"]
+                p.add(prof["u_x_m_s"], [z / d for z in prof["z_m"]],
+                      f"{t:g} deg, A = {a['perturbation_m']:g} m", c, line=line, marker=not line)
+    write(out, "figS2_ux.svg", p)
 
 
 def fmt(v):
