@@ -75,6 +75,8 @@ def plots_for(angles, collapse, tag, out):
                      f"flow fit beta = {fl['beta']:.2f}", "gray")
         pc.hline(1.0, "gray")
     for name, plot in (("ux_profiles", pu), ("mu_profiles", pm), ("collapse", pc)):
+        if not plot.series:  # e.g. no flowing angle: no collapse points
+            continue
         with open(os.path.join(out, f"{name}_{tag}.svg"), "w") as f:
             f.write(plot.svg())
 
