@@ -137,9 +137,17 @@ static json_t *packing_json(const cr_sweep_outcome *o) {
   const cr_sweep_spec *s = o->spec;
   const cr_sweep_geometry *g = &s->d.geo;
   static const char *const sources[] = {"prepared", "id", "file"};
+  /* A prepared packing's geometry is the plan (every grain mobile); the
+  ** preparation froze the base (and rough walls) out of it, so count the
+  ** packing itself when there is one (also on a resumed sweep). */
+  long long mobile = g->n_mobile;
+  if (o->packing) {
+    mobile = 0;
+    for (size_t i = 0; i < o->packing->n; i++) mobile += o->packing->type[i] != DEM_TYPE_FROZEN;
+  }
   json_t *p = json_pack("{s:s,s:I,s:I,s:f,s:f,s:f,s:f,s:f}", "source",
                         sources[s->packing], "grains", (json_int_t)g->n_grains,
-                        "mobile_grains", (json_int_t)g->n_mobile, "d_min_m", g->d_min_m,
+                        "mobile_grains", (json_int_t)mobile, "d_min_m", g->d_min_m,
                         "d_max_m", g->d_max_m, "d_mean_m", g->d_mean_m, "L_x_m",
                         g->L_x_m, "L_y_m", g->L_y_m);
   int ok = p != NULL;

@@ -91,6 +91,13 @@ static void check_volume(const char *h5, const json_t *res) {
   size_t n_r, n_m;
   double *r = fixture_read(h5, "packing/radius", &n_r);
   CHECK(r && n_r == (size_t)json_integer_value(json_object_get(pk, "grains")));
+  /* mobile = all but the frozen base, as each angle's run counts them */
+  json_t *run = json_object_get(json_array_get(json_object_get(res, "angles"), 0), "run");
+  CHECK_INT(json_integer_value(json_object_get(pk, "mobile_grains")),
+            json_integer_value(json_object_get(run, "mobile_grains")));
+  CHECK_INT(json_integer_value(json_object_get(pk, "mobile_grains")),
+            json_integer_value(json_object_get(pk, "grains")) -
+                json_integer_value(json_object_get(json_object_get(pk, "prepare"), "frozen")));
   double V = 0;
   for (size_t i = 0; r && i < n_r; i++) V += 4.0 / 3.0 * M_PI * r[i] * r[i] * r[i];
   free(r);
