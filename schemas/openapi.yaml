@@ -116,7 +116,9 @@ paths:
         '413': {$ref: '#/components/responses/TooLarge'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
+        '429': {$ref: '#/components/responses/TooManyRequests'}
         '503': {$ref: '#/components/responses/Unavailable'}
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
     get:
       tags: [jobs]
@@ -298,6 +300,7 @@ paths:
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
         '503': {$ref: '#/components/responses/Unavailable'}
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings/{id}:
@@ -484,10 +487,39 @@ components:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: validation_failed, message: "params.flux_law.beta: must be > 0, got -1", field: params.flux_law.beta}}
     Unavailable:
-      description: The daemon is shutting down (code `unavailable`).
+      description: |
+        The daemon is shutting down, or (a submission, with Retry-After) the
+        server's queue holds `max_queued_jobs` jobs (code `unavailable`;
+        `limit` and `limit_value` then name the limit).
+      headers:
+        Retry-After:
+          description: Seconds to wait before submitting again (a full queue only).
+          schema: {type: integer, minimum: 1, examples: [30]}
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: unavailable, message: "the queue is full: 100 jobs queued, the server's limit of max_queued_jobs = 100; submit again later", limit: max_queued_jobs, limit_value: 100}}
+    TooManyRequests:
+      description: |
+        Over one of the caller's quotas (code `too_many_requests`):
+        `queued_jobs` (their queued jobs) or `submissions_per_minute`;
+        `limit` names it and `limit_value` is its value.
+      headers:
+        Retry-After:
+          description: Seconds to wait before submitting again.
+          schema: {type: integer, minimum: 1, examples: [30]}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: too_many_requests, message: "you have 10 jobs queued, your limit of queued_jobs = 10; submit again when some have started", limit: queued_jobs, limit_value: 10}}
+    InsufficientStorage:
+      description: |
+        The caller's results and uploads hold their `stored_bytes` quota
+        (code `insufficient_storage`); purging jobs frees it.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: insufficient_storage, message: "your results and uploads hold 1073741824 bytes, at or over your limit of stored_bytes = 1073741824; purge some (DELETE /v1/jobs/{id}?purge=true)", limit: stored_bytes, limit_value: 1073741824}}
     Internal:
       description: A server-side failure (code `internal_error` or `io_error`).
       content:
@@ -510,11 +542,17 @@ components:
               description: |
                 Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
-                validation_failed, unavailable, internal_error, io_error.
+                validation_failed, too_many_requests, unavailable,
+                insufficient_storage, internal_error, io_error.
                 In a job's `error` (a failed run) also cancelled,
                 no_steady_state, out_of_memory, interrupted.
             message: {type: string, description: 'Human-readable, names the field: "FIELD: RULE".'}
             field: {type: string, description: 'JSON path of the offending field, or the query parameter name.'}
+            limit:
+              type: string
+              description: The quota or limit a 429, 503 or 507 answers for.
+              enum: [queued_jobs, stored_bytes, submissions_per_minute, max_queued_jobs]
+            limit_value: {type: integer, minimum: 0, description: "That limit's value."}
 
     JobState:
       type: string

@@ -13,6 +13,7 @@
 
 #include "auth.h"
 #include "router.h"
+#include "store.h"
 
 typedef struct api_query_arg {
   const char *key;
@@ -54,12 +55,15 @@ typedef struct api_response {
   char disposition[96];
   char sha256[65];
   int www_authenticate;      /* a 401: send WWW-Authenticate: Bearer */
+  int retry_after_s;         /* > 0: send Retry-After (429, 503) */
 } api_response;
 
 typedef struct api_config {
   const char *data_dir;
   size_t max_body_bytes;
   size_t max_upload_bytes;
+  store_quota quota;         /* the configured limits (quota.c); zero: none */
+  int retry_after_s;         /* Retry-After of a full queue; 0: 30 */
 } api_config;
 
 void api_init(const api_config *cfg);

@@ -21,6 +21,7 @@
 #include "job_runner.h"
 #include "spec_resolve.h"
 #include "store.h"
+#include "quota.h"
 #include "submission.h"
 #include "users.h"
 #include "worker.h"
@@ -78,8 +79,10 @@ static json_t *parse_body(const api_request *rq, api_response *rs) {
   return spec;
 }
 
+/* 0 stored (*reused says how), 2 refused by a quota (*refusal), -1 error. */
 static int store_submission(const api_request *rq, const json_t *spec,
-                            const submission *sub, int64_t *id, int *reused,
+                            const submission *sub, const store_quota *quota,
+                            store_refusal *refusal, int64_t *id, int *reused,
                             job_row *row) {
   const user_info *caller = rq->caller;
   char *spec_text = canon_dump(spec, 0, NULL);
@@ -93,14 +96,14 @@ static int store_submission(const api_request *rq, const json_t *spec,
   if (spec_text && params_text) {
     store_new_job nj = {sub->kind->name, sub->name, sub->priority, spec_text,
                         params_text, sub->spec_hash, caller->id, sub->shared,
-                        caller->admin, rq->request_id};
+                        caller->admin, rq->request_id, quota, refusal};
     rc = sub->reuse ? store_insert_reused(&nj, id, row) : 0;
     if (rc == 1) *reused = 1;
     else if (rc == 0) rc = store_insert_job(&nj, id, row);
   }
   free(spec_text);
   free(params_text);
-  return rc < 0 ? -1 : 0;
+  return rc < 0 ? -1 : rc == 2 ? 2 : 0;
 }
 
 void api_jobs_create(const api_request *rq, api_response *rs) {
@@ -144,11 +147,19 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
     return;
   }
   int64_t id = 0;
-  int reused = 0;
+  int reused = 0, stored = -1;
   job_row row;
   memset(&row, 0, sizeof row);
-  if (store_submission(rq, spec, &sub, &id, &reused, &row) < 0) {
-    api_error(rs, 500, "internal_error", NULL, "could not store the job");
+  store_quota quota;
+  store_refusal refusal;
+  if (quota_for(rq->caller, &quota, rs) == 0)
+    stored = store_submission(rq, spec, &sub, &quota, &refusal, &id, &reused, &row);
+  if (stored == 2) {
+    log_info(0, "refused a %s job of %s: over %s = %lld", sub.kind->name, rq->caller->name,
+             quota_name(refusal.which), (long long)refusal.limit);
+    quota_refuse(rs, &refusal);
+  } else if (stored < 0) {
+    if (rs->status == 0) api_error(rs, 500, "internal_error", NULL, "could not store the job");
   } else {
     log_info(id, "accepted kind=%s priority=%d user=%s%s", sub.kind->name, sub.priority,
              rq->caller->name, reused ? " (reused)" : "");

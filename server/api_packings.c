@@ -14,6 +14,7 @@
 #include "http_errors.h"
 #include "log.h"
 #include "packings.h"
+#include "quota.h"
 #include "store.h"
 
 void api_packings_create(const api_request *rq, api_response *rs) {
@@ -39,6 +40,9 @@ void api_packings_create(const api_request *rq, api_response *rs) {
     api_error(rs, 500, "io_error", NULL, "the upload could not be written to disk");
     return;
   }
+  /* Checked before the ingest (not in its transaction, unlike a job's
+  ** quotas): concurrent uploads of one user may overrun it by one file. */
+  if (quota_check_upload(rq->caller, rq->upload_len, rs) < 0) return;
   store_packing p;
   cr_error err;
   cr_error_clear(&err);

@@ -32,6 +32,8 @@ void config_defaults(creepd_config *c) {
   c->db_sync_full = 0;
   c->shutdown_grace_s = 5.0;
   c->max_attempts = 3;
+  c->max_queued_jobs = 1000000;
+  c->retry_after_s = 30;
   c->progress_interval_ms = 250;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
@@ -92,6 +94,11 @@ static const key_def keys[] = {
     {"shutdown_grace_s", T_DOUBLE, OFF(shutdown_grace_s), 0, 3600},
     {"max_attempts", T_INT, OFF(max_attempts), 1, 1000},
     {"user_max_running_slots", T_INT, OFF(user_max_running_slots), 0, 100000},
+    {"user_max_queued_jobs", T_INT, OFF(user_max_queued_jobs), 0, 100000000},
+    {"user_max_stored_bytes", T_SIZE, OFF(user_max_stored_bytes), 0, 1e18},
+    {"user_max_submissions_per_minute", T_INT, OFF(user_max_submissions_per_minute), 0, 1000000},
+    {"max_queued_jobs", T_INT, OFF(max_queued_jobs), 0, 100000000},
+    {"retry_after_s", T_INT, OFF(retry_after_s), 1, 86400},
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},
@@ -233,6 +240,8 @@ void config_usage(void) {
           "                    [--max-mpi-ranks N]\n"
           "       creepd run SPEC.json --out DIR [--threads N]\n"
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
+          "                                    | set NAME KEY=VALUE...\n"
+          "                                      | set NAME KEY=VALUE...\n"
           "       creepd --version\n"
           "Flags override the config file; see deploy/creepd.conf.example.\n");
 }

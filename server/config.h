@@ -27,6 +27,13 @@ typedef struct creepd_config {
   double shutdown_grace_s;       /* wait this long for workers on SIGTERM */
   int max_attempts;              /* a job interrupted this often fails */
   int user_max_running_slots;    /* fair share: worker slots one user's jobs may hold; 0: all */
+  /* Quotas (docs/daemon.md, "Quotas and back-pressure"); 0: no limit.
+  ** `creepd user set` overrides the per-user ones for one user. */
+  int user_max_queued_jobs;      /* 429 beyond */
+  size_t user_max_stored_bytes;  /* 507 at or beyond */
+  int user_max_submissions_per_minute; /* 429 beyond */
+  int max_queued_jobs;           /* every user's queued jobs: 503 beyond */
+  int retry_after_s;             /* Retry-After of a full queue */
   int progress_interval_ms;      /* progress writes to the store at most this often */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */

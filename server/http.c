@@ -193,6 +193,11 @@ static struct MHD_Response *make_response(api_response *rs) {
   add_header(resp, "Content-Disposition", rs->disposition);
   add_header(resp, "X-Content-SHA256", rs->sha256);
   add_header(resp, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store");
+  if (rs->retry_after_s > 0) {
+    char secs[16];
+    snprintf(secs, sizeof secs, "%d", rs->retry_after_s);
+    add_header(resp, MHD_HTTP_HEADER_RETRY_AFTER, secs);
+  }
   if (rs->www_authenticate)
     add_header(resp, MHD_HTTP_HEADER_WWW_AUTHENTICATE, "Bearer realm=\"creepd\"");
   return resp;

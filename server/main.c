@@ -90,7 +90,11 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
     store_close();
     return 1;
   }
-  api_config acfg = {cfg->data_dir, cfg->max_body_bytes, cfg->max_upload_bytes};
+  api_config acfg = {cfg->data_dir, cfg->max_body_bytes, cfg->max_upload_bytes,
+                     {{cfg->user_max_queued_jobs, (int64_t)cfg->user_max_stored_bytes,
+                       cfg->user_max_submissions_per_minute},
+                      cfg->max_queued_jobs},
+                     cfg->retry_after_s};
   api_init(&acfg);
   worker_opts wo = {cfg->workers, cfg->threads_per_job, cfg->worker_nice,
                     cfg->progress_interval_ms, cfg->checkpoint_interval_s,

@@ -67,6 +67,39 @@ void store_thread_done(void);
 void store_close(void);
 int store_schema_version(void);
 
+/* Quotas (store_quota.c; docs/daemon.md, "Quotas and back-pressure").
+** Each limit is 0 for none. */
+typedef enum {
+  QUOTA_QUEUED_JOBS = 0,       /* the owner's queued jobs */
+  QUOTA_STORED_BYTES,          /* the owner's results and uploaded packings */
+  QUOTA_SUBMISSIONS_PER_MINUTE,
+  QUOTA_COUNT,
+  QUOTA_GLOBAL_QUEUE = QUOTA_COUNT /* every owner's queued jobs (a refusal only) */
+} quota_kind;
+
+typedef struct store_quota {
+  int64_t limit[QUOTA_COUNT];
+  int64_t global_queued;
+} store_quota;
+
+typedef struct store_refusal {
+  quota_kind which;
+  int64_t limit;
+  int64_t used;
+  int retry_after_s; /* a rate: when a slot of its window frees; 0: not known */
+} store_refusal;
+
+/* "queued_jobs", "stored_bytes", "submissions_per_minute", "max_queued_jobs". */
+const char *quota_name(quota_kind k);
+/* The quota_kind of a per-user limit's name; -1 if none. */
+int quota_parse(const char *name);
+/* The owner's overrides: have[k] = 1 and value[k] set for each. */
+int store_user_limits(int64_t owner_id, int have[QUOTA_COUNT], int64_t value[QUOTA_COUNT]);
+/* Sets (value >= 0) or removes (value < 0) an override; 0 done. */
+int store_user_limit_set(int64_t owner_id, quota_kind k, int64_t value);
+/* The owner's stored bytes (results and uploads). */
+int store_user_stored_bytes(int64_t owner_id, int64_t *bytes);
+
 typedef struct store_new_job {
   const char *kind;
   const char *name;     /* may be NULL */
@@ -80,14 +113,20 @@ typedef struct store_new_job {
   ** owner's own and shared ones. */
   int reuse_any;
   const char *request_id; /* the request that made it (log lines); may be NULL */
+  /* Checked in the insert's transaction, so that concurrent submissions
+  ** cannot overrun them; NULL: none.  Over one, nothing is inserted, the
+  ** insert returns 2 and *refusal says which. */
+  const store_quota *quota;
+  store_refusal *refusal;
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
-** the same transaction, so it is the job as accepted).  0 on success. */
+** the same transaction, so it is the job as accepted).  0 on success, 2
+** over a quota. */
 int store_insert_job(const store_new_job *j, int64_t *id, job_row *row);
 /* If a succeeded job with this hash exists, inserts a succeeded job sharing
 ** its result and returns 1 (*id and *row set as above); 0 if none (nothing
-** inserted). */
+** inserted), 2 over a quota. */
 int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row);
 
 /* 1 found, 0 no such job. */
@@ -191,6 +230,7 @@ typedef struct store_success {
   const store_rowset *rowsets;
   size_t n_rowsets;
   store_packing *packing;         /* may be NULL; its id is set */
+  int64_t result_bytes;           /* what the result directory holds */
 } store_success;
 
 int store_finish_succeeded(int64_t id, const char *result_dir,

@@ -2,7 +2,7 @@
 ** store_internal: the store's core (store.c: the calling thread's
 ** connection, its statement cache, write transactions under the daemon's
 ** write mutex, error logging) as its table files use it: store_jobs.c,
-** store_packings.c, store_rows.c, users.c.  Not for use outside the store.
+** store_packings.c, store_rows.c, store_quota.c, users.c.  Not for use outside the store.
 */
 #ifndef CREEPD_STORE_INTERNAL_H
 #define CREEPD_STORE_INTERNAL_H
@@ -22,6 +22,7 @@ enum {
   STORE_ST_ROLLBACK,
   STORE_ST_JOBS_BASE,
   STORE_ST_USERS_BASE = 56, /* users.c: the token lookup of every request */
+  STORE_ST_QUOTA_BASE = 58, /* store_quota.c: the checks of every submission */
   STORE_ST_MAX = 64
 };
 
@@ -58,5 +59,9 @@ int store_bind_failed(store_conn *c, sqlite3_stmt *s);
 int store_summary_insert_tx(store_conn *c, int64_t job_id, const store_summary *sm);
 int store_rowset_insert_tx(store_conn *c, int64_t job_id, const store_rowset *rs);
 int store_packing_insert_tx(store_conn *c, store_packing *p);
+/* The submission quota of owner_id (store_quota.c): 0 within it, 1 over a
+** limit (*out says which), -1 on error. */
+int store_quota_check_tx(store_conn *c, int64_t owner_id, const store_quota *q,
+                         store_refusal *out);
 
 #endif

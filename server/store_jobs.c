@@ -111,8 +111,8 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_SUCCEEDED] =
         "UPDATE jobs SET state = 'succeeded', finished_at = ?2, "
         "progress_fraction = 1, progress_message = 'done', eta_s = 0, "
-        "result_dir = ?3, result_sha256 = ?4 WHERE id = ?1 AND state = "
-        "'running'",
+        "result_dir = ?3, result_sha256 = ?4, result_bytes = ?5 WHERE id = ?1 "
+        "AND state = 'running'",
     [ST_FAILED] =
         "UPDATE jobs SET state = 'failed', finished_at = ?2, "
         "progress_message = 'failed', eta_s = NULL, error_code = ?3, "
@@ -125,8 +125,8 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_CANCELLED_PARTIAL] =
         "UPDATE jobs SET state = 'cancelled', finished_at = ?2, "
         "progress_message = 'cancelled; partial result kept', eta_s = NULL, "
-        "result_dir = ?3, result_sha256 = ?4 WHERE id = ?1 AND state = "
-        "'running'",
+        "result_dir = ?3, result_sha256 = ?4, result_bytes = ?5 WHERE id = ?1 "
+        "AND state = 'running'",
     [ST_REQUEUE] =
         "UPDATE jobs SET state = CASE WHEN cancel_requested THEN 'cancelled' "
         "ELSE 'queued' END, finished_at = CASE WHEN cancel_requested THEN ?2 "
@@ -281,11 +281,23 @@ static int read_back(store_conn *c, int64_t id, job_row *row) {
   return rc;
 }
 
+/* Inside the insert's transaction: 0 within the job's quota (or none), 1
+** over it (*j->refusal set), -1 error. */
+static int quota_check(store_conn *c, const store_new_job *j) {
+  if (!j->quota || !j->refusal) return 0;
+  return store_quota_check_tx(c, j->owner_id, j->quota, j->refusal);
+}
+
 int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
   store_conn *c = store_conn_get();
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_INSERT);
   if (!s || store_tx_begin(c) < 0) return -1;
+  int over = quota_check(c, j);
+  if (over != 0) {
+    store_tx_end(c, -1); /* nothing written: the rollback is the answer */
+    return over < 0 ? -1 : 2;
+  }
   int rc = bind_new_job(s, j, 8) || sqlite3_bind_int64(s, 7, time_now_ms())
                ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
@@ -301,6 +313,11 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   sqlite3_stmt *find = stmt(c, ST_FIND_REUSABLE);
   sqlite3_stmt *ins = stmt(c, ST_INSERT_REUSED);
   if (!find || !ins || store_tx_begin(c) < 0) return -1;
+  int over = quota_check(c, j);
+  if (over != 0) {
+    store_tx_end(c, -1);
+    return over < 0 ? -1 : 2;
+  }
   if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC) ||
       sqlite3_bind_int64(find, 2, j->reuse_any ? 0 : j->owner_id)) {
     store_bind_failed(c, find);
@@ -530,7 +547,8 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
   if (!s || store_tx_begin(c) < 0) return -1;
   int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms()) ||
             sqlite3_bind_text(s, 3, result_dir, -1, SQLITE_STATIC) ||
-            sqlite3_bind_text(s, 4, sha256, -1, SQLITE_STATIC);
+            sqlite3_bind_text(s, 4, sha256, -1, SQLITE_STATIC) ||
+            sqlite3_bind_int64(s, 5, x ? x->result_bytes : 0);
   int rc = bad ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0 && sqlite3_changes(c->db) == 1) rc = insert_extras(c, id, x);
   return store_tx_end(c, rc);
@@ -538,7 +556,7 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
 
 int store_finish_succeeded(int64_t id, const char *result_dir,
                            const char *sha256, const store_summary *summary) {
-  store_success x = {summary, NULL, 0, NULL};
+  store_success x = {summary, NULL, 0, NULL, 0};
   return finish_with_result(ST_SUCCEEDED, id, result_dir, sha256, &x);
 }
 

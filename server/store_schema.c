@@ -126,6 +126,18 @@ const store_migration store_migrations[] = {
      "ALTER TABLE jobs ADD COLUMN slots INTEGER NOT NULL DEFAULT 0;\n"
      "CREATE INDEX jobs_owner_queue ON jobs(owner_id, priority DESC, id)\n"
      "  WHERE state = 'queued';\n"},
+    /* result_bytes is what a job's own result directory holds (NULL for a
+    ** reused job, which shares another's); a user's stored bytes are the
+    ** sum of these and of their uploaded packings. */
+    {12, "quotas: per-user overrides of the configured limits; result sizes",
+     "CREATE TABLE user_limits (\n"
+     "  user_id INTEGER NOT NULL REFERENCES users(id),\n"
+     "  name TEXT NOT NULL CHECK (name IN\n"
+     "    ('queued_jobs','stored_bytes','submissions_per_minute')),\n"
+     "  value INTEGER NOT NULL CHECK (value >= 0),\n"
+     "  PRIMARY KEY (user_id, name)\n"
+     ") WITHOUT ROWID;\n"
+     "ALTER TABLE jobs ADD COLUMN result_bytes INTEGER;\n"},
 };
 
 const int store_migrations_count =

@@ -32,13 +32,20 @@ static int usage(void) {
           "  add NAME [--admin]   a new user; prints its token (shown once)\n"
           "  list                 every user: name, admin, token or revoked, created\n"
           "  revoke NAME          the user's token stops working\n"
-          "  token NAME           a new token for the user (the old one stops working)\n");
+          "  token NAME           a new token for the user (the old one stops working)\n"
+          "  set NAME KEY=VALUE.. the user's own limits, over the config's: queued_jobs,\n"
+          "                       stored_bytes, submissions_per_minute (0: none;\n"
+          "                       \"default\": the config's again)\n");
   return 2;
 }
+
+#define MAX_SETTINGS 8
 
 typedef struct user_args {
   creepd_config cfg;
   const char *command, *name;
+  const char *settings[MAX_SETTINGS]; /* set: KEY=VALUE words */
+  int n_settings;
   int admin;
 } user_args;
 
@@ -67,6 +74,8 @@ static int parse(int argc, char **argv, user_args *a) {
       a->command = arg;
     } else if (!a->name) {
       a->name = arg;
+    } else if (strcmp(a->command, "set") == 0 && a->n_settings < MAX_SETTINGS) {
+      a->settings[a->n_settings++] = arg;
     } else {
       return -1;
     }
@@ -98,18 +107,80 @@ static int print_token(const char *what, const char *name, const char *token) {
   return fflush(stdout) == 0 ? 0 : 1;
 }
 
+/* "queued_jobs=5 stored_bytes=0", the user's overrides; "-" if none. */
+static int limits_text(int64_t id, char *out, size_t n) {
+  int have[QUOTA_COUNT];
+  int64_t value[QUOTA_COUNT];
+  if (store_user_limits(id, have, value) < 0) return -1;
+  size_t used = 0;
+  out[0] = '\0';
+  for (int k = 0; k < QUOTA_COUNT; k++)
+    if (have[k] && used < n)
+      used += (size_t)snprintf(out + used, n - used, "%s%s=%lld", used ? " " : "",
+                               quota_name((quota_kind)k), (long long)value[k]);
+  if (!out[0]) snprintf(out, n, "-");
+  return 0;
+}
+
 static int cmd_list(void) {
   user_info *u;
   size_t n;
   if (users_list(&u, &n) < 0) return 1;
-  printf("%-32s %-5s %-7s %s\n", "NAME", "ADMIN", "TOKEN", "CREATED");
-  for (size_t i = 0; i < n; i++) {
-    char when[32];
+  printf("%-32s %-5s %-7s %-25s %s\n", "NAME", "ADMIN", "TOKEN", "CREATED", "LIMITS");
+  int rc = 0;
+  for (size_t i = 0; i < n && rc == 0; i++) {
+    char when[32], limits[160];
     time_format_rfc3339(u[i].created_at_ms, when);
-    printf("%-32s %-5s %-7s %s\n", u[i].name, u[i].admin ? "yes" : "no",
-           u[i].has_token ? "active" : "revoked", when);
+    rc = limits_text(u[i].id, limits, sizeof limits);
+    printf("%-32s %-5s %-7s %-25s %s\n", u[i].name, u[i].admin ? "yes" : "no",
+           u[i].has_token ? "active" : "revoked", when, limits);
   }
   free(u);
+  return rc == 0 ? 0 : 1;
+}
+
+/* Reads "KEY=VALUE": 0 with *k and *value (-1: "default"), or -1 (printed). */
+static int parse_setting(const char *word, quota_kind *k, int64_t *value) {
+  const char *eq = strchr(word, '=');
+  char key[64];
+  size_t n = eq ? (size_t)(eq - word) : 0;
+  if (!eq || n >= sizeof key) {
+    fprintf(stderr, "creepd user set: expected KEY=VALUE, got \"%s\"\n", word);
+    return -1;
+  }
+  memcpy(key, word, n);
+  key[n] = '\0';
+  int kind = quota_parse(key);
+  char *end;
+  errno = 0;
+  long long v = strcmp(eq + 1, "default") == 0 ? -1 : strtoll(eq + 1, &end, 10);
+  int bad_value = v >= 0 && (errno || end == eq + 1 || *end);
+  if (kind < 0 || bad_value || v < -1) {
+    fprintf(stderr, "creepd user set: %s: the keys are queued_jobs, stored_bytes and "
+                    "submissions_per_minute, each a count >= 0 (0: no limit) or \"default\"\n",
+            word);
+    return -1;
+  }
+  *k = (quota_kind)kind;
+  *value = v;
+  return 0;
+}
+
+static int cmd_set(const user_args *a) {
+  user_info u;
+  int found = users_find_by_name(a->name, &u);
+  if (found <= 0) {
+    if (found == 0) fprintf(stderr, "creepd user: no user %s\n", a->name);
+    return 1;
+  }
+  for (int i = 0; i < a->n_settings; i++) {
+    quota_kind k;
+    int64_t v;
+    if (parse_setting(a->settings[i], &k, &v) < 0) return 2;
+    if (store_user_limit_set(u.id, k, v) < 0) return 1;
+    if (v < 0) fprintf(stderr, "creepd user: %s: %s is the config's again\n", a->name, quota_name(k));
+    else fprintf(stderr, "creepd user: %s: %s = %lld\n", a->name, quota_name(k), (long long)v);
+  }
   return 0;
 }
 
@@ -138,10 +209,11 @@ int user_admin_main(int argc, char **argv) {
   user_args a;
   if (parse(argc, argv, &a) < 0) return usage();
   int is_list = strcmp(a.command, "list") == 0;
+  int is_set = strcmp(a.command, "set") == 0;
   int named = strcmp(a.command, "add") == 0 || strcmp(a.command, "revoke") == 0 ||
-              strcmp(a.command, "token") == 0;
+              strcmp(a.command, "token") == 0 || is_set;
   if ((!is_list && !named) || (named != (a.name != NULL)) ||
-      (a.admin && strcmp(a.command, "add") != 0))
+      (a.admin && strcmp(a.command, "add") != 0) || (is_set && a.n_settings == 0))
     return usage();
   if (named && !users_name_valid(a.name)) {
     fprintf(stderr, "creepd user: \"%s\" is not a user name (a-z, 0-9, _ and -, "
@@ -150,7 +222,7 @@ int user_admin_main(int argc, char **argv) {
   }
   log_set_level(LOG_WARN); /* the migrations' notes are the daemon's to say */
   if (open_store(&a, strcmp(a.command, "add") == 0) < 0) return 1;
-  int rc = is_list ? cmd_list() : cmd_named(&a);
+  int rc = is_list ? cmd_list() : is_set ? cmd_set(&a) : cmd_named(&a);
   store_close();
   return rc;
 }

@@ -149,7 +149,14 @@ static int commit_result(const job_claim *cl, int partial, const json_t *params,
   kept k = {.id = cl->id, .rel = rel};
   cr_kind_keep keep = {keep_packing, &k};
   if (!partial && kind && kind->after_success) kind->after_success(result, &keep);
-  store_success x = {&sum, rows.sets, rows.n, k.has_packing ? &k.packing : NULL};
+  /* Measured here, before the commit, so that the row's size is the
+  ** directory's (stored-bytes quotas; docs/daemon.md). */
+  char abs[1200];
+  snprintf(abs, sizeof abs, "%s/%s", pool.data_dir, rel);
+  long long bytes = cr_tree_bytes(abs);
+  if (bytes < 0) log_warn(cl->id, "cannot measure %s: %s", abs, strerror(errno));
+  store_success x = {&sum, rows.sets, rows.n, k.has_packing ? &k.packing : NULL,
+                     bytes > 0 ? bytes : 0};
   int stored = partial ? store_finish_cancelled_partial(cl->id, rel, sha256, &x)
                        : store_finish_succeeded_ex(cl->id, rel, sha256, &x);
   if (stored == 0 && x.packing) {

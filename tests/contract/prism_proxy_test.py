@@ -75,6 +75,8 @@ SWEEP_SPEC = {
 TOKEN = None
 # A user who is not an admin (`creepd user add`), for the 403 and 404 cases.
 USER_TOKEN = None
+# `creepd user ...` on the daemon's data directory (the quota cases).
+USER_CMD = None
 
 
 def with_token(headers):
@@ -346,6 +348,27 @@ def drive_auth(r, fid):
               prism_sees_it=False)
 
 
+def retry_check(_, headers, data):
+    got = headers.get("retry-after", "")
+    return [] if got.isdigit() and int(got) >= 1 else [f"Retry-After {got!r}"]
+
+
+def drive_quota(r):
+    """A quota's 429 with Retry-After and the limit named (alice, one
+    submission a minute), then her limits back to the config's."""
+    user = {"Authorization": "Bearer " + USER_TOKEN}
+    subprocess.run(USER_CMD + ["set", "alice", "submissions_per_minute=1"], check=True,
+                   capture_output=True)
+    job, _, _ = r.strict("alice's first in a minute", "POST", "/v1/jobs", 201, body=FAST_SPEC,
+                         headers=user)
+    r.strict("alice over submissions_per_minute", "POST", "/v1/jobs", 429, body=FAST_SPEC,
+             headers=user, check=retry_check)
+    subprocess.run(USER_CMD + ["set", "alice", "submissions_per_minute=default"], check=True,
+                   capture_output=True)
+    if job:
+        r.wait_state(job["id"], ("succeeded",))
+
+
 def drive(r, tmp):
     """Every endpoint, in an order that produces each state it needs."""
     # system endpoints
@@ -377,6 +400,7 @@ def drive(r, tmp):
              else [f"reused_from {v.get('reused_from')}, state {v.get('state')}"])
     r.strict("cancel a finished job", "DELETE", f"/v1/jobs/{fid}", 409)
     drive_auth(r, fid)
+    drive_quota(r)
 
     # a running job keeps the one worker busy; a second one waits queued
     slow, _, _ = r.strict("submit slow", "POST", "/v1/jobs", 201, body=SLOW_SPEC,
@@ -548,7 +572,8 @@ def start_creepd(binary, tmp):
                      os.path.join(tmp, f"creepd.log" if attempt == 0 else f"creepd.{attempt}.log"))
         try:
             wait_http(port, "/v1/health", proc, 30, "creepd")
-            global TOKEN, USER_TOKEN
+            global TOKEN, USER_TOKEN, USER_CMD
+            USER_CMD = [binary, "user", "--data-dir", os.path.join(tmp, "var")]
             with open(os.path.join(tmp, "var", "admin.token")) as f:
                 TOKEN = f.read().strip()
             USER_TOKEN = subprocess.run([binary, "user", "--data-dir", os.path.join(tmp, "var"),

@@ -439,7 +439,7 @@ int main(void) {
   char token[TOKEN_LEN + 1];
   CHECK(users_add("admin", 1, token) == 0);
   CHECK(users_find_by_token(token, TOKEN_LEN, &admin) == 1);
-  api_config cfg = {dir, 4u << 20, 64u << 20};
+  api_config cfg = {dir, 4u << 20, 64u << 20, {{0, 0, 0}, 0}, 30};
   api_init(&cfg);
   submit_and_read();
   bad_inputs();

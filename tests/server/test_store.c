@@ -22,7 +22,7 @@
 static char db_path[256];
 
 static int64_t add_job(const char *kind, int priority, const char *hash) {
-  store_new_job j = {kind, NULL, priority, "{\"kind\":\"x\"}", "{\"n\":1}", hash, 0, 0, 1, NULL};
+  store_new_job j = {kind, NULL, priority, "{\"kind\":\"x\"}", "{\"n\":1}", hash, 0, 0, 1, NULL, NULL, NULL};
   int64_t id = 0;
   CHECK(store_insert_job(&j, &id, NULL) == 0);
   return id;
@@ -87,7 +87,7 @@ static void raw_text(const char *sql, char *out, size_t n) {
 
 /* The newest migration (store_schema.c appends them). */
 #define LATEST (store_migrations[store_migrations_count - 1].version)
-#define LATEST_TEXT "11"
+#define LATEST_TEXT "12"
 
 static void migrations(void) {
   CHECK_INT(LATEST, atoi(LATEST_TEXT));
@@ -144,7 +144,7 @@ static void migrations(void) {
 }
 
 static void insert_returns_row(void) {
-  store_new_job j = {"k", "named", 7, "{\"kind\":\"k\"}", "{\"n\":2}", "h-row", 0, 0, 1, NULL};
+  store_new_job j = {"k", "named", 7, "{\"kind\":\"k\"}", "{\"n\":2}", "h-row", 0, 0, 1, NULL, NULL, NULL};
   int64_t id = 0;
   job_row r;
   CHECK(store_insert_job(&j, &id, &r) == 0);
@@ -248,7 +248,7 @@ static void reuse(void) {
   int64_t orig = add_job("k", 0, "same-hash");
   CHECK_INT(claim(), orig);
   CHECK(store_finish_succeeded(orig, "results/x", "cafe", NULL) == 0);
-  store_new_job j = {"k", "again", 0, "{}", "{\"n\":1}", "same-hash", 0, 0, 1, NULL};
+  store_new_job j = {"k", "again", 0, "{}", "{\"n\":1}", "same-hash", 0, 0, 1, NULL, NULL, NULL};
   int64_t id = 0, id2 = 0;
   CHECK_INT(store_insert_reused(&j, &id, NULL), 1);
   job_row r = get(id);
@@ -264,7 +264,7 @@ static void reuse(void) {
   CHECK_INT(r.reused_from, orig);
   job_row_free(&r);
   long long before = raw_count("SELECT count(*) FROM jobs");
-  store_new_job k = {"k", NULL, 0, "{}", "{}", "no-such-hash", 0, 0, 1, NULL};
+  store_new_job k = {"k", NULL, 0, "{}", "{}", "no-such-hash", 0, 0, 1, NULL, NULL, NULL};
   CHECK_INT(store_insert_reused(&k, &id, NULL), 0);
   CHECK_INT(raw_count("SELECT count(*) FROM jobs"), before);
 }
@@ -380,10 +380,10 @@ static void bind_failures(void) {
   CHECK_STR(r.progress_detail, "{\"k\":1}");
   job_row_free(&r);
 
-  store_new_job j = {"bind", NULL, 0, big, "{}", "b2", 0, 0, 1, NULL};
+  store_new_job j = {"bind", NULL, 0, big, "{}", "b2", 0, 0, 1, NULL, NULL, NULL};
   int64_t id2 = 0;
   CHECK_INT(store_insert_job(&j, &id2, NULL), -1);
-  store_new_job k = {"bind", NULL, 0, "{}", "{}", big, 0, 0, 1, NULL};
+  store_new_job k = {"bind", NULL, 0, "{}", "{}", big, 0, 0, 1, NULL, NULL, NULL};
   CHECK_INT(store_insert_reused(&k, &id2, NULL), -1);
   CHECK_INT(raw_count("SELECT count(*) FROM jobs"), 1);
 
