@@ -35,6 +35,7 @@ static const command_def COMMANDS[] = {
   {"status", CTL_CMD_STATUS, 1, 1, 0},
   {"wait", CTL_CMD_WAIT, 1, 1, 0},
   {"cancel", CTL_CMD_CANCEL, 1, 1, 0},
+  {"purge", CTL_CMD_PURGE, 1, 1, 0},
   {"result", CTL_CMD_RESULT, 1, 1, 0},
   {"fetch", CTL_CMD_FETCH, 1, 1, OPT_OUTPUT},
   {"health", CTL_CMD_HEALTH, 0, 0, 0},
@@ -225,6 +226,7 @@ const char *ctl_usage_text(void) {
 "  wait ID                         follow a job to the end: a live progress bar\n"
 "                                  with ETA on a terminal, plain lines otherwise\n"
 "  cancel ID                       cancel a queued or running job\n"
+"  purge ID                        remove a finished job, its result and rows\n"
 "  result ID                       a readable summary of a job's result\n"
 "  fetch ID [-o FILE.h5]           download the HDF5 result (default job-ID.h5)\n"
 "  health                          check that the daemon answers\n"

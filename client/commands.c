@@ -149,11 +149,17 @@ int ctl_cmd_status(ctl_ctx *ctx) {
 
 int ctl_cmd_wait(ctl_ctx *ctx) { return wait_for(ctx, ctx->args->id, ctx->out); }
 
+/* DELETE /v1/jobs/ID with query ("" or "?purge=true"); the answer in *out. */
+static int delete_job(ctl_ctx *ctx, const char *query, json_t **out) {
+  char path[80];
+  snprintf(path, sizeof path, "/v1/jobs/%lld%s", ctx->args->id, query);
+  *out = NULL;
+  return ctl_api_call(&ctx->client, "DELETE", path, NULL, 0, out, NULL, 0);
+}
+
 int ctl_cmd_cancel(ctl_ctx *ctx) {
-  char path[64];
-  snprintf(path, sizeof path, "/v1/jobs/%lld", ctx->args->id);
   json_t *job = NULL;
-  int code = ctl_api_call(&ctx->client, "DELETE", path, NULL, 0, &job, NULL, 0);
+  int code = delete_job(ctx, "", &job);
   if (code) return code;
   const char *state = json_string_value(json_object_get(job, "state"));
   if (state && !strcmp(state, "cancelled"))
@@ -162,6 +168,15 @@ int ctl_cmd_cancel(ctl_ctx *ctx) {
     fprintf(ctx->out, "job %lld: cancel requested (%s; it stops at its next safe point)\n",
             ctx->args->id, state ? state : "?");
   json_decref(job);
+  return CTL_EXIT_OK;
+}
+
+int ctl_cmd_purge(ctl_ctx *ctx) {
+  json_t *answer = NULL;
+  int code = delete_job(ctx, "?purge=true", &answer);
+  if (code) return code;
+  fprintf(ctx->out, "job %lld: purged (its result and rows are gone)\n", ctx->args->id);
+  json_decref(answer);
   return CTL_EXIT_OK;
 }
 
@@ -217,6 +232,7 @@ int ctl_run_command(ctl_ctx *ctx) {
   case CTL_CMD_STATUS: return ctl_cmd_status(ctx);
   case CTL_CMD_WAIT: return ctl_cmd_wait(ctx);
   case CTL_CMD_CANCEL: return ctl_cmd_cancel(ctx);
+  case CTL_CMD_PURGE: return ctl_cmd_purge(ctx);
   case CTL_CMD_RESULT: return ctl_cmd_result(ctx);
   case CTL_CMD_FETCH: return ctl_cmd_fetch(ctx);
   case CTL_CMD_HEALTH: return ctl_cmd_health(ctx);

@@ -24,6 +24,8 @@ int ctl_cmd_list(ctl_ctx *ctx);
 int ctl_cmd_status(ctl_ctx *ctx);
 int ctl_cmd_wait(ctl_ctx *ctx);
 int ctl_cmd_cancel(ctl_ctx *ctx);
+/* DELETE /v1/jobs/ID?purge=true. */
+int ctl_cmd_purge(ctl_ctx *ctx);
 int ctl_cmd_result(ctl_ctx *ctx);
 int ctl_cmd_fetch(ctl_ctx *ctx);
 int ctl_cmd_health(ctl_ctx *ctx);

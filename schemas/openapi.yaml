@@ -177,7 +177,7 @@ paths:
     delete:
       tags: [jobs]
       operationId: cancelJob
-      summary: Cancel a job
+      summary: Cancel a job, or purge a finished one
       description: |
         A queued job becomes `cancelled` at once.  A running job stays
         `running` with progress message `cancelling` until its worker stops it
@@ -188,16 +188,31 @@ paths:
         `"partial": true`).  A finished job (succeeded, failed, cancelled) is
         answered 409.  Cancelling a job that is already `cancelling` answers
         200 again.
+
+        With `purge=true` (the owner or an admin) a finished job's files and
+        rows are removed at once (a crash in between leaves it whole or
+        gone); it then answers 404.  409 for a job that has not finished, or
+        whose result a later job reuses (purge that one first).
+      parameters:
+        - name: purge
+          in: query
+          required: false
+          description: true purges a finished job instead of cancelling.
+          schema: {type: boolean, default: false}
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '200':
-          description: The job after the request.
+          description: The job after the cancel, or (purge=true) what was purged.
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/Job'}
+              schema:
+                oneOf:
+                  - {$ref: '#/components/schemas/Job'}
+                  - {$ref: '#/components/schemas/JobPurged'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/jobs/{id}/result:
@@ -223,6 +238,7 @@ paths:
               schema: {$ref: '#/components/schemas/Result'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/jobs/{id}/result.h5:
@@ -254,6 +270,7 @@ paths:
               schema: {type: string, contentMediaType: application/x-hdf5}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings:
@@ -318,6 +335,26 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Packing'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+    delete:
+      tags: [packings]
+      operationId: deletePacking
+      summary: Delete an uploaded packing
+      description: |
+        The owner or an admin removes an uploaded packing's file and row (a
+        crash in between leaves it whole or gone).  A packing a sweep
+        prepared goes with its job (purge the job): 409.  Queued sweeps that
+        name it will fail with "no packing".
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: Deleted.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/PackingPurged'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings/{id}.h5:
@@ -520,6 +557,12 @@ components:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: insufficient_storage, message: "your results and uploads hold 1073741824 bytes, at or over your limit of stored_bytes = 1073741824; purge some (DELETE /v1/jobs/{id}?purge=true)", limit: stored_bytes, limit_value: 1073741824}}
+    Gone:
+      description: The job's result was purged by retain_days; the job is a tombstone (code `gone`).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: gone, message: "the result of job 42 was purged (retain_days); the job's row is kept"}}
     Internal:
       description: A server-side failure (code `internal_error` or `io_error`).
       content:
@@ -542,7 +585,7 @@ components:
               description: |
                 Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
-                validation_failed, too_many_requests, unavailable,
+                validation_failed, gone, too_many_requests, unavailable,
                 insufficient_storage, internal_error, io_error.
                 In a job's `error` (a failed run) also cancelled,
                 no_steady_state, out_of_memory, interrupted.
@@ -553,6 +596,22 @@ components:
               description: The quota or limit a 429, 503 or 507 answers for.
               enum: [queued_jobs, stored_bytes, submissions_per_minute, max_queued_jobs]
             limit_value: {type: integer, minimum: 0, description: "That limit's value."}
+
+    JobPurged:
+      type: object
+      additionalProperties: false
+      required: [id, purged]
+      properties:
+        id: {type: integer, minimum: 1}
+        purged: {type: boolean, const: true}
+
+    PackingPurged:
+      type: object
+      additionalProperties: false
+      required: [id, purged]
+      properties:
+        id: {type: string, pattern: '^pk-[0-9]{4,}$'}
+        purged: {type: boolean, const: true}
 
     JobState:
       type: string
@@ -706,6 +765,9 @@ components:
           type: [string, 'null']
           description: The user who submitted the job (null only for a job from before users existed that no admin adopted).
         shared: {type: boolean, description: 'Readable by every user ("shared": true at submission).'}
+        purged_at:
+          $ref: '#/components/schemas/Timestamp'
+          description: When retain_days purged the result (a tombstone; its result routes answer 410); null otherwise.
         links: {$ref: '#/components/schemas/JobLinks'}
 
     Job:
@@ -737,6 +799,9 @@ components:
           type: [string, 'null']
           description: The user who submitted the job (null only for a job from before users existed that no admin adopted).
         shared: {type: boolean, description: 'Readable by every user ("shared": true at submission).'}
+        purged_at:
+          $ref: '#/components/schemas/Timestamp'
+          description: When retain_days purged the result (a tombstone; its result routes answer 410); null otherwise.
         links: {$ref: '#/components/schemas/JobLinks'}
 
     JobList:

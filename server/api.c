@@ -98,7 +98,7 @@ void api_handle(const api_request *rq, api_response *rs) {
     else api_jobs_list(rq, rs);
     break;
   case ROUTE_JOB:
-    if (m.method == METHOD_DELETE) api_job_cancel(rq, m.job_id, rs);
+    if (m.method == METHOD_DELETE) api_job_delete(rq, m.job_id, rs);
     else api_job_get(rq, m.job_id, rs);
     break;
   case ROUTE_JOB_RESULT: api_job_result(rq, m.job_id, rs); break;
@@ -107,7 +107,10 @@ void api_handle(const api_request *rq, api_response *rs) {
   case ROUTE_VERSION: api_version(rs); break;
   case ROUTE_METRICS: api_metrics(rs); break;
   case ROUTE_PACKINGS: api_packings_create(rq, rs); break;
-  case ROUTE_PACKING: api_packing_get(rq, m.packing_id, rs); break;
+  case ROUTE_PACKING:
+    if (m.method == METHOD_DELETE) api_packing_delete(rq, m.packing_id, rs);
+    else api_packing_get(rq, m.packing_id, rs);
+    break;
   case ROUTE_PACKING_H5: api_packing_h5(rq, m.packing_id, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }

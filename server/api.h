@@ -83,7 +83,8 @@ void api_handle(const api_request *rq, api_response *rs);
 void api_jobs_create(const api_request *rq, api_response *rs);
 void api_jobs_list(const api_request *rq, api_response *rs);
 void api_job_get(const api_request *rq, int64_t id, api_response *rs);
-void api_job_cancel(const api_request *rq, int64_t id, api_response *rs);
+/* DELETE /v1/jobs/{id}: a cancel, or with ?purge=true a purge. */
+void api_job_delete(const api_request *rq, int64_t id, api_response *rs);
 void api_job_result(const api_request *rq, int64_t id, api_response *rs);
 void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs);
 void api_health(api_response *rs);
@@ -92,6 +93,8 @@ void api_metrics(api_response *rs);
 void api_packings_create(const api_request *rq, api_response *rs);
 void api_packing_get(const api_request *rq, int64_t id, api_response *rs);
 void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
+/* DELETE /v1/packings/{id}: purges an uploaded packing. */
+void api_packing_delete(const api_request *rq, int64_t id, api_response *rs);
 
 /* Shared by the handlers. */
 const api_config *api_cfg(void);

@@ -21,6 +21,7 @@
 #include "job_runner.h"
 #include "spec_resolve.h"
 #include "store.h"
+#include "purge.h"
 #include "quota.h"
 #include "submission.h"
 #include "users.h"
@@ -296,9 +297,9 @@ void api_job_get(const api_request *rq, int64_t id, api_response *rs) {
   answer_job(rq->caller, rs, 200, id);
 }
 
-/* 0 if the caller may cancel job id: 404 if they cannot even read it, 403
-** for a job shared with them that is not theirs. */
-static int may_cancel(const user_info *caller, int64_t id, api_response *rs) {
+/* 0 if the caller may cancel or purge (verb) job id: 404 if they cannot
+** even read it, 403 for a job shared with them that is not theirs. */
+static int may_change(const user_info *caller, int64_t id, const char *verb, api_response *rs) {
   job_row row;
   int found = readable_job(caller, id, 0, &row);
   if (found < 0) api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
@@ -307,13 +308,13 @@ static int may_cancel(const user_info *caller, int64_t id, api_response *rs) {
   int ok = auth_can_change(caller, row.owner_id);
   job_row_free(&row);
   if (!ok)
-    api_error(rs, 403, "forbidden", NULL, "job %lld is shared with you, not yours to cancel",
-              (long long)id);
+    api_error(rs, 403, "forbidden", NULL, "job %lld is shared with you, not yours to %s",
+              (long long)id, verb);
   return ok ? 0 : -1;
 }
 
-void api_job_cancel(const api_request *rq, int64_t id, api_response *rs) {
-  if (may_cancel(rq->caller, id, rs) < 0) return;
+static void job_cancel(const api_request *rq, int64_t id, api_response *rs) {
+  if (may_change(rq->caller, id, "cancel", rs) < 0) return;
   cancel_outcome outcome;
   if (store_cancel(id, &outcome) < 0) {
     api_error(rs, 500, "internal_error", NULL, "cannot cancel job %lld", (long long)id);
@@ -338,6 +339,51 @@ void api_job_cancel(const api_request *rq, int64_t id, api_response *rs) {
   answer_job(rq->caller, rs, 200, id);
 }
 
+static void job_purge(const api_request *rq, int64_t id, api_response *rs) {
+  if (may_change(rq->caller, id, "purge", rs) < 0) return;
+  purge_outcome out;
+  int64_t reused_by;
+  if (purge_job(api_cfg()->data_dir, id, PURGE_DELETE, &out, &reused_by) < 0) {
+    api_error(rs, 500, "internal_error", NULL, "cannot purge job %lld", (long long)id);
+    return;
+  }
+  if (out == PURGE_NOT_FOUND) {
+    api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
+  } else if (out == PURGE_NOT_FINISHED) {
+    api_error(rs, 409, "conflict", NULL,
+              "job %lld has not finished; cancel it first (DELETE without purge), then purge it",
+              (long long)id);
+  } else if (out == PURGE_REUSED) {
+    api_error(rs, 409, "conflict", NULL,
+              "the result of job %lld is also a later job's (reuse); it is kept until "
+              "the jobs that reuse it are purged", (long long)id);
+  } else {
+    log_info(id, "purged by %s", rq->caller->name);
+    rs->json = json_pack("{s:I, s:b}", "id", (json_int_t)id, "purged", 1);
+    rs->status = rs->json ? 200 : 500;
+    if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
+  }
+}
+
+/* DELETE /v1/jobs/{id}: cancels; with purge=true purges a finished job. */
+void api_job_delete(const api_request *rq, int64_t id, api_response *rs) {
+  int purge = 0;
+  for (size_t i = 0; i < rq->nargs; i++) {
+    const char *k = rq->args[i].key, *v = rq->args[i].value ? rq->args[i].value : "";
+    if (strcmp(k, "purge") == 0 && (strcmp(v, "true") == 0 || strcmp(v, "false") == 0)) {
+      purge = v[0] == 't';
+    } else {
+      api_error(rs, 422, "validation_failed", k,
+                strcmp(k, "purge") == 0 ? "purge: must be true or false, got \"%.32s\""
+                                        : "%.64s: unknown query parameter; known: purge",
+                strcmp(k, "purge") == 0 ? v : k);
+      return;
+    }
+  }
+  if (purge) job_purge(rq, id, rs);
+  else job_cancel(rq, id, rs);
+}
+
 /* Reads the row of a job with a result: succeeded, or cancelled with the
 ** partial result its kind kept (a sweep's finished angles); answers 404/409
 ** otherwise. */
@@ -350,6 +396,13 @@ static int succeeded_job(const user_info *caller, int64_t id, job_row *row,
   }
   if (found == 0) {
     api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
+    return -1;
+  }
+  if (row->purged_at_ms > 0) {
+    api_error(rs, 410, "gone", NULL,
+              "the result of job %lld was purged (retain_days); the job's row is kept",
+              (long long)id);
+    job_row_free(row);
     return -1;
   }
   int has_result = row->result_dir &&

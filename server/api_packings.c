@@ -14,6 +14,7 @@
 #include "http_errors.h"
 #include "log.h"
 #include "packings.h"
+#include "purge.h"
 #include "quota.h"
 #include "store.h"
 
@@ -109,4 +110,32 @@ void api_packing_h5(const api_request *rq, int64_t id, api_response *rs) {
   snprintf(rs->sha256, sizeof rs->sha256, "%s", p.sha256);
   snprintf(rs->disposition, sizeof rs->disposition, "attachment; filename=\"%s.h5\"", idtext);
   rs->status = 200;
+}
+
+void api_packing_delete(const api_request *rq, int64_t id, api_response *rs) {
+  store_packing p;
+  if (find_packing(rq, id, &p, rs) < 0) return;
+  char idtext[PACKING_ID_MAX];
+  store_packing_id_text(id, idtext);
+  if (!auth_can_change(rq->caller, p.owner_id)) {
+    api_error(rs, 403, "forbidden", NULL, "packing %s is not yours to delete", idtext);
+    return;
+  }
+  if (strcmp(p.source, "upload") != 0) {
+    api_error(rs, 409, "conflict", NULL,
+              "packing %s was prepared by job %lld and goes with it: purge the job "
+              "(DELETE /v1/jobs/%lld?purge=true)", idtext, (long long)p.job_id,
+              (long long)p.job_id);
+    return;
+  }
+  int found = purge_packing(api_cfg()->data_dir, id);
+  if (found <= 0) {
+    if (found == 0) api_error(rs, 404, "not_found", NULL, "no packing %s", idtext);
+    else api_error(rs, 500, "internal_error", NULL, "cannot delete packing %s", idtext);
+    return;
+  }
+  log_info(0, "packing %s deleted by %s", idtext, rq->caller->name);
+  rs->json = json_pack("{s:s, s:b}", "id", idtext, "purged", 1);
+  rs->status = rs->json ? 200 : 500;
+  if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
 }

@@ -34,6 +34,7 @@ void config_defaults(creepd_config *c) {
   c->max_attempts = 3;
   c->max_queued_jobs = 1000000;
   c->retry_after_s = 30;
+  c->retain_check_interval_s = 3600;
   c->progress_interval_ms = 250;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
@@ -99,6 +100,8 @@ static const key_def keys[] = {
     {"user_max_submissions_per_minute", T_INT, OFF(user_max_submissions_per_minute), 0, 1000000},
     {"max_queued_jobs", T_INT, OFF(max_queued_jobs), 0, 100000000},
     {"retry_after_s", T_INT, OFF(retry_after_s), 1, 86400},
+    {"retain_days", T_DOUBLE, OFF(retain_days), 0, 1e6},
+    {"retain_check_interval_s", T_DOUBLE, OFF(retain_check_interval_s), 0.1, 86400},
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},
@@ -241,7 +244,9 @@ void config_usage(void) {
           "       creepd run SPEC.json --out DIR [--threads N]\n"
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
           "                                    | set NAME KEY=VALUE...\n"
+          "       creepd gc [--data-dir DIR] [--dry-run]\n"
           "                                      | set NAME KEY=VALUE...\n"
+          "       creepd gc [--data-dir DIR] [--dry-run]\n"
           "       creepd --version\n"
           "Flags override the config file; see deploy/creepd.conf.example.\n");
 }

@@ -10,13 +10,34 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <sys/stat.h>
+
 #include "atomic_file.h"
 #include "log.h"
 #include "job_runner.h"
+#include "store.h"
 #include "worker.h"
 
 void datadir_db_path(const char *dir, char *out, size_t n) {
   snprintf(out, n, "%s/creepd.db", dir);
+}
+
+int datadir_open_store(const char *data_dir, int sync_full, int create, const char *who) {
+  if (create && mkdir(data_dir, 0750) < 0 && errno != EEXIST) {
+    fprintf(stderr, "%s: cannot create %s: %s\n", who, data_dir, strerror(errno));
+    return -1;
+  }
+  char db[1200], err[1024];
+  datadir_db_path(data_dir, db, sizeof db);
+  if (!create && access(db, F_OK) != 0) {
+    fprintf(stderr, "%s: no database at %s (--data-dir DIR?)\n", who, db);
+    return -1;
+  }
+  if (store_open(db, sync_full, 0, err, sizeof err) < 0) {
+    fprintf(stderr, "%s: %s: %s\n", who, db, err);
+    return -1;
+  }
+  return 0;
 }
 
 int datadir_open(const char *dir, char *err, size_t errlen) {

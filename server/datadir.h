@@ -22,6 +22,11 @@ int datadir_write_lock_info(int lock_fd, const char *listen, int port);
 void datadir_close(int lock_fd);
 /* "DIR/creepd.db" */
 void datadir_db_path(const char *dir, char *out, size_t n);
+/* Opens the store of data_dir for a command (`creepd user`, `creepd gc`)
+** beside a running daemon (no lock; WAL and the busy timeout); with create
+** the directory and database are made if absent.  0, or -1 with the reason
+** on stderr after who. */
+int datadir_open_store(const char *data_dir, int sync_full, int create, const char *who);
 /* Removes temporary files left in job_id's result directory. */
 void datadir_clean_job(int64_t job_id, void *dir);
 

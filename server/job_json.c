@@ -80,6 +80,7 @@ json_t *job_to_json(const job_row *r, int full) {
               &ok);
   cr_json_set(j, "owner", r->owner[0] ? json_string(r->owner) : json_null(), &ok);
   cr_json_set(j, "shared", json_boolean(r->shared), &ok);
+  cr_json_set(j, "purged_at", timestamp(r->purged_at_ms), &ok);
   cr_json_set(j, "links", links(r->id), &ok);
   return cr_json_done(j, ok);
 }

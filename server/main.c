@@ -26,7 +26,10 @@
 #include "http.h"
 #include "kinds.h"
 #include "log.h"
+#include "gc.h"
 #include "packings.h"
+#include "purge.h"
+#include "retention.h"
 #include "job_runner.h"
 #include "signals.h"
 #include "store.h"
@@ -79,6 +82,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
                                         (void *)cfg->data_dir);
   if (recovered > 0) log_info(0, "recovered %d job(s) left running by the last stop", recovered);
   if (recovered < 0) log_error(0, "recovery of running jobs failed; continuing");
+  if (purge_recover(cfg->data_dir) < 0) log_error(0, "recovery of purges failed; continuing");
   if (user_admin_bootstrap(cfg->data_dir) < 0) {
     store_close();
     return 1;
@@ -100,8 +104,10 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
                     cfg->progress_interval_ms, cfg->checkpoint_interval_s,
                     cfg->data_dir, cfg->user_max_running_slots};
   int port = 0;
-  if (workers_start(&wo) < 0 || http_start(cfg, &port) < 0) {
+  if (workers_start(&wo) < 0 || http_start(cfg, &port) < 0 ||
+      retention_start(cfg->data_dir, cfg->retain_days, cfg->retain_check_interval_s) < 0) {
     api_set_stopping(1);
+    http_stop();
     workers_stop(cfg->shutdown_grace_s);
     store_close();
     kinds_unconfigure();
@@ -119,6 +125,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
   log_info(0, "received %s; stopping", strsignal(sig));
   api_set_stopping(1);
   http_stop();
+  retention_stop();
   int stuck = workers_stop(cfg->shutdown_grace_s);
   if (stuck > 0) {
     /* Their jobs stay `running` in the store and are re-queued at the next
@@ -281,6 +288,7 @@ int main(int argc, char **argv) {
   if (strcmp(argv[1], "serve") == 0) return cmd_serve(argc - 1, argv + 1);
   if (strcmp(argv[1], "run") == 0) return cmd_run(argc - 1, argv + 1);
   if (strcmp(argv[1], "user") == 0) return user_admin_main(argc - 1, argv + 1);
+  if (strcmp(argv[1], "gc") == 0) return gc_main(argc - 1, argv + 1);
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0) {
     config_usage();
     return 0;

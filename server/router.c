@@ -27,7 +27,7 @@ static const route_def routes[] = {
     {ROUTE_VERSION, "/v1/version", 0, "", METHOD_GET},
     {ROUTE_METRICS, "/metrics", 0, "", METHOD_GET},
     {ROUTE_PACKINGS, "/v1/packings", 0, "", METHOD_POST},
-    {ROUTE_PACKING, "/v1/packings/", ID_PACKING, "", METHOD_GET},
+    {ROUTE_PACKING, "/v1/packings/", ID_PACKING, "", METHOD_GET | METHOD_DELETE},
     {ROUTE_PACKING_H5, "/v1/packings/", ID_PACKING, ".h5", METHOD_GET},
 };
 

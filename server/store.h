@@ -52,6 +52,8 @@ typedef struct job_row {
   int64_t owner_id;         /* users.id; 0: none (rows from before users) */
   int shared;               /* readable by every user */
   char owner[40];           /* the owner's name; "" when none */
+  int purge_pending;        /* a purge is under way (store_purge_begin) */
+  int64_t purged_at_ms;     /* a tombstone: its result was purged; 0: not */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
 } job_row;
@@ -268,6 +270,34 @@ int store_packing_of_job(int64_t job_id, store_packing *out);
 void store_packing_id_text(int64_t id, char out[PACKING_ID_MAX]);
 /* 1 if s is a packing id ("pk-0001"; exactly the form id_text writes). */
 int store_packing_id_parse(const char *s, size_t n, int64_t *id);
+
+/* Purges (store_purge.c; the files are server/purge.c's).  A purge is two
+** transactions: begin marks the job (purge_pending), after which it reads
+** as absent and the purge is decided; finish deletes its rows (its own
+** row with PURGE_DELETE; PURGE_TOMBSTONE keeps that row, without result,
+** with purged_at).  Between them the caller moves the files away. */
+typedef enum { PURGE_DELETE = 1, PURGE_TOMBSTONE = 2 } purge_mode;
+typedef enum {
+  PURGE_BEGUN = 0,
+  PURGE_NOT_FOUND,     /* no such job (or one being purged) */
+  PURGE_NOT_FINISHED,  /* queued or running */
+  PURGE_REUSED,        /* another job's result is this one's files */
+  PURGE_ALREADY        /* a tombstone, and PURGE_TOMBSTONE asked */
+} purge_outcome;
+/* *reused_by: the job that reuses it (PURGE_REUSED). */
+int store_purge_begin(int64_t id, purge_mode mode, purge_outcome *out, int64_t *reused_by);
+int store_purge_finish(int64_t id);
+/* Jobs whose purge has begun; *ids malloc'd. */
+int store_purge_pending(int64_t **ids, size_t *n);
+/* Up to limit finished jobs, finished before cutoff_ms, neither purged
+** nor reused by a job that is not; *ids malloc'd, oldest first. */
+int store_retention_due(int64_t cutoff_ms, int limit, int64_t **ids, size_t *n);
+/* An uploaded packing: begin (1 begun, 0 no such upload, *path set) and
+** finish (the row deleted), as for a job. */
+int store_packing_purge_begin(int64_t id, char path[256]);
+int store_packing_purge_finish(int64_t id);
+/* Uploaded packings whose purge has begun; *ids malloc'd. */
+int store_packing_purge_pending(int64_t **ids, size_t *n);
 
 /* Jobs per state. */
 int store_count_by_state(int64_t counts[JOB_STATE_COUNT]);

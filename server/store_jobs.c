@@ -23,7 +23,7 @@
   "eta_s, cancel_requested, attempts, created_at, started_at, finished_at, " \
   "spec_hash, error_code, error_message, error_field, reused_from, "        \
   "result_dir, result_sha256, progress_detail, owner_id, shared, "          \
-  "(SELECT name FROM users WHERE users.id = jobs.owner_id)"
+  "(SELECT name FROM users WHERE users.id = jobs.owner_id), purge_pending, purged_at"
 #define JOB_COLS_FULL JOB_COLS ", spec, params"
 
 typedef enum {
@@ -51,6 +51,7 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_FIND_REUSABLE] =
         "SELECT id, result_dir, result_sha256 FROM jobs "
         "WHERE spec_hash = ?1 AND state = 'succeeded' AND reused_from IS NULL "
+        "AND purge_pending = 0 AND purged_at IS NULL "
         "AND (?2 = 0 OR owner_id = ?2 OR shared = 1) ORDER BY id LIMIT 1",
     [ST_INSERT_REUSED] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
@@ -59,10 +60,12 @@ static const char *const stmt_sql[ST_COUNT] = {
         "owner_id, shared, request_id) "
         "VALUES (?1, ?2, ?3, 'succeeded', ?4, ?5, ?6, 1, ?7, 0, ?8, ?8, ?8, "
         "?9, ?10, ?11, ?12, ?13, ?14)",
-    [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1",
-    [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1",
+    /* A job whose purge has begun reads as absent. */
+    [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1 AND purge_pending = 0",
+    [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1 AND purge_pending = 0",
 #define LIST_SQL(where) \
-    "SELECT " JOB_COLS " FROM jobs WHERE " where "id < ?1 ORDER BY id DESC LIMIT ?2"
+    "SELECT " JOB_COLS " FROM jobs WHERE " where "purge_pending = 0 AND id < ?1 " \
+    "ORDER BY id DESC LIMIT ?2"
     [ST_LIST] = LIST_SQL(""),
     [ST_LIST + LIST_KIND] = LIST_SQL("kind = ?4 AND "),
     [ST_LIST + LIST_STATE] = LIST_SQL("state = ?3 AND "),
@@ -235,9 +238,11 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
   r->owner_id = sqlite3_column_int64(s, 21);
   r->shared = sqlite3_column_int(s, 22);
   col_copy(s, 23, r->owner, sizeof r->owner);
+  r->purge_pending = sqlite3_column_int(s, 24);
+  r->purged_at_ms = sqlite3_column_int64(s, 25);
   if (full) {
-    r->spec = col_dup(s, 24);
-    r->params = col_dup(s, 25);
+    r->spec = col_dup(s, 26);
+    r->params = col_dup(s, 27);
     if (!r->spec || !r->params) return -1;
   }
   return 0;

@@ -147,7 +147,10 @@ static int get_one(const char *where, int64_t key, store_packing *out) {
   return found;
 }
 
-int store_packing_get(int64_t id, store_packing *out) { return get_one("id = ?1", id, out); }
+/* A packing whose purge has begun reads as absent. */
+int store_packing_get(int64_t id, store_packing *out) {
+  return get_one("id = ?1 AND purge_pending = 0", id, out);
+}
 
 int store_packing_of_job(int64_t job_id, store_packing *out) {
   return get_one("job_id = ?1", job_id, out);

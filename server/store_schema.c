@@ -138,6 +138,18 @@ const store_migration store_migrations[] = {
      "  PRIMARY KEY (user_id, name)\n"
      ") WITHOUT ROWID;\n"
      "ALTER TABLE jobs ADD COLUMN result_bytes INTEGER;\n"},
+    /* purge_pending: 1 delete, 2 keep a tombstone; set by the first of a
+    ** purge's two transactions, so that the start after a crash finishes
+    ** it (server/purge.c). */
+    {13, "retention: purges in progress, tombstones, reuses of a result",
+     "ALTER TABLE jobs ADD COLUMN purge_pending INTEGER NOT NULL DEFAULT 0;\n"
+     "ALTER TABLE jobs ADD COLUMN purged_at INTEGER;\n"
+     "ALTER TABLE packings ADD COLUMN purge_pending INTEGER NOT NULL DEFAULT 0;\n"
+     "CREATE INDEX jobs_purge_pending ON jobs(id) WHERE purge_pending <> 0;\n"
+     "CREATE INDEX packings_purge_pending ON packings(id) WHERE purge_pending <> 0;\n"
+     "CREATE INDEX jobs_reused_from ON jobs(reused_from) WHERE reused_from IS NOT NULL;\n"
+     "CREATE INDEX jobs_retention ON jobs(finished_at) WHERE purged_at IS NULL\n"
+     "  AND state IN ('succeeded','failed','cancelled');\n"},
 };
 
 const int store_migrations_count =

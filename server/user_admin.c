@@ -83,24 +83,6 @@ static int parse(int argc, char **argv, user_args *a) {
   return a->command ? 0 : -1;
 }
 
-static int open_store(const user_args *a, int create) {
-  if (create && mkdir(a->cfg.data_dir, 0750) < 0 && errno != EEXIST) {
-    fprintf(stderr, "creepd user: cannot create %s: %s\n", a->cfg.data_dir, strerror(errno));
-    return -1;
-  }
-  char db[1200], err[1024];
-  datadir_db_path(a->cfg.data_dir, db, sizeof db);
-  if (!create && access(db, F_OK) != 0) {
-    fprintf(stderr, "creepd user: no database at %s (--data-dir DIR?)\n", db);
-    return -1;
-  }
-  if (store_open(db, a->cfg.db_sync_full, 0, err, sizeof err) < 0) {
-    fprintf(stderr, "creepd user: %s: %s\n", db, err);
-    return -1;
-  }
-  return 0;
-}
-
 static int print_token(const char *what, const char *name, const char *token) {
   fprintf(stderr, "creepd user: %s %s; its token (shown only now):\n", what, name);
   printf("%s\n", token);
@@ -221,7 +203,9 @@ int user_admin_main(int argc, char **argv) {
     return 2;
   }
   log_set_level(LOG_WARN); /* the migrations' notes are the daemon's to say */
-  if (open_store(&a, strcmp(a.command, "add") == 0) < 0) return 1;
+  if (datadir_open_store(a.cfg.data_dir, a.cfg.db_sync_full, strcmp(a.command, "add") == 0,
+                         "creepd user") < 0)
+    return 1;
   int rc = is_list ? cmd_list() : is_set ? cmd_set(&a) : cmd_named(&a);
   store_close();
   return rc;

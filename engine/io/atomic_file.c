@@ -30,14 +30,24 @@ static int fsync_path(const char *path, int flags) {
   return rc;
 }
 
-int cr_file_commit(const char *tmp_path, const char *final_path) {
-  if (fsync_path(tmp_path, O_RDONLY) < 0) return -1;
-  if (rename(tmp_path, final_path) < 0) return -1;
-  char *copy = strdup(final_path);
+/* fsync of the directory that holds path. */
+static int fsync_dir_of(const char *path) {
+  char *copy = strdup(path);
   if (!copy) return -1;
   int rc = fsync_path(dirname(copy), O_RDONLY | O_DIRECTORY);
   free(copy);
   return rc;
+}
+
+int cr_file_commit(const char *tmp_path, const char *final_path) {
+  if (fsync_path(tmp_path, O_RDONLY) < 0) return -1;
+  if (rename(tmp_path, final_path) < 0) return -1;
+  return fsync_dir_of(final_path);
+}
+
+int cr_rename_durable(const char *from, const char *to) {
+  if (rename(from, to) < 0) return -1;
+  return fsync_dir_of(to) == 0 && fsync_dir_of(from) == 0 ? 0 : -1;
 }
 
 int cr_atomic_begin(cr_atomic *a, const char *path) {

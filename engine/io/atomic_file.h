@@ -14,6 +14,9 @@
 int cr_tmp_path_for(const char *final_path, char *tmp, size_t n);
 /* fsync(tmp), rename(tmp, final), fsync(dir of final).  0 on success. */
 int cr_file_commit(const char *tmp_path, const char *final_path);
+/* rename(from, to), then fsync of the directories of both: the move
+** survives a power loss.  0 on success (from missing: -1, errno ENOENT). */
+int cr_rename_durable(const char *from, const char *to);
 /* Writes a whole buffer atomically to path. */
 int cr_file_write_atomic(const char *path, const void *data, size_t len);
 /* One file being written under a temporary name, for writers that open the

@@ -121,6 +121,9 @@ run "cancel it again is an HTTP error" 6 cancel "$queued" &&
 run "cancel running" 0 cancel "$slow" && has "cancel requested" "$tmp/out" "job $slow: "
 run "submit --wait ends cancelled... wait exits 3" 3 wait "$slow"
 has "the final line says cancelled" "$tmp/out" "job $slow landscape: cancelled"
+run "purge the cancelled job" 0 purge "$queued" && has "purged" "$tmp/out" "job $queued: purged"
+run "a purged job is gone" 6 status "$queued" &&
+  has "404 for it" "$tmp/err" "creepctl: server answered 404 not_found:"
 
 # --- HTTP errors, usage errors, an unreachable daemon ------------------------------
 run "unknown job" 6 status 999999 && has "404 message" "$tmp/err" "creepctl: server answered 404 not_found:"

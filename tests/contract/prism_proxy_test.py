@@ -365,8 +365,10 @@ def drive_quota(r):
              headers=user, check=retry_check)
     subprocess.run(USER_CMD + ["set", "alice", "submissions_per_minute=default"], check=True,
                    capture_output=True)
-    if job:
-        r.wait_state(job["id"], ("succeeded",))
+    if job and r.wait_state(job["id"], ("succeeded",)):
+        r.strict("purge alice's job", "DELETE", f"/v1/jobs/{job['id']}?purge=true", 200,
+                 headers=user)
+        r.strict("a purged job", "GET", f"/v1/jobs/{job['id']}", 404, headers=user)
 
 
 def drive(r, tmp):
@@ -491,8 +493,11 @@ def drive_packings(r):
     body = lattice_packing()
     pk, _, _ = r.strict("upload packing", "POST", "/v1/packings", 201, body=body,
                         ctype="application/x-lammps-data", check=packing_check("upload"))
-    r.strict("upload packing as text/plain", "POST", "/v1/packings", 201, body=body,
-             ctype="text/plain", check=packing_check("upload"))
+    extra, _, _ = r.strict("upload packing as text/plain", "POST", "/v1/packings", 201,
+                           body=body, ctype="text/plain", check=packing_check("upload"))
+    if extra:
+        r.strict("delete packing", "DELETE", f"/v1/packings/{extra['id']}", 200)
+        r.strict("deleted packing", "GET", f"/v1/packings/{extra['id']}", 404)
     if not pk:
         return
     pid = pk["id"]

@@ -242,6 +242,18 @@ class Daemon:
         return found
 
 
+def with_daemon(binary, body, **daemon_args):
+    """body(d) against a fresh daemon (Daemon's arguments), which must then
+    stop cleanly; the daemon and its directory are cleaned up either way."""
+    d = Daemon(binary, **daemon_args)
+    try:
+        d.start()
+        body(d)
+        check_clean_stop(d)
+    finally:
+        d.cleanup()
+
+
 def main(test_fn):
     """Runs test_fn(binary) with the creepd binary named on the command line."""
     if len(sys.argv) < 2:

@@ -13,7 +13,7 @@ import os
 import tempfile
 import time
 
-from harness import Daemon, check, check_clean_stop, main
+from harness import check, main, with_daemon
 
 
 def started(d, job_id):
@@ -27,13 +27,8 @@ def running_of(d, owner):
 
 def with_users(binary, body, extra=()):
     """body(d, alice, bob) against a fresh two-worker daemon with two users."""
-    d = Daemon(binary, workers=2, extra=extra)
-    try:
-        d.start()
-        body(d, d.add_user("alice"), d.add_user("bob"))
-        check_clean_stop(d)
-    finally:
-        d.cleanup()
+    with_daemon(binary, lambda d: body(d, d.add_user("alice"), d.add_user("bob")),
+                workers=2, extra=extra)
 
 
 def first_free_slot(d, alice, bob):

@@ -237,8 +237,8 @@ def test(binary, *_unused):
             check(status == 404, "GET /v1/packings/%s: %d" % (bad, status))
         status, _h, _b = d.request("GET", "/v1/packings")
         check(status == 405 and _h.get("allow") == "POST", "GET /v1/packings: %d %r" % (status, _h))
-        status, _h, _b = d.request("DELETE", "/v1/packings/pk-0001")
-        check(status == 405 and _h.get("allow") == "GET", "DELETE a packing: %d" % status)
+        status, _h, _b = d.request("POST", "/v1/packings/pk-0001", b"")
+        check(status == 405 and _h.get("allow") == "GET, DELETE", "POST to a packing: %d %r" % (status, _h))
 
         # A restart keeps them; a stray upload file is swept.
         d.stop()
