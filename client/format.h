@@ -29,7 +29,8 @@ void ctl_format_job(FILE *out, const json_t *job);
 /* One short line: "job 12 landscape: running 42.0% (eta 3m20s) MESSAGE". */
 void ctl_format_job_line(FILE *out, const json_t *job);
 
-/* The job table (creepctl list); page is {"jobs": [...], "next_cursor"}. */
+/* The job table (creepctl list); page is {"jobs": [...], "next_cursor",
+** "users": [{"user", "running", "queued"}]}, the users' counts after it. */
 void ctl_format_job_table(FILE *out, const json_t *page);
 
 /* An HTTP error answer: the envelope's code, message and field when the body

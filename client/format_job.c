@@ -128,16 +128,29 @@ static void table_row(FILE *out, const json_t *job) {
           str_or(job, "kind", "?"), pct, created, str_or(job, "name", ""));
 }
 
+/* The page's per-user counts ("users": the caller's, or everyone's for an
+** admin), one line each after the table. */
+static void user_counts(FILE *out, const json_t *page) {
+  const json_t *users = json_object_get(page, "users");
+  size_t i;
+  const json_t *u;
+  json_array_foreach(users, i, u)
+    fprintf(out, "user %s: %lld running, %lld queued\n", str_or(u, "user", "?"),
+            (long long)json_integer_value(json_object_get(u, "running")),
+            (long long)json_integer_value(json_object_get(u, "queued")));
+}
+
 void ctl_format_job_table(FILE *out, const json_t *page) {
   const json_t *jobs = json_object_get(page, "jobs");
   size_t i;
   const json_t *job;
   if (!json_is_array(jobs) || json_array_size(jobs) == 0) {
     fprintf(out, "no jobs\n");
-    return;
+  } else {
+    fprintf(out, "%8s  %-10s %-12s %8s  %-24s  %s\n", "ID", "STATE", "KIND", "PROGRESS", "CREATED", "NAME");
+    json_array_foreach(jobs, i, job) table_row(out, job);
   }
-  fprintf(out, "%8s  %-10s %-12s %8s  %-24s  %s\n", "ID", "STATE", "KIND", "PROGRESS", "CREATED", "NAME");
-  json_array_foreach(jobs, i, job) table_row(out, job);
+  user_counts(out, page);
 }
 
 void ctl_format_http_error(FILE *out, long status, const char *body, size_t len) {

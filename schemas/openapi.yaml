@@ -807,12 +807,25 @@ components:
     JobList:
       type: object
       additionalProperties: false
-      required: [jobs, next_cursor]
+      required: [jobs, next_cursor, users]
       properties:
         jobs:
           type: array
           items: {$ref: '#/components/schemas/JobSummary'}
         next_cursor: {type: [string, 'null']}
+        users:
+          description: |
+            Queued and running jobs per user, over all pages: the caller's
+            own, or (an admin) every user's with any, or the `owner`'s.
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [user, queued, running]
+            properties:
+              user: {type: string}
+              queued: {type: integer, minimum: 0}
+              running: {type: integer, minimum: 0}
 
     Result:
       description: The kind's result (schemas/ documents each kind's shape) plus job_id.

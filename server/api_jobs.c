@@ -262,6 +262,22 @@ static int read_list_query(const api_request *rq, store_list_query *q,
   return 0;
 }
 
+/* The queued and running jobs of the listed owner (everyone's for an
+** admin without ?owner=): [{"user", "queued", "running"}]; NULL on error. */
+static json_t *user_counts_json(int64_t owner_id) {
+  store_user_count *u;
+  size_t n;
+  if (store_user_counts(owner_id, &u, &n) < 0) return NULL;
+  json_t *a = json_array();
+  int ok = a != NULL;
+  for (size_t i = 0; ok && i < n; i++)
+    cr_json_append(a, json_pack("{s:s, s:I, s:I}", "user", u[i].name, "queued",
+                                (json_int_t)u[i].queued, "running", (json_int_t)u[i].running),
+                   &ok);
+  free(u);
+  return cr_json_done(a, ok);
+}
+
 void api_jobs_list(const api_request *rq, api_response *rs) {
   store_list_query q;
   if (read_list_query(rq, &q, rs) < 0) return;
@@ -287,7 +303,8 @@ void api_jobs_list(const api_request *rq, api_response *rs) {
     cursor = json_string(c);
   }
   free(rows);
-  rs->json = json_pack("{s:o, s:o}", "jobs", jobs, "next_cursor", cursor);
+  rs->json = json_pack("{s:o, s:o, s:o}", "jobs", jobs, "next_cursor", cursor, "users",
+                       user_counts_json(q.owner_id));
   rs->status = rs->json ? 200 : 500;
 }
 

@@ -13,7 +13,8 @@
 #include "store.h"
 #include "worker.h"
 
-static const int statuses[] = {200, 201, 400, 404, 405, 409, 413, 415, 422, 500, 503};
+static const int statuses[] = {200, 201, 400, 401, 403, 404, 405, 409, 410,
+                               413, 415, 422, 429, 500, 503, 507};
 #define N_STATUS (sizeof statuses / sizeof statuses[0] + 1) /* + "other" */
 
 static const double buckets_s[] = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025,
@@ -76,6 +77,22 @@ static void emit_jobs(out *o) {
           "creepd_workers_busy %d\n", workers_busy());
 }
 
+/* Per user: a user name is ^[a-z_][a-z0-9_-]*$, safe in a label. */
+static void emit_users(out *o) {
+  store_user_count *u;
+  size_t n;
+  if (store_user_counts(0, &u, &n) < 0) return;
+  emit(o, "# HELP creepd_user_jobs Queued and running jobs per user.\n"
+          "# TYPE creepd_user_jobs gauge\n");
+  for (size_t i = 0; i < n; i++) {
+    emit(o, "creepd_user_jobs{user=\"%s\",state=\"queued\"} %lld\n", u[i].name,
+         (long long)u[i].queued);
+    emit(o, "creepd_user_jobs{user=\"%s\",state=\"running\"} %lld\n", u[i].name,
+         (long long)u[i].running);
+  }
+  free(u);
+}
+
 static void emit_requests(out *o) {
   emit(o, "# HELP creepd_http_requests_total HTTP requests by route and status.\n"
           "# TYPE creepd_http_requests_total counter\n");
@@ -115,6 +132,7 @@ char *metrics_render(size_t *len) {
   if (!o.p) return NULL;
   o.p[0] = '\0';
   emit_jobs(&o);
+  emit_users(&o);
   emit_requests(&o);
   if (o.failed) { free(o.p); return NULL; }
   *len = o.len;

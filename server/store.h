@@ -99,6 +99,13 @@ int quota_parse(const char *name);
 int store_user_limits(int64_t owner_id, int have[QUOTA_COUNT], int64_t value[QUOTA_COUNT]);
 /* Sets (value >= 0) or removes (value < 0) an override; 0 done. */
 int store_user_limit_set(int64_t owner_id, quota_kind k, int64_t value);
+/* Each user's queued and running jobs (users with none left out; by
+** name); owner_id 0: every user, else that one.  *out malloc'd. */
+typedef struct store_user_count {
+  char name[40];
+  int64_t queued, running;
+} store_user_count;
+int store_user_counts(int64_t owner_id, store_user_count **out, size_t *n);
 /* The owner's stored bytes (results and uploads). */
 int store_user_stored_bytes(int64_t owner_id, int64_t *bytes);
 

@@ -8,6 +8,8 @@
 ** jobs, the job_counts row.
 */
 #include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "store_internal.h"
@@ -21,7 +23,7 @@ _Static_assert((int)ST_Q_END <= (int)STORE_ST_MAX, "the quota statements fit the
 
 static const char *const stmt_sql[] = {
     [ST_Q_QUEUED - ST_Q_QUEUED] =
-        "SELECT count(*) FROM jobs WHERE owner_id = ?1 AND state = 'queued'",
+        "SELECT n FROM user_job_counts WHERE owner_id = ?1 AND state = 'queued'",
     /* The (limit)th newest submission: over the rate if it is younger than
     ** a minute.  Reused jobs count: each is a submission. */
     [ST_Q_NTH_RECENT - ST_Q_QUEUED] =
@@ -155,4 +157,44 @@ int store_user_limit_set(int64_t owner_id, quota_kind k, int64_t value) {
   if (!bad && rc < 0) store_log_db_error(c->db, "set user limit");
   sqlite3_finalize(s);
   return store_tx_end(c, rc);
+}
+
+int store_user_counts(int64_t owner_id, store_user_count **out, size_t *n) {
+  *out = NULL;
+  *n = 0;
+  sqlite3 *db = store_thread_db();
+  sqlite3_stmt *s = NULL;
+  static const char sql[] =
+      "SELECT u.name, sum(CASE c.state WHEN 'queued' THEN c.n ELSE 0 END),"
+      " sum(CASE c.state WHEN 'running' THEN c.n ELSE 0 END)"
+      " FROM user_job_counts c JOIN users u ON u.id = c.owner_id"
+      " WHERE ?1 = 0 OR c.owner_id = ?1 GROUP BY u.id HAVING sum(c.n) > 0 ORDER BY u.name";
+  if (!db || sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
+    if (db) store_log_db_error(db, "user counts");
+    return -1;
+  }
+  int rc = sqlite3_bind_int64(s, 1, owner_id) == SQLITE_OK ? SQLITE_ROW : SQLITE_ERROR;
+  size_t cap = 0;
+  while (rc == SQLITE_ROW && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+    if (*n == cap) {
+      store_user_count *grown = realloc(*out, (cap = cap ? 2 * cap : 8) * sizeof **out);
+      if (!grown) {
+        rc = SQLITE_NOMEM;
+        break;
+      }
+      *out = grown;
+    }
+    store_user_count *u = &(*out)[(*n)++];
+    snprintf(u->name, sizeof u->name, "%s", (const char *)sqlite3_column_text(s, 0));
+    u->queued = sqlite3_column_int64(s, 1);
+    u->running = sqlite3_column_int64(s, 2);
+  }
+  if (rc != SQLITE_DONE) {
+    store_log_db_error(db, "user counts");
+    free(*out);
+    *out = NULL;
+    *n = 0;
+  }
+  sqlite3_finalize(s);
+  return rc == SQLITE_DONE ? 0 : -1;
 }

@@ -150,6 +150,40 @@ const store_migration store_migrations[] = {
      "CREATE INDEX jobs_reused_from ON jobs(reused_from) WHERE reused_from IS NOT NULL;\n"
      "CREATE INDEX jobs_retention ON jobs(finished_at) WHERE purged_at IS NULL\n"
      "  AND state IN ('succeeded','failed','cancelled');\n"},
+    /* Queued and running jobs per owner (owner 0: none), kept by triggers
+    ** as job_counts is, so that /metrics, the list's counts and the
+    ** queued_jobs quota read one row per user instead of counting. */
+    {14, "user_job_counts: each owner's queued and running jobs",
+     "CREATE TABLE user_job_counts (\n"
+     "  owner_id INTEGER NOT NULL,\n"
+     "  state TEXT NOT NULL,\n"
+     "  n INTEGER NOT NULL,\n"
+     "  PRIMARY KEY (owner_id, state)\n"
+     ") WITHOUT ROWID;\n"
+     "INSERT INTO user_job_counts (owner_id, state, n)\n"
+     "  SELECT coalesce(owner_id, 0), state, count(*) FROM jobs\n"
+     "  WHERE state IN ('queued','running') GROUP BY 1, 2;\n"
+     "CREATE TRIGGER user_counts_insert AFTER INSERT ON jobs\n"
+     "  WHEN NEW.state IN ('queued','running') BEGIN\n"
+     "  INSERT INTO user_job_counts (owner_id, state, n)\n"
+     "    VALUES (coalesce(NEW.owner_id, 0), NEW.state, 1)\n"
+     "    ON CONFLICT (owner_id, state) DO UPDATE SET n = n + 1;\n"
+     "END;\n"
+     "CREATE TRIGGER user_counts_delete AFTER DELETE ON jobs\n"
+     "  WHEN OLD.state IN ('queued','running') BEGIN\n"
+     "  UPDATE user_job_counts SET n = n - 1\n"
+     "    WHERE owner_id = coalesce(OLD.owner_id, 0) AND state = OLD.state;\n"
+     "END;\n"
+     "CREATE TRIGGER user_counts_update AFTER UPDATE OF state, owner_id ON jobs\n"
+     "  WHEN OLD.state <> NEW.state OR OLD.owner_id IS NOT NEW.owner_id BEGIN\n"
+     "  UPDATE user_job_counts SET n = n - 1\n"
+     "    WHERE OLD.state IN ('queued','running')\n"
+     "    AND owner_id = coalesce(OLD.owner_id, 0) AND state = OLD.state;\n"
+     "  INSERT INTO user_job_counts (owner_id, state, n)\n"
+     "    SELECT coalesce(NEW.owner_id, 0), NEW.state, 1\n"
+     "    WHERE NEW.state IN ('queued','running')\n"
+     "    ON CONFLICT (owner_id, state) DO UPDATE SET n = n + 1;\n"
+     "END;\n"},
 };
 
 const int store_migrations_count =

@@ -112,6 +112,7 @@ for _ in $(seq 1 100); do
   sleep 0.1
 done
 run "status of the queued job" 0 status "$queued" && has "it is queued" "$tmp/out" "  state        queued"
+run "list shows the user's counts" 0 list && has "the counts" "$tmp/out" "user admin: 1 running, 1 queued"
 run "result of a queued job is an HTTP error" 6 result "$queued" &&
   has "the server's message" "$tmp/err" "creepctl: server answered 409 conflict:"
 run "cancel queued" 0 cancel "$queued" && has "cancelled at once" "$tmp/out" "job $queued: cancelled"

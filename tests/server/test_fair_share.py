@@ -32,7 +32,10 @@ def with_users(binary, body, extra=()):
 
 
 def first_free_slot(d, alice, bob):
-    mine = [d.submit({"duration_s": 0.6, "n": i + 1}, token=alice)["id"] for i in range(6)]
+    # Her first two end 0.3 s apart: the first free slot is one moment (two
+    # slots freed together are a tie between 0 and 0 slots, which age wins).
+    mine = [d.submit({"duration_s": 0.6 + 0.3 * (i == 1), "n": i + 1}, token=alice)["id"]
+            for i in range(6)]
     d.wait_until("alice fills both slots", lambda: running_of(d, "alice") == 2)
     his = d.submit({"duration_s": 0.05, "n": 1}, token=bob)["id"]
     for j in mine + [his]:

@@ -13,6 +13,7 @@ and retry_after_s = 7:
   is 429 submissions_per_minute, Retry-After within the minute.
 * bob (queued_jobs=0): the fifth queued job of the server is his; the next
   is 503 max_queued_jobs with Retry-After 7.
+* the per-user queued and running counts in /metrics and GET /v1/jobs.
 
 Usage: test_quotas.py CREEPD_SELFTEST_BINARY
 """
@@ -55,6 +56,23 @@ def storage(d, dave):
     d.wait_state(d.submit({"duration_s": 0.01}, token=dave)["id"], "succeeded")
 
 
+def counts(d, alice):
+    """Per-user queued and running counts: /metrics, and the list's users
+    (the caller's own; an admin's: everyone's)."""
+    _s, _h, metrics = d.request("GET", "/metrics")
+    want = {("alice", "running"): 1, ("alice", "queued"): 2, ("carol", "queued"): 2,
+            ("bob", "queued"): 1, ("bob", "running"): 0}
+    for (user, state), n in want.items():
+        line = 'creepd_user_jobs{user="%s",state="%s"} %d' % (user, state, n)
+        check(line.encode() in metrics, "metrics lack %s:\n%s" % (line, metrics.decode()))
+    status, page, _ = d.get("/v1/jobs", token=alice)
+    check(status == 200 and page["users"] == [{"user": "alice", "queued": 2, "running": 1}],
+          "alice's list counts: %r" % page.get("users"))
+    status, page, _ = d.get("/v1/jobs")
+    check([u["user"] for u in page["users"]] == ["alice", "bob", "carol"],
+          "the admin's list counts: %r" % page["users"])
+
+
 def queues(d, alice, bob, carol):
     long_job = d.submit({"duration_s": 60}, token=alice)["id"]
     d.wait_state(long_job, "running")
@@ -71,6 +89,7 @@ def queues(d, alice, bob, carol):
     d.submit({"duration_s": 0.01}, token=bob)
     e = refused(d, bob, 503, "max_queued_jobs", 5, retry=lambda s: s == 7)
     check("queue is full" in e["message"], "503 message: %r" % e["message"])
+    counts(d, alice)
     rc, out, _err = d.user("list")
     check(rc == 0 and "submissions_per_minute=2" in out and "queued_jobs=0" in out,
           "creepd user list shows the overrides:\n" + out)
