@@ -18,7 +18,8 @@ enum {
   OPT_KIND = 1 << 3,
   OPT_LIMIT = 1 << 4,
   OPT_CURSOR = 1 << 5,
-  OPT_OUTPUT = 1 << 6
+  OPT_OUTPUT = 1 << 6,
+  OPT_ADMIN = 1 << 7
 };
 
 typedef struct {
@@ -39,6 +40,7 @@ static const command_def COMMANDS[] = {
   {"result", CTL_CMD_RESULT, 1, 1, 0},
   {"fetch", CTL_CMD_FETCH, 1, 1, OPT_OUTPUT},
   {"health", CTL_CMD_HEALTH, 0, 0, 0},
+  {"user", CTL_CMD_USER, 2, 0, OPT_ADMIN}, /* user SUB [NAME]: check_user */
 };
 #define N_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])
 
@@ -47,7 +49,7 @@ static const char *const STATES[] = {"queued", "running", "succeeded",
 
 static const char *const OPTION_NAMES[] = {"--wait", "--quiet", "--state",
                                            "--kind", "--limit", "--cursor",
-                                           "--output"};
+                                           "--output", "--admin"};
 
 static const command_def *find_command(const char *name) {
   for (size_t i = 0; i < N_COMMANDS; i++)
@@ -119,6 +121,7 @@ static int parse_option(int argc, char *const argv[], int *i, ctl_args *a,
   if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) { a->help = 1; return 0; }
   if (!strcmp(arg, "--version")) { a->version = 1; return 0; }
   if (!strcmp(arg, "--json")) { a->json = 1; return 0; }
+  if (!strcmp(arg, "--admin")) { ps->seen |= OPT_ADMIN; a->admin = 1; return 0; }
   if (!strcmp(arg, "--wait") || !strcmp(arg, "-w")) { ps->seen |= OPT_WAIT; a->wait = 1; return 0; }
   if (!strcmp(arg, "--quiet") || !strcmp(arg, "-q")) { ps->seen |= OPT_QUIET; a->quiet = 1; return 0; }
   if (!strcmp(arg, "-o")) {
@@ -154,6 +157,24 @@ static int check_values(const ctl_args *a, const parse_state *ps, char *err,
   return 0;
 }
 
+/* user add|revoke|token NAME, user list. */
+static int check_user(ctl_args *a, const parse_state *ps, char *err, size_t errn) {
+  static const char *const subs[] = {"add", "list", "revoke", "token", NULL};
+  const char *sub = ps->n_positional > 1 ? ps->positional[1] : NULL;
+  int known = 0;
+  for (const char *const *s = subs; sub && *s; s++) known |= !strcmp(*s, sub);
+  if (!known)
+    return fail(err, errn, "user: expected add, list, revoke or token, got '%s'", sub ? sub : "");
+  int wants_name = strcmp(sub, "list") != 0;
+  if (ps->n_positional != 2 + wants_name)
+    return fail(err, errn, wants_name ? "user %s: expected one user NAME" : "user %s: takes no NAME", sub);
+  if (a->admin && strcmp(sub, "add") != 0)
+    return fail(err, errn, "user %s: --admin goes only with user add", sub);
+  a->user_sub = sub;
+  a->user_name = wants_name ? ps->positional[2] : NULL;
+  return 0;
+}
+
 static int check_command(const command_def *cmd, ctl_args *a, const parse_state *ps,
                          char *err, size_t errn) {
   unsigned extra = ps->seen & ~cmd->options;
@@ -162,6 +183,7 @@ static int check_command(const command_def *cmd, ctl_args *a, const parse_state 
       snprintf(err, errn, "%s: option %s does not apply to this command", cmd->name, OPTION_NAMES[b]);
       return CTL_EXIT_USAGE;
     }
+  if (cmd->command == CTL_CMD_USER) return check_user(a, ps, err, errn);
   int given = ps->n_positional - 1;
   if (given < cmd->positionals) {
     snprintf(err, errn, "%s: missing %s", cmd->name, cmd->id_arg ? "job ID" : "spec FILE");
@@ -230,6 +252,10 @@ const char *ctl_usage_text(void) {
 "  result ID                       a readable summary of a job's result\n"
 "  fetch ID [-o FILE.h5]           download the HDF5 result (default job-ID.h5)\n"
 "  health                          check that the daemon answers\n"
+"  user add NAME [--admin]         (admins) a new user; prints its token once\n"
+"  user list                       (admins) every user: admin, active, created\n"
+"  user revoke NAME                (admins) the user's token stops working\n"
+"  user token NAME                 (admins) a new token (the old one stops working)\n"
 "\n"
 "Options:\n"
 "  --server URL   the daemon (default: $CREEPD_URL, else " CTL_DEFAULT_SERVER ")\n"

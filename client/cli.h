@@ -23,7 +23,8 @@ typedef enum {
   CTL_CMD_PURGE,
   CTL_CMD_RESULT,
   CTL_CMD_FETCH,
-  CTL_CMD_HEALTH
+  CTL_CMD_HEALTH,
+  CTL_CMD_USER
 } ctl_command;
 
 typedef struct ctl_args {
@@ -42,6 +43,9 @@ typedef struct ctl_args {
   const char *cursor;  /* list --cursor */
   long long limit;     /* list --limit; 0: the server's default */
   const char *output;  /* fetch -o; NULL: job-ID.h5 */
+  const char *user_sub;  /* user: add, list, revoke or token */
+  const char *user_name; /* user add|revoke|token NAME */
+  int admin;             /* user add --admin */
 } ctl_args;
 
 /* Returns 0, or CTL_EXIT_USAGE with a one-line reason in err. */

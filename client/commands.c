@@ -236,6 +236,7 @@ int ctl_run_command(ctl_ctx *ctx) {
   case CTL_CMD_RESULT: return ctl_cmd_result(ctx);
   case CTL_CMD_FETCH: return ctl_cmd_fetch(ctx);
   case CTL_CMD_HEALTH: return ctl_cmd_health(ctx);
+  case CTL_CMD_USER: return ctl_cmd_user(ctx);
   case CTL_CMD_NONE: break;
   }
   return CTL_EXIT_USAGE;

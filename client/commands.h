@@ -29,6 +29,8 @@ int ctl_cmd_purge(ctl_ctx *ctx);
 int ctl_cmd_result(ctl_ctx *ctx);
 int ctl_cmd_fetch(ctl_ctx *ctx);
 int ctl_cmd_health(ctl_ctx *ctx);
+/* user add|list|revoke|token (users.c). */
+int ctl_cmd_user(ctl_ctx *ctx);
 
 /* Dispatches on ctx->args->command. */
 int ctl_run_command(ctl_ctx *ctx);

@@ -53,6 +53,8 @@ tags:
     description: DEM packings that dem_sweep jobs start from by id (uploaded, or prepared by a sweep).
   - name: system
     description: Health, version and metrics of the daemon.
+  - name: users
+    description: Users and their tokens (admins only).
 
 paths:
   /v1/jobs:
@@ -424,7 +426,8 @@ paths:
       summary: Prometheus metrics (text exposition format 0.0.4)
       description: |
         creepd_jobs{state}, creepd_queue_depth, creepd_workers,
-        creepd_workers_busy, creepd_http_requests_total{route,status},
+        creepd_workers_busy, creepd_user_jobs{user,state} (each user's
+        queued and running jobs), creepd_http_requests_total{route,status},
         creepd_http_request_duration_seconds{route} (histogram).
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
@@ -436,8 +439,118 @@ paths:
               schema: {type: string}
         '413': {$ref: '#/components/responses/TooLarge'}
 
+  /v1/users:
+    get:
+      tags: [users]
+      operationId: listUsers
+      summary: Every user (admins)
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The users, by id.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [users]
+                properties:
+                  users:
+                    type: array
+                    items: {$ref: '#/components/schemas/User'}
+        '500': {$ref: '#/components/responses/Internal'}
+    post:
+      tags: [users]
+      operationId: addUser
+      summary: Add a user (admins); its token is in this answer only
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              additionalProperties: false
+              required: [name]
+              properties:
+                name: {$ref: '#/components/schemas/UserName'}
+                admin: {type: boolean, default: false}
+            example: {name: alice}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '201':
+          description: Added.
+          headers:
+            Location:
+              description: /v1/users/{name}
+              schema: {type: string, examples: [/v1/users/alice]}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/UserToken'}
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/users/{name}:
+    parameters:
+      - $ref: '#/components/parameters/UserNameParam'
+    get:
+      tags: [users]
+      operationId: getUser
+      summary: One user (admins)
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The user.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/User'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+    delete:
+      tags: [users]
+      operationId: revokeUser
+      summary: Revoke the user's token (admins); the user and their jobs stay
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The user, now without a token.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/User'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/users/{name}/token:
+    parameters:
+      - $ref: '#/components/parameters/UserNameParam'
+    post:
+      tags: [users]
+      operationId: newUserToken
+      summary: A new token for the user (admins); the old one stops working
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The new token, in this answer only.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/UserToken'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+
 components:
   parameters:
+    UserNameParam:
+      name: name
+      in: path
+      required: true
+      description: A user name (`^[a-z_][a-z0-9_-]{0,31}$`); anything else is 404.
+      schema: {$ref: '#/components/schemas/UserName'}
     JobId:
       name: id
       in: path
@@ -612,6 +725,33 @@ components:
       properties:
         id: {type: string, pattern: '^pk-[0-9]{4,}$'}
         purged: {type: boolean, const: true}
+
+    UserName:
+      type: string
+      pattern: '^[a-z_][a-z0-9_-]{0,31}$'
+      examples: [alice]
+
+    User:
+      type: object
+      additionalProperties: false
+      required: [name, admin, active, created_at]
+      properties:
+        name: {$ref: '#/components/schemas/UserName'}
+        admin: {type: boolean}
+        active: {type: boolean, description: 'false once the token is revoked (until a new one).'}
+        created_at: {type: string, format: date-time}
+
+    UserToken:
+      type: object
+      additionalProperties: false
+      required: [name, admin, token]
+      properties:
+        name: {$ref: '#/components/schemas/UserName'}
+        admin: {type: boolean}
+        token:
+          type: string
+          pattern: '^creepd_[0-9a-f]{64}$'
+          description: The bearer token, shown only in this answer (stored as its SHA-256).
 
     JobState:
       type: string

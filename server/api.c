@@ -34,8 +34,11 @@ void api_response_free(api_response *rs) {
 /* GET /v1/health answers anyone: it is what a supervisor or a load
 ** balancer polls, and it says only that creepd is up and how busy. */
 static int public_route(route_id r) { return r == ROUTE_HEALTH; }
-/* /metrics names routes, counts and (later) users: admins only. */
-static int admin_route(route_id r) { return r == ROUTE_METRICS; }
+/* /metrics names routes, counts and users; /v1/users makes and revokes
+** them: admins only. */
+static int admin_route(route_id r) {
+  return r == ROUTE_METRICS || r == ROUTE_USERS || r == ROUTE_USER || r == ROUTE_USER_TOKEN;
+}
 
 static void unauthorized(api_response *rs, const char *message) {
   api_error(rs, 401, "unauthorized", NULL, "%s", message);
@@ -112,6 +115,15 @@ void api_handle(const api_request *rq, api_response *rs) {
     else api_packing_get(rq, m.packing_id, rs);
     break;
   case ROUTE_PACKING_H5: api_packing_h5(rq, m.packing_id, rs); break;
+  case ROUTE_USERS:
+    if (m.method == METHOD_POST) api_users_create(rq, rs);
+    else api_users_list(rs);
+    break;
+  case ROUTE_USER:
+    if (m.method == METHOD_DELETE) api_user_revoke(rq, m.user, rs);
+    else api_user_get(m.user, rs);
+    break;
+  case ROUTE_USER_TOKEN: api_user_new_token(rq, m.user, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }
   auth_set_current(NULL);

@@ -96,6 +96,13 @@ void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
 /* DELETE /v1/packings/{id}: purges an uploaded packing. */
 void api_packing_delete(const api_request *rq, int64_t id, api_response *rs);
 
+/* /v1/users (api_users.c), for admins. */
+void api_users_list(api_response *rs);
+void api_users_create(const api_request *rq, api_response *rs);
+void api_user_get(const char *name, api_response *rs);
+void api_user_revoke(const api_request *rq, const char *name, api_response *rs);
+void api_user_new_token(const api_request *rq, const char *name, api_response *rs);
+
 /* Shared by the handlers. */
 const api_config *api_cfg(void);
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "store.h"
+#include "users.h"
 
 typedef struct route_def {
   route_id id;
@@ -16,7 +17,7 @@ typedef struct route_def {
   unsigned methods;
 } route_def;
 
-enum { ID_JOB = 1, ID_PACKING = 2 };
+enum { ID_JOB = 1, ID_PACKING = 2, ID_USER = 3 };
 
 static const route_def routes[] = {
     {ROUTE_JOBS, "/v1/jobs", 0, "", METHOD_GET | METHOD_POST},
@@ -29,6 +30,9 @@ static const route_def routes[] = {
     {ROUTE_PACKINGS, "/v1/packings", 0, "", METHOD_POST},
     {ROUTE_PACKING, "/v1/packings/", ID_PACKING, "", METHOD_GET | METHOD_DELETE},
     {ROUTE_PACKING_H5, "/v1/packings/", ID_PACKING, ".h5", METHOD_GET},
+    {ROUTE_USERS, "/v1/users", 0, "", METHOD_GET | METHOD_POST},
+    {ROUTE_USER, "/v1/users/", ID_USER, "", METHOD_GET | METHOD_DELETE},
+    {ROUTE_USER_TOKEN, "/v1/users/", ID_USER, "/token", METHOD_POST},
 };
 
 const char *route_label(route_id r) {
@@ -36,7 +40,8 @@ const char *route_label(route_id r) {
       "/v1/jobs",       "/v1/jobs/{id}", "/v1/jobs/{id}/result",
       "/v1/jobs/{id}/result.h5", "/v1/health", "/v1/version",
       "/metrics",       "/v1/packings",  "/v1/packings/{id}",
-      "/v1/packings/{id}.h5", "other"};
+      "/v1/packings/{id}.h5", "/v1/users", "/v1/users/{name}",
+      "/v1/users/{name}/token", "other"};
   return (r >= 0 && r < ROUTE_COUNT) ? labels[r] : "other";
 }
 
@@ -58,8 +63,16 @@ int router_parse_id(const char *s, size_t n, int64_t *id) {
   return 1;
 }
 
-/* Does path match def?  Sets *id for routes with an id. */
-static int matches(const route_def *d, const char *path, int64_t *id) {
+/* A user name segment, copied to user (NUL-terminated) if valid. */
+static int user_segment(const char *seg, size_t n, char user[40]) {
+  if (n > USER_NAME_MAX) return 0;
+  memcpy(user, seg, n);
+  user[n] = '\0';
+  return users_name_valid(user);
+}
+
+/* Does path match def?  Sets *id (or user) for routes with an id. */
+static int matches(const route_def *d, const char *path, int64_t *id, char user[40]) {
   size_t lp = strlen(d->prefix), n = strlen(path);
   if (strncmp(path, d->prefix, lp) != 0) return 0;
   if (!d->has_id) return path[lp] == '\0';
@@ -69,6 +82,7 @@ static int matches(const route_def *d, const char *path, int64_t *id) {
   seg_len -= ls;
   if (memchr(seg, '/', seg_len)) return 0;
   if (d->has_id == ID_PACKING) return store_packing_id_parse(seg, seg_len, id);
+  if (d->has_id == ID_USER) return user_segment(seg, seg_len, user);
   return router_parse_id(seg, seg_len, id);
 }
 
@@ -85,7 +99,7 @@ int router_match(const char *method, const char *path, route_match *m) {
   m->status = 404;
   for (size_t i = 0; i < sizeof routes / sizeof routes[0]; i++) {
     int64_t id = 0;
-    if (!matches(&routes[i], path, &id)) continue;
+    if (!matches(&routes[i], path, &id, m->user)) continue;
     m->route = routes[i].id;
     if (routes[i].has_id == ID_PACKING) m->packing_id = id;
     else m->job_id = id;

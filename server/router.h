@@ -5,7 +5,8 @@
 ** segment must match ^[1-9][0-9]{0,17}$, so "../x", "%2e%2e" (decoded to
 ** ".."), "1;drop" or "01" are 404 before any handler runs.  A known path with
 ** an unsupported method is 405 with the Allow list.  A packing id segment
-** must be exactly the form store_packing_id_text writes ("pk-0001").
+** must be exactly the form store_packing_id_text writes ("pk-0001"), a user
+** name segment a user name (users_name_valid).
 */
 #ifndef CREEPD_ROUTER_H
 #define CREEPD_ROUTER_H
@@ -24,6 +25,9 @@ typedef enum {
   ROUTE_PACKINGS,        /* /v1/packings */
   ROUTE_PACKING,         /* /v1/packings/{id} */
   ROUTE_PACKING_H5,      /* /v1/packings/{id}.h5 */
+  ROUTE_USERS,           /* /v1/users (admins) */
+  ROUTE_USER,            /* /v1/users/{name} */
+  ROUTE_USER_TOKEN,      /* /v1/users/{name}/token */
   ROUTE_NONE,            /* no match (metrics label "other") */
   ROUTE_COUNT
 } route_id;
@@ -35,6 +39,7 @@ typedef struct route_match {
   http_method method;
   int64_t job_id;     /* for job routes with {id} */
   int64_t packing_id; /* for packing routes: the number of "pk-0001" */
+  char user[40];      /* for user routes: a valid user name (users.h) */
   int status;         /* 0: matched; 404; 405 */
   char allow[32];     /* for 405: "GET, POST" */
 } route_match;

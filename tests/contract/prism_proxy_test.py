@@ -353,6 +353,20 @@ def retry_check(_, headers, data):
     return [] if got.isdigit() and int(got) >= 1 else [f"Retry-After {got!r}"]
 
 
+def drive_users(r):
+    """/v1/users: admins only; add, one, a new token, revoke."""
+    user = {"Authorization": "Bearer " + USER_TOKEN}
+    r.strict("users as a user", "GET", "/v1/users", 403, headers=user)
+    r.strict("list users", "GET", "/v1/users", 200)
+    made, _, _ = r.strict("add a user", "POST", "/v1/users", 201, body={"name": "zoe"})
+    r.strict("add a taken name", "POST", "/v1/users", 409, body={"name": "zoe"})
+    r.lenient("add a bad name", "POST", "/v1/users", 422, body={"name": "zoe", "shell": "sh"})
+    r.strict("one user", "GET", "/v1/users/zoe", 200)
+    r.strict("a new token", "POST", "/v1/users/zoe/token", 200)
+    r.strict("revoke", "DELETE", "/v1/users/zoe", 200)
+    r.strict("unknown user", "GET", "/v1/users/nobody", 404)
+
+
 def drive_quota(r):
     """A quota's 429 with Retry-After and the limit named (alice, one
     submission a minute), then her limits back to the config's."""
@@ -403,6 +417,7 @@ def drive(r, tmp):
     r.strict("cancel a finished job", "DELETE", f"/v1/jobs/{fid}", 409)
     drive_auth(r, fid)
     drive_quota(r)
+    drive_users(r)
 
     # a running job keeps the one worker busy; a second one waits queued
     slow, _, _ = r.strict("submit slow", "POST", "/v1/jobs", 201, body=SLOW_SPEC,
