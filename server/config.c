@@ -100,6 +100,8 @@ static const key_def keys[] = {
     {"user_max_submissions_per_minute", T_INT, OFF(user_max_submissions_per_minute), 0, 1000000},
     {"max_queued_jobs", T_INT, OFF(max_queued_jobs), 0, 100000000},
     {"retry_after_s", T_INT, OFF(retry_after_s), 1, 86400},
+    {"socket_path", T_STR0, OFF(socket_path), 0, sizeof(((creepd_config *)0)->socket_path)},
+    {"socket_auto_users", T_INT, OFF(socket_auto_users), 0, 1},
     {"retain_days", T_DOUBLE, OFF(retain_days), 0, 1e6},
     {"retain_check_interval_s", T_DOUBLE, OFF(retain_check_interval_s), 0.1, 86400},
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
@@ -240,7 +242,7 @@ void config_usage(void) {
           "                    [--data-dir DIR] [--workers N] [--log-level L]\n"
           "                    [--max-upload-bytes N] [--checkpoint-interval-s S]\n"
           "                    [--lammps CMD] [--mpirun CMD] [--hostfile FILE]\n"
-          "                    [--max-mpi-ranks N]\n"
+          "                    [--max-mpi-ranks N] [--socket PATH]\n"
           "       creepd run SPEC.json --out DIR [--threads N]\n"
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
           "                                    | set NAME KEY=VALUE...\n"
@@ -263,7 +265,8 @@ static const char *flag_key(const char *flag) {
                                        {"lammps", "lammps_command"},
                                        {"mpirun", "mpirun_command"},
                                        {"hostfile", "mpirun_hostfile"},
-                                       {"max-mpi-ranks", "sweep_max_mpi_ranks"}};
+                                       {"max-mpi-ranks", "sweep_max_mpi_ranks"},
+                                       {"socket", "socket_path"}};
   for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
     if (strcmp(map[i][0], flag) == 0) return map[i][1];
   return NULL;

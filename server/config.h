@@ -34,6 +34,8 @@ typedef struct creepd_config {
   int user_max_submissions_per_minute; /* 429 beyond */
   int max_queued_jobs;           /* every user's queued jobs: 503 beyond */
   int retry_after_s;             /* Retry-After of a full queue */
+  char socket_path[256];         /* --socket: also serve on this Unix socket; "": none */
+  int socket_auto_users;         /* 1: a Unix user on the socket becomes a creepd user */
   double retain_days;            /* results older are purged (tombstones); 0: kept */
   double retain_check_interval_s; /* how often the retention pass runs */
   int progress_interval_ms;      /* progress writes to the store at most this often */

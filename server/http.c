@@ -20,6 +20,7 @@
 #include "api.h"
 #include "audit.h"
 #include "auth.h"
+#include "peer_auth.h"
 #include "canon.h"
 #include "http_errors.h"
 #include "log.h"
@@ -66,6 +67,11 @@ typedef struct req {
 } req;
 
 static struct MHD_Daemon *daemon_g;
+/* --socket: a second daemon on a Unix socket; its requests carry
+** &socket_mark as their cls (callers are their peers, peer_auth.h). */
+static struct MHD_Daemon *socket_g;
+static char socket_path_g[256];
+static int socket_mark;
 static size_t max_body_g, max_upload_g;
 static atomic_int uploads_in_flight;
 
@@ -418,26 +424,37 @@ static void note_request(struct MHD_Connection *c, req *r, const char *url,
       MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
   const struct sockaddr *sa = ci ? ci->client_addr : NULL;
   r->client[0] = '\0';
-  if (sa && sa->sa_family == AF_INET)
+  if (sa && sa->sa_family == AF_UNIX)
+    snprintf(r->client, sizeof r->client, "unix");
+  else if (sa && sa->sa_family == AF_INET)
     inet_ntop(AF_INET, &((const struct sockaddr_in *)sa)->sin_addr, r->client, sizeof r->client);
   else if (sa && sa->sa_family == AF_INET6)
     inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)sa)->sin6_addr, r->client,
               sizeof r->client);
 }
 
+/* The caller on the local socket: its peer's Unix user. */
+static auth_result peer_auth(struct MHD_Connection *c, user_info *out) {
+  const union MHD_ConnectionInfo *ci =
+      MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+  return ci ? peer_auth_resolve(ci->connect_fd, out) : AUTH_ERROR;
+}
+
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
                                   const char *url, const char *method,
                                   const char *version, const char *upload_data,
                                   size_t *upload_size, void **con_cls) {
-  (void)cls; (void)version;
+  (void)version;
   req *r = *con_cls;
   if (!r && !(r = *con_cls = req_new())) return MHD_NO;
   if (!r->headers_seen) {
     r->headers_seen = 1;
     note_request(c, r, url, method);
-    r->auth = auth_resolve(MHD_lookup_connection_value(c, MHD_HEADER_KIND,
-                                                       MHD_HTTP_HEADER_AUTHORIZATION),
-                           &r->caller);
+    r->auth = cls == &socket_mark ? peer_auth(c, &r->caller)
+                                  : auth_resolve(MHD_lookup_connection_value(
+                                                     c, MHD_HEADER_KIND,
+                                                     MHD_HTTP_HEADER_AUTHORIZATION),
+                                                 &r->caller);
     if (strcmp(method, "POST") == 0 && strcmp(url, "/v1/packings") == 0) start_upload(c, r);
     const char *cl = MHD_lookup_connection_value(c, MHD_HEADER_KIND,
                                                  MHD_HTTP_HEADER_CONTENT_LENGTH);
@@ -486,6 +503,28 @@ static void mhd_panic(void *cls, const char *file, unsigned line, const char *re
   abort();
 }
 
+/* The daemon on the Unix socket: the same handlers, its own listener. */
+static int socket_start(const creepd_config *cfg, struct MHD_OptionItem *common) {
+  peer_auth_init(cfg->socket_auto_users);
+  int fd = peer_listen(cfg->socket_path);
+  if (fd < 0) return -1;
+  socket_g = MHD_start_daemon(
+      MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG |
+          MHD_ALLOW_SUSPEND_RESUME,
+      0, NULL, NULL, on_request, &socket_mark, MHD_OPTION_ARRAY, common,
+      MHD_OPTION_LISTEN_SOCKET, fd, MHD_OPTION_THREAD_POOL_SIZE, 2u, MHD_OPTION_END);
+  if (!socket_g) {
+    log_error(0, "http: cannot serve the socket %s", cfg->socket_path);
+    close(fd);
+    unlink(cfg->socket_path);
+    return -1;
+  }
+  snprintf(socket_path_g, sizeof socket_path_g, "%s", cfg->socket_path);
+  log_info(0, "http: also serving the API on the Unix socket %s (mode 0666; callers are "
+              "their Unix users)", cfg->socket_path);
+  return 0;
+}
+
 int http_start(const creepd_config *cfg, int *bound_port) {
   struct sockaddr_in v4 = {0};
   struct sockaddr_in6 v6 = {0};
@@ -508,18 +547,21 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   max_body_g = cfg->max_body_bytes;
   max_upload_g = cfg->max_upload_bytes;
   MHD_set_panic_func(mhd_panic, NULL);
+  struct MHD_OptionItem common[] = {
+      {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)mhd_log, NULL},
+      {MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)cfg->connection_timeout_s, NULL},
+      {MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg->connection_limit, NULL},
+      {MHD_OPTION_CONNECTION_MEMORY_LIMIT, (intptr_t)cfg->connection_memory_limit_bytes, NULL},
+      {MHD_OPTION_URI_LOG_CALLBACK, (intptr_t)on_uri, NULL},
+      {MHD_OPTION_NOTIFY_COMPLETED, (intptr_t)on_completed, NULL},
+      {MHD_OPTION_UNESCAPE_CALLBACK, (intptr_t)unescape, NULL},
+      {MHD_OPTION_END, 0, NULL}};
   daemon_g = MHD_start_daemon(
       flags, (uint16_t)cfg->port, NULL, NULL, on_request, NULL,
-      MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL,
+      MHD_OPTION_ARRAY, common,
       MHD_OPTION_SOCK_ADDR, addr,
       MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg->http_threads,
-      MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)cfg->connection_timeout_s,
-      MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg->connection_limit,
       MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)cfg->per_ip_connection_limit,
-      MHD_OPTION_CONNECTION_MEMORY_LIMIT, cfg->connection_memory_limit_bytes,
-      MHD_OPTION_URI_LOG_CALLBACK, on_uri, NULL,
-      MHD_OPTION_NOTIFY_COMPLETED, on_completed, NULL,
-      MHD_OPTION_UNESCAPE_CALLBACK, unescape, NULL,
       MHD_OPTION_END);
   if (!daemon_g) {
     log_error(0, "http: cannot listen on %s port %d (in use, or not a local address?)",
@@ -528,6 +570,10 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   }
   const union MHD_DaemonInfo *info = MHD_get_daemon_info(daemon_g, MHD_DAEMON_INFO_BIND_PORT);
   *bound_port = info ? (int)info->port : cfg->port;
+  if (cfg->socket_path[0] && socket_start(cfg, common) < 0) {
+    http_stop();
+    return -1;
+  }
   return 0;
 }
 
@@ -544,4 +590,9 @@ void http_stop(void) {
              atomic_load(&uploads_in_flight));
   MHD_stop_daemon(daemon_g);
   daemon_g = NULL;
+  if (socket_g) {
+    MHD_stop_daemon(socket_g); /* closes the listening socket it was given */
+    socket_g = NULL;
+    unlink(socket_path_g);
+  }
 }
