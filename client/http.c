@@ -20,6 +20,7 @@ struct ctl_http {
   char base[1024];
   char url[2048];
   char token[256];
+  char cacert[1024];
 };
 
 typedef struct {
@@ -111,10 +112,18 @@ static void set_common(ctl_http *h, const char *path, char *curl_err) {
   curl_easy_setopt(h->curl, CURLOPT_NOSIGNAL, 1L);
   curl_easy_setopt(h->curl, CURLOPT_USERAGENT, "creepctl/0.1");
   curl_easy_setopt(h->curl, CURLOPT_PROTOCOLS_STR, "http,https");
+  if (h->cacert[0]) curl_easy_setopt(h->curl, CURLOPT_CAINFO, h->cacert);
   if (h->token[0]) {
     curl_easy_setopt(h->curl, CURLOPT_HTTPAUTH, CURLAUTH_BEARER);
     curl_easy_setopt(h->curl, CURLOPT_XOAUTH2_BEARER, h->token);
   }
+}
+
+int ctl_http_set_cacert(ctl_http *h, const char *path) {
+  if (!path) path = "";
+  if (strlen(path) >= sizeof h->cacert) return -1;
+  snprintf(h->cacert, sizeof h->cacert, "%s", path);
+  return 0;
 }
 
 int ctl_http_set_token(ctl_http *h, const char *token) {

@@ -36,6 +36,10 @@ void ctl_http_free(ctl_http *h);
 /* Every later request carries "Authorization: Bearer token" (token copied;
 ** "" or NULL: none).  0, or -1 if it is too long. */
 int ctl_http_set_token(ctl_http *h, const char *token);
+/* https: trust the CA certificates in this PEM file (a self-signed
+** server's own certificate) instead of the system's; NULL or "": the
+** system's.  0, or -1 if the path is too long. */
+int ctl_http_set_cacert(ctl_http *h, const char *path);
 const char *ctl_http_base(const ctl_http *h);
 
 /* body may be NULL (no body); it is sent as application/json. */

@@ -59,7 +59,13 @@ int main(int argc, char **argv) {
     code = CTL_EXIT_LOCAL;
   } else {
     ctl_http_set_token(ctx.client.http, token);
-    code = ctl_run_command(&ctx);
+    /* $CREEPD_CACERT: the CA (or self-signed certificate) of an https server */
+    if (ctl_http_set_cacert(ctx.client.http, getenv("CREEPD_CACERT")) < 0) {
+      fprintf(stderr, "creepctl: $CREEPD_CACERT is too long\n");
+      code = CTL_EXIT_USAGE;
+    } else {
+      code = ctl_run_command(&ctx);
+    }
   }
   memset(token, 0, sizeof token);
   ctl_http_free(ctx.client.http);

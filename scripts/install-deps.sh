@@ -6,7 +6,7 @@ set -euo pipefail
 
 PKGS=(build-essential cmake pkg-config git curl ca-certificates
       libmicrohttpd-dev libjansson-dev libsqlite3-dev sqlite3 libhdf5-dev hdf5-tools
-      libcurl4-openssl-dev jq
+      libcurl4-openssl-dev jq openssl
       python3 python3-jsonschema python3-h5py python3-numpy python3-yaml
       lammps openmpi-bin wrk)
 # Node.js and npm are test-only (contract tools); a machine may already have

@@ -8,7 +8,7 @@ add_library(creepd_core STATIC
   store_kinds.c store_packings.c store_rows.c store_schema.c submission.c
   summaries.c timeutil.c worker.c auth.c token.c users.c user_admin.c audit.c request_id.c quota.c store_quota.c
   store_purge.c purge.c retention.c gc.c api_users.c
-  peer_auth.c)
+  peer_auth.c tls.c)
 target_include_directories(creepd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(creepd_core PUBLIC CREEPD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON

@@ -100,6 +100,9 @@ static const key_def keys[] = {
     {"user_max_submissions_per_minute", T_INT, OFF(user_max_submissions_per_minute), 0, 1000000},
     {"max_queued_jobs", T_INT, OFF(max_queued_jobs), 0, 100000000},
     {"retry_after_s", T_INT, OFF(retry_after_s), 1, 86400},
+    {"tls_cert", T_STR0, OFF(tls_cert), 0, sizeof(((creepd_config *)0)->tls_cert)},
+    {"tls_key", T_STR0, OFF(tls_key), 0, sizeof(((creepd_config *)0)->tls_key)},
+    {"insecure_http", T_INT, OFF(insecure_http), 0, 1},
     {"socket_path", T_STR0, OFF(socket_path), 0, sizeof(((creepd_config *)0)->socket_path)},
     {"socket_auto_users", T_INT, OFF(socket_auto_users), 0, 1},
     {"retain_days", T_DOUBLE, OFF(retain_days), 0, 1e6},
@@ -243,6 +246,7 @@ void config_usage(void) {
           "                    [--max-upload-bytes N] [--checkpoint-interval-s S]\n"
           "                    [--lammps CMD] [--mpirun CMD] [--hostfile FILE]\n"
           "                    [--max-mpi-ranks N] [--socket PATH]\n"
+          "                    [--tls-cert PEM --tls-key PEM] [--insecure-http]\n"
           "       creepd run SPEC.json --out DIR [--threads N]\n"
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
           "                                    | set NAME KEY=VALUE...\n"
@@ -266,7 +270,10 @@ static const char *flag_key(const char *flag) {
                                        {"mpirun", "mpirun_command"},
                                        {"hostfile", "mpirun_hostfile"},
                                        {"max-mpi-ranks", "sweep_max_mpi_ranks"},
-                                       {"socket", "socket_path"}};
+                                       {"socket", "socket_path"},
+                                       {"tls-cert", "tls_cert"},
+                                       {"tls-key", "tls_key"},
+                                       {"insecure-http", "insecure_http"}};
   for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
     if (strcmp(map[i][0], flag) == 0) return map[i][1];
   return NULL;
@@ -286,6 +293,8 @@ static int flag_at(int argc, char **argv, int *i, char name[64],
   memcpy(name, a + 2, n);
   name[n] = '\0';
   if (strcmp(name, "help") == 0) { *value = NULL; return 0; }
+  /* The one flag without a value: --insecure-http means insecure_http = 1. */
+  if (!eq && strcmp(name, "insecure-http") == 0) { *value = "1"; return 0; }
   if (eq) *value = eq + 1;
   else if (*i + 1 < argc) *value = argv[++*i];
   else {

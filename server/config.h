@@ -34,6 +34,9 @@ typedef struct creepd_config {
   int user_max_submissions_per_minute; /* 429 beyond */
   int max_queued_jobs;           /* every user's queued jobs: 503 beyond */
   int retry_after_s;             /* Retry-After of a full queue */
+  char tls_cert[1024];           /* --tls-cert: PEM certificate (chain); "": plain HTTP */
+  char tls_key[1024];            /* --tls-key: its PEM private key */
+  int insecure_http;             /* 1: plain HTTP on a non-loopback address (warned) */
   char socket_path[256];         /* --socket: also serve on this Unix socket; "": none */
   int socket_auto_users;         /* 1: a Unix user on the socket becomes a creepd user */
   double retain_days;            /* results older are purged (tombstones); 0: kept */

@@ -21,6 +21,7 @@
 #include "audit.h"
 #include "auth.h"
 #include "peer_auth.h"
+#include "tls.h"
 #include "canon.h"
 #include "http_errors.h"
 #include "log.h"
@@ -71,6 +72,7 @@ static struct MHD_Daemon *daemon_g;
 ** &socket_mark as their cls (callers are their peers, peer_auth.h). */
 static struct MHD_Daemon *socket_g;
 static char socket_path_g[256];
+static tls_files tls_g; /* kept while the daemon runs */
 static int socket_mark;
 static size_t max_body_g, max_upload_g;
 static atomic_int uploads_in_flight;
@@ -546,6 +548,8 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   }
   max_body_g = cfg->max_body_bytes;
   max_upload_g = cfg->max_upload_bytes;
+  if (tls_prepare(cfg, &tls_g) < 0) return -1;
+  if (tls_g.cert) flags |= MHD_USE_TLS;
   MHD_set_panic_func(mhd_panic, NULL);
   struct MHD_OptionItem common[] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)mhd_log, NULL},
@@ -562,10 +566,13 @@ int http_start(const creepd_config *cfg, int *bound_port) {
       MHD_OPTION_SOCK_ADDR, addr,
       MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg->http_threads,
       MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)cfg->per_ip_connection_limit,
-      MHD_OPTION_END);
+      /* without TLS these two end the list early, as MHD_OPTION_END */
+      tls_g.cert ? MHD_OPTION_HTTPS_MEM_CERT : MHD_OPTION_END, tls_g.cert,
+      MHD_OPTION_HTTPS_MEM_KEY, tls_g.key, MHD_OPTION_END);
   if (!daemon_g) {
-    log_error(0, "http: cannot listen on %s port %d (in use, or not a local address?)",
-              cfg->listen, cfg->port);
+    log_error(0, "http: cannot listen on %s port %d (in use, not a local address%s?)",
+              cfg->listen, cfg->port, tls_g.cert ? ", or a certificate and key that do not go together" : "");
+    tls_free(&tls_g);
     return -1;
   }
   const union MHD_DaemonInfo *info = MHD_get_daemon_info(daemon_g, MHD_DAEMON_INFO_BIND_PORT);
@@ -590,6 +597,7 @@ void http_stop(void) {
              atomic_load(&uploads_in_flight));
   MHD_stop_daemon(daemon_g);
   daemon_g = NULL;
+  tls_free(&tls_g);
   if (socket_g) {
     MHD_stop_daemon(socket_g); /* closes the listening socket it was given */
     socket_g = NULL;

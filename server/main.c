@@ -115,8 +115,8 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
   }
   if (datadir_write_lock_info(lock_fd, cfg->listen, port) < 0)
     log_warn(0, "cannot write the lock file: %s", strerror(errno));
-  log_info(0, "listening on http://%s%s%s:%d/ workers=%d http_threads=%d data_dir=%s",
-           strchr(cfg->listen, ':') ? "[" : "", cfg->listen,
+  log_info(0, "listening on %s://%s%s%s:%d/ workers=%d http_threads=%d data_dir=%s",
+           cfg->tls_cert[0] ? "https" : "http", strchr(cfg->listen, ':') ? "[" : "", cfg->listen,
            strchr(cfg->listen, ':') ? "]" : "", port, cfg->workers,
            cfg->http_threads, cfg->data_dir);
 

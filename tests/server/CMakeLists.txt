@@ -57,6 +57,10 @@ add_test(NAME server.socket
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_socket.py
                  $<TARGET_FILE:creepd-selftest>)
 set_tests_properties(server.socket PROPERTIES LABELS "sanitize" TIMEOUT 300)
+add_test(NAME server.tls
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tls.py
+                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
+set_tests_properties(server.tls PROPERTIES LABELS "sanitize" TIMEOUT 300)
 # The production binary, with its landscape kinds.
 add_test(NAME server.landscape_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_landscape_e2e.py

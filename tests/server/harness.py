@@ -42,13 +42,14 @@ def check_clean_stop(d):
 
 
 class Daemon:
-    def __init__(self, binary, workers=2, data_dir=None, extra=(), env=None):
+    def __init__(self, binary, workers=2, data_dir=None, extra=(), env=None, ssl_context=None):
         self.binary = binary
         self.workers = workers
         self.own_dir = data_dir is None
         self.data_dir = data_dir or tempfile.mkdtemp(prefix="creepd-test-")
         self.extra = list(extra)
         self.env = env
+        self.ssl_context = ssl_context  # set: the daemon serves HTTPS (--tls-cert)
         self.proc = None
         self.port = None
         self.log_path = os.path.join(os.path.dirname(os.path.abspath(self.data_dir)),
@@ -149,7 +150,11 @@ class Daemon:
     # -- HTTP ----------------------------------------------------------
     def request(self, method, path, body=None, headers=None, timeout=30.0, token=ADMIN):
         """Returns (status, headers dict (lower-case), body bytes)."""
-        conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
+        if self.ssl_context:
+            conn = http.client.HTTPSConnection("127.0.0.1", self.port, timeout=timeout,
+                                               context=self.ssl_context)
+        else:
+            conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
         try:
             conn.putrequest(method, path, skip_accept_encoding=True)
             hdrs = dict(headers or {})
