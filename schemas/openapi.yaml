@@ -53,6 +53,8 @@ tags:
     description: DEM packings that dem_sweep jobs start from by id (uploaded, or prepared by a sweep).
   - name: system
     description: Health, version and metrics of the daemon.
+  - name: users
+    description: Users and their tokens (admins only).
 
 paths:
   /v1/jobs:
@@ -116,7 +118,9 @@ paths:
         '413': {$ref: '#/components/responses/TooLarge'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
+        '429': {$ref: '#/components/responses/TooManyRequests'}
         '503': {$ref: '#/components/responses/Unavailable'}
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
     get:
       tags: [jobs]
@@ -175,7 +179,7 @@ paths:
     delete:
       tags: [jobs]
       operationId: cancelJob
-      summary: Cancel a job
+      summary: Cancel a job, or purge a finished one
       description: |
         A queued job becomes `cancelled` at once.  A running job stays
         `running` with progress message `cancelling` until its worker stops it
@@ -186,16 +190,31 @@ paths:
         `"partial": true`).  A finished job (succeeded, failed, cancelled) is
         answered 409.  Cancelling a job that is already `cancelling` answers
         200 again.
+
+        With `purge=true` (the owner or an admin) a finished job's files and
+        rows are removed at once (a crash in between leaves it whole or
+        gone); it then answers 404.  409 for a job that has not finished, or
+        whose result a later job reuses (purge that one first).
+      parameters:
+        - name: purge
+          in: query
+          required: false
+          description: true purges a finished job instead of cancelling.
+          schema: {type: boolean, default: false}
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '200':
-          description: The job after the request.
+          description: The job after the cancel, or (purge=true) what was purged.
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/Job'}
+              schema:
+                oneOf:
+                  - {$ref: '#/components/schemas/Job'}
+                  - {$ref: '#/components/schemas/JobPurged'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/jobs/{id}/result:
@@ -221,6 +240,7 @@ paths:
               schema: {$ref: '#/components/schemas/Result'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/jobs/{id}/result.h5:
@@ -252,6 +272,7 @@ paths:
               schema: {type: string, contentMediaType: application/x-hdf5}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings:
@@ -298,6 +319,7 @@ paths:
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
         '503': {$ref: '#/components/responses/Unavailable'}
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings/{id}:
@@ -315,6 +337,26 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Packing'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+    delete:
+      tags: [packings]
+      operationId: deletePacking
+      summary: Delete an uploaded packing
+      description: |
+        The owner or an admin removes an uploaded packing's file and row (a
+        crash in between leaves it whole or gone).  A packing a sweep
+        prepared goes with its job (purge the job): 409.  Queued sweeps that
+        name it will fail with "no packing".
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: Deleted.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/PackingPurged'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings/{id}.h5:
@@ -384,7 +426,8 @@ paths:
       summary: Prometheus metrics (text exposition format 0.0.4)
       description: |
         creepd_jobs{state}, creepd_queue_depth, creepd_workers,
-        creepd_workers_busy, creepd_http_requests_total{route,status},
+        creepd_workers_busy, creepd_user_jobs{user,state} (each user's
+        queued and running jobs), creepd_http_requests_total{route,status},
         creepd_http_request_duration_seconds{route} (histogram).
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
@@ -396,8 +439,118 @@ paths:
               schema: {type: string}
         '413': {$ref: '#/components/responses/TooLarge'}
 
+  /v1/users:
+    get:
+      tags: [users]
+      operationId: listUsers
+      summary: Every user (admins)
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The users, by id.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [users]
+                properties:
+                  users:
+                    type: array
+                    items: {$ref: '#/components/schemas/User'}
+        '500': {$ref: '#/components/responses/Internal'}
+    post:
+      tags: [users]
+      operationId: addUser
+      summary: Add a user (admins); its token is in this answer only
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              additionalProperties: false
+              required: [name]
+              properties:
+                name: {$ref: '#/components/schemas/UserName'}
+                admin: {type: boolean, default: false}
+            example: {name: alice}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '201':
+          description: Added.
+          headers:
+            Location:
+              description: /v1/users/{name}
+              schema: {type: string, examples: [/v1/users/alice]}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/UserToken'}
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/users/{name}:
+    parameters:
+      - $ref: '#/components/parameters/UserNameParam'
+    get:
+      tags: [users]
+      operationId: getUser
+      summary: One user (admins)
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The user.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/User'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+    delete:
+      tags: [users]
+      operationId: revokeUser
+      summary: Revoke the user's token (admins); the user and their jobs stay
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The user, now without a token.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/User'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/users/{name}/token:
+    parameters:
+      - $ref: '#/components/parameters/UserNameParam'
+    post:
+      tags: [users]
+      operationId: newUserToken
+      summary: A new token for the user (admins); the old one stops working
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '200':
+          description: The new token, in this answer only.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/UserToken'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '500': {$ref: '#/components/responses/Internal'}
+
 components:
   parameters:
+    UserNameParam:
+      name: name
+      in: path
+      required: true
+      description: A user name (`^[a-z_][a-z0-9_-]{0,31}$`); anything else is 404.
+      schema: {$ref: '#/components/schemas/UserName'}
     JobId:
       name: id
       in: path
@@ -484,10 +637,45 @@ components:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: validation_failed, message: "params.flux_law.beta: must be > 0, got -1", field: params.flux_law.beta}}
     Unavailable:
-      description: The daemon is shutting down (code `unavailable`).
+      description: |
+        The daemon is shutting down, or (a submission, with Retry-After) the
+        server's queue holds `max_queued_jobs` jobs (code `unavailable`;
+        `limit` and `limit_value` then name the limit).
+      headers:
+        Retry-After:
+          description: Seconds to wait before submitting again (a full queue only).
+          schema: {type: integer, minimum: 1, examples: [30]}
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: unavailable, message: "the queue is full: 100 jobs queued, the server's limit of max_queued_jobs = 100; submit again later", limit: max_queued_jobs, limit_value: 100}}
+    TooManyRequests:
+      description: |
+        Over one of the caller's quotas (code `too_many_requests`):
+        `queued_jobs` (their queued jobs) or `submissions_per_minute`;
+        `limit` names it and `limit_value` is its value.
+      headers:
+        Retry-After:
+          description: Seconds to wait before submitting again.
+          schema: {type: integer, minimum: 1, examples: [30]}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: too_many_requests, message: "you have 10 jobs queued, your limit of queued_jobs = 10; submit again when some have started", limit: queued_jobs, limit_value: 10}}
+    InsufficientStorage:
+      description: |
+        The caller's results and uploads hold their `stored_bytes` quota
+        (code `insufficient_storage`); purging jobs frees it.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: insufficient_storage, message: "your results and uploads hold 1073741824 bytes, at or over your limit of stored_bytes = 1073741824; purge some (DELETE /v1/jobs/{id}?purge=true)", limit: stored_bytes, limit_value: 1073741824}}
+    Gone:
+      description: The job's result was purged by retain_days; the job is a tombstone (code `gone`).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: gone, message: "the result of job 42 was purged (retain_days); the job's row is kept"}}
     Internal:
       description: A server-side failure (code `internal_error` or `io_error`).
       content:
@@ -510,11 +698,60 @@ components:
               description: |
                 Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
-                validation_failed, unavailable, internal_error, io_error.
+                validation_failed, gone, too_many_requests, unavailable,
+                insufficient_storage, internal_error, io_error.
                 In a job's `error` (a failed run) also cancelled,
                 no_steady_state, out_of_memory, interrupted.
             message: {type: string, description: 'Human-readable, names the field: "FIELD: RULE".'}
             field: {type: string, description: 'JSON path of the offending field, or the query parameter name.'}
+            limit:
+              type: string
+              description: The quota or limit a 429, 503 or 507 answers for.
+              enum: [queued_jobs, stored_bytes, submissions_per_minute, max_queued_jobs]
+            limit_value: {type: integer, minimum: 0, description: "That limit's value."}
+
+    JobPurged:
+      type: object
+      additionalProperties: false
+      required: [id, purged]
+      properties:
+        id: {type: integer, minimum: 1}
+        purged: {type: boolean, const: true}
+
+    PackingPurged:
+      type: object
+      additionalProperties: false
+      required: [id, purged]
+      properties:
+        id: {type: string, pattern: '^pk-[0-9]{4,}$'}
+        purged: {type: boolean, const: true}
+
+    UserName:
+      type: string
+      pattern: '^[a-z_][a-z0-9_-]{0,31}$'
+      examples: [alice]
+
+    User:
+      type: object
+      additionalProperties: false
+      required: [name, admin, active, created_at]
+      properties:
+        name: {$ref: '#/components/schemas/UserName'}
+        admin: {type: boolean}
+        active: {type: boolean, description: 'false once the token is revoked (until a new one).'}
+        created_at: {type: string, format: date-time}
+
+    UserToken:
+      type: object
+      additionalProperties: false
+      required: [name, admin, token]
+      properties:
+        name: {$ref: '#/components/schemas/UserName'}
+        admin: {type: boolean}
+        token:
+          type: string
+          pattern: '^creepd_[0-9a-f]{64}$'
+          description: The bearer token, shown only in this answer (stored as its SHA-256).
 
     JobState:
       type: string
@@ -668,6 +905,9 @@ components:
           type: [string, 'null']
           description: The user who submitted the job (null only for a job from before users existed that no admin adopted).
         shared: {type: boolean, description: 'Readable by every user ("shared": true at submission).'}
+        purged_at:
+          $ref: '#/components/schemas/Timestamp'
+          description: When retain_days purged the result (a tombstone; its result routes answer 410); null otherwise.
         links: {$ref: '#/components/schemas/JobLinks'}
 
     Job:
@@ -699,17 +939,33 @@ components:
           type: [string, 'null']
           description: The user who submitted the job (null only for a job from before users existed that no admin adopted).
         shared: {type: boolean, description: 'Readable by every user ("shared": true at submission).'}
+        purged_at:
+          $ref: '#/components/schemas/Timestamp'
+          description: When retain_days purged the result (a tombstone; its result routes answer 410); null otherwise.
         links: {$ref: '#/components/schemas/JobLinks'}
 
     JobList:
       type: object
       additionalProperties: false
-      required: [jobs, next_cursor]
+      required: [jobs, next_cursor, users]
       properties:
         jobs:
           type: array
           items: {$ref: '#/components/schemas/JobSummary'}
         next_cursor: {type: [string, 'null']}
+        users:
+          description: |
+            Queued and running jobs per user, over all pages: the caller's
+            own, or (an admin) every user's with any, or the `owner`'s.
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [user, queued, running]
+            properties:
+              user: {type: string}
+              queued: {type: integer, minimum: 0}
+              running: {type: integer, minimum: 0}
 
     Result:
       description: The kind's result (schemas/ documents each kind's shape) plus job_id.

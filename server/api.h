@@ -13,6 +13,7 @@
 
 #include "auth.h"
 #include "router.h"
+#include "store.h"
 
 typedef struct api_query_arg {
   const char *key;
@@ -54,12 +55,15 @@ typedef struct api_response {
   char disposition[96];
   char sha256[65];
   int www_authenticate;      /* a 401: send WWW-Authenticate: Bearer */
+  int retry_after_s;         /* > 0: send Retry-After (429, 503) */
 } api_response;
 
 typedef struct api_config {
   const char *data_dir;
   size_t max_body_bytes;
   size_t max_upload_bytes;
+  store_quota quota;         /* the configured limits (quota.c); zero: none */
+  int retry_after_s;         /* Retry-After of a full queue; 0: 30 */
 } api_config;
 
 void api_init(const api_config *cfg);
@@ -79,7 +83,8 @@ void api_handle(const api_request *rq, api_response *rs);
 void api_jobs_create(const api_request *rq, api_response *rs);
 void api_jobs_list(const api_request *rq, api_response *rs);
 void api_job_get(const api_request *rq, int64_t id, api_response *rs);
-void api_job_cancel(const api_request *rq, int64_t id, api_response *rs);
+/* DELETE /v1/jobs/{id}: a cancel, or with ?purge=true a purge. */
+void api_job_delete(const api_request *rq, int64_t id, api_response *rs);
 void api_job_result(const api_request *rq, int64_t id, api_response *rs);
 void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs);
 void api_health(api_response *rs);
@@ -88,6 +93,15 @@ void api_metrics(api_response *rs);
 void api_packings_create(const api_request *rq, api_response *rs);
 void api_packing_get(const api_request *rq, int64_t id, api_response *rs);
 void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
+/* DELETE /v1/packings/{id}: purges an uploaded packing. */
+void api_packing_delete(const api_request *rq, int64_t id, api_response *rs);
+
+/* /v1/users (api_users.c), for admins. */
+void api_users_list(api_response *rs);
+void api_users_create(const api_request *rq, api_response *rs);
+void api_user_get(const char *name, api_response *rs);
+void api_user_revoke(const api_request *rq, const char *name, api_response *rs);
+void api_user_new_token(const api_request *rq, const char *name, api_response *rs);
 
 /* Shared by the handlers. */
 const api_config *api_cfg(void);

@@ -21,6 +21,8 @@
 #include "job_runner.h"
 #include "spec_resolve.h"
 #include "store.h"
+#include "purge.h"
+#include "quota.h"
 #include "submission.h"
 #include "users.h"
 #include "worker.h"
@@ -78,8 +80,10 @@ static json_t *parse_body(const api_request *rq, api_response *rs) {
   return spec;
 }
 
+/* 0 stored (*reused says how), 2 refused by a quota (*refusal), -1 error. */
 static int store_submission(const api_request *rq, const json_t *spec,
-                            const submission *sub, int64_t *id, int *reused,
+                            const submission *sub, const store_quota *quota,
+                            store_refusal *refusal, int64_t *id, int *reused,
                             job_row *row) {
   const user_info *caller = rq->caller;
   char *spec_text = canon_dump(spec, 0, NULL);
@@ -93,14 +97,14 @@ static int store_submission(const api_request *rq, const json_t *spec,
   if (spec_text && params_text) {
     store_new_job nj = {sub->kind->name, sub->name, sub->priority, spec_text,
                         params_text, sub->spec_hash, caller->id, sub->shared,
-                        caller->admin, rq->request_id};
+                        caller->admin, rq->request_id, quota, refusal};
     rc = sub->reuse ? store_insert_reused(&nj, id, row) : 0;
     if (rc == 1) *reused = 1;
     else if (rc == 0) rc = store_insert_job(&nj, id, row);
   }
   free(spec_text);
   free(params_text);
-  return rc < 0 ? -1 : 0;
+  return rc < 0 ? -1 : rc == 2 ? 2 : 0;
 }
 
 void api_jobs_create(const api_request *rq, api_response *rs) {
@@ -144,11 +148,19 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
     return;
   }
   int64_t id = 0;
-  int reused = 0;
+  int reused = 0, stored = -1;
   job_row row;
   memset(&row, 0, sizeof row);
-  if (store_submission(rq, spec, &sub, &id, &reused, &row) < 0) {
-    api_error(rs, 500, "internal_error", NULL, "could not store the job");
+  store_quota quota;
+  store_refusal refusal;
+  if (quota_for(rq->caller, &quota, rs) == 0)
+    stored = store_submission(rq, spec, &sub, &quota, &refusal, &id, &reused, &row);
+  if (stored == 2) {
+    log_info(0, "refused a %s job of %s: over %s = %lld", sub.kind->name, rq->caller->name,
+             quota_name(refusal.which), (long long)refusal.limit);
+    quota_refuse(rs, &refusal);
+  } else if (stored < 0) {
+    if (rs->status == 0) api_error(rs, 500, "internal_error", NULL, "could not store the job");
   } else {
     log_info(id, "accepted kind=%s priority=%d user=%s%s", sub.kind->name, sub.priority,
              rq->caller->name, reused ? " (reused)" : "");
@@ -250,6 +262,22 @@ static int read_list_query(const api_request *rq, store_list_query *q,
   return 0;
 }
 
+/* The queued and running jobs of the listed owner (everyone's for an
+** admin without ?owner=): [{"user", "queued", "running"}]; NULL on error. */
+static json_t *user_counts_json(int64_t owner_id) {
+  store_user_count *u;
+  size_t n;
+  if (store_user_counts(owner_id, &u, &n) < 0) return NULL;
+  json_t *a = json_array();
+  int ok = a != NULL;
+  for (size_t i = 0; ok && i < n; i++)
+    cr_json_append(a, json_pack("{s:s, s:I, s:I}", "user", u[i].name, "queued",
+                                (json_int_t)u[i].queued, "running", (json_int_t)u[i].running),
+                   &ok);
+  free(u);
+  return cr_json_done(a, ok);
+}
+
 void api_jobs_list(const api_request *rq, api_response *rs) {
   store_list_query q;
   if (read_list_query(rq, &q, rs) < 0) return;
@@ -275,7 +303,8 @@ void api_jobs_list(const api_request *rq, api_response *rs) {
     cursor = json_string(c);
   }
   free(rows);
-  rs->json = json_pack("{s:o, s:o}", "jobs", jobs, "next_cursor", cursor);
+  rs->json = json_pack("{s:o, s:o, s:o}", "jobs", jobs, "next_cursor", cursor, "users",
+                       user_counts_json(q.owner_id));
   rs->status = rs->json ? 200 : 500;
 }
 
@@ -285,9 +314,9 @@ void api_job_get(const api_request *rq, int64_t id, api_response *rs) {
   answer_job(rq->caller, rs, 200, id);
 }
 
-/* 0 if the caller may cancel job id: 404 if they cannot even read it, 403
-** for a job shared with them that is not theirs. */
-static int may_cancel(const user_info *caller, int64_t id, api_response *rs) {
+/* 0 if the caller may cancel or purge (verb) job id: 404 if they cannot
+** even read it, 403 for a job shared with them that is not theirs. */
+static int may_change(const user_info *caller, int64_t id, const char *verb, api_response *rs) {
   job_row row;
   int found = readable_job(caller, id, 0, &row);
   if (found < 0) api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
@@ -296,13 +325,13 @@ static int may_cancel(const user_info *caller, int64_t id, api_response *rs) {
   int ok = auth_can_change(caller, row.owner_id);
   job_row_free(&row);
   if (!ok)
-    api_error(rs, 403, "forbidden", NULL, "job %lld is shared with you, not yours to cancel",
-              (long long)id);
+    api_error(rs, 403, "forbidden", NULL, "job %lld is shared with you, not yours to %s",
+              (long long)id, verb);
   return ok ? 0 : -1;
 }
 
-void api_job_cancel(const api_request *rq, int64_t id, api_response *rs) {
-  if (may_cancel(rq->caller, id, rs) < 0) return;
+static void job_cancel(const api_request *rq, int64_t id, api_response *rs) {
+  if (may_change(rq->caller, id, "cancel", rs) < 0) return;
   cancel_outcome outcome;
   if (store_cancel(id, &outcome) < 0) {
     api_error(rs, 500, "internal_error", NULL, "cannot cancel job %lld", (long long)id);
@@ -327,6 +356,51 @@ void api_job_cancel(const api_request *rq, int64_t id, api_response *rs) {
   answer_job(rq->caller, rs, 200, id);
 }
 
+static void job_purge(const api_request *rq, int64_t id, api_response *rs) {
+  if (may_change(rq->caller, id, "purge", rs) < 0) return;
+  purge_outcome out;
+  int64_t reused_by;
+  if (purge_job(api_cfg()->data_dir, id, PURGE_DELETE, &out, &reused_by) < 0) {
+    api_error(rs, 500, "internal_error", NULL, "cannot purge job %lld", (long long)id);
+    return;
+  }
+  if (out == PURGE_NOT_FOUND) {
+    api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
+  } else if (out == PURGE_NOT_FINISHED) {
+    api_error(rs, 409, "conflict", NULL,
+              "job %lld has not finished; cancel it first (DELETE without purge), then purge it",
+              (long long)id);
+  } else if (out == PURGE_REUSED) {
+    api_error(rs, 409, "conflict", NULL,
+              "the result of job %lld is also a later job's (reuse); it is kept until "
+              "the jobs that reuse it are purged", (long long)id);
+  } else {
+    log_info(id, "purged by %s", rq->caller->name);
+    rs->json = json_pack("{s:I, s:b}", "id", (json_int_t)id, "purged", 1);
+    rs->status = rs->json ? 200 : 500;
+    if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
+  }
+}
+
+/* DELETE /v1/jobs/{id}: cancels; with purge=true purges a finished job. */
+void api_job_delete(const api_request *rq, int64_t id, api_response *rs) {
+  int purge = 0;
+  for (size_t i = 0; i < rq->nargs; i++) {
+    const char *k = rq->args[i].key, *v = rq->args[i].value ? rq->args[i].value : "";
+    if (strcmp(k, "purge") == 0 && (strcmp(v, "true") == 0 || strcmp(v, "false") == 0)) {
+      purge = v[0] == 't';
+    } else {
+      api_error(rs, 422, "validation_failed", k,
+                strcmp(k, "purge") == 0 ? "purge: must be true or false, got \"%.32s\""
+                                        : "%.64s: unknown query parameter; known: purge",
+                strcmp(k, "purge") == 0 ? v : k);
+      return;
+    }
+  }
+  if (purge) job_purge(rq, id, rs);
+  else job_cancel(rq, id, rs);
+}
+
 /* Reads the row of a job with a result: succeeded, or cancelled with the
 ** partial result its kind kept (a sweep's finished angles); answers 404/409
 ** otherwise. */
@@ -339,6 +413,13 @@ static int succeeded_job(const user_info *caller, int64_t id, job_row *row,
   }
   if (found == 0) {
     api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
+    return -1;
+  }
+  if (row->purged_at_ms > 0) {
+    api_error(rs, 410, "gone", NULL,
+              "the result of job %lld was purged (retain_days); the job's row is kept",
+              (long long)id);
+    job_row_free(row);
     return -1;
   }
   int has_result = row->result_dir &&

@@ -32,6 +32,9 @@ void config_defaults(creepd_config *c) {
   c->db_sync_full = 0;
   c->shutdown_grace_s = 5.0;
   c->max_attempts = 3;
+  c->max_queued_jobs = 1000000;
+  c->retry_after_s = 30;
+  c->retain_check_interval_s = 3600;
   c->progress_interval_ms = 250;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
@@ -92,6 +95,18 @@ static const key_def keys[] = {
     {"shutdown_grace_s", T_DOUBLE, OFF(shutdown_grace_s), 0, 3600},
     {"max_attempts", T_INT, OFF(max_attempts), 1, 1000},
     {"user_max_running_slots", T_INT, OFF(user_max_running_slots), 0, 100000},
+    {"user_max_queued_jobs", T_INT, OFF(user_max_queued_jobs), 0, 100000000},
+    {"user_max_stored_bytes", T_SIZE, OFF(user_max_stored_bytes), 0, 1e18},
+    {"user_max_submissions_per_minute", T_INT, OFF(user_max_submissions_per_minute), 0, 1000000},
+    {"max_queued_jobs", T_INT, OFF(max_queued_jobs), 0, 100000000},
+    {"retry_after_s", T_INT, OFF(retry_after_s), 1, 86400},
+    {"tls_cert", T_STR0, OFF(tls_cert), 0, sizeof(((creepd_config *)0)->tls_cert)},
+    {"tls_key", T_STR0, OFF(tls_key), 0, sizeof(((creepd_config *)0)->tls_key)},
+    {"insecure_http", T_INT, OFF(insecure_http), 0, 1},
+    {"socket_path", T_STR0, OFF(socket_path), 0, sizeof(((creepd_config *)0)->socket_path)},
+    {"socket_auto_users", T_INT, OFF(socket_auto_users), 0, 1},
+    {"retain_days", T_DOUBLE, OFF(retain_days), 0, 1e6},
+    {"retain_check_interval_s", T_DOUBLE, OFF(retain_check_interval_s), 0.1, 86400},
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},
@@ -230,9 +245,14 @@ void config_usage(void) {
           "                    [--data-dir DIR] [--workers N] [--log-level L]\n"
           "                    [--max-upload-bytes N] [--checkpoint-interval-s S]\n"
           "                    [--lammps CMD] [--mpirun CMD] [--hostfile FILE]\n"
-          "                    [--max-mpi-ranks N]\n"
+          "                    [--max-mpi-ranks N] [--socket PATH]\n"
+          "                    [--tls-cert PEM --tls-key PEM] [--insecure-http]\n"
           "       creepd run SPEC.json --out DIR [--threads N]\n"
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
+          "                                    | set NAME KEY=VALUE...\n"
+          "       creepd gc [--data-dir DIR] [--dry-run]\n"
+          "                                      | set NAME KEY=VALUE...\n"
+          "       creepd gc [--data-dir DIR] [--dry-run]\n"
           "       creepd --version\n"
           "Flags override the config file; see deploy/creepd.conf.example.\n");
 }
@@ -249,7 +269,11 @@ static const char *flag_key(const char *flag) {
                                        {"lammps", "lammps_command"},
                                        {"mpirun", "mpirun_command"},
                                        {"hostfile", "mpirun_hostfile"},
-                                       {"max-mpi-ranks", "sweep_max_mpi_ranks"}};
+                                       {"max-mpi-ranks", "sweep_max_mpi_ranks"},
+                                       {"socket", "socket_path"},
+                                       {"tls-cert", "tls_cert"},
+                                       {"tls-key", "tls_key"},
+                                       {"insecure-http", "insecure_http"}};
   for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
     if (strcmp(map[i][0], flag) == 0) return map[i][1];
   return NULL;
@@ -269,6 +293,8 @@ static int flag_at(int argc, char **argv, int *i, char name[64],
   memcpy(name, a + 2, n);
   name[n] = '\0';
   if (strcmp(name, "help") == 0) { *value = NULL; return 0; }
+  /* The one flag without a value: --insecure-http means insecure_http = 1. */
+  if (!eq && strcmp(name, "insecure-http") == 0) { *value = "1"; return 0; }
   if (eq) *value = eq + 1;
   else if (*i + 1 < argc) *value = argv[++*i];
   else {

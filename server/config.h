@@ -27,6 +27,20 @@ typedef struct creepd_config {
   double shutdown_grace_s;       /* wait this long for workers on SIGTERM */
   int max_attempts;              /* a job interrupted this often fails */
   int user_max_running_slots;    /* fair share: worker slots one user's jobs may hold; 0: all */
+  /* Quotas (docs/daemon.md, "Quotas and back-pressure"); 0: no limit.
+  ** `creepd user set` overrides the per-user ones for one user. */
+  int user_max_queued_jobs;      /* 429 beyond */
+  size_t user_max_stored_bytes;  /* 507 at or beyond */
+  int user_max_submissions_per_minute; /* 429 beyond */
+  int max_queued_jobs;           /* every user's queued jobs: 503 beyond */
+  int retry_after_s;             /* Retry-After of a full queue */
+  char tls_cert[1024];           /* --tls-cert: PEM certificate (chain); "": plain HTTP */
+  char tls_key[1024];            /* --tls-key: its PEM private key */
+  int insecure_http;             /* 1: plain HTTP on a non-loopback address (warned) */
+  char socket_path[256];         /* --socket: also serve on this Unix socket; "": none */
+  int socket_auto_users;         /* 1: a Unix user on the socket becomes a creepd user */
+  double retain_days;            /* results older are purged (tombstones); 0: kept */
+  double retain_check_interval_s; /* how often the retention pass runs */
   int progress_interval_ms;      /* progress writes to the store at most this often */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */

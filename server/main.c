@@ -26,7 +26,10 @@
 #include "http.h"
 #include "kinds.h"
 #include "log.h"
+#include "gc.h"
 #include "packings.h"
+#include "purge.h"
+#include "retention.h"
 #include "job_runner.h"
 #include "signals.h"
 #include "store.h"
@@ -79,6 +82,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
                                         (void *)cfg->data_dir);
   if (recovered > 0) log_info(0, "recovered %d job(s) left running by the last stop", recovered);
   if (recovered < 0) log_error(0, "recovery of running jobs failed; continuing");
+  if (purge_recover(cfg->data_dir) < 0) log_error(0, "recovery of purges failed; continuing");
   if (user_admin_bootstrap(cfg->data_dir) < 0) {
     store_close();
     return 1;
@@ -90,14 +94,20 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
     store_close();
     return 1;
   }
-  api_config acfg = {cfg->data_dir, cfg->max_body_bytes, cfg->max_upload_bytes};
+  api_config acfg = {cfg->data_dir, cfg->max_body_bytes, cfg->max_upload_bytes,
+                     {{cfg->user_max_queued_jobs, (int64_t)cfg->user_max_stored_bytes,
+                       cfg->user_max_submissions_per_minute},
+                      cfg->max_queued_jobs},
+                     cfg->retry_after_s};
   api_init(&acfg);
   worker_opts wo = {cfg->workers, cfg->threads_per_job, cfg->worker_nice,
                     cfg->progress_interval_ms, cfg->checkpoint_interval_s,
                     cfg->data_dir, cfg->user_max_running_slots};
   int port = 0;
-  if (workers_start(&wo) < 0 || http_start(cfg, &port) < 0) {
+  if (workers_start(&wo) < 0 || http_start(cfg, &port) < 0 ||
+      retention_start(cfg->data_dir, cfg->retain_days, cfg->retain_check_interval_s) < 0) {
     api_set_stopping(1);
+    http_stop();
     workers_stop(cfg->shutdown_grace_s);
     store_close();
     kinds_unconfigure();
@@ -105,8 +115,8 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
   }
   if (datadir_write_lock_info(lock_fd, cfg->listen, port) < 0)
     log_warn(0, "cannot write the lock file: %s", strerror(errno));
-  log_info(0, "listening on http://%s%s%s:%d/ workers=%d http_threads=%d data_dir=%s",
-           strchr(cfg->listen, ':') ? "[" : "", cfg->listen,
+  log_info(0, "listening on %s://%s%s%s:%d/ workers=%d http_threads=%d data_dir=%s",
+           cfg->tls_cert[0] ? "https" : "http", strchr(cfg->listen, ':') ? "[" : "", cfg->listen,
            strchr(cfg->listen, ':') ? "]" : "", port, cfg->workers,
            cfg->http_threads, cfg->data_dir);
 
@@ -115,6 +125,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
   log_info(0, "received %s; stopping", strsignal(sig));
   api_set_stopping(1);
   http_stop();
+  retention_stop();
   int stuck = workers_stop(cfg->shutdown_grace_s);
   if (stuck > 0) {
     /* Their jobs stay `running` in the store and are re-queued at the next
@@ -277,6 +288,7 @@ int main(int argc, char **argv) {
   if (strcmp(argv[1], "serve") == 0) return cmd_serve(argc - 1, argv + 1);
   if (strcmp(argv[1], "run") == 0) return cmd_run(argc - 1, argv + 1);
   if (strcmp(argv[1], "user") == 0) return user_admin_main(argc - 1, argv + 1);
+  if (strcmp(argv[1], "gc") == 0) return gc_main(argc - 1, argv + 1);
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0) {
     config_usage();
     return 0;

@@ -52,6 +52,8 @@ typedef struct job_row {
   int64_t owner_id;         /* users.id; 0: none (rows from before users) */
   int shared;               /* readable by every user */
   char owner[40];           /* the owner's name; "" when none */
+  int purge_pending;        /* a purge is under way (store_purge_begin) */
+  int64_t purged_at_ms;     /* a tombstone: its result was purged; 0: not */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
 } job_row;
@@ -67,6 +69,46 @@ void store_thread_done(void);
 void store_close(void);
 int store_schema_version(void);
 
+/* Quotas (store_quota.c; docs/daemon.md, "Quotas and back-pressure").
+** Each limit is 0 for none. */
+typedef enum {
+  QUOTA_QUEUED_JOBS = 0,       /* the owner's queued jobs */
+  QUOTA_STORED_BYTES,          /* the owner's results and uploaded packings */
+  QUOTA_SUBMISSIONS_PER_MINUTE,
+  QUOTA_COUNT,
+  QUOTA_GLOBAL_QUEUE = QUOTA_COUNT /* every owner's queued jobs (a refusal only) */
+} quota_kind;
+
+typedef struct store_quota {
+  int64_t limit[QUOTA_COUNT];
+  int64_t global_queued;
+} store_quota;
+
+typedef struct store_refusal {
+  quota_kind which;
+  int64_t limit;
+  int64_t used;
+  int retry_after_s; /* a rate: when a slot of its window frees; 0: not known */
+} store_refusal;
+
+/* "queued_jobs", "stored_bytes", "submissions_per_minute", "max_queued_jobs". */
+const char *quota_name(quota_kind k);
+/* The quota_kind of a per-user limit's name; -1 if none. */
+int quota_parse(const char *name);
+/* The owner's overrides: have[k] = 1 and value[k] set for each. */
+int store_user_limits(int64_t owner_id, int have[QUOTA_COUNT], int64_t value[QUOTA_COUNT]);
+/* Sets (value >= 0) or removes (value < 0) an override; 0 done. */
+int store_user_limit_set(int64_t owner_id, quota_kind k, int64_t value);
+/* Each user's queued and running jobs (users with none left out; by
+** name); owner_id 0: every user, else that one.  *out malloc'd. */
+typedef struct store_user_count {
+  char name[40];
+  int64_t queued, running;
+} store_user_count;
+int store_user_counts(int64_t owner_id, store_user_count **out, size_t *n);
+/* The owner's stored bytes (results and uploads). */
+int store_user_stored_bytes(int64_t owner_id, int64_t *bytes);
+
 typedef struct store_new_job {
   const char *kind;
   const char *name;     /* may be NULL */
@@ -80,14 +122,20 @@ typedef struct store_new_job {
   ** owner's own and shared ones. */
   int reuse_any;
   const char *request_id; /* the request that made it (log lines); may be NULL */
+  /* Checked in the insert's transaction, so that concurrent submissions
+  ** cannot overrun them; NULL: none.  Over one, nothing is inserted, the
+  ** insert returns 2 and *refusal says which. */
+  const store_quota *quota;
+  store_refusal *refusal;
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
-** the same transaction, so it is the job as accepted).  0 on success. */
+** the same transaction, so it is the job as accepted).  0 on success, 2
+** over a quota. */
 int store_insert_job(const store_new_job *j, int64_t *id, job_row *row);
 /* If a succeeded job with this hash exists, inserts a succeeded job sharing
 ** its result and returns 1 (*id and *row set as above); 0 if none (nothing
-** inserted). */
+** inserted), 2 over a quota. */
 int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row);
 
 /* 1 found, 0 no such job. */
@@ -191,6 +239,7 @@ typedef struct store_success {
   const store_rowset *rowsets;
   size_t n_rowsets;
   store_packing *packing;         /* may be NULL; its id is set */
+  int64_t result_bytes;           /* what the result directory holds */
 } store_success;
 
 int store_finish_succeeded(int64_t id, const char *result_dir,
@@ -228,6 +277,34 @@ int store_packing_of_job(int64_t job_id, store_packing *out);
 void store_packing_id_text(int64_t id, char out[PACKING_ID_MAX]);
 /* 1 if s is a packing id ("pk-0001"; exactly the form id_text writes). */
 int store_packing_id_parse(const char *s, size_t n, int64_t *id);
+
+/* Purges (store_purge.c; the files are server/purge.c's).  A purge is two
+** transactions: begin marks the job (purge_pending), after which it reads
+** as absent and the purge is decided; finish deletes its rows (its own
+** row with PURGE_DELETE; PURGE_TOMBSTONE keeps that row, without result,
+** with purged_at).  Between them the caller moves the files away. */
+typedef enum { PURGE_DELETE = 1, PURGE_TOMBSTONE = 2 } purge_mode;
+typedef enum {
+  PURGE_BEGUN = 0,
+  PURGE_NOT_FOUND,     /* no such job (or one being purged) */
+  PURGE_NOT_FINISHED,  /* queued or running */
+  PURGE_REUSED,        /* another job's result is this one's files */
+  PURGE_ALREADY        /* a tombstone, and PURGE_TOMBSTONE asked */
+} purge_outcome;
+/* *reused_by: the job that reuses it (PURGE_REUSED). */
+int store_purge_begin(int64_t id, purge_mode mode, purge_outcome *out, int64_t *reused_by);
+int store_purge_finish(int64_t id);
+/* Jobs whose purge has begun; *ids malloc'd. */
+int store_purge_pending(int64_t **ids, size_t *n);
+/* Up to limit finished jobs, finished before cutoff_ms, neither purged
+** nor reused by a job that is not; *ids malloc'd, oldest first. */
+int store_retention_due(int64_t cutoff_ms, int limit, int64_t **ids, size_t *n);
+/* An uploaded packing: begin (1 begun, 0 no such upload, *path set) and
+** finish (the row deleted), as for a job. */
+int store_packing_purge_begin(int64_t id, char path[256]);
+int store_packing_purge_finish(int64_t id);
+/* Uploaded packings whose purge has begun; *ids malloc'd. */
+int store_packing_purge_pending(int64_t **ids, size_t *n);
 
 /* Jobs per state. */
 int store_count_by_state(int64_t counts[JOB_STATE_COUNT]);

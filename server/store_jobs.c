@@ -23,7 +23,7 @@
   "eta_s, cancel_requested, attempts, created_at, started_at, finished_at, " \
   "spec_hash, error_code, error_message, error_field, reused_from, "        \
   "result_dir, result_sha256, progress_detail, owner_id, shared, "          \
-  "(SELECT name FROM users WHERE users.id = jobs.owner_id)"
+  "(SELECT name FROM users WHERE users.id = jobs.owner_id), purge_pending, purged_at"
 #define JOB_COLS_FULL JOB_COLS ", spec, params"
 
 typedef enum {
@@ -51,6 +51,7 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_FIND_REUSABLE] =
         "SELECT id, result_dir, result_sha256 FROM jobs "
         "WHERE spec_hash = ?1 AND state = 'succeeded' AND reused_from IS NULL "
+        "AND purge_pending = 0 AND purged_at IS NULL "
         "AND (?2 = 0 OR owner_id = ?2 OR shared = 1) ORDER BY id LIMIT 1",
     [ST_INSERT_REUSED] =
         "INSERT INTO jobs (kind, name, priority, state, spec, params, "
@@ -59,10 +60,12 @@ static const char *const stmt_sql[ST_COUNT] = {
         "owner_id, shared, request_id) "
         "VALUES (?1, ?2, ?3, 'succeeded', ?4, ?5, ?6, 1, ?7, 0, ?8, ?8, ?8, "
         "?9, ?10, ?11, ?12, ?13, ?14)",
-    [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1",
-    [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1",
+    /* A job whose purge has begun reads as absent. */
+    [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1 AND purge_pending = 0",
+    [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1 AND purge_pending = 0",
 #define LIST_SQL(where) \
-    "SELECT " JOB_COLS " FROM jobs WHERE " where "id < ?1 ORDER BY id DESC LIMIT ?2"
+    "SELECT " JOB_COLS " FROM jobs WHERE " where "purge_pending = 0 AND id < ?1 " \
+    "ORDER BY id DESC LIMIT ?2"
     [ST_LIST] = LIST_SQL(""),
     [ST_LIST + LIST_KIND] = LIST_SQL("kind = ?4 AND "),
     [ST_LIST + LIST_STATE] = LIST_SQL("state = ?3 AND "),
@@ -111,8 +114,8 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_SUCCEEDED] =
         "UPDATE jobs SET state = 'succeeded', finished_at = ?2, "
         "progress_fraction = 1, progress_message = 'done', eta_s = 0, "
-        "result_dir = ?3, result_sha256 = ?4 WHERE id = ?1 AND state = "
-        "'running'",
+        "result_dir = ?3, result_sha256 = ?4, result_bytes = ?5 WHERE id = ?1 "
+        "AND state = 'running'",
     [ST_FAILED] =
         "UPDATE jobs SET state = 'failed', finished_at = ?2, "
         "progress_message = 'failed', eta_s = NULL, error_code = ?3, "
@@ -125,8 +128,8 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_CANCELLED_PARTIAL] =
         "UPDATE jobs SET state = 'cancelled', finished_at = ?2, "
         "progress_message = 'cancelled; partial result kept', eta_s = NULL, "
-        "result_dir = ?3, result_sha256 = ?4 WHERE id = ?1 AND state = "
-        "'running'",
+        "result_dir = ?3, result_sha256 = ?4, result_bytes = ?5 WHERE id = ?1 "
+        "AND state = 'running'",
     [ST_REQUEUE] =
         "UPDATE jobs SET state = CASE WHEN cancel_requested THEN 'cancelled' "
         "ELSE 'queued' END, finished_at = CASE WHEN cancel_requested THEN ?2 "
@@ -235,9 +238,11 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
   r->owner_id = sqlite3_column_int64(s, 21);
   r->shared = sqlite3_column_int(s, 22);
   col_copy(s, 23, r->owner, sizeof r->owner);
+  r->purge_pending = sqlite3_column_int(s, 24);
+  r->purged_at_ms = sqlite3_column_int64(s, 25);
   if (full) {
-    r->spec = col_dup(s, 24);
-    r->params = col_dup(s, 25);
+    r->spec = col_dup(s, 26);
+    r->params = col_dup(s, 27);
     if (!r->spec || !r->params) return -1;
   }
   return 0;
@@ -281,11 +286,23 @@ static int read_back(store_conn *c, int64_t id, job_row *row) {
   return rc;
 }
 
+/* Inside the insert's transaction: 0 within the job's quota (or none), 1
+** over it (*j->refusal set), -1 error. */
+static int quota_check(store_conn *c, const store_new_job *j) {
+  if (!j->quota || !j->refusal) return 0;
+  return store_quota_check_tx(c, j->owner_id, j->quota, j->refusal);
+}
+
 int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
   store_conn *c = store_conn_get();
   if (!c) return -1;
   sqlite3_stmt *s = stmt(c, ST_INSERT);
   if (!s || store_tx_begin(c) < 0) return -1;
+  int over = quota_check(c, j);
+  if (over != 0) {
+    store_tx_end(c, -1); /* nothing written: the rollback is the answer */
+    return over < 0 ? -1 : 2;
+  }
   int rc = bind_new_job(s, j, 8) || sqlite3_bind_int64(s, 7, time_now_ms())
                ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
@@ -301,6 +318,11 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   sqlite3_stmt *find = stmt(c, ST_FIND_REUSABLE);
   sqlite3_stmt *ins = stmt(c, ST_INSERT_REUSED);
   if (!find || !ins || store_tx_begin(c) < 0) return -1;
+  int over = quota_check(c, j);
+  if (over != 0) {
+    store_tx_end(c, -1);
+    return over < 0 ? -1 : 2;
+  }
   if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC) ||
       sqlite3_bind_int64(find, 2, j->reuse_any ? 0 : j->owner_id)) {
     store_bind_failed(c, find);
@@ -530,7 +552,8 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
   if (!s || store_tx_begin(c) < 0) return -1;
   int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms()) ||
             sqlite3_bind_text(s, 3, result_dir, -1, SQLITE_STATIC) ||
-            sqlite3_bind_text(s, 4, sha256, -1, SQLITE_STATIC);
+            sqlite3_bind_text(s, 4, sha256, -1, SQLITE_STATIC) ||
+            sqlite3_bind_int64(s, 5, x ? x->result_bytes : 0);
   int rc = bad ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0 && sqlite3_changes(c->db) == 1) rc = insert_extras(c, id, x);
   return store_tx_end(c, rc);
@@ -538,7 +561,7 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
 
 int store_finish_succeeded(int64_t id, const char *result_dir,
                            const char *sha256, const store_summary *summary) {
-  store_success x = {summary, NULL, 0, NULL};
+  store_success x = {summary, NULL, 0, NULL, 0};
   return finish_with_result(ST_SUCCEEDED, id, result_dir, sha256, &x);
 }
 

@@ -75,6 +75,8 @@ SWEEP_SPEC = {
 TOKEN = None
 # A user who is not an admin (`creepd user add`), for the 403 and 404 cases.
 USER_TOKEN = None
+# `creepd user ...` on the daemon's data directory (the quota cases).
+USER_CMD = None
 
 
 def with_token(headers):
@@ -346,6 +348,43 @@ def drive_auth(r, fid):
               prism_sees_it=False)
 
 
+def retry_check(_, headers, data):
+    got = headers.get("retry-after", "")
+    return [] if got.isdigit() and int(got) >= 1 else [f"Retry-After {got!r}"]
+
+
+def drive_users(r):
+    """/v1/users: admins only; add, one, a new token, revoke."""
+    user = {"Authorization": "Bearer " + USER_TOKEN}
+    r.strict("users as a user", "GET", "/v1/users", 403, headers=user)
+    r.strict("list users", "GET", "/v1/users", 200)
+    made, _, _ = r.strict("add a user", "POST", "/v1/users", 201, body={"name": "zoe"})
+    r.strict("add a taken name", "POST", "/v1/users", 409, body={"name": "zoe"})
+    r.lenient("add a bad name", "POST", "/v1/users", 422, body={"name": "zoe", "shell": "sh"})
+    r.strict("one user", "GET", "/v1/users/zoe", 200)
+    r.strict("a new token", "POST", "/v1/users/zoe/token", 200)
+    r.strict("revoke", "DELETE", "/v1/users/zoe", 200)
+    r.strict("unknown user", "GET", "/v1/users/nobody", 404)
+
+
+def drive_quota(r):
+    """A quota's 429 with Retry-After and the limit named (alice, one
+    submission a minute), then her limits back to the config's."""
+    user = {"Authorization": "Bearer " + USER_TOKEN}
+    subprocess.run(USER_CMD + ["set", "alice", "submissions_per_minute=1"], check=True,
+                   capture_output=True)
+    job, _, _ = r.strict("alice's first in a minute", "POST", "/v1/jobs", 201, body=FAST_SPEC,
+                         headers=user)
+    r.strict("alice over submissions_per_minute", "POST", "/v1/jobs", 429, body=FAST_SPEC,
+             headers=user, check=retry_check)
+    subprocess.run(USER_CMD + ["set", "alice", "submissions_per_minute=default"], check=True,
+                   capture_output=True)
+    if job and r.wait_state(job["id"], ("succeeded",)):
+        r.strict("purge alice's job", "DELETE", f"/v1/jobs/{job['id']}?purge=true", 200,
+                 headers=user)
+        r.strict("a purged job", "GET", f"/v1/jobs/{job['id']}", 404, headers=user)
+
+
 def drive(r, tmp):
     """Every endpoint, in an order that produces each state it needs."""
     # system endpoints
@@ -377,6 +416,8 @@ def drive(r, tmp):
              else [f"reused_from {v.get('reused_from')}, state {v.get('state')}"])
     r.strict("cancel a finished job", "DELETE", f"/v1/jobs/{fid}", 409)
     drive_auth(r, fid)
+    drive_quota(r)
+    drive_users(r)
 
     # a running job keeps the one worker busy; a second one waits queued
     slow, _, _ = r.strict("submit slow", "POST", "/v1/jobs", 201, body=SLOW_SPEC,
@@ -467,8 +508,11 @@ def drive_packings(r):
     body = lattice_packing()
     pk, _, _ = r.strict("upload packing", "POST", "/v1/packings", 201, body=body,
                         ctype="application/x-lammps-data", check=packing_check("upload"))
-    r.strict("upload packing as text/plain", "POST", "/v1/packings", 201, body=body,
-             ctype="text/plain", check=packing_check("upload"))
+    extra, _, _ = r.strict("upload packing as text/plain", "POST", "/v1/packings", 201,
+                           body=body, ctype="text/plain", check=packing_check("upload"))
+    if extra:
+        r.strict("delete packing", "DELETE", f"/v1/packings/{extra['id']}", 200)
+        r.strict("deleted packing", "GET", f"/v1/packings/{extra['id']}", 404)
     if not pk:
         return
     pid = pk["id"]
@@ -548,7 +592,8 @@ def start_creepd(binary, tmp):
                      os.path.join(tmp, f"creepd.log" if attempt == 0 else f"creepd.{attempt}.log"))
         try:
             wait_http(port, "/v1/health", proc, 30, "creepd")
-            global TOKEN, USER_TOKEN
+            global TOKEN, USER_TOKEN, USER_CMD
+            USER_CMD = [binary, "user", "--data-dir", os.path.join(tmp, "var")]
             with open(os.path.join(tmp, "var", "admin.token")) as f:
                 TOKEN = f.read().strip()
             USER_TOKEN = subprocess.run([binary, "user", "--data-dir", os.path.join(tmp, "var"),

@@ -41,6 +41,26 @@ add_test(NAME server.fair_share
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fair_share.py
                  $<TARGET_FILE:creepd-selftest>)
 set_tests_properties(server.fair_share PROPERTIES LABELS "sanitize" TIMEOUT 300)
+add_test(NAME server.quotas
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_quotas.py
+                 $<TARGET_FILE:creepd-selftest>)
+set_tests_properties(server.quotas PROPERTIES LABELS "sanitize" TIMEOUT 300)
+add_test(NAME server.retention
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_retention.py
+                 $<TARGET_FILE:creepd-selftest>)
+set_tests_properties(server.retention PROPERTIES LABELS "sanitize;fault" TIMEOUT 300)
+add_test(NAME server.users_api
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_users_api.py
+                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
+set_tests_properties(server.users_api PROPERTIES LABELS "sanitize" TIMEOUT 300)
+add_test(NAME server.socket
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_socket.py
+                 $<TARGET_FILE:creepd-selftest>)
+set_tests_properties(server.socket PROPERTIES LABELS "sanitize" TIMEOUT 300)
+add_test(NAME server.tls
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tls.py
+                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
+set_tests_properties(server.tls PROPERTIES LABELS "sanitize" TIMEOUT 300)
 # The production binary, with its landscape kinds.
 add_test(NAME server.landscape_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_landscape_e2e.py

@@ -13,7 +13,7 @@ import os
 import tempfile
 import time
 
-from harness import Daemon, check, check_clean_stop, main
+from harness import check, main, with_daemon
 
 
 def started(d, job_id):
@@ -27,17 +27,15 @@ def running_of(d, owner):
 
 def with_users(binary, body, extra=()):
     """body(d, alice, bob) against a fresh two-worker daemon with two users."""
-    d = Daemon(binary, workers=2, extra=extra)
-    try:
-        d.start()
-        body(d, d.add_user("alice"), d.add_user("bob"))
-        check_clean_stop(d)
-    finally:
-        d.cleanup()
+    with_daemon(binary, lambda d: body(d, d.add_user("alice"), d.add_user("bob")),
+                workers=2, extra=extra)
 
 
 def first_free_slot(d, alice, bob):
-    mine = [d.submit({"duration_s": 0.6, "n": i + 1}, token=alice)["id"] for i in range(6)]
+    # Her first two end 0.3 s apart: the first free slot is one moment (two
+    # slots freed together are a tie between 0 and 0 slots, which age wins).
+    mine = [d.submit({"duration_s": 0.6 + 0.3 * (i == 1), "n": i + 1}, token=alice)["id"]
+            for i in range(6)]
     d.wait_until("alice fills both slots", lambda: running_of(d, "alice") == 2)
     his = d.submit({"duration_s": 0.05, "n": 1}, token=bob)["id"]
     for j in mine + [his]:
