@@ -85,6 +85,7 @@ def angle_facts(a):
             "u_top_over_mid": top_over_mid(prof, key, h),
             "u_top_over_mid_average_last": top_over_mid(prof, "u_x_m_s", h),
             "decades_top_to_floor": decades_top_to_floor(prof, key, h, d),
+            "decades_top_to_floor_average_last": decades_top_to_floor(prof, "u_x_m_s", h, d),
             "z_c_over_h": a["z_c_m"] / h if a.get("z_c_m") is not None else None,
             "z_c_d": a["z_c_m"] / d if a.get("z_c_m") is not None else None,
             "creep_length_d": cl / d if cl is not None else None,
@@ -113,9 +114,12 @@ def creep_at(a, key=None):
 def variant(work, name):
     with open(os.path.join(work, name, "result.json")) as f:
         r = json.load(f)
-    angles = [a for a in r["angles"] if a["perturbation_m"] == 0 and a.get("state") == "done"]
+    # the unperturbed runs, or a perturbed-only variant's (lowest) amplitude
+    amplitude = min(a["perturbation_m"] for a in r["angles"])
+    angles = [a for a in r["angles"] if a["perturbation_m"] == amplitude and a.get("state") == "done"]
     facts = [angle_facts(a) for a in angles]
-    col = r.get("collapse") or {}
+    col = next((c for c in r.get("collapse_by_perturbation") or []
+                if c.get("perturbation_m") == amplitude), r.get("collapse") or {})
     flowing = [f for f in facts if f["flowing"]]
     static = [a for a in angles if not a["flowing"]]
     steep = max(flowing, key=lambda f: f["theta_deg"]) if flowing else None
@@ -128,7 +132,9 @@ def variant(work, name):
     pk, der = r["packing"], r["derived"]
     with open(os.path.join(HERE, "specs", name + ".json")) as f:
         spec = json.load(f)
-    return {"variant": name, "grains": pk.get("grains"), "L_y_d": pk["L_y_m"] / pk["d_mean_m"],
+    return {"variant": name, "perturbation_m": amplitude, "theta_deg": [a["theta_deg"] for a in angles],
+            "any_flowing": bool(flowing),
+            "grains": pk.get("grains"), "L_y_d": pk["L_y_m"] / pk["d_mean_m"],
             "E_Pa": spec["params"]["contact"]["E_Pa"],
             "hysteresis": col.get("hysteresis"),
             "timestep_s": der.get("timestep_s"), "repose_angle_deg": r.get("repose_angle_deg"),
@@ -147,19 +153,24 @@ def repose(v):
     collapse's repose, estimate in the middle); with a tilt chain also
     theta_start or theta_stop."""
     r = v.get("repose") or {}
-    text = ("%s-%s (%s)" % (fnum(r.get("below_deg"), "%g"), fnum(r.get("theta_deg"), "%g"),
-                            fnum(r.get("estimate_deg"), "%g"))
-            if r.get("below_deg") is not None else fnum(v["repose_angle_deg"], "%g"))
+    if not v["any_flowing"]:
+        text = "> %g (none flows)" % max(v["theta_deg"])
+    elif r.get("below_deg") is None:
+        text = "< %g (all flow)" % min(v["theta_deg"])
+    else:
+        text = "%s-%s (%s)" % (fnum(r.get("below_deg"), "%g"), fnum(r.get("theta_deg"), "%g"),
+                               fnum(r.get("estimate_deg"), "%g"))
     h = v.get("hysteresis") or {}
     for key, what in (("theta_start_deg", "theta_start"), ("theta_stop_deg", "theta_stop")):
         if key in h:
-            text += " (%s %s)" % (what, fnum(h[key], "%g"))
+            value = h[key] if h[key] is not None else "> %g" % max(v["theta_deg"])
+            text += "; %s %s" % (what, value if isinstance(value, str) else "%g" % value)
     return text
 
 
 def table(rows):
     out = ["| variant | grains | L_y/d | E (Pa), softening | repose (deg) | surface/mid u_x "
-           "(whole run; window) | decades top to 2 d | z_c/h | creep l/d | mu_c per flowing angle | mu_c common | "
+           "(whole run; window) | decades top to 2 d (whole run; window) | z_c/h | creep l/d | mu_c per flowing angle | mu_c common | "
            "beta | creep without perturbation |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for v in rows:
@@ -167,6 +178,10 @@ def table(rows):
         mus = ", ".join("%g: %s±%s" % (f["theta_deg"], fnum(f["mu_c"]), fnum(f["mu_c_err"], "%.2g"))
                         for f in v["angles"] if f["flowing"]) or "-"
         c, cw = v["creep_without_perturbation"], v["creep_without_perturbation_window"]
+        name = v["variant"] + (" (A = %g m)" % v["perturbation_m"] if v["perturbation_m"] else "")
+        # a flow-branch fit needs a flowing angle (a static one's post-tilt
+        # slip can show a kink, but it is no flow)
+        beta, beta_err = (v["beta"], v["beta_err"]) if v["any_flowing"] else (None, None)
         creep = ("%s at %g deg (%.0f%% of bins > 3 sigma; median abs(u_x) %s vs error %s m/s%s)"
                  % ("yes" if c["creeps"] else "no", c["theta_deg"], 100 * c["share_above_3_sigma"],
                     fnum(c["median_abs_u_x_m_s"], "%.1e"), fnum(c["median_err_m_s"], "%.1e"),
@@ -175,16 +190,22 @@ def table(rows):
                     if cw and cw is not c and v["steepest_flowing"] is not None
                     and (v["steepest_flowing"] or {}).get("velocity_window") != "u_x_m_s" else "")
                  if c else "- (no static angle)")
+        if v["perturbation_m"]:
+            creep = "n/a (perturbed)"
         where = "at %g deg" % s["theta_deg"] if s else ""
         ratio = "%s; %s" % (fnum(s.get("u_top_over_mid")), fnum(s.get("u_top_over_mid_average_last"))) \
             if s.get("velocity_window") == "u_x_since_tilt_m_s" else "-; %s" % fnum(s.get("u_top_over_mid"))
+        decades = "%s; %s" % (fnum(s.get("decades_top_to_floor"), "%.1f"),
+                              fnum(s.get("decades_top_to_floor_average_last"), "%.1f")) \
+            if s.get("velocity_window") == "u_x_since_tilt_m_s" else \
+            "-; %s" % fnum(s.get("decades_top_to_floor"), "%.1f")
         out.append("| %s | %s | %.0f | %s | %s | %s %s | %s | %s | %s | %s | %s | %s ± %s | %s |" % (
-            v["variant"], v["grains"], v["L_y_d"],
+            name, v["grains"], v["L_y_d"],
             "%.3g, 1/%.0e" % (v["E_Pa"], PAPER_E_PA / v["E_Pa"]), repose(v),
-            ratio, where, fnum(s.get("decades_top_to_floor"), "%.1f"), fnum(s.get("z_c_over_h"), "%.2f"),
+            ratio, where, decades, fnum(s.get("z_c_over_h"), "%.2f"),
             fnum(s.get("creep_length_d"), "%.2f"), mus,
             {None: "-", True: "yes", False: "no"}[v["mu_c_common"]],
-            fnum(v["beta"]), fnum(v["beta_err"], "%.2g"), creep))
+            fnum(beta), fnum(beta_err, "%.2g"), creep))
     return "\n".join(out)
 
 
