@@ -132,6 +132,7 @@ static int parse_option(int argc, char *const argv[], int *i, ctl_args *a,
   }
   if ((v = opt_value("--server", argc, argv, i, &missing))) { a->server = v; return 0; }
   if ((v = opt_value("--token", argc, argv, i, &missing))) { a->token = v; return 0; }
+  if ((v = opt_value("--socket", argc, argv, i, &missing))) { a->socket = v; return 0; }
   if ((v = opt_value("--output", argc, argv, i, &missing))) { ps->seen |= OPT_OUTPUT; a->output = v; return 0; }
   if ((v = opt_value("--state", argc, argv, i, &missing))) { ps->seen |= OPT_STATE; a->state = v; return 0; }
   if ((v = opt_value("--kind", argc, argv, i, &missing))) { ps->seen |= OPT_KIND; a->kind = v; return 0; }
@@ -145,6 +146,7 @@ static int check_values(const ctl_args *a, const parse_state *ps, char *err,
                         size_t errn, long long *limit) {
   if (!valid_server(a->server))
     return fail(err, errn, "server URL must start with http:// or https:// and name a host, got '%s'", a->server);
+  if (a->socket && !*a->socket) return fail(err, errn, "--socket needs a socket path", NULL);
   if (a->state) {
     int ok = 0;
     for (const char *const *s = STATES; *s; s++) ok |= !strcmp(*s, a->state);
@@ -233,7 +235,7 @@ int ctl_args_parse(int argc, char *const argv[], const char *env_url,
 
 const char *ctl_usage_text(void) {
   return
-"usage: creepctl [--server URL] [--token TOKEN] [--json] COMMAND [ARGS]\n"
+"usage: creepctl [--server URL | --socket PATH] [--token TOKEN] [--json] COMMAND [ARGS]\n"
 "\n"
 "Talks to a creepd daemon over its HTTP API (/v1).\n"
 "\n"
@@ -262,6 +264,9 @@ const char *ctl_usage_text(void) {
 "  --token TOKEN  the bearer token (default: $CREEPD_TOKEN, else the file\n"
 "                 ~/.config/creepd/token, refused if group or others may\n"
 "                 read it); a token on the command line shows in ps\n"
+"  --socket PATH  talk to the daemon over its Unix socket (creepd --socket;\n"
+"                 default: $CREEPD_SOCKET): the caller is your Unix user, as\n"
+"                 the kernel says, and no token is sent\n"
 "  --json         print the server's JSON instead of a summary\n"
 "  --help, --version\n"
 "\n"

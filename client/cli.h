@@ -31,6 +31,7 @@ typedef struct ctl_args {
   ctl_command command;
   const char *server;  /* --server, else $CREEPD_URL, else the default */
   const char *token;   /* --token; NULL: $CREEPD_TOKEN or the token file */
+  const char *socket;  /* --socket; NULL: $CREEPD_SOCKET (read by main) */
   int json;            /* --json: print the server's JSON, not a summary */
   int help;            /* --help / help: print usage, exit 0 */
   int version;         /* --version */

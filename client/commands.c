@@ -218,7 +218,9 @@ int ctl_cmd_health(ctl_ctx *ctx) {
   int code = ctl_api_call(&ctx->client, "GET", "/v1/health", NULL, 0, &health, &raw, 0);
   if (code) return code;
   if (ctx->args->json) print_raw(ctx->out, raw);
-  else fprintf(ctx->out, "creepd at %s: %s\n", ctl_http_base(ctx->client.http),
+  else fprintf(ctx->out, "creepd at %s: %s\n",
+               ctl_http_socket(ctx->client.http)[0] ? ctl_http_socket(ctx->client.http)
+                                                    : ctl_http_base(ctx->client.http),
                str_or(health, "status", "ok"));
   json_decref(health);
   free(raw);

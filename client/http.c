@@ -21,6 +21,7 @@ struct ctl_http {
   char url[2048];
   char token[256];
   char cacert[1024];
+  char socket[108]; /* sun_path's size: a longer path cannot be bound */
 };
 
 typedef struct {
@@ -113,6 +114,7 @@ static void set_common(ctl_http *h, const char *path, char *curl_err) {
   curl_easy_setopt(h->curl, CURLOPT_USERAGENT, "creepctl/0.1");
   curl_easy_setopt(h->curl, CURLOPT_PROTOCOLS_STR, "http,https");
   if (h->cacert[0]) curl_easy_setopt(h->curl, CURLOPT_CAINFO, h->cacert);
+  if (h->socket[0]) curl_easy_setopt(h->curl, CURLOPT_UNIX_SOCKET_PATH, h->socket);
   if (h->token[0]) {
     curl_easy_setopt(h->curl, CURLOPT_HTTPAUTH, CURLAUTH_BEARER);
     curl_easy_setopt(h->curl, CURLOPT_XOAUTH2_BEARER, h->token);
@@ -126,6 +128,15 @@ int ctl_http_set_cacert(ctl_http *h, const char *path) {
   return 0;
 }
 
+int ctl_http_set_socket(ctl_http *h, const char *path) {
+  if (!path) path = "";
+  if (strlen(path) >= sizeof h->socket) return -1;
+  snprintf(h->socket, sizeof h->socket, "%s", path);
+  return 0;
+}
+
+const char *ctl_http_socket(const ctl_http *h) { return h->socket; }
+
 int ctl_http_set_token(ctl_http *h, const char *token) {
   if (!token) token = "";
   if (strlen(token) >= sizeof h->token) return -1;
@@ -135,8 +146,8 @@ int ctl_http_set_token(ctl_http *h, const char *token) {
 
 static ctl_http_rc transport_error(CURLcode rc, const char *curl_err,
                                    const ctl_http *h, char *err, size_t errn) {
-  snprintf(err, errn, "cannot reach creepd at %s: %s", h->base,
-           curl_err[0] ? curl_err : curl_easy_strerror(rc));
+  snprintf(err, errn, "cannot reach creepd at %s%s: %s", h->socket[0] ? "the socket " : "",
+           h->socket[0] ? h->socket : h->base, curl_err[0] ? curl_err : curl_easy_strerror(rc));
   return CTL_HTTP_ECONNECT;
 }
 

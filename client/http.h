@@ -40,6 +40,12 @@ int ctl_http_set_token(ctl_http *h, const char *token);
 ** server's own certificate) instead of the system's; NULL or "": the
 ** system's.  0, or -1 if the path is too long. */
 int ctl_http_set_cacert(ctl_http *h, const char *path);
+/* Every later request goes over this Unix socket (creepd --socket) instead
+** of TCP; the URL's host is then ignored, the path is not.  NULL or "": TCP.
+** 0, or -1 if the path is too long for a socket address. */
+int ctl_http_set_socket(ctl_http *h, const char *path);
+/* The socket path set, or "". */
+const char *ctl_http_socket(const ctl_http *h);
 const char *ctl_http_base(const ctl_http *h);
 
 /* body may be NULL (no body); it is sent as application/json. */

@@ -44,8 +44,14 @@ int main(int argc, char **argv) {
     fprintf(stderr, "creepctl: libcurl failed to initialise\n");
     return CTL_EXIT_LOCAL;
   }
-  char token[256];
-  if (ctl_token_find(args.token, getenv("CREEPD_TOKEN"), getenv("HOME"), token, sizeof token,
+  if (!args.socket) {
+    const char *env = getenv("CREEPD_SOCKET");
+    if (env && *env) args.socket = env;
+  }
+  char token[256] = "";
+  /* On the socket the kernel names the caller: no token is looked for. */
+  if (!args.socket &&
+      ctl_token_find(args.token, getenv("CREEPD_TOKEN"), getenv("HOME"), token, sizeof token,
                      err, sizeof err) < 0) {
     fprintf(stderr, "creepctl: %s\n", err);
     curl_global_cleanup();
@@ -60,7 +66,10 @@ int main(int argc, char **argv) {
   } else {
     ctl_http_set_token(ctx.client.http, token);
     /* $CREEPD_CACERT: the CA (or self-signed certificate) of an https server */
-    if (ctl_http_set_cacert(ctx.client.http, getenv("CREEPD_CACERT")) < 0) {
+    if (ctl_http_set_socket(ctx.client.http, args.socket) < 0) {
+      fprintf(stderr, "creepctl: the socket path %s is too long\n", args.socket);
+      code = CTL_EXIT_USAGE;
+    } else if (ctl_http_set_cacert(ctx.client.http, getenv("CREEPD_CACERT")) < 0) {
       fprintf(stderr, "creepctl: $CREEPD_CACERT is too long\n");
       code = CTL_EXIT_USAGE;
     } else {

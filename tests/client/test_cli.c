@@ -88,6 +88,11 @@ static void test_global_options(void) {
   /* "--" ends options: a spec file may be named "-x.json" */
   CHECK_INT(P(NULL, "submit", "--", "-x.json"), 0);
   CHECK_STR(a.file, "-x.json");
+  CHECK(a.socket == NULL);
+  CHECK_INT(P(NULL, "--socket", "/run/creepd.sock", "list"), 0);
+  CHECK_STR(a.socket, "/run/creepd.sock");
+  CHECK_INT(P(NULL, "health", "--socket=/tmp/s"), 0);
+  CHECK_STR(a.socket, "/tmp/s");
 }
 
 static void refused(const char *want_in_err, int rc, const char *err) {
@@ -121,6 +126,8 @@ static void test_refused(void) {
   refused("must start with http:// or https://", P(NULL, "--server", "127.0.0.1:8080", "list"), err);
   refused("must start with http://", P("ftp://x", "list"), err);
   refused("name a host", P(NULL, "--server", "http://", "list"), err);
+  refused("option --socket needs a value", P(NULL, "list", "--socket"), err);
+  refused("--socket needs a socket path", P(NULL, "--socket=", "list"), err);
 }
 
 static void test_job_id(void) {
@@ -145,6 +152,7 @@ static void test_usage_text(void) {
   CHECK_HAS(u, "  5  connection error");
   CHECK_HAS(u, "  6  HTTP error");
   CHECK_HAS(u, "CREEPD_URL");
+  CHECK_HAS(u, "CREEPD_SOCKET");
 }
 
 int main(void) {

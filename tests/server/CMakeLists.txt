@@ -55,7 +55,7 @@ add_test(NAME server.users_api
 set_tests_properties(server.users_api PROPERTIES LABELS "sanitize" TIMEOUT 300)
 add_test(NAME server.socket
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_socket.py
-                 $<TARGET_FILE:creepd-selftest>)
+                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
 set_tests_properties(server.socket PROPERTIES LABELS "sanitize" TIMEOUT 300)
 add_test(NAME server.tls
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tls.py

@@ -8,9 +8,11 @@ curl --unix-socket.
 * with socket_auto_users = 1 it is made on first use; its jobs are its own
   (owner NAME), and an Authorization header is not what decides: the
   admin's token on the socket still lists only the Unix user's jobs;
-* a revoked user is refused on the socket too.
+* a revoked user is refused on the socket too;
+* creepctl --socket PATH (and $CREEPD_SOCKET) submits and lists as the
+  Unix user, with no token and with $CREEPD_URL naming a dead port.
 
-Usage: test_socket.py CREEPD_SELFTEST_BINARY
+Usage: test_socket.py CREEPD_SELFTEST_BINARY [CREEPCTL_BINARY]
 """
 import json
 import os
@@ -49,7 +51,34 @@ def manual(d, sock):
     check(curl(sock, "GET", "/v1/jobs")[0] == 401, "a revoked user on the socket")
 
 
-def auto(d, sock):
+def creepctl(ctl, sock, tmp, *args, stdin=None, env_socket=False):
+    env = {k: v for k, v in os.environ.items() if not k.startswith("CREEPD_")}
+    env.update(HOME=tmp, CREEPD_URL="http://127.0.0.1:1")  # TCP would fail
+    argv = [ctl] + ([] if env_socket else ["--socket", sock]) + list(args)
+    if env_socket:
+        env["CREEPD_SOCKET"] = sock
+    out = subprocess.run(argv, input=stdin, capture_output=True, text=True, env=env, timeout=60)
+    check(out.returncode == 0, "creepctl %r -> %d %s" % (args, out.returncode, out.stderr))
+    return out.stdout
+
+
+def with_creepctl(d, sock, ctl, tmp):
+    spec = json.dumps({"kind": "selftest", "params": {"duration_s": 0.01}})
+    job_id = int(creepctl(ctl, sock, tmp, "submit", "-q", "-", stdin=spec).strip())
+    job = json.loads(creepctl(ctl, sock, tmp, "--json", "status", str(job_id)))
+    check(job["owner"] == NAME, "creepctl --socket submitted as %r" % job.get("owner"))
+    d.wait_state(job_id, "succeeded")
+    page = json.loads(creepctl(ctl, sock, tmp, "--json", "list", env_socket=True))
+    ids = [j["id"] for j in page["jobs"]]
+    check(job_id in ids and all(j["owner"] == NAME for j in page["jobs"]),
+          "$CREEPD_SOCKET list: %r" % page)
+    text = creepctl(ctl, sock, tmp, "list")
+    check(str(job_id) in text, "creepctl --socket list: %r" % text)
+    check(sock in creepctl(ctl, sock, tmp, "health"), "health names the socket")
+    print("creepctl --socket: job %d owned by %s" % (job_id, NAME))
+
+
+def auto(d, sock, ctl=None, tmp=None):
     status, job = curl(sock, "POST", "/v1/jobs", {"kind": "selftest", "params": {"duration_s": 0.01}})
     check(status == 201 and job["owner"] == NAME, "submit on the socket -> %d %r" % (status, job))
     d.wait_state(job["id"], "succeeded")
@@ -59,9 +88,11 @@ def auto(d, sock):
           "the admin's token on the socket lists %r" % page)
     audit = d.sql("SELECT user_name, client FROM audit WHERE method = 'POST'")
     check((NAME, "unix") in audit, "audit of the socket's submission: %r" % audit)
+    if ctl:
+        with_creepctl(d, sock, ctl, tmp)
 
 
-def test(binary, *_unused):
+def test(binary, ctl=None, *_unused):
     tmp = tempfile.mkdtemp(prefix="creepd-sock-")
     sock = os.path.join(tmp, "creepd.sock")
     conf = os.path.join(tmp, "auto.conf")
@@ -72,7 +103,7 @@ def test(binary, *_unused):
             return  # the first admin's name: the mapping cannot be shown apart
         with_daemon(binary, lambda d: manual(d, sock), workers=1, extra=["--socket", sock])
         check(not os.path.exists(sock), "the socket is left after a clean stop")
-        with_daemon(binary, lambda d: auto(d, sock), workers=1,
+        with_daemon(binary, lambda d: auto(d, sock, ctl, tmp), workers=1,
                     extra=["--socket", sock, "--config", conf])
     finally:
         for p in (sock, conf):
