@@ -6,7 +6,12 @@
 **      (baseline), then with every worker busy on a CPU-bound job;
 **   2. 10,000 submissions (POST /v1/jobs) while the workers stay busy;
 **   3. SIGTERM with busy workers: time to exit;
-**   4. start-up time with 100,000 stored jobs, and list-page latency.
+**   4. start-up time with 100,000 stored jobs, and list-page latency;
+**   5. the cost of authentication: GET /v1/health (public, the same handler
+**      either way) with no Authorization header against the same request
+**      with the admin's bearer token, which the daemon resolves (hash and
+**      user lookup) on every request that carries one; rounds alternate so
+**      that the machine's drift falls on both sides.
 **
 ** usage: creepd_bench --creepd PATH [--busy-spec JSON] [--quick-spec JSON]
 **                     [--workers N] [--connections N] [--seconds S]
@@ -376,6 +381,37 @@ static figures page_latency(int port, const char *path, int repeats) {
 
 static const char *verdict(int ok) { return ok ? "ok" : "MISSED"; }
 
+/* Phase 5: GET /v1/health without and with the bearer token, in alternating
+** rounds; the latencies of each side are pooled before the percentiles. */
+#define AUTH_ROUNDS 4
+static void auth_cost(int port, double seconds, int connections) {
+  char saved[sizeof auth_line];
+  memcpy(saved, auth_line, sizeof saved);
+  double p50[2] = {0}, p99[2] = {0}, rate[2] = {0};
+  int errors[2] = {0};
+  printf("\n5. authentication cost, GET /v1/health without and with a valid bearer token "
+         "(target: < 5%% of p99)\n");
+  for (int r = 0; r < AUTH_ROUNDS; r++)
+    for (int side = 0; side < 2; side++) {
+      if (side) memcpy(auth_line, saved, sizeof saved);
+      else auth_line[0] = '\0';
+      figures f = get_load(port, "/v1/health", seconds / AUTH_ROUNDS, connections);
+      p50[side] += f.p50_ms / AUTH_ROUNDS;
+      p99[side] += f.p99_ms / AUTH_ROUNDS;
+      rate[side] += f.rate / AUTH_ROUNDS;
+      errors[side] += f.errors;
+    }
+  memcpy(auth_line, saved, sizeof saved);
+  static const char *const what[2] = {"no token (no auth lookup):", "valid bearer token:"};
+  for (int side = 0; side < 2; side++)
+    printf("  %-34s %8.0f req/s  p50 %6.3f ms  p99 %6.3f ms  errors %d (mean of %d rounds)\n",
+           what[side], rate[side], p50[side], p99[side], errors[side], AUTH_ROUNDS);
+  double share = p99[1] > 0 ? (p99[1] - p99[0]) / p99[1] : 0;
+  printf("  -> with/without: p50 x%.3f, p99 x%.3f; auth's share of p99 %.1f%% vs target 5%%: %s\n",
+         p50[0] > 0 ? p50[1] / p50[0] : 0, p99[0] > 0 ? p99[1] / p99[0] : 0, 100 * share,
+         verdict(share < 0.05));
+}
+
 static int parse_opts(int argc, char **argv, opts *o) {
   *o = (opts){NULL,
               "{\"kind\":\"selftest\",\"priority\":10,\"params\":{\"duration_s\":3600,\"mode\":\"spin\"}}",
@@ -474,6 +510,7 @@ int main(int argc, char **argv) {
   figures mf = page_latency(d.port, "/metrics", 50);
   printf("  %-34s p50 %6.3f ms  p99 %6.3f ms  (no target)\n", "GET /metrics", mf.p50_ms,
          mf.p99_ms);
+  auth_cost(d.port, o.seconds, o.connections);
   daemon_stop(&d);
   char cmd[700];
   snprintf(cmd, sizeof cmd, "rm -rf %s %s.log", d.dir, d.dir);
