@@ -25,47 +25,28 @@ target_compile_definitions(test_config PRIVATE
   CREEPD_CONF_EXAMPLE="${PROJECT_SOURCE_DIR}/deploy/creepd.conf.example")
 
 # Integration tests: /usr/bin/python3 (Debian's, with h5py and numpy).
-set(SERVER_PY_TESTS http_basic http_bad_input fault_kill9 shutdown run_cli sql_docs)
-foreach(t ${SERVER_PY_TESTS})
-  add_test(NAME server.${t}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
-                   $<TARGET_FILE:creepd-selftest> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
-  set_tests_properties(server.${t} PROPERTIES LABELS "sanitize" TIMEOUT 300)
+# server_py_test(NAME LABELS TIMEOUT ARG...): server.NAME runs test_NAME.py
+# with the arguments given.
+function(server_py_test name labels timeout)
+  add_test(NAME server.${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py ${ARGN})
+  set_tests_properties(server.${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
+endfunction()
+set(SELFTEST $<TARGET_FILE:creepd-selftest>)
+set(CREEPCTL $<TARGET_FILE:creepctl>)
+foreach(t http_basic http_bad_input fault_kill9 shutdown run_cli sql_docs)
+  server_py_test(${t} "sanitize" 300 ${SELFTEST} ${PROJECT_SOURCE_DIR}/docs/daemon.md)
 endforeach()
-# Users, tokens and ownership (creepctl for its token file).
-add_test(NAME server.auth
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_auth.py
-                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
-set_tests_properties(server.auth PROPERTIES LABELS "sanitize" TIMEOUT 300)
-add_test(NAME server.fair_share
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fair_share.py
-                 $<TARGET_FILE:creepd-selftest>)
-set_tests_properties(server.fair_share PROPERTIES LABELS "sanitize" TIMEOUT 300)
-add_test(NAME server.quotas
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_quotas.py
-                 $<TARGET_FILE:creepd-selftest>)
-set_tests_properties(server.quotas PROPERTIES LABELS "sanitize" TIMEOUT 300)
-add_test(NAME server.retention
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_retention.py
-                 $<TARGET_FILE:creepd-selftest>)
-set_tests_properties(server.retention PROPERTIES LABELS "sanitize;fault" TIMEOUT 300)
-add_test(NAME server.users_api
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_users_api.py
-                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
-set_tests_properties(server.users_api PROPERTIES LABELS "sanitize" TIMEOUT 300)
-add_test(NAME server.socket
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_socket.py
-                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
-set_tests_properties(server.socket PROPERTIES LABELS "sanitize" TIMEOUT 300)
-add_test(NAME server.tls
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tls.py
-                 $<TARGET_FILE:creepd-selftest> $<TARGET_FILE:creepctl>)
-set_tests_properties(server.tls PROPERTIES LABELS "sanitize" TIMEOUT 300)
+# Users, tokens and ownership; the shared server (creepctl for its token
+# file, the users API, the socket and TLS).
+foreach(t auth users_api socket tls)
+  server_py_test(${t} "sanitize" 300 ${SELFTEST} ${CREEPCTL})
+endforeach()
+server_py_test(fair_share "sanitize" 300 ${SELFTEST})
+server_py_test(quotas "sanitize" 300 ${SELFTEST})
+server_py_test(retention "sanitize;fault" 300 ${SELFTEST})
 # The production binary, with its landscape kinds.
-add_test(NAME server.landscape_e2e
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_landscape_e2e.py
-                 $<TARGET_FILE:creepd>)
-set_tests_properties(server.landscape_e2e PROPERTIES LABELS "sanitize" TIMEOUT 300)
+server_py_test(landscape_e2e "sanitize" 300 $<TARGET_FILE:creepd>)
 
 # Packings and DEM sweeps through the production daemon (docs/daemon.md,
 # "Packings" and "DEM sweeps").  Each sweep is 200 grains and two or three
@@ -74,14 +55,8 @@ set_tests_properties(server.landscape_e2e PROPERTIES LABELS "sanitize" TIMEOUT 3
 # dem_sweep kind.  The kill -9 and cancel tests need angles that run for
 # seconds, too slow for the unoptimised ASan build: label `fault` only.
 foreach(t packings sweep_e2e sweep_bad_input sweep_presets)
-  add_test(NAME server.${t}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
-                   $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
-  set_tests_properties(server.${t} PROPERTIES LABELS "sanitize" TIMEOUT 600)
+  server_py_test(${t} "sanitize" 600 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
 endforeach()
 foreach(t sweep_kill9 sweep_cancel)
-  add_test(NAME server.${t}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
-                   $<TARGET_FILE:creepd>)
-  set_tests_properties(server.${t} PROPERTIES LABELS "fault" TIMEOUT 600)
+  server_py_test(${t} "fault" 600 $<TARGET_FILE:creepd>)
 endforeach()
