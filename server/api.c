@@ -27,6 +27,7 @@ void api_response_init(api_response *rs) {
 void api_response_free(api_response *rs) {
   json_decref(rs->json);
   free(rs->text);
+  free(rs->suffix);
   if (rs->fd >= 0) close(rs->fd);
   api_response_init(rs);
 }

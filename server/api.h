@@ -48,8 +48,10 @@ typedef struct api_response {
   char *text;                /* a text body (malloc'd) with content_type, or */
   size_t text_len;
   const char *content_type;
-  int fd;                    /* a file body (fd >= 0) of fd_size bytes */
-  uint64_t fd_size;
+  int fd;                    /* a file body (fd >= 0): fd_size bytes from */
+  uint64_t fd_size;          /* offset 0, then the suffix (if any) */
+  char *suffix;              /* malloc'd; sent after the file's bytes */
+  size_t suffix_len;
   char location[64];
   char allow[32];
   char disposition[96];

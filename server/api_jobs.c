@@ -439,6 +439,52 @@ static void result_path(const job_row *row, const char *name, char *out, size_t 
   snprintf(out, n, "%s/%s/%s", api_cfg()->data_dir, row->result_dir, name);
 }
 
+/* Opens a stored result file for a file body; answers 500 if it cannot. */
+static int open_result(int64_t id, const char *path, const char *what, api_response *rs,
+                       struct stat *st) {
+  int fd = open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || fstat(fd, st) < 0) {
+    log_error(id, "result file %s: %s", path, strerror(errno));
+    if (fd >= 0) close(fd);
+    api_error(rs, 500, "io_error", NULL, "the stored %s of job %lld cannot be read", what,
+              (long long)id);
+    return -1;
+  }
+  return fd;
+}
+
+/* The members the answer adds to the stored object: ',"job_id":N' and the
+** packing the job prepared, if any (a packing of the store, reusable by id),
+** then the closing brace; no comma when the stored object is empty. */
+static char *result_suffix(int64_t id, int64_t computed_by, int empty, size_t *len) {
+  json_t *extra = json_pack("{s:I}", "job_id", (json_int_t)id);
+  int ok = extra != NULL;
+  store_packing pk;
+  if (ok && store_packing_of_job(computed_by, &pk) == 1) {
+    char idtext[PACKING_ID_MAX];
+    store_packing_id_text(pk.id, idtext);
+    cr_json_set(extra, "packing_id", json_string(idtext), &ok);
+  }
+  size_t n = 0;
+  char *text = ok ? canon_dump(extra, 0, &n) : NULL; /* {"job_id":N,...} */
+  json_decref(extra);
+  char *out = text ? malloc(n + 2) : NULL;
+  if (out) {
+    size_t w = 0;
+    if (!empty) out[w++] = ',';
+    memcpy(out + w, text + 1, n - 1);
+    w += n - 1;
+    out[w++] = '\n';
+    *len = w;
+  }
+  free(text);
+  return out;
+}
+
+/* GET /v1/jobs/{id}/result: the stored result.json (one canonical object,
+** "{...}\n", written by job_runner.c) streamed from disk with job_id (and
+** packing_id) spliced in before its closing brace, so that no request
+** builds the result in memory, however large it is. */
 void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
   if (succeeded_job(rq->caller, id, &row, rs) < 0) return;
@@ -446,30 +492,27 @@ void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
   result_path(&row, RESULT_JSON_NAME, path, sizeof path);
   int64_t computed_by = row.reused_from > 0 ? row.reused_from : id;
   job_row_free(&row);
-  json_error_t jerr;
-  json_t *result = json_load_file(path, 0, &jerr);
-  if (!json_is_object(result)) {
-    json_decref(result);
-    log_error(id, "result file %s unreadable: %s", path, jerr.text);
+  struct stat st;
+  int fd = open_result(id, path, "result", rs, &st);
+  if (fd < 0) return;
+  char head = 0, tail[3] = {0};
+  int whole = st.st_size >= 3 && pread(fd, &head, 1, 0) == 1 &&
+              pread(fd, tail, 3, st.st_size - 3) == 3 && head == '{' &&
+              tail[1] == '}' && tail[2] == '\n';
+  size_t suffix_len = 0;
+  char *suffix = whole ? result_suffix(id, computed_by, tail[0] == '{', &suffix_len) : NULL;
+  if (!suffix) {
+    close(fd);
+    log_error(id, "result file %s is not one JSON object and a newline", path);
     api_error(rs, 500, "io_error", NULL, "the stored result of job %lld cannot be read",
               (long long)id);
     return;
   }
-  int ok = 1;
-  cr_json_set(result, "job_id", json_integer(id), &ok);
-  /* A packing the job prepared is a packing of the store (reusable by id). */
-  store_packing pk;
-  if (store_packing_of_job(computed_by, &pk) == 1) {
-    char idtext[PACKING_ID_MAX];
-    store_packing_id_text(pk.id, idtext);
-    cr_json_set(result, "packing_id", json_string(idtext), &ok);
-  }
-  if (!ok) {
-    json_decref(result);
-    api_error(rs, 500, "internal_error", NULL, "out of memory");
-    return;
-  }
-  rs->json = result;
+  rs->fd = fd;
+  rs->fd_size = (uint64_t)st.st_size - 2; /* without "}\n" */
+  rs->suffix = suffix;
+  rs->suffix_len = suffix_len;
+  rs->content_type = "application/json";
   rs->status = 200;
 }
 
@@ -478,18 +521,13 @@ void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs) {
   if (succeeded_job(rq->caller, id, &row, rs) < 0) return;
   char path[2048];
   result_path(&row, RESULT_H5_NAME, path, sizeof path);
-  snprintf(rs->sha256, sizeof rs->sha256, "%s", row.result_sha256);
+  char sha256[sizeof rs->sha256];
+  snprintf(sha256, sizeof sha256, "%s", row.result_sha256);
   job_row_free(&row);
-  int fd = open(path, O_RDONLY | O_CLOEXEC);
   struct stat st;
-  if (fd < 0 || fstat(fd, &st) < 0) {
-    log_error(id, "result file %s: %s", path, strerror(errno));
-    if (fd >= 0) close(fd);
-    rs->sha256[0] = '\0';
-    api_error(rs, 500, "io_error", NULL, "the stored HDF5 file of job %lld cannot be read",
-              (long long)id);
-    return;
-  }
+  int fd = open_result(id, path, "HDF5 file", rs, &st);
+  if (fd < 0) return;
+  memcpy(rs->sha256, sha256, sizeof sha256);
   rs->fd = fd;
   rs->fd_size = (uint64_t)st.st_size;
   rs->content_type = "application/x-hdf5";

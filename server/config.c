@@ -38,6 +38,10 @@ void config_defaults(creepd_config *c) {
   c->progress_interval_ms = 250;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
+  c->headers_timeout_s = 10;
+  c->body_timeout_s = 300;
+  c->max_header_bytes = 16u << 10;
+  c->max_concurrent_uploads = 4;
   /* The same defaults as the kind's own (engine/sweep/sweep_limits.c). */
   c->sweep_max_grain_steps = 1e13;
   c->sweep_max_grains = 5000000;
@@ -119,6 +123,12 @@ static const key_def keys[] = {
     {"mpirun_command", T_STR, OFF(mpirun_command), 0, sizeof(((creepd_config *)0)->mpirun_command)},
     {"mpirun_hostfile", T_STR0, OFF(mpirun_hostfile), 0, sizeof(((creepd_config *)0)->mpirun_hostfile)},
     {"mpirun_extra_args", T_STR0, OFF(mpirun_extra_args), 0, sizeof(((creepd_config *)0)->mpirun_extra_args)},
+    /* Limits of the HTTP layer. */
+    {"headers_timeout_s", T_INT, OFF(headers_timeout_s), 1, 3600},
+    {"body_timeout_s", T_INT, OFF(body_timeout_s), 1, 86400},
+    {"max_header_bytes", T_SIZE, OFF(max_header_bytes), 1024, 1048576},
+    {"max_concurrent_uploads", T_INT, OFF(max_concurrent_uploads), 1, 1024},
+    {"allowed_origins", T_STR0, OFF(allowed_origins), 0, sizeof(((creepd_config *)0)->allowed_origins)},
 };
 
 int config_set(creepd_config *c, const char *key, const char *value, char *err,

@@ -56,6 +56,12 @@ typedef struct creepd_config {
   char mpirun_command[1024];
   char mpirun_hostfile[1024];    /* "" : none */
   char mpirun_extra_args[1024];  /* "" : none */
+  /* Limits of the HTTP layer (http_gate.c, http.c; docs/daemon.md). */
+  int headers_timeout_s;         /* a request head must be in within this: 408 */
+  int body_timeout_s;            /* a request body within this of its head: 408 */
+  size_t max_header_bytes;       /* a larger request head: 431 */
+  int max_concurrent_uploads;    /* more packing uploads at once: 503 */
+  char allowed_origins[1024];    /* Origins allowed to change state, comma-separated */
 } creepd_config;
 
 void config_defaults(creepd_config *c);

@@ -5,6 +5,7 @@
 
 #include <arpa/inet.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
 #include <pthread.h>
@@ -24,19 +25,24 @@
 #include "tls.h"
 #include "canon.h"
 #include "http_errors.h"
+#include "http_gate.h"
 #include "log.h"
 #include "metrics.h"
 #include "packings.h"
 #include "request_id.h"
 #include "timeutil.h"
 
-/* A body this many times over the limit is not worth reading to its end:
-** the connection is closed instead. */
+/* A declared body this many times over the limit is answered before it is
+** read (over TLS; the gate answers plain HTTP's itself). */
 #define DISCARD_FACTOR 4
+/* What one read of a streamed file body asks for. */
+#define STREAM_BLOCK_BYTES (64u << 10)
 
 typedef struct req {
   double t0_s;
+  double body_deadline_s;   /* the body must be in by then (body_timeout_s) */
   int headers_seen;
+  int counted_upload;       /* holds one of max_concurrent_uploads */
   char *body;
   size_t len, cap, received;
   size_t limit;         /* max_body_bytes, or max_upload_bytes for uploads */
@@ -49,6 +55,7 @@ typedef struct req {
   ** while its connection is suspended, so that the MHD thread goes on
   ** serving its other connections. */
   int is_upload;
+  int busy;             /* max_concurrent_uploads reached: read, drop, 503 */
   int upload_fd;
   char upload_path[1400];
   char content_type[256];
@@ -75,7 +82,11 @@ static char socket_path_g[256];
 static tls_files tls_g; /* kept while the daemon runs */
 static int socket_mark;
 static size_t max_body_g, max_upload_g;
+static int body_timeout_g, max_uploads_g;
+static char allowed_origins_g[1024];
 static atomic_int uploads_in_flight;
+/* Packing uploads being received or checked (max_concurrent_uploads). */
+static atomic_int uploads_open;
 
 static req *req_new(void) {
   req *r = calloc(1, sizeof *r);
@@ -118,6 +129,7 @@ static void on_completed(void *cls, struct MHD_Connection *c, void **con_cls,
   if (toe != MHD_REQUEST_TERMINATED_COMPLETED_OK && r->status)
     log_debug(0, "http: response %d not fully sent (termination %d)", r->status, (int)toe);
   upload_close(r, 0);
+  if (r->counted_upload) atomic_fetch_sub(&uploads_open, 1);
   if (atomic_load(&r->deferred_ready)) api_response_free(&r->deferred);
   free(r->body);
   free(r);
@@ -167,12 +179,69 @@ static void add_header(struct MHD_Response *resp, const char *name, const char *
   if (value && value[0]) MHD_add_response_header(resp, name, value);
 }
 
+/* A file body read from disk as it is sent, never held in memory: bytes
+** [offset, offset + length) of fd, then the suffix (result.json's spliced
+** members).  MHD's own fd response (sendfile where it can) when there is no
+** suffix.  The response owns fd and suffix from here on, also on failure. */
+typedef struct stream_body {
+  int fd;
+  uint64_t offset, length;
+  char *suffix;
+  size_t suffix_len;
+} stream_body;
+
+static ssize_t stream_read(void *cls, uint64_t pos, char *buf, size_t max) {
+  stream_body *b = cls;
+  if (pos < b->length) {
+    size_t n = b->length - pos < max ? (size_t)(b->length - pos) : max;
+    ssize_t got;
+    do got = pread(b->fd, buf, n, (off_t)(b->offset + pos));
+    while (got < 0 && errno == EINTR);
+    return got > 0 ? got : MHD_CONTENT_READER_END_WITH_ERROR; /* shrunk under us */
+  }
+  size_t at = (size_t)(pos - b->length);
+  if (at >= b->suffix_len) return MHD_CONTENT_READER_END_OF_STREAM;
+  size_t n = b->suffix_len - at < max ? b->suffix_len - at : max;
+  memcpy(buf, b->suffix + at, n);
+  return (ssize_t)n;
+}
+
+static void stream_free(void *cls) {
+  stream_body *b = cls;
+  close(b->fd);
+  free(b->suffix);
+  free(b);
+}
+
+static struct MHD_Response *stream_response(int fd, uint64_t offset, uint64_t length,
+                                            char *suffix, size_t suffix_len) {
+  if (!suffix) {
+    struct MHD_Response *r = MHD_create_response_from_fd_at_offset64(length, fd, offset);
+    if (!r) close(fd);
+    return r;
+  }
+  stream_body *b = malloc(sizeof *b);
+  struct MHD_Response *r = b ? MHD_create_response_from_callback(
+                                   length + suffix_len, STREAM_BLOCK_BYTES, stream_read, b,
+                                   stream_free)
+                             : NULL;
+  if (b && !r) free(b);
+  if (!r) {
+    close(fd);
+    free(suffix);
+    return NULL;
+  }
+  *b = (stream_body){fd, offset, length, suffix, suffix_len};
+  return r;
+}
+
 /* Builds the MHD response from rs; NULL on failure. */
 static struct MHD_Response *make_response(api_response *rs) {
   struct MHD_Response *resp = NULL;
   if (rs->fd >= 0) {
-    resp = MHD_create_response_from_fd64(rs->fd_size, rs->fd);
-    if (resp) rs->fd = -1; /* MHD closes it */
+    resp = stream_response(rs->fd, 0, rs->fd_size, rs->suffix, rs->suffix_len);
+    rs->fd = -1; /* stream_response owns them now */
+    rs->suffix = NULL;
   } else {
     size_t len = 0;
     char *text = NULL;
@@ -201,6 +270,8 @@ static struct MHD_Response *make_response(api_response *rs) {
   add_header(resp, "Content-Disposition", rs->disposition);
   add_header(resp, "X-Content-SHA256", rs->sha256);
   add_header(resp, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store");
+  /* One request per connection: each passes the gate's checks (http_gate.h). */
+  add_header(resp, MHD_HTTP_HEADER_CONNECTION, "close");
   if (rs->retry_after_s > 0) {
     char secs[16];
     snprintf(secs, sizeof secs, "%d", rs->retry_after_s);
@@ -338,12 +409,85 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
 static enum MHD_Result too_large_now(struct MHD_Connection *c, req *r) {
   api_response rs;
   api_response_init(&rs);
-  if (r->is_upload)
-    api_error(&rs, 413, "payload_too_large", NULL,
-              "packing upload exceeds %zu bytes (max_upload_bytes)", r->limit);
-  else
-    api_error(&rs, 413, "payload_too_large", NULL, "request body exceeds %zu bytes", r->limit);
+  api_error_too_large(&rs, r->is_upload, r->limit);
   rs.route = r->is_upload ? ROUTE_PACKINGS : ROUTE_NONE;
+  return send_response(c, r, &rs);
+}
+
+/* The body's deadline passed: 413 for a body already over its limit (it was
+** being dropped), else 408.  MHD 0.9.75 queues no answer in the middle of a
+** body, so the gate writes it on a duplicate of the socket (plain
+** connections; over TLS the connection is only closed). */
+static enum MHD_Result body_late_now(struct MHD_Connection *c, req *r, int plain) {
+  api_response rs;
+  api_response_init(&rs);
+  if (r->too_large)
+    api_error_too_large(&rs, r->is_upload, r->limit);
+  else
+    api_error(&rs, 408, "request_timeout", NULL,
+              "the request body did not arrive within %d s of its head (body_timeout_s)",
+              body_timeout_g);
+  upload_close(r, 0);
+  r->status = rs.status;
+  if (audit_wanted(r->method)) audit_answer(r, &rs);
+  const union MHD_ConnectionInfo *ci =
+      MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+  int fd = plain && ci ? fcntl(ci->connect_fd, F_DUPFD_CLOEXEC, 0) : -1;
+  if (fd >= 0) gate_refuse_fd(fd, &rs);
+  else api_response_free(&rs);
+  return MHD_NO;
+}
+
+/* 1 if s is in the comma-separated list (spaces around items ignored). */
+static int in_list(const char *list, const char *s) {
+  size_t n = strlen(s);
+  for (const char *p = list; *p;) {
+    while (*p == ' ' || *p == ',') p++;
+    const char *e = p;
+    while (*e && *e != ',') e++;
+    const char *t = e;
+    while (t > p && t[-1] == ' ') t--;
+    if ((size_t)(t - p) == n && n > 0 && strncmp(p, s, n) == 0) return 1;
+    p = e;
+  }
+  return 0;
+}
+
+/* A state-changing request that a web page sent (browsers add Origin to
+** every cross-origin one, simple "text/plain" POSTs included) is refused
+** unless its origin is allowed: any page a user visits could otherwise
+** submit to a daemon on their machine.  Requests without Origin (creepctl,
+** curl, scripts) are not affected. */
+static int foreign_origin(struct MHD_Connection *c, const char *method, api_response *rs) {
+  if (strcmp(method, "GET") == 0 || strcmp(method, "HEAD") == 0 ||
+      strcmp(method, "OPTIONS") == 0)
+    return 0;
+  const char *origin = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Origin");
+  if (!origin || in_list(allowed_origins_g, origin)) return 0;
+  api_error(rs, 403, "forbidden_origin", NULL,
+            "%s requests from the web origin \"%.200s\" are refused (allowed_origins)",
+            method, origin);
+  return 1;
+}
+
+/* 1 if another packing upload may start (max_concurrent_uploads). */
+static int take_upload_slot(req *r) {
+  if (atomic_fetch_add(&uploads_open, 1) >= max_uploads_g) {
+    atomic_fetch_sub(&uploads_open, 1);
+    return 0;
+  }
+  r->counted_upload = 1;
+  return 1;
+}
+
+static enum MHD_Result upload_busy_now(struct MHD_Connection *c, req *r) {
+  api_response rs;
+  api_response_init(&rs);
+  api_error(&rs, 503, "unavailable", NULL,
+            "%d packing uploads are being received or checked (max_concurrent_uploads); "
+            "upload again shortly", max_uploads_g);
+  rs.retry_after_s = 5;
+  rs.route = ROUTE_PACKINGS;
   return send_response(c, r, &rs);
 }
 
@@ -373,7 +517,7 @@ static int take_chunk(req *r, const char *data, size_t n) {
     r->body = NULL;
     r->len = r->cap = 0;
     upload_close(r, 0);
-    return r->received > DISCARD_FACTOR * r->limit ? -1 : 0;
+    return 0; /* dropped until the body ends or its deadline (then 413) */
   }
   if (r->is_upload) {
     write_upload(r, data, n);
@@ -405,6 +549,11 @@ static void start_upload(struct MHD_Connection *c, req *r) {
   snprintf(r->content_type, sizeof r->content_type, "%s", ct ? ct : "");
   if (r->auth != AUTH_OK || packings_content_format(ct) == PACKING_FORMAT_NONE) {
     r->discard = 1;
+    return;
+  }
+  if (!take_upload_slot(r)) {
+    r->discard = 1;
+    r->busy = 1;
     return;
   }
   r->upload_fd = packings_upload_open(r->upload_path, sizeof r->upload_path);
@@ -457,6 +606,10 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
                                                      c, MHD_HEADER_KIND,
                                                      MHD_HTTP_HEADER_AUTHORIZATION),
                                                  &r->caller);
+    r->body_deadline_s = time_mono_s() + body_timeout_g;
+    api_response refused;
+    api_response_init(&refused);
+    if (foreign_origin(c, method, &refused)) return send_response(c, r, &refused);
     if (strcmp(method, "POST") == 0 && strcmp(url, "/v1/packings") == 0) start_upload(c, r);
     const char *cl = MHD_lookup_connection_value(c, MHD_HEADER_KIND,
                                                  MHD_HTTP_HEADER_CONTENT_LENGTH);
@@ -480,6 +633,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
   if (*upload_size > 0) {
     int rc = r->status ? 0 : take_chunk(r, upload_data, *upload_size);
     *upload_size = 0;
+    if (rc == 0 && !r->status && time_mono_s() > r->body_deadline_s)
+      return body_late_now(c, r, cls == &socket_mark || !tls_g.cert);
     return rc < 0 ? MHD_NO : MHD_YES;
   }
   if (r->status) return MHD_YES; /* answered early */
@@ -488,6 +643,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
     return send_response(c, r, &r->deferred);
   }
   if (r->is_upload && r->deferred_started) return MHD_YES; /* still checking */
+  if (r->busy) return upload_busy_now(c, r);
   if (r->is_upload && !r->discard && !r->too_large && defer_upload(c, r)) return MHD_YES;
   return answer(c, r, url, method);
 }
@@ -505,79 +661,136 @@ static void mhd_panic(void *cls, const char *file, unsigned line, const char *re
   abort();
 }
 
-/* The daemon on the Unix socket: the same handlers, its own listener. */
-static int socket_start(const creepd_config *cfg, struct MHD_OptionItem *common) {
+/* The listening socket the gate accepts on (MHD gets connections from it). */
+static int tcp_listen(const struct sockaddr *addr, socklen_t len) {
+  int fd = socket(addr->sa_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  int one = 1;
+  if (fd < 0 || setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) < 0 ||
+      (addr->sa_family == AF_INET6 &&
+       setsockopt(fd, IPPROTO_IPV6, IPV6_V6ONLY, &one, sizeof one) < 0) ||
+      bind(fd, addr, len) < 0 || listen(fd, 1024) < 0) {
+    log_error(0, "http: cannot listen: %s", strerror(errno));
+    if (fd >= 0) close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+static int bound_port_of(int fd) {
+  struct sockaddr_storage sa;
+  socklen_t len = sizeof sa;
+  if (getsockname(fd, (struct sockaddr *)&sa, &len) < 0) return -1;
+  return ntohs(sa.ss_family == AF_INET6 ? ((struct sockaddr_in6 *)&sa)->sin6_port
+                                        : ((struct sockaddr_in *)&sa)->sin_port);
+}
+
+/* The daemon on the Unix socket: the same handlers, behind the same gate. */
+static int socket_start(const creepd_config *cfg, struct MHD_OptionItem *common,
+                        gate_listener *gl) {
   peer_auth_init(cfg->socket_auto_users);
   int fd = peer_listen(cfg->socket_path);
   if (fd < 0) return -1;
   socket_g = MHD_start_daemon(
       MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG |
-          MHD_ALLOW_SUSPEND_RESUME,
+          MHD_ALLOW_SUSPEND_RESUME | MHD_USE_NO_LISTEN_SOCKET,
       0, NULL, NULL, on_request, &socket_mark, MHD_OPTION_ARRAY, common,
-      MHD_OPTION_LISTEN_SOCKET, fd, MHD_OPTION_THREAD_POOL_SIZE, 2u, MHD_OPTION_END);
-  if (!socket_g) {
+      MHD_OPTION_THREAD_POOL_SIZE, 2u, MHD_OPTION_END);
+  if (!socket_g || fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK) < 0) {
     log_error(0, "http: cannot serve the socket %s", cfg->socket_path);
     close(fd);
     unlink(cfg->socket_path);
     return -1;
   }
+  *gl = (gate_listener){fd, socket_g, 1};
   snprintf(socket_path_g, sizeof socket_path_g, "%s", cfg->socket_path);
   log_info(0, "http: also serving the API on the Unix socket %s (mode 0666; callers are "
               "their Unix users)", cfg->socket_path);
   return 0;
 }
 
-int http_start(const creepd_config *cfg, int *bound_port) {
-  struct sockaddr_in v4 = {0};
-  struct sockaddr_in6 v6 = {0};
-  struct sockaddr *addr;
-  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG |
-                   MHD_ALLOW_SUSPEND_RESUME;
-  if (inet_pton(AF_INET, cfg->listen, &v4.sin_addr) == 1) {
-    v4.sin_family = AF_INET;
-    v4.sin_port = htons((uint16_t)cfg->port);
-    addr = (struct sockaddr *)&v4;
-  } else if (inet_pton(AF_INET6, cfg->listen, &v6.sin6_addr) == 1) {
-    v6.sin6_family = AF_INET6;
-    v6.sin6_port = htons((uint16_t)cfg->port);
-    addr = (struct sockaddr *)&v6;
-    flags |= MHD_USE_IPv6;
-  } else {
-    log_error(0, "http: listen address \"%s\" is not an IPv4 or IPv6 address", cfg->listen);
-    return -1;
+/* The address to listen on, from cfg->listen. */
+static socklen_t listen_addr(const creepd_config *cfg, struct sockaddr_storage *ss) {
+  memset(ss, 0, sizeof *ss);
+  struct sockaddr_in *v4 = (struct sockaddr_in *)ss;
+  struct sockaddr_in6 *v6 = (struct sockaddr_in6 *)ss;
+  if (inet_pton(AF_INET, cfg->listen, &v4->sin_addr) == 1) {
+    v4->sin_family = AF_INET;
+    v4->sin_port = htons((uint16_t)cfg->port);
+    return sizeof *v4;
   }
+  if (inet_pton(AF_INET6, cfg->listen, &v6->sin6_addr) == 1) {
+    v6->sin6_family = AF_INET6;
+    v6->sin6_port = htons((uint16_t)cfg->port);
+    return sizeof *v6;
+  }
+  log_error(0, "http: listen address \"%s\" is not an IPv4 or IPv6 address", cfg->listen);
+  return 0;
+}
+
+static void copy_limits(const creepd_config *cfg) {
   max_body_g = cfg->max_body_bytes;
   max_upload_g = cfg->max_upload_bytes;
+  body_timeout_g = cfg->body_timeout_s;
+  max_uploads_g = cfg->max_concurrent_uploads;
+  snprintf(allowed_origins_g, sizeof allowed_origins_g, "%s", cfg->allowed_origins);
+}
+
+int http_start(const creepd_config *cfg, int *bound_port) {
+  struct sockaddr_storage ss;
+  socklen_t sslen = listen_addr(cfg, &ss);
+  if (!sslen) return -1;
+  if (cfg->max_header_bytes * 2 > cfg->connection_memory_limit_bytes) {
+    /* else MHD's own (HTML) 431 could answer before the gate's limit */
+    log_error(0, "http: max_header_bytes (%zu) must be at most half of "
+                 "connection_memory_limit_bytes (%zu)",
+              cfg->max_header_bytes, cfg->connection_memory_limit_bytes);
+    return -1;
+  }
+  copy_limits(cfg);
   if (tls_prepare(cfg, &tls_g) < 0) return -1;
+  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG |
+                   MHD_ALLOW_SUSPEND_RESUME | MHD_USE_NO_LISTEN_SOCKET;
   if (tls_g.cert) flags |= MHD_USE_TLS;
   MHD_set_panic_func(mhd_panic, NULL);
+  /* The gate keeps the connection limits; MHD's own are a backstop a little
+  ** above them (a shed connection is still MHD's until it closes). */
   struct MHD_OptionItem common[] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)mhd_log, NULL},
       {MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)cfg->connection_timeout_s, NULL},
-      {MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg->connection_limit, NULL},
+      {MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg->connection_limit + 64u, NULL},
       {MHD_OPTION_CONNECTION_MEMORY_LIMIT, (intptr_t)cfg->connection_memory_limit_bytes, NULL},
       {MHD_OPTION_URI_LOG_CALLBACK, (intptr_t)on_uri, NULL},
       {MHD_OPTION_NOTIFY_COMPLETED, (intptr_t)on_completed, NULL},
+      {MHD_OPTION_NOTIFY_CONNECTION, (intptr_t)gate_notify_connection, NULL},
       {MHD_OPTION_UNESCAPE_CALLBACK, (intptr_t)unescape, NULL},
       {MHD_OPTION_END, 0, NULL}};
-  daemon_g = MHD_start_daemon(
-      flags, (uint16_t)cfg->port, NULL, NULL, on_request, NULL,
+  int lfd = tcp_listen((struct sockaddr *)&ss, sslen);
+  daemon_g = lfd < 0 ? NULL : MHD_start_daemon(
+      flags, 0, NULL, NULL, on_request, NULL,
       MHD_OPTION_ARRAY, common,
-      MHD_OPTION_SOCK_ADDR, addr,
       MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg->http_threads,
-      MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)cfg->per_ip_connection_limit,
       /* without TLS these two end the list early, as MHD_OPTION_END */
       tls_g.cert ? MHD_OPTION_HTTPS_MEM_CERT : MHD_OPTION_END, tls_g.cert,
       MHD_OPTION_HTTPS_MEM_KEY, tls_g.key, MHD_OPTION_END);
   if (!daemon_g) {
     log_error(0, "http: cannot listen on %s port %d (in use, not a local address%s?)",
               cfg->listen, cfg->port, tls_g.cert ? ", or a certificate and key that do not go together" : "");
+    if (lfd >= 0) close(lfd);
     tls_free(&tls_g);
     return -1;
   }
-  const union MHD_DaemonInfo *info = MHD_get_daemon_info(daemon_g, MHD_DAEMON_INFO_BIND_PORT);
-  *bound_port = info ? (int)info->port : cfg->port;
-  if (cfg->socket_path[0] && socket_start(cfg, common) < 0) {
+  *bound_port = bound_port_of(lfd);
+  gate_listener gl[2] = {{lfd, daemon_g, !tls_g.cert}, {-1, NULL, 0}};
+  int n = 1;
+  if (cfg->socket_path[0] && socket_start(cfg, common, &gl[n++]) < 0) {
+    close(lfd);
+    http_stop();
+    return -1;
+  }
+  gate_limits lim = {cfg->headers_timeout_s, cfg->connection_limit,
+                     cfg->per_ip_connection_limit, cfg->max_header_bytes,
+                     cfg->max_body_bytes, cfg->max_upload_bytes};
+  if (gate_start(&lim, gl, n) < 0) { /* closes the listeners */
     http_stop();
     return -1;
   }
@@ -586,6 +799,7 @@ int http_start(const creepd_config *cfg, int *bound_port) {
 
 void http_stop(void) {
   if (!daemon_g) return;
+  gate_stop(); /* no new connections; those still sending their heads closed */
   /* MHD must not stop with a suspended connection: let uploads that are
   ** being checked finish (they answer 503 or their result). */
   for (int i = 0; i < 6000 && atomic_load(&uploads_in_flight) > 0; i++) {
@@ -599,7 +813,7 @@ void http_stop(void) {
   daemon_g = NULL;
   tls_free(&tls_g);
   if (socket_g) {
-    MHD_stop_daemon(socket_g); /* closes the listening socket it was given */
+    MHD_stop_daemon(socket_g);
     socket_g = NULL;
     unlink(socket_path_g);
   }

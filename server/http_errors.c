@@ -33,3 +33,11 @@ void api_error_from_cr(api_response *rs, const cr_error *err) {
   api_error(rs, status, cr_code_name(err->code), err->field, "%s",
             err->message[0] ? err->message : cr_code_name(err->code));
 }
+
+void api_error_too_large(api_response *rs, int upload, size_t limit) {
+  if (upload)
+    api_error(rs, 413, "payload_too_large", NULL,
+              "packing upload exceeds %zu bytes (max_upload_bytes)", limit);
+  else
+    api_error(rs, 413, "payload_too_large", NULL, "request body exceeds %zu bytes", limit);
+}

@@ -18,6 +18,9 @@ json_t *json_error_body(const char *code, const char *message, const char *field
 void api_error(api_response *rs, int status, const char *code,
                const char *field, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
+/* 413 for a body over its limit: max_upload_bytes for a packing upload,
+** else max_body_bytes (http.c and http_gate.c, however the body is framed). */
+void api_error_too_large(api_response *rs, int upload, size_t limit);
 /* 422 (validation) or 500 from a cr_error. */
 void api_error_from_cr(api_response *rs, const cr_error *err);
 

@@ -14,7 +14,7 @@ target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_r
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
 foreach(t test_sha256 test_canon test_router test_store test_api test_config
-    test_json_oom)
+    test_json_oom test_http_head)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
@@ -60,3 +60,11 @@ endforeach()
 foreach(t sweep_kill9 sweep_cancel)
   server_py_test(${t} "fault" 600 $<TARGET_FILE:creepd>)
 endforeach()
+
+# The HTTP layer (docs/daemon.md, "Limits of the HTTP layer"): strict
+# framing and origins; slow clients and connection floods from several
+# loopback addresses; big results downloaded concurrently, the daemon's RSS
+# read from /proc.  Each is bounded in time and count.
+server_py_test(http_strict "sanitize" 300 ${SELFTEST})
+server_py_test(http_slow_clients "sanitize;fault" 300 ${SELFTEST})
+server_py_test(http_result_stream "fault" 300 ${SELFTEST})

@@ -7,6 +7,7 @@
 */
 #include <sqlite3.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "api.h"
@@ -306,6 +307,36 @@ static int64_t run_one_job(void) {
   return cl.id;
 }
 
+/* A streamed JSON body (the stored file's first fd_size bytes, then the
+** suffix), read and parsed as http.c sends it; NULL if it is not JSON. */
+static json_t *streamed_json(const api_response *rs) {
+  if (rs->fd < 0) return NULL;
+  size_t n = (size_t)rs->fd_size;
+  char *text = malloc(n + rs->suffix_len + 1);
+  if (!text || pread(rs->fd, text, n, 0) != (ssize_t)n) {
+    free(text);
+    return NULL;
+  }
+  memcpy(text + n, rs->suffix, rs->suffix_len);
+  text[n + rs->suffix_len] = '\0';
+  json_t *v = json_loads(text, 0, NULL);
+  free(text);
+  return v;
+}
+
+/* GET PATH answers the streamed result of job id: job_id spliced in. */
+static void check_result(const char *path, int64_t id) {
+  api_response rs = call("GET", path, NULL, NULL, NULL, 0);
+  CHECK_INT(rs.status, 200);
+  CHECK_STR(rs.content_type, "application/json");
+  json_t *got = streamed_json(&rs);
+  CHECK(json_is_object(got));
+  CHECK_INT(json_integer_value(json_object_get(got, "job_id")), id);
+  CHECK_INT(json_integer_value(json_object_get(got, "sum_squares")), 55); /* 0+1+4+9+16+25 */
+  json_decref(got);
+  api_response_free(&rs);
+}
+
 static void cancel_results_reuse(void) {
   /* Drain the queue by cancelling, leaving one fresh job to run. */
   api_response rs = post("{\"kind\":\"selftest\",\"priority\":100,\"params\":{\"n\":6,\"duration_s\":0}}");
@@ -320,11 +351,7 @@ static void cancel_results_reuse(void) {
   api_response_free(&rs);
 
   CHECK_INT(run_one_job(), id);
-  rs = call("GET", path, NULL, NULL, NULL, 0);
-  CHECK_INT(rs.status, 200);
-  CHECK_INT(json_integer_value(json_object_get(rs.json, "job_id")), id);
-  CHECK_INT(json_integer_value(json_object_get(rs.json, "sum_squares")), 55); /* 0+1+4+9+16+25 */
-  api_response_free(&rs);
+  check_result(path, id);
   snprintf(path, sizeof path, "/v1/jobs/%lld/result.h5", (long long)id);
   rs = call("GET", path, NULL, NULL, NULL, 0);
   CHECK_INT(rs.status, 200);
@@ -348,11 +375,7 @@ static void cancel_results_reuse(void) {
   int64_t reused = job_id(&rs);
   api_response_free(&rs);
   snprintf(path, sizeof path, "/v1/jobs/%lld/result", (long long)reused);
-  rs = call("GET", path, NULL, NULL, NULL, 0);
-  CHECK_INT(rs.status, 200);
-  CHECK_INT(json_integer_value(json_object_get(rs.json, "job_id")), reused);
-  CHECK_INT(json_integer_value(json_object_get(rs.json, "sum_squares")), 55);
-  api_response_free(&rs);
+  check_result(path, reused);
   rs = post("{\"kind\":\"selftest\",\"reuse\":true,\"params\":{\"duration_s\":0,\"n\":7}}");
   CHECK_STR(json_string_value(json_object_get(rs.json, "state")), "queued");
   int64_t fresh = job_id(&rs);

@@ -1,0 +1,493 @@
+/*
+** http_gate: accept, hold until the head is in, check, hand to MHD (see
+** http_gate.h).  One thread and one epoll set; the connections it holds
+** are its own (no lock), the count of MHD's is shared with MHD's threads.
+** Heads are read with MSG_PEEK, never consumed, so that MHD reads the whole
+** request itself; edge-triggered epoll wakes the gate once per arrival.
+*/
+#include "http_gate.h"
+
+#include <errno.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/epoll.h>
+#include <sys/eventfd.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "api.h"
+#include "canon.h"
+#include "http_errors.h"
+#include "http_head.h"
+#include "log.h"
+#include "request_id.h"
+#include "timeutil.h"
+
+/* After a refusal the client's remaining bytes are read and dropped this
+** long (bounded, and for at most LINGER_MAX connections at once). */
+#define LINGER_S 5.0
+#define LINGER_MAX 64
+#define TICK_MS 200
+
+typedef struct addr_key {
+  int family;                /* AF_UNIX: no per-address limit */
+  unsigned char bytes[16];
+} addr_key;
+
+typedef struct held {
+  int fd, listener;
+  struct sockaddr_storage sa;
+  socklen_t salen;
+  addr_key key;
+  double accepted_s, deadline_s;
+  int lingering;
+  size_t index;              /* in g.held */
+} held;
+
+typedef struct mhd_conn {    /* one connection MHD holds */
+  addr_key key;
+  struct mhd_conn *prev, *next;
+} mhd_conn;
+
+static struct {
+  gate_limits lim;
+  gate_listener ls[2];
+  int nls, ep, wake, started;
+  pthread_t thread;
+  atomic_int stop;
+  held **held;
+  size_t n, cap, lingering;
+  char *peek;                /* max_header_bytes + 1 */
+  pthread_mutex_t mu;        /* guards the four below */
+  mhd_conn *mhd_list;
+  size_t mhd_n;
+  int given[LINGER_MAX];     /* gate_refuse_fd's, to adopt */
+  size_t ngiven;
+} g = {.mu = PTHREAD_MUTEX_INITIALIZER, .ep = -1, .wake = -1};
+
+static addr_key key_of(const struct sockaddr *sa) {
+  addr_key k = {sa ? sa->sa_family : AF_UNIX, {0}};
+  if (k.family == AF_INET)
+    memcpy(k.bytes, &((const struct sockaddr_in *)sa)->sin_addr, 4);
+  else if (k.family == AF_INET6)
+    memcpy(k.bytes, &((const struct sockaddr_in6 *)sa)->sin6_addr, 16);
+  else
+    k.family = AF_UNIX;
+  return k;
+}
+
+static int same_key(const addr_key *a, const addr_key *b) {
+  return a->family == b->family && memcmp(a->bytes, b->bytes, sizeof a->bytes) == 0;
+}
+
+/* -- MHD's connections ------------------------------------------------ */
+
+void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_context,
+                            enum MHD_ConnectionNotificationCode code) {
+  (void)cls;
+  pthread_mutex_lock(&g.mu);
+  if (code == MHD_CONNECTION_NOTIFY_STARTED) {
+    mhd_conn *m = calloc(1, sizeof *m);
+    const union MHD_ConnectionInfo *ci =
+        MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+    if (m) {
+      m->key = key_of(ci ? ci->client_addr : NULL);
+      m->next = g.mhd_list;
+      if (g.mhd_list) g.mhd_list->prev = m;
+      g.mhd_list = m;
+      g.mhd_n++;
+    }
+    *socket_context = m;
+  } else if (*socket_context) {
+    mhd_conn *m = *socket_context;
+    if (m->prev) m->prev->next = m->next;
+    else g.mhd_list = m->next;
+    if (m->next) m->next->prev = m->prev;
+    g.mhd_n--;
+    free(m);
+    *socket_context = NULL;
+  }
+  pthread_mutex_unlock(&g.mu);
+}
+
+/* -- the connections held here ---------------------------------------- */
+
+static size_t count_address(const addr_key *k, size_t *total) {
+  size_t n = 0;
+  for (size_t i = 0; i < g.n; i++)
+    if (!g.held[i]->lingering && same_key(&g.held[i]->key, k)) n++;
+  pthread_mutex_lock(&g.mu);
+  for (const mhd_conn *m = g.mhd_list; m; m = m->next)
+    if (same_key(&m->key, k)) n++;
+  *total = g.n - g.lingering + g.mhd_n;
+  pthread_mutex_unlock(&g.mu);
+  return n;
+}
+
+/* The newest connection still sending its head, of address k (NULL: of
+** the address holding the most such connections). */
+static held *newest_idle(const addr_key *k) {
+  held *best = NULL;
+  size_t best_count = 0;
+  for (size_t i = 0; i < g.n; i++) {
+    held *h = g.held[i];
+    if (h->lingering || (k && !same_key(&h->key, k))) continue;
+    size_t count = 1;
+    if (!k)
+      for (size_t j = 0; j < g.n; j++)
+        if (j != i && !g.held[j]->lingering && same_key(&g.held[j]->key, &h->key)) count++;
+    if (!best || count > best_count ||
+        (count == best_count && h->accepted_s > best->accepted_s)) {
+      best = h;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
+static void forget(held *h) {
+  epoll_ctl(g.ep, EPOLL_CTL_DEL, h->fd, NULL);
+  if (h->lingering) g.lingering--;
+  g.held[h->index] = g.held[--g.n];
+  g.held[h->index]->index = h->index;
+  free(h);
+}
+
+static void drop(held *h) {
+  close(h->fd);
+  forget(h);
+}
+
+static const char *reason(int status) {
+  switch (status) {
+  case 400: return "Bad Request";
+  case 408: return "Request Timeout";
+  case 413: return "Content Too Large";
+  case 431: return "Request Header Fields Too Large";
+  case 503: return "Service Unavailable";
+  case 505: return "HTTP Version Not Supported";
+  default: return "Error";
+  }
+}
+
+/* Writes rs (an error) as a whole HTTP answer; best effort: the socket's
+** buffer is empty, and the answer is small. */
+static void send_answer(int fd, const api_response *rs) {
+  size_t len = 0;
+  char *body = canon_dump(rs->json, 0, &len);
+  char id[REQUEST_ID_MAX + 1];
+  request_id_pick(NULL, id);
+  char head[512];
+  int hn = snprintf(head, sizeof head,
+                    "HTTP/1.1 %d %s\r\nContent-Type: application/json\r\n"
+                    "Content-Length: %zu\r\nCache-Control: no-store\r\nConnection: close\r\n"
+                    "X-Request-Id: %s\r\n%s\r\n",
+                    rs->status, reason(rs->status), len + 1, id,
+                    rs->status == 503 ? "Retry-After: 1\r\n" : "");
+  struct iovec iov[3] = {{head, (size_t)hn}, {body, len}, {"\n", 1}};
+  struct msghdr msg = {.msg_iov = iov, .msg_iovlen = body ? 3 : 1};
+  if (sendmsg(fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT) < 0)
+    log_debug(0, "http: answering a refused connection: %s", strerror(errno));
+  free(body);
+}
+
+/* Answers, then reads and drops what the client still sends (unless too
+** many do already), so that it sees the answer rather than a reset. */
+static void refuse(held *h, api_response *rs) {
+  log_info(0, "http: refused a connection with %d: %s", rs->status,
+           json_string_value(json_object_get(json_object_get(rs->json, "error"), "message")));
+  send_answer(h->fd, rs);
+  api_response_free(rs);
+  shutdown(h->fd, SHUT_WR);
+  if (g.lingering >= LINGER_MAX) {
+    drop(h);
+    return;
+  }
+  h->lingering = 1;
+  g.lingering++;
+  h->deadline_s = time_mono_s() + LINGER_S;
+}
+
+static void refuse_with(held *h, int status, const char *code, const char *message) {
+  api_response rs;
+  api_response_init(&rs);
+  api_error(&rs, status, code, NULL, "%s", message);
+  refuse(h, &rs);
+}
+
+static void shed(held *h, const char *limit, int value) {
+  char why[256];
+  snprintf(why, sizeof why,
+           "connection closed to admit another: %s = %d reached, and this one had not sent "
+           "its request yet", limit, value);
+  refuse_with(h, 503, "unavailable", why);
+}
+
+/* Makes room for a new connection from k; 0 if none can be made. */
+static int make_room(const addr_key *k) {
+  size_t total;
+  size_t mine = count_address(k, &total);
+  if (k->family != AF_UNIX && mine >= (size_t)g.lim.per_ip_connection_limit) {
+    held *v = newest_idle(k);
+    if (!v) return 0;
+    shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
+    total--;
+  }
+  if (total >= (size_t)g.lim.connection_limit) {
+    held *v = newest_idle(NULL);
+    if (!v) return 0;
+    shed(v, "connection_limit", g.lim.connection_limit);
+  }
+  return 1;
+}
+
+static void hand_over(int fd, int listener, const struct sockaddr *sa, socklen_t salen) {
+  if (MHD_add_connection(g.ls[listener].mhd, fd, sa, salen) != MHD_YES)
+    log_warn(0, "http: MHD did not take a connection: %s", strerror(errno)); /* closed it */
+}
+
+/* The head so far; checks it once it is complete. */
+static void on_head_data(held *h) {
+  size_t cap = g.lim.max_header_bytes + 1;
+  ssize_t n = recv(h->fd, g.peek, cap, MSG_PEEK);
+  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return;
+  if (n <= 0) {
+    drop(h); /* gone before its request */
+    return;
+  }
+  size_t end = http_head_end(g.peek, (size_t)n);
+  char message[512];
+  if (!end) {
+    if ((size_t)n < cap) return;
+    snprintf(message, sizeof message, "the request head exceeds %zu bytes (max_header_bytes)",
+             g.lim.max_header_bytes);
+    refuse_with(h, 431, "headers_too_large", message);
+    return;
+  }
+  http_head head;
+  int status = http_head_check(g.peek, end, &head, message, sizeof message);
+  if (status) {
+    refuse_with(h, status, status == 505 ? "http_version_not_supported" : "malformed_request",
+                message);
+    return;
+  }
+  int upload = strcmp(head.method, "POST") == 0 && strcmp(head.path, "/v1/packings") == 0;
+  size_t limit = upload ? g.lim.max_upload_bytes : g.lim.max_body_bytes;
+  if (head.has_length && head.content_length > limit) {
+    api_response rs;
+    api_response_init(&rs);
+    api_error_too_large(&rs, upload, limit);
+    refuse(h, &rs);
+    return;
+  }
+  int fd = h->fd, listener = h->listener;
+  struct sockaddr_storage sa = h->sa;
+  socklen_t salen = h->salen;
+  forget(h);
+  hand_over(fd, listener, (struct sockaddr *)&sa, salen);
+}
+
+static void on_linger_data(held *h) {
+  for (;;) {
+    ssize_t n = recv(h->fd, g.peek, g.lim.max_header_bytes + 1, 0);
+    if (n > 0) continue;
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) return;
+    drop(h);
+    return;
+  }
+}
+
+static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen_t salen,
+                const addr_key *k) {
+  if (g.n == g.cap) {
+    size_t cap = g.cap ? 2 * g.cap : 64;
+    held **p = realloc(g.held, cap * sizeof *p);
+    if (!p) return -1;
+    g.held = p;
+    g.cap = cap;
+  }
+  held *h = calloc(1, sizeof *h);
+  if (!h) return -1;
+  *h = (held){fd, listener, *sa, salen, *k, time_mono_s(), 0, 0, g.n};
+  h->deadline_s = h->accepted_s + g.lim.headers_timeout_s;
+  struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = h};
+  if (epoll_ctl(g.ep, EPOLL_CTL_ADD, fd, &ev) < 0) {
+    free(h);
+    return -1;
+  }
+  g.held[g.n++] = h;
+  if (listener >= 0) on_head_data(h); /* bytes may have come with the connection */
+  return 0;
+}
+
+/* A connection refused at accept (nothing can be shed): told so, closed. */
+static void refuse_at_accept(int fd) {
+  api_response rs;
+  api_response_init(&rs);
+  api_error(&rs, 503, "unavailable", NULL,
+            "too many connections (connection_limit %d, per_ip_connection_limit %d), all "
+            "busy; try again", g.lim.connection_limit, g.lim.per_ip_connection_limit);
+  send_answer(fd, &rs);
+  api_response_free(&rs);
+  close(fd);
+}
+
+static void on_accept(int listener) {
+  for (;;) {
+    struct sockaddr_storage sa;
+    socklen_t salen = sizeof sa;
+    int fd = accept4(g.ls[listener].fd, (struct sockaddr *)&sa, &salen,
+                     SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) {
+      if (errno == EINTR || errno == ECONNABORTED) continue;
+      if (errno != EAGAIN && errno != EWOULDBLOCK)
+        log_warn(0, "http: accept: %s", strerror(errno)); /* EMFILE: retried next tick */
+      return;
+    }
+    addr_key k = key_of((struct sockaddr *)&sa);
+    if (!make_room(&k)) refuse_at_accept(fd);
+    else if (!g.ls[listener].check_heads) hand_over(fd, listener, (struct sockaddr *)&sa, salen);
+    else if (hold(fd, listener, &sa, salen, &k) < 0) close(fd);
+  }
+}
+
+void gate_refuse_fd(int fd, api_response *rs) {
+  send_answer(fd, rs);
+  api_response_free(rs);
+  shutdown(fd, SHUT_WR);
+  pthread_mutex_lock(&g.mu);
+  int kept = g.started && g.ngiven < LINGER_MAX;
+  if (kept) g.given[g.ngiven++] = fd;
+  pthread_mutex_unlock(&g.mu);
+  uint64_t one = 1;
+  if (!kept) close(fd);
+  else if (write(g.wake, &one, sizeof one) < 0)
+    log_debug(0, "http: waking the gate: %s", strerror(errno));
+}
+
+/* Takes gate_refuse_fd's sockets into the lingering set. */
+static void adopt_given(void) {
+  uint64_t count;
+  if (read(g.wake, &count, sizeof count) < 0 && errno != EAGAIN)
+    log_debug(0, "http: the gate's wake-up: %s", strerror(errno));
+  pthread_mutex_lock(&g.mu);
+  int fds[LINGER_MAX];
+  size_t n = g.ngiven;
+  memcpy(fds, g.given, n * sizeof *fds);
+  g.ngiven = 0;
+  pthread_mutex_unlock(&g.mu);
+  struct sockaddr_storage none = {.ss_family = AF_UNIX};
+  addr_key k = {AF_UNIX, {0}};
+  for (size_t i = 0; i < n; i++) {
+    if (g.lingering >= LINGER_MAX || hold(fds[i], -1, &none, sizeof none.ss_family, &k) < 0) {
+      close(fds[i]);
+      continue;
+    }
+    held *h = g.held[g.n - 1];
+    h->lingering = 1;
+    g.lingering++;
+    h->deadline_s = time_mono_s() + LINGER_S;
+  }
+}
+
+static void on_tick(void) {
+  double now = time_mono_s();
+  char message[160];
+  snprintf(message, sizeof message,
+           "the request head did not arrive within %d s (headers_timeout_s)",
+           g.lim.headers_timeout_s);
+  for (size_t i = g.n; i-- > 0;) {
+    if (i >= g.n || g.held[i]->deadline_s > now) continue;
+    if (g.held[i]->lingering) drop(g.held[i]);
+    else refuse_with(g.held[i], 408, "request_timeout", message);
+  }
+}
+
+static void *gate_main(void *arg) {
+  (void)arg;
+  struct epoll_event evs[64];
+  double next_tick = 0;
+  while (!atomic_load(&g.stop)) {
+    int n = epoll_wait(g.ep, evs, 64, TICK_MS);
+    for (int i = 0; i < n; i++) {
+      void *p = evs[i].data.ptr;
+      if (p == &g.wake) {
+        adopt_given();
+        continue;
+      }
+      if (p == &g.ls[0] || p == &g.ls[1]) on_accept(p == &g.ls[0] ? 0 : 1);
+      else if (((held *)p)->lingering) on_linger_data(p);
+      else on_head_data(p);
+    }
+    double now = time_mono_s();
+    if (now >= next_tick) {
+      on_tick();
+      next_tick = now + TICK_MS / 1000.0;
+    }
+  }
+  return NULL;
+}
+
+/* Room for every connection the limits allow, and the daemon's own files. */
+static void raise_fd_limit(int connections) {
+  struct rlimit rl;
+  rlim_t want = (rlim_t)connections + LINGER_MAX + 256;
+  if (getrlimit(RLIMIT_NOFILE, &rl) < 0 || rl.rlim_cur >= want) return;
+  rl.rlim_cur = rl.rlim_max < want ? rl.rlim_max : want;
+  if (setrlimit(RLIMIT_NOFILE, &rl) < 0 || rl.rlim_cur < want)
+    log_warn(0, "http: open files limited to %llu, below connection_limit %d plus the "
+                "daemon's own: connections beyond are refused",
+             (unsigned long long)rl.rlim_cur, connections);
+}
+
+int gate_start(const gate_limits *lim, const gate_listener *ls, int n) {
+  g.lim = *lim;
+  g.nls = n;
+  memcpy(g.ls, ls, (size_t)n * sizeof *ls);
+  raise_fd_limit(lim->connection_limit);
+  g.peek = malloc(lim->max_header_bytes + 1);
+  g.ep = epoll_create1(EPOLL_CLOEXEC);
+  g.wake = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  int ok = g.peek && g.ep >= 0 && g.wake >= 0;
+  struct epoll_event ev = {.events = EPOLLIN, .data.ptr = &g.wake};
+  ok = ok && epoll_ctl(g.ep, EPOLL_CTL_ADD, g.wake, &ev) == 0;
+  for (int i = 0; ok && i < n; i++) {
+    ev = (struct epoll_event){.events = EPOLLIN, .data.ptr = &g.ls[i]};
+    ok = epoll_ctl(g.ep, EPOLL_CTL_ADD, ls[i].fd, &ev) == 0;
+  }
+  atomic_store(&g.stop, 0);
+  if (!ok || pthread_create(&g.thread, NULL, gate_main, NULL) != 0) {
+    log_error(0, "http: cannot start the connection gate: %s", strerror(errno));
+    gate_stop();
+    return -1;
+  }
+  g.started = 1;
+  return 0;
+}
+
+void gate_stop(void) {
+  atomic_store(&g.stop, 1);
+  if (g.started) {
+    uint64_t one = 1;
+    if (write(g.wake, &one, sizeof one) < 0) log_debug(0, "http: waking the gate: %s", strerror(errno));
+    pthread_join(g.thread, NULL);
+    g.started = 0;
+  }
+  while (g.n > 0) drop(g.held[g.n - 1]);
+  for (int i = 0; i < g.nls; i++) close(g.ls[i].fd);
+  g.nls = 0;
+  if (g.ep >= 0) close(g.ep);
+  if (g.wake >= 0) close(g.wake);
+  g.ep = g.wake = -1;
+  free(g.held);
+  free(g.peek);
+  g.held = NULL;
+  g.peek = NULL;
+  g.cap = 0;
+}
