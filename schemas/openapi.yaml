@@ -27,6 +27,16 @@ info:
     * Request bodies are limited (default 4 MiB, configurable): 413 beyond it.
       Packing uploads have their own limit (`max_upload_bytes`, default
       64 MiB) and are streamed to disk, never held in memory.
+    * The HTTP layer is strict and bounded (docs/daemon.md, "Limits of the
+      HTTP layer"): one request per connection (`Connection: close`); a
+      malformed or ambiguous head is answered 400 `malformed_request`; a
+      head that does not arrive within `headers_timeout_s` 408
+      `request_timeout`, one over `max_header_bytes` 431
+      `headers_too_large`, an HTTP version other than 1.0 and 1.1 505
+      `http_version_not_supported`, and a connection shed at the
+      connection limits 503 `unavailable`: these come before any operation
+      is known, on any path, with the same error body.  State-changing
+      requests with a foreign `Origin` get 403 `forbidden_origin`.
     * Every request but `GET /v1/health` carries a user's token:
       `Authorization: Bearer TOKEN` (`creepd user add NAME` makes a user and
       prints its token; the first start writes the admin's to
@@ -122,6 +132,8 @@ paths:
         '503': {$ref: '#/components/responses/Unavailable'}
         '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
     get:
       tags: [jobs]
       operationId: listJobs
@@ -159,6 +171,7 @@ paths:
               schema: {$ref: '#/components/schemas/JobList'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/jobs/{id}:
     parameters:
@@ -176,6 +189,7 @@ paths:
               schema: {$ref: '#/components/schemas/Job'}
         '404': {$ref: '#/components/responses/NotFound'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
     delete:
       tags: [jobs]
       operationId: cancelJob
@@ -216,6 +230,7 @@ paths:
         '409': {$ref: '#/components/responses/Conflict'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/jobs/{id}/result:
     parameters:
@@ -242,6 +257,7 @@ paths:
         '409': {$ref: '#/components/responses/Conflict'}
         '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/jobs/{id}/result.h5:
     parameters:
@@ -274,6 +290,7 @@ paths:
         '409': {$ref: '#/components/responses/Conflict'}
         '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/packings:
     post:
@@ -321,6 +338,9 @@ paths:
         '503': {$ref: '#/components/responses/Unavailable'}
         '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
 
   /v1/packings/{id}:
     parameters:
@@ -338,6 +358,7 @@ paths:
               schema: {$ref: '#/components/schemas/Packing'}
         '404': {$ref: '#/components/responses/NotFound'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
     delete:
       tags: [packings]
       operationId: deletePacking
@@ -358,6 +379,7 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/packings/{id}.h5:
     parameters:
@@ -387,6 +409,7 @@ paths:
               schema: {type: string, contentMediaType: application/x-hdf5}
         '404': {$ref: '#/components/responses/NotFound'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/health:
     get:
@@ -404,6 +427,7 @@ paths:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/version:
     get:
@@ -418,6 +442,7 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Version'}
         '413': {$ref: '#/components/responses/TooLarge'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /metrics:
     get:
@@ -438,6 +463,7 @@ paths:
             text/plain:
               schema: {type: string}
         '413': {$ref: '#/components/responses/TooLarge'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/users:
     get:
@@ -460,6 +486,7 @@ paths:
                     type: array
                     items: {$ref: '#/components/schemas/User'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
     post:
       tags: [users]
       operationId: addUser
@@ -492,6 +519,7 @@ paths:
         '409': {$ref: '#/components/responses/Conflict'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
 
   /v1/users/{name}:
     parameters:
@@ -510,6 +538,7 @@ paths:
               schema: {$ref: '#/components/schemas/User'}
         '404': {$ref: '#/components/responses/NotFound'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
     delete:
       tags: [users]
       operationId: revokeUser
@@ -524,6 +553,7 @@ paths:
               schema: {$ref: '#/components/schemas/User'}
         '404': {$ref: '#/components/responses/NotFound'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
   /v1/users/{name}/token:
     parameters:
@@ -542,6 +572,7 @@ paths:
               schema: {$ref: '#/components/schemas/UserToken'}
         '404': {$ref: '#/components/responses/NotFound'}
         '500': {$ref: '#/components/responses/Internal'}
+        '400': {$ref: '#/components/responses/MalformedRequest'}
 
 components:
   parameters:
@@ -586,17 +617,34 @@ components:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: unauthorized, message: "a valid token is required: Authorization: Bearer TOKEN"}}
     Forbidden:
-      description: "The caller may not do this (code `forbidden`): an admin route, `owner=` from a user, cancelling a job only shared with them."
+      description: "The caller may not do this (code `forbidden`): an admin route, `owner=` from a user, cancelling a job only shared with them; or (code `forbidden_origin`) a state-changing request whose `Origin` header is not in `allowed_origins`."
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: forbidden, message: "/metrics is for admins only"}}
     MalformedJson:
-      description: The body is not valid JSON (code `malformed_json`).
+      description: The body is not valid JSON (code `malformed_json`), or the request's head breaks HTTP's framing rules (code `malformed_request`, see MalformedRequest).
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: malformed_json, message: "request body is not valid JSON: '[' or '{' expected near 'x' (line 1, column 1)"}}
+    MalformedRequest:
+      description: |
+        The request's head breaks HTTP's framing rules (code
+        `malformed_request`; the message names the rule): Content-Length
+        with Transfer-Encoding, more than one Content-Length, a space before
+        a header's colon, no Host, bare LF, line folding.  The connection is
+        closed.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: malformed_request, message: "malformed request: more than one Content-Length (\"40\")"}}
+    RequestTimeout:
+      description: The request body did not arrive within `body_timeout_s` of its head (code `request_timeout`); the connection is closed.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: request_timeout, message: "the request body did not arrive within 300 s of its head (body_timeout_s)"}}
     NotFound:
       description: No such job, packing or route, or one of another user's (code `not_found`).
       content:
@@ -640,10 +688,12 @@ components:
       description: |
         The daemon is shutting down, or (a submission, with Retry-After) the
         server's queue holds `max_queued_jobs` jobs (code `unavailable`;
-        `limit` and `limit_value` then name the limit).
+        `limit` and `limit_value` then name the limit), or (a packing
+        upload, with Retry-After) `max_concurrent_uploads` uploads are being
+        received or checked.
       headers:
         Retry-After:
-          description: Seconds to wait before submitting again (a full queue only).
+          description: Seconds to wait before submitting again (a full queue, busy uploads).
           schema: {type: integer, minimum: 1, examples: [30]}
       content:
         application/json:
@@ -699,7 +749,9 @@ components:
                 Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
                 validation_failed, gone, too_many_requests, unavailable,
-                insufficient_storage, internal_error, io_error.
+                insufficient_storage, internal_error, io_error;
+                from the HTTP layer malformed_request, forbidden_origin,
+                request_timeout, headers_too_large, http_version_not_supported.
                 In a job's `error` (a failed run) also cancelled,
                 no_steady_state, out_of_memory, interrupted.
             message: {type: string, description: 'Human-readable, names the field: "FIELD: RULE".'}
