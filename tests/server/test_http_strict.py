@@ -3,11 +3,12 @@
 with 400 (505, 431) and the JSON error object, and the connection is closed:
 a request pipelined behind it is never served.  A 100 MB chunked body gets
 413, not a reset.  State-changing requests from a foreign web Origin get 403
-(the text/plain packing upload too), unless the origin is allowed."""
+(the text/plain packing upload too), unless the origin is allowed.  Packing
+uploads beyond max_concurrent_uploads get 503."""
 import re
 
 from harness import check, main
-from rawhttp import error_of, exchange, with_daemon
+from rawhttp import connect, error_of, exchange, with_daemon
 
 HEALTH = b"GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\n"
 
@@ -84,6 +85,33 @@ def origins(d, auth, allowed):
     check(status == 200, "a read from a foreign origin -> %d" % status)
 
 
+def upload_slots(d, auth):
+    """max_concurrent_uploads = 1: a second upload while one is being
+    received is read, dropped and answered 503; the slot frees when the
+    first connection goes."""
+    head = (b"POST /v1/packings HTTP/1.1\r\nHost: x\r\n" + auth +
+            b"Content-Type: text/plain\r\nContent-Length: %d\r\n\r\n")
+    body = b"LAMMPS data\n\n1 atoms\n"
+
+    def second():
+        got, headers, body_, _ = exchange(d.port, head % len(body) + body)
+        return got, headers, error_of(got, headers, body_)
+    # The two heads reach libmicrohttpd's threads in either order; when the
+    # second's comes first it takes the slot (422) and the pair is retried.
+    for _ in range(20):
+        first = connect(d.port)
+        first.sendall(head % 1000 + b"LAMMPS data")  # and the rest never
+        got, headers, err = second()
+        first.close()
+        if got == 503:
+            break
+        check(got == 422, "an upload -> %d %r" % (got, err))
+    check(got == 503 and err["code"] == "unavailable" and "max_concurrent_uploads" in err["message"]
+          and headers.get("retry-after") == "5", "an upload beyond the slots -> %d %r" % (got, err))
+    got = d.wait_until("the upload slot to free", lambda: (lambda st: st != 503 and st)(second()[0]))
+    check(got == 422, "an upload once the slot is free -> %d" % got)
+
+
 def test(binary, *_unused):
     allowed = b"http://localhost:9000"
 
@@ -95,7 +123,9 @@ def test(binary, *_unused):
         origins(d, auth, allowed)
         check(d.sql("SELECT count(*) FROM jobs")[0][0] == 1, "one job, the allowed origin's")
         d.wait_state(1, ("succeeded",))
-    with_daemon(binary, {"allowed_origins": "https://other.example, " + allowed.decode()}, body)
+        upload_slots(d, auth)
+    with_daemon(binary, {"allowed_origins": "https://other.example, " + allowed.decode(),
+                         "max_concurrent_uploads": 1}, body)
 
 
 if __name__ == "__main__":
