@@ -2,12 +2,15 @@
 ** http: libmicrohttpd set-up and the glue between MHD callbacks and api.c.
 **
 ** MHD runs its own epoll loop on a small thread pool
-** (MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL), with a connection
-** timeout (idle keep-alives are reaped), a connection memory limit, global
-** and per-IP connection limits.  Request bodies are accumulated by us up to
-** max_body_bytes; a larger Content-Length is answered 413 at once, a larger
-** chunked body 413 when it ends.  Handlers only validate and enqueue, so slow
-** clients never hold a worker and the pool stays responsive.
+** (MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL) without a listening
+** socket of its own: http_gate.c accepts, checks each request head and hands
+** the connection over (MHD_add_connection).  Each answer closes its
+** connection, so that every request passes the gate.  Request bodies are
+** accumulated by us up to max_body_bytes (a larger declared Content-Length
+** is answered 413 by the gate, a larger chunked body 413 when it ends) within
+** body_timeout_s; state-changing requests from a foreign Origin get 403.
+** Handlers only validate and enqueue, and file bodies are streamed from disk,
+** so slow clients never hold a worker and the pool stays responsive.
 */
 #ifndef CREEPD_HTTP_H
 #define CREEPD_HTTP_H

@@ -11,6 +11,7 @@
 #include <netinet/in.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,6 +34,9 @@
 #define LINGER_S 5.0
 #define LINGER_MAX 64
 #define TICK_MS 200
+/* Descriptors kept for the daemon itself (store, log, epoll sets, upload
+** files) beyond two per connection (its socket, a result file it streams). */
+#define FD_RESERVE 128
 
 typedef struct addr_key {
   int family;                /* AF_UNIX: no per-address limit */
@@ -58,6 +62,7 @@ static struct {
   gate_limits lim;
   gate_listener ls[2];
   int nls, ep, wake, started;
+  double paused_until_s[2];  /* a listener out of the epoll set until then */
   pthread_t thread;
   atomic_int stop;
   held **held;
@@ -228,6 +233,15 @@ static void shed(held *h, const char *limit, int value) {
   refuse_with(h, 503, "unavailable", why);
 }
 
+/* Connections that the open-files limit leaves room for, read at each
+** accept (an administrator may lower it with prlimit). */
+static int fd_cap(void) {
+  struct rlimit rl;
+  if (getrlimit(RLIMIT_NOFILE, &rl) < 0 || rl.rlim_cur == RLIM_INFINITY) return INT32_MAX;
+  rlim_t spare = rl.rlim_cur > LINGER_MAX + FD_RESERVE ? rl.rlim_cur - LINGER_MAX - FD_RESERVE : 0;
+  return spare / 2 > INT32_MAX ? INT32_MAX : spare / 2 > 0 ? (int)(spare / 2) : 1;
+}
+
 /* Makes room for a new connection from k; 0 if none can be made. */
 static int make_room(const addr_key *k) {
   size_t total;
@@ -238,10 +252,14 @@ static int make_room(const addr_key *k) {
     shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
     total--;
   }
-  if (total >= (size_t)g.lim.connection_limit) {
+  int cap = fd_cap();
+  int by_files = cap < g.lim.connection_limit;
+  int limit = by_files ? cap : g.lim.connection_limit;
+  if (total >= (size_t)limit) {
     held *v = newest_idle(NULL);
     if (!v) return 0;
-    shed(v, "connection_limit", g.lim.connection_limit);
+    shed(v, by_files ? "connection_limit (lowered to fit the open-files limit)" : "connection_limit",
+         limit);
   }
   return 1;
 }
@@ -338,6 +356,24 @@ static void refuse_at_accept(int fd) {
   close(fd);
 }
 
+/* Out of descriptors (EMFILE) with nothing to shed, or another accept
+** failure: the listener
+** (level-triggered) would wake the gate at once, again and again; it rests
+** until the next tick instead, and the client waits in the backlog. */
+static void pause_listener(int listener) {
+  log_warn(0, "http: accept: %s; accepting again in %d ms", strerror(errno), TICK_MS);
+  epoll_ctl(g.ep, EPOLL_CTL_DEL, g.ls[listener].fd, NULL);
+  g.paused_until_s[listener] = time_mono_s() + TICK_MS / 1000.0;
+}
+
+static void resume_listeners(double now) {
+  for (int i = 0; i < g.nls; i++) {
+    if (g.paused_until_s[i] == 0 || g.paused_until_s[i] > now) continue;
+    struct epoll_event ev = {.events = EPOLLIN, .data.ptr = &g.ls[i]};
+    if (epoll_ctl(g.ep, EPOLL_CTL_ADD, g.ls[i].fd, &ev) == 0) g.paused_until_s[i] = 0;
+  }
+}
+
 static void on_accept(int listener) {
   for (;;) {
     struct sockaddr_storage sa;
@@ -346,9 +382,14 @@ static void on_accept(int listener) {
                      SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) {
       if (errno == EINTR || errno == ECONNABORTED) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK)
-        log_warn(0, "http: accept: %s", strerror(errno)); /* EMFILE: retried next tick */
-      return;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) return;
+      held *v = errno == EMFILE || errno == ENFILE ? newest_idle(NULL) : NULL;
+      if (!v) {
+        pause_listener(listener);
+        return;
+      }
+      drop(v); /* its descriptor admits the next connection */
+      continue;
     }
     addr_key k = key_of((struct sockaddr *)&sa);
     if (!make_room(&k)) refuse_at_accept(fd);
@@ -398,6 +439,7 @@ static void adopt_given(void) {
 
 static void on_tick(void) {
   double now = time_mono_s();
+  resume_listeners(now);
   char message[160];
   snprintf(message, sizeof message,
            "the request head did not arrive within %d s (headers_timeout_s)",
@@ -437,13 +479,13 @@ static void *gate_main(void *arg) {
 /* Room for every connection the limits allow, and the daemon's own files. */
 static void raise_fd_limit(int connections) {
   struct rlimit rl;
-  rlim_t want = (rlim_t)connections + LINGER_MAX + 256;
+  rlim_t want = 2 * (rlim_t)connections + LINGER_MAX + FD_RESERVE;
   if (getrlimit(RLIMIT_NOFILE, &rl) < 0 || rl.rlim_cur >= want) return;
   rl.rlim_cur = rl.rlim_max < want ? rl.rlim_max : want;
   if (setrlimit(RLIMIT_NOFILE, &rl) < 0 || rl.rlim_cur < want)
-    log_warn(0, "http: open files limited to %llu, below connection_limit %d plus the "
-                "daemon's own: connections beyond are refused",
-             (unsigned long long)rl.rlim_cur, connections);
+    log_warn(0, "http: open files limited to %llu, too few for connection_limit %d: "
+                "connections are limited to %d",
+             (unsigned long long)rl.rlim_cur, connections, fd_cap());
 }
 
 int gate_start(const gate_limits *lim, const gate_listener *ls, int n) {

@@ -4,7 +4,9 @@ one byte at a time (each byte well inside the idle timeout) is cut at
 headers_timeout_s with 408; a trickled body at body_timeout_s.  A flood of
 connections that never finish their heads, from four loopback addresses
 and beyond both connection limits, is shed (503, newest first) so that
-/v1/health keeps answering.  Bounded: a few hundred sockets, about 20 s."""
+/v1/health keeps answering, also when the flood uses up the daemon's open
+files.  Bounded: a few hundred sockets, about 20 s."""
+import resource
 import time
 
 from harness import check, main
@@ -71,6 +73,25 @@ def flood(d):
     check(total_shed >= len(socks) - LIMIT, "global shedding: %d shed of %d" % (total_shed, len(socks)))
 
 
+def out_of_descriptors(d):
+    """The daemon's open files lowered to 256 while it runs (prlimit): it
+    admits as many connections as that leaves room for (32 here) and sheds
+    the rest of a flood of 160 silent ones, so health is still answered
+    (without the cap the flood would take the descriptors the store needs:
+    500)."""
+    resource.prlimit(d.proc.pid, resource.RLIMIT_NOFILE, (256, 256))
+    socks = []
+    for i in range(160):
+        s = connect(d.port, source=FLOODERS[i % 2], timeout=15)
+        s.sendall(b"GET /v1/health HTTP/1.1\r\nHo")
+        socks.append(s)
+    for i in range(5):
+        status, _, _ = d.request("GET", "/v1/health", timeout=10, token=None)
+        check(status == 200, "health %d with the descriptors used up -> %d" % (i, status))
+    for s in socks:
+        s.close()
+
+
 def test(binary, *_unused):
     def body(d):
         trickled_head(d)
@@ -79,6 +100,7 @@ def test(binary, *_unused):
         check(d.sql("SELECT count(*) FROM jobs")[0][0] == 0, "no job from a cut request")
     with_daemon(binary, {"headers_timeout_s": HEADERS_S, "body_timeout_s": BODY_S,
                          "connection_limit": LIMIT, "per_ip_connection_limit": PER_IP}, body)
+    with_daemon(binary, {"per_ip_connection_limit": 1000}, out_of_descriptors)
 
 
 if __name__ == "__main__":
