@@ -204,7 +204,8 @@ static void send_answer(int fd, const api_response *rs) {
 /* Answers, then reads and drops what the client still sends (unless too
 ** many do already), so that it sees the answer rather than a reset. */
 static void refuse(held *h, api_response *rs) {
-  log_info(0, "http: refused a connection with %d: %s", rs->status,
+  /* debug: a flood would otherwise write a line per connection */
+  log_debug(0, "http: refused a connection with %d: %s", rs->status,
            json_string_value(json_object_get(json_object_get(rs->json, "error"), "message")));
   send_answer(h->fd, rs);
   api_response_free(rs);
@@ -402,14 +403,14 @@ void gate_refuse_fd(int fd, api_response *rs) {
   send_answer(fd, rs);
   api_response_free(rs);
   shutdown(fd, SHUT_WR);
-  pthread_mutex_lock(&g.mu);
+  uint64_t one = 1;
+  pthread_mutex_lock(&g.mu); /* gate_stop closes g.wake under it */
   int kept = g.started && g.ngiven < LINGER_MAX;
   if (kept) g.given[g.ngiven++] = fd;
-  pthread_mutex_unlock(&g.mu);
-  uint64_t one = 1;
-  if (!kept) close(fd);
-  else if (write(g.wake, &one, sizeof one) < 0)
+  if (kept && write(g.wake, &one, sizeof one) < 0)
     log_debug(0, "http: waking the gate: %s", strerror(errno));
+  pthread_mutex_unlock(&g.mu);
+  if (!kept) close(fd);
 }
 
 /* Takes gate_refuse_fd's sockets into the lingering set. */
@@ -504,12 +505,15 @@ int gate_start(const gate_limits *lim, const gate_listener *ls, int n) {
     ok = epoll_ctl(g.ep, EPOLL_CTL_ADD, ls[i].fd, &ev) == 0;
   }
   atomic_store(&g.stop, 0);
-  if (!ok || pthread_create(&g.thread, NULL, gate_main, NULL) != 0) {
+  pthread_mutex_lock(&g.mu);
+  ok = ok && pthread_create(&g.thread, NULL, gate_main, NULL) == 0;
+  g.started = ok;
+  pthread_mutex_unlock(&g.mu);
+  if (!ok) {
     log_error(0, "http: cannot start the connection gate: %s", strerror(errno));
     gate_stop();
     return -1;
   }
-  g.started = 1;
   return 0;
 }
 
@@ -519,14 +523,20 @@ void gate_stop(void) {
     uint64_t one = 1;
     if (write(g.wake, &one, sizeof one) < 0) log_debug(0, "http: waking the gate: %s", strerror(errno));
     pthread_join(g.thread, NULL);
+    pthread_mutex_lock(&g.mu);
     g.started = 0;
+    for (size_t i = 0; i < g.ngiven; i++) close(g.given[i]);
+    g.ngiven = 0;
+    pthread_mutex_unlock(&g.mu);
   }
   while (g.n > 0) drop(g.held[g.n - 1]);
   for (int i = 0; i < g.nls; i++) close(g.ls[i].fd);
   g.nls = 0;
   if (g.ep >= 0) close(g.ep);
+  pthread_mutex_lock(&g.mu);
   if (g.wake >= 0) close(g.wake);
   g.ep = g.wake = -1;
+  pthread_mutex_unlock(&g.mu);
   free(g.held);
   free(g.peek);
   g.held = NULL;
