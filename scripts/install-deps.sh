@@ -9,6 +9,11 @@ PKGS=(build-essential cmake pkg-config git curl ca-certificates
       libcurl4-openssl-dev jq openssl
       python3 python3-jsonschema python3-h5py python3-numpy python3-yaml
       lammps openmpi-bin wrk)
+# The Python client (client/python) and its tests: requests, h5py, numpy,
+# xarray and matplotlib at run time; h5netcdf (xarray's reader of the result
+# files) and pytest are test-only, added with --test-tools.
+PKGS+=(python3-requests python3-xarray python3-matplotlib)
+[ "${1:-}" = "--test-tools" ] && PKGS+=(python3-h5netcdf python3-pytest)
 # Node.js and npm are test-only (contract tools); a machine may already have
 # them from another source, so Debian's are added only when npm is missing.
 command -v npm >/dev/null 2>&1 || PKGS+=(nodejs npm)

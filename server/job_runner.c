@@ -13,6 +13,7 @@
 
 #include "atomic_file.h"
 #include "canon.h"
+#include "result_stamp.h"
 #include "sha256.h"
 
 static int join(char *out, size_t n, const char *dir, const char *name) {
@@ -33,15 +34,27 @@ static int write_json_atomic(const char *path, const json_t *v) {
 }
 
 int result_run_into(const cr_kind *kind, const json_t *params,
-                    const cr_run_ctx *ctx, const char *dir, json_t **result,
-                    char sha256[65], cr_error *err) {
+                    const cr_run_ctx *ctx, const char *dir, int64_t job_id,
+                    json_t **result, char sha256[65], cr_error *err) {
   static const atomic_int discard = 1;
-  return result_run_into_partial(kind, params, ctx, dir, &discard, result, sha256, err);
+  return result_run_into_partial(kind, params, ctx, dir, job_id, &discard, result, sha256,
+                                 err);
 }
 
-/* Commits the kind's file and JSON; returns CR_OK or the failure's code. */
-static int commit(const char *tmp, const char *h5, const char *json_path,
-                  const json_t *res, char sha256[65], cr_error *err) {
+/* What identifies the run in its file (result_stamp.h). */
+typedef struct provenance {
+  const cr_kind *kind;
+  const json_t *params;
+  int64_t job_id;
+} provenance;
+
+/* Stamps and commits the kind's file, then the JSON; returns CR_OK or the
+** failure's code. */
+static int commit(const provenance *pv, const char *tmp, const char *h5,
+                  const char *json_path, const json_t *res, char sha256[65],
+                  cr_error *err) {
+  if (result_stamp_h5(tmp, pv->kind->name, pv->params, pv->job_id, err) != CR_OK)
+    return (int)err->code;
   if (cr_file_commit(tmp, h5) < 0)
     return cr_error_set(err, CR_EIO, NULL, "cannot commit %s: %s", h5, strerror(errno));
   if (sha256_file_hex(h5, sha256) < 0)
@@ -60,10 +73,11 @@ static int keeps_partial(int rc, const json_t *res, const char *tmp,
 }
 
 int result_run_into_partial(const cr_kind *kind, const json_t *params,
-                            const cr_run_ctx *ctx, const char *dir,
+                            const cr_run_ctx *ctx, const char *dir, int64_t job_id,
                             const atomic_int *discard_partial, json_t **result,
                             char sha256[65], cr_error *err) {
   char h5[4096], json_path[4096], tmp[4200];
+  const provenance pv = {kind, params, job_id};
   *result = NULL;
   if (join(h5, sizeof h5, dir, RESULT_H5_NAME) < 0 ||
       join(json_path, sizeof json_path, dir, RESULT_JSON_NAME) < 0 ||
@@ -77,7 +91,7 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
   if (keeps_partial(rc, res, tmp, discard_partial)) {
     cr_error cerr;
     cr_error_clear(&cerr);
-    if (commit(tmp, h5, json_path, res, sha256, &cerr) == CR_OK) {
+    if (commit(&pv, tmp, h5, json_path, res, sha256, &cerr) == CR_OK) {
       *result = res;
       return CR_ECANCELLED;
     }
@@ -87,7 +101,7 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
                       kind->name);
   if (rc == CR_OK && access(tmp, F_OK) != 0)
     rc = cr_error_set(err, CR_EINTERNAL, NULL, "kind \"%s\" wrote no HDF5 file", kind->name);
-  if (rc == CR_OK) rc = commit(tmp, h5, json_path, res, sha256, err);
+  if (rc == CR_OK) rc = commit(&pv, tmp, h5, json_path, res, sha256, err);
   if (rc != CR_OK) {
     if (err->code == CR_OK)
       cr_error_set(err, rc ? (cr_code)rc : CR_EINTERNAL, NULL, "run failed");

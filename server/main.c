@@ -258,7 +258,7 @@ static int cmd_run(int argc, char **argv) {
   char sha256[65];
   fprintf(stderr, "creepd run: %s (kind %s, spec_hash %.12s)\n", spec_path, sub.kind->name,
           sub.spec_hash);
-  int rc = result_run_into(sub.kind, sub.params, &ctx, out, &result, sha256, &err);
+  int rc = result_run_into(sub.kind, sub.params, &ctx, out, 0, &result, sha256, &err);
   if (prog.tty) fputc('\n', stderr);
   submission_free(&sub);
   json_decref(result);

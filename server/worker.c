@@ -253,7 +253,7 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
                       .progress_detail = on_progress_detail,
                       .config = kinds_config(kind),
                       .host = kinds_host()};
-    rc = result_run_into_partial(kind, params, &ctx, dir, &s->shutdown, &result, sha256,
+    rc = result_run_into_partial(kind, params, &ctx, dir, cl->id, &s->shutdown, &result, sha256,
                                  &err);
   }
   ended how = finish(s, cl, rc, &err, params, result, sha256, time_mono_s() - s->t_start_s);

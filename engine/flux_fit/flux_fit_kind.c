@@ -11,6 +11,7 @@
 
 #include "flux_fit.h"
 #include "flux_fit_kind.h"
+#include "h5_scales.h"
 #include "h5util.h"
 #include "integrate.h"
 #include "json_build.h"
@@ -224,6 +225,7 @@ static int h5_write(const fit_run *r, const char *params_text) {
                                "field volumetric sediment flux per unit width") < 0 ||
            (p->q_err && cr_h5_write_doubles(g, "q_err_m2_per_yr", p->q_err, p->n,
                                             "m^2/yr", "one-sigma error of q") < 0);
+  if (!rc) rc = cr_h5_scale_group(g, "S") < 0;
   H5Gclose(g);
   if (rc || (g = cr_h5_group(f, "fit")) < 0) return -1;
   for (int l = 0; !rc && l < CR_FIT_LAWS; l++)
@@ -239,6 +241,7 @@ static int h5_write(const fit_run *r, const char *params_text) {
       rc = cr_h5_write_doubles(g, name, r->curve_q[l], m, "m^2/yr",
                                "fitted law on the gradient grid") < 0;
   }
+  if (!rc) rc = cr_h5_scale_group(g, "S") < 0;
   H5Gclose(g);
   if (rc || !r->coll_S) return rc ? -1 : 0;
   if ((g = cr_h5_group(f, "collapse")) < 0) return -1;
@@ -249,7 +252,8 @@ static int h5_write(const fit_run *r, const char *params_text) {
        (r->coll_err && cr_h5_write_doubles(g, "q_err_over_q_sc", r->coll_err,
                                            p->n, "1", "normalized error") < 0) ||
        cr_h5_attr_double(g, "S_c", r->fit[0].value[0]) < 0 ||
-       cr_h5_attr_double(g, "q_sc_m2_per_yr", r->fit[0].value[1]) < 0;
+       cr_h5_attr_double(g, "q_sc_m2_per_yr", r->fit[0].value[1]) < 0 ||
+       cr_h5_scale_group(g, "S_over_S_c") < 0;
   H5Gclose(g);
   return rc ? -1 : 0;
 }

@@ -3,7 +3,9 @@
 */
 #include "h5util.h"
 
+#include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,18 +28,30 @@ hid_t cr_h5_group(hid_t loc, const char *name) {
   return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
 }
 
+/* Variable-length UTF-8, what h5py reads as str (a fixed-length string
+** comes back as bytes) and what netCDF-4 writes for text attributes. */
 int cr_h5_attr_string(hid_t loc, const char *name, const char *value) {
   hid_t type = H5Tcopy(H5T_C_S1);
   if (type < 0) return -1;
-  H5Tset_size(type, strlen(value) + 1);
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t attr = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  int rc = (attr >= 0 && H5Awrite(attr, type, value) >= 0) ? 0 : -1;
+  int rc = -1;
+  hid_t space = -1, attr = -1;
+  if (H5Tset_size(type, H5T_VARIABLE) >= 0 && H5Tset_cset(type, H5T_CSET_UTF8) >= 0 &&
+      (space = H5Screate(H5S_SCALAR)) >= 0 &&
+      (attr = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT)) >= 0)
+    rc = H5Awrite(attr, type, &value) >= 0 ? 0 : -1;
   if (attr >= 0) H5Aclose(attr);
-  H5Sclose(space);
+  if (space >= 0) H5Sclose(space);
   H5Tclose(type);
   return rc;
+}
+
+int cr_h5_attr_double_why(hid_t loc, const char *name, double value, const char *reason) {
+  if (cr_h5_attr_double(loc, name, value) < 0) return -1;
+  if (!isnan(value) || !reason) return 0;
+  char why[128];
+  int w = snprintf(why, sizeof why, "%s_reason", name);
+  if (w < 0 || (size_t)w >= sizeof why) return -1;
+  return cr_h5_attr_string(loc, why, reason);
 }
 
 static int attr_scalar(hid_t loc, const char *name, hid_t type,
@@ -74,8 +88,10 @@ static int write_dataset(hid_t loc, const char *name, hid_t type, int rank,
     if (!empty && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
       rc = -1;
     if (rc == 0 && units) rc = cr_h5_attr_string(ds, "units", units);
+    /* long_name is the CF name of the same text: xarray and ncview show it */
     if (rc == 0 && description)
-      rc = cr_h5_attr_string(ds, "description", description);
+      rc = cr_h5_attr_string(ds, "description", description) |
+           cr_h5_attr_string(ds, "long_name", description);
     H5Dclose(ds);
   }
   H5Sclose(space);
@@ -165,18 +181,42 @@ int cr_h5_read_attr_int(hid_t loc, const char *name, long long *out) {
   return read_attr(loc, name, H5T_NATIVE_LLONG, out);
 }
 
+static int read_fixed_string(hid_t attr, size_t size, char *out, size_t n) {
+  if (size == 0 || size >= n) return -1;
+  hid_t mem = H5Tcopy(H5T_C_S1);
+  if (mem < 0) return -1;
+  H5Tset_size(mem, size);
+  int rc = H5Aread(attr, mem, out) < 0 ? -1 : 0;
+  out[size] = '\0';
+  H5Tclose(mem);
+  return rc;
+}
+
+static int read_vlen_string(hid_t attr, hid_t stored, char *out, size_t n) {
+  hid_t mem = H5Tget_native_type(stored, H5T_DIR_ASCEND);
+  if (mem < 0) return -1;
+  char *s = NULL;
+  int rc = H5Aread(attr, mem, &s) < 0 || !s ? -1 : 0;
+  if (rc == 0) {
+    size_t len = strlen(s);
+    if (len < n) memcpy(out, s, len + 1);
+    else rc = -1;
+  }
+  if (s) H5free_memory(s);
+  H5Tclose(mem);
+  return rc;
+}
+
+/* Reads a fixed-length string (files of earlier versions) or a
+** variable-length one (cr_h5_attr_string's). */
 int cr_h5_read_attr_string(hid_t loc, const char *name, char *out, size_t n) {
   hid_t attr = H5Aopen(loc, name, H5P_DEFAULT);
   if (attr < 0) return -1;
   hid_t stored = H5Aget_type(attr);
-  size_t size = stored >= 0 ? H5Tget_size(stored) : 0;
   int rc = -1;
-  if (size > 0 && size < n) {
-    hid_t mem = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mem, size);
-    rc = H5Aread(attr, mem, out) < 0 ? -1 : 0;
-    out[size] = '\0';
-    H5Tclose(mem);
+  if (stored >= 0 && H5Tget_class(stored) == H5T_STRING) {
+    if (H5Tis_variable_str(stored) > 0) rc = read_vlen_string(attr, stored, out, n);
+    else rc = read_fixed_string(attr, H5Tget_size(stored), out, n);
   }
   if (stored >= 0) H5Tclose(stored);
   H5Aclose(attr);

@@ -1,8 +1,9 @@
 /*
 ** h5util: small helpers for writing self-describing HDF5 files.
 **
-** Every dataset carries "units" and "description" attributes so that h5dump
-** and h5py users need no other document.  All HDF5 calls in creepd go through
+** Every dataset carries "units", "description" and "long_name" (the same
+** text, under its CF name) so that h5dump, h5py and xarray users need no
+** other document; string attributes are variable-length UTF-8.  All HDF5 calls in creepd go through
 ** cr_h5_lock()/cr_h5_unlock(): Debian's build is thread-safe, but others (and
 ** the HL API) are not, and the library serializes internally anyway.
 */
@@ -30,9 +31,14 @@ int cr_h5_write_doubles_2d(hid_t loc, const char *name, const double *v,
                            const char *description);
 int cr_h5_write_ints(hid_t loc, const char *name, const long long *v, size_t n,
                      const char *units, const char *description);
+/* A scalar variable-length UTF-8 string. */
 int cr_h5_attr_string(hid_t loc, const char *name, const char *value);
 int cr_h5_attr_double(hid_t loc, const char *name, double value);
 int cr_h5_attr_int(hid_t loc, const char *name, long long value);
+/* A value the engine may leave undetermined: when value is NaN and reason is
+** given, also NAME_reason saying why (e.g. "beta_reason": too few flowing
+** points).  The one place a NaN of a result gets its reason. */
+int cr_h5_attr_double_why(hid_t loc, const char *name, double value, const char *reason);
 
 /* Readers: allocate *out (malloc) and set *n; 0 on success. */
 int cr_h5_read_doubles(hid_t loc, const char *name, double **out, size_t *n);

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
 #include "json_util.h"
@@ -32,6 +33,7 @@ static int write_grid(cr_land_out *o) {
     rc = cr_h5_write_doubles(g, "x_face_m", o->x_face_m, N + 1, "m",
                              "cell faces from the divide (x = 0) to base "
                              "level (x = L)");
+  if (rc == 0) rc = cr_h5_make_scale(g, "x_m") | cr_h5_make_scale(g, "x_face_m");
   H5Gclose(g);
   return rc;
 }
@@ -94,7 +96,8 @@ static int h5_profile(hid_t g, size_t N, const double *z, const double *S,
       H5Lcreate_hard(g, "/grid/x_face_m", g, "x_face_m", H5P_DEFAULT,
                      H5P_DEFAULT) < 0)
     return -1;
-  return 0;
+  /* the links are the grid's scales: z_m along x_m, S and q along x_face_m */
+  return cr_h5_scale_group(g, "x_m") | cr_h5_scale_group(g, "x_face_m");
 }
 
 static int h5_profile_group(hid_t loc, const char *name, double t_yr, size_t N,
@@ -200,6 +203,7 @@ static int h5_field(cr_land_out *o, const cr_field_fit *ff) {
                                      "final model gradient at the observed x") < 0 ||
                  cr_h5_attr_double(g, "rmse_S", ff->rmse_S) < 0
              ? -1 : 0;
+  if (rc == 0) rc = cr_h5_scale_group(g, "x_m");
   H5Gclose(g);
   return rc;
 }
@@ -233,6 +237,7 @@ static int h5_root_scalars(cr_land_out *o, const scalars *s) {
   if (g < 0) return -1;
   int rc = cr_h5_write_doubles(g, "t_yr", o->snapshot_t_yr, o->n_snapshots,
                                "yr", "time of each snapshot group <k>");
+  if (rc == 0) rc = cr_h5_make_scale(g, "t_yr");
   H5Gclose(g);
   return rc;
 }

@@ -5,6 +5,7 @@
 #include "sweep_collapse.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -176,18 +177,45 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
   return cr_json_done(o, ok);
 }
 
+void cr_sweep_collapse_flow_reason(const cr_sweep_collapse *c, char *out, size_t n) {
+  size_t usable = 0;
+  for (size_t i = 0; i < c->n; i++)
+    usable += c->x[i] > CR_SWEEP_FLOW_X_LO && c->y[i] > 0;
+  if (c->flow_ok) snprintf(out, n, "fitted on %zu points", c->flow.n_used);
+  else if (usable < 3)
+    snprintf(out, n, "flow branch not fitted: %zu usable points (mu/mu_c > %g, u_x > 0) "
+             "of %zu angles with a kink, 3 needed", usable, CR_SWEEP_FLOW_X_LO, c->runs_used);
+  else snprintf(out, n, "flow branch not fitted: the fit failed on %zu points", usable);
+}
+
+/* Why the creep branch has no fit (cr_dem_fit_creep_branch's rule). */
+static void creep_reason(const cr_sweep_collapse *c, char *out, size_t n) {
+  size_t usable = 0;
+  for (size_t i = 0; i < c->n; i++) usable += c->x[i] < 1 && c->y[i] > 0;
+  snprintf(out, n, "creep branch not fitted: %zu usable points (mu/mu_c < 1, u_x > 0), "
+           "2 needed", usable);
+}
+
 int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
   double nan = NAN;
+  char flow_why[160], creep_why[160];
+  cr_sweep_collapse_flow_reason(c, flow_why, sizeof flow_why);
+  creep_reason(c, creep_why, sizeof creep_why);
   int rc = cr_h5_attr_double(g, "perturbation_m", c->perturbation_m) |
-           cr_h5_attr_double(g, "beta", c->flow_ok ? c->flow.beta : nan) |
-           cr_h5_attr_double(g, "beta_err", beta_err(c)) |
-           cr_h5_attr_double(g, "beta_err_regression", c->flow_ok ? c->flow.beta_err : nan) |
-           cr_h5_attr_double(g, "flow_log_A", c->flow_ok ? c->flow.log_A : nan) |
+           cr_h5_attr_double_why(g, "beta", c->flow_ok ? c->flow.beta : nan, flow_why) |
+           cr_h5_attr_double_why(g, "beta_err", beta_err(c), flow_why) |
+           cr_h5_attr_double_why(g, "beta_err_regression",
+                                 c->flow_ok ? c->flow.beta_err : nan, flow_why) |
+           cr_h5_attr_double_why(g, "flow_log_A", c->flow_ok ? c->flow.log_A : nan,
+                                 flow_why) |
            cr_h5_attr_double(g, "flow_x_lo", CR_SWEEP_FLOW_X_LO) |
-           cr_h5_attr_double(g, "creep_k", c->creep_ok ? c->creep.k : nan) |
-           cr_h5_attr_double(g, "creep_k_err", c->creep_ok ? c->creep.k_err : nan) |
+           cr_h5_attr_double_why(g, "creep_k", c->creep_ok ? c->creep.k : nan, creep_why) |
+           cr_h5_attr_double_why(g, "creep_k_err", c->creep_ok ? c->creep.k_err : nan,
+                                 creep_why) |
            cr_h5_attr_double(g, "mu_c", c->mu_c) |
-           cr_h5_attr_double(g, "mu_c_err", c->mu_c_err) |
+           cr_h5_attr_double_why(g, "mu_c_err", c->mu_c_err,
+                                 c->runs_used < 2 ? "fewer than 2 angles with a kink: no "
+                                                    "spread over angles" : NULL) |
            cr_h5_attr_int(g, "angles_used", (long long)c->runs_used) |
            cr_h5_attr_double(g, "repose_angle_deg", c->repose.theta_deg) |
            cr_h5_attr_double(g, "repose_below_deg", c->repose.below_deg) |

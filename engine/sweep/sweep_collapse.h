@@ -63,6 +63,9 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
 void cr_sweep_collapse_free(cr_sweep_collapse *c);
 
 json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c);
+/* What the flow-branch fit used, or why it was not fitted (beta is NaN):
+** written beside the NaNs of the HDF5 file. */
+void cr_sweep_collapse_flow_reason(const cr_sweep_collapse *c, char *out, size_t n);
 /* Datasets and attributes in an open group (caller holds cr_h5_lock). */
 int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c);
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "dem_result.h"
+#include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
 
@@ -75,14 +76,19 @@ static int write_root(hid_t f, const cr_sweep_outcome *o) {
            cr_h5_attr_int(f, "average_steps", s->d.average_steps) |
            cr_h5_attr_double(f, "wall_s", o->wall_s);
   free(params);
-  if (c)
+  if (c) {
+    char why[160];
+    cr_sweep_collapse_flow_reason(c, why, sizeof why);
     rc |= cr_h5_attr_double(f, "repose_angle_deg", c->repose.theta_deg) |
           cr_h5_attr_double(f, "mu_c", c->mu_c) |
-          cr_h5_attr_double(f, "beta", c->flow_ok ? c->flow.beta : NAN);
+          cr_h5_attr_double_why(f, "beta", c->flow_ok ? c->flow.beta : NAN, why);
+  }
   rc |= cr_h5_write_doubles(f, "theta_deg", s->theta_deg, s->n_theta, "deg",
                             "the sweep's inclinations");
   rc |= cr_h5_write_doubles(f, "perturbation_m", s->perturbation_m,
                             s->n_perturbation, "m", "the sweep's perturbation amplitudes");
+  /* coordinates of the angles' groups (docs/results-hdf5.md) */
+  rc |= cr_h5_make_scale(f, "theta_deg") | cr_h5_make_scale(f, "perturbation_m");
   return rc ? -1 : 0;
 }
 

@@ -60,3 +60,6 @@ endforeach()
 foreach(t sweep_kill9 sweep_cancel)
   server_py_test(${t} "fault" 600 $<TARGET_FILE:creepd>)
 endforeach()
+# Result files that xarray (python3-xarray, python3-h5netcdf) opens with
+# named dimensions, and their provenance attributes (docs/results-hdf5.md).
+server_py_test(results_xarray "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/schemas/examples)

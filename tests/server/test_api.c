@@ -298,7 +298,7 @@ static int64_t run_one_job(void) {
   cr_error err;
   cr_error_clear(&err);
   json_t *result = NULL;
-  CHECK_INT(result_run_into(&selftest_kind, params, NULL, jobdir, &result, sha, &err), CR_OK);
+  CHECK_INT(result_run_into(&selftest_kind, params, NULL, jobdir, 7, &result, sha, &err), CR_OK);
   CHECK(store_finish_succeeded(cl.id, rel, sha, NULL) == 0);
   json_decref(params);
   json_decref(result);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
 
@@ -74,6 +75,7 @@ static int write_profile(hid_t loc, const cr_dem_angle_result *res) {
          cr_h5_attr_int(g, "blocks", (long long)p->n_blocks) |
          cr_h5_attr_int(g, "samples", (long long)p->n_samples) |
          cr_h5_attr_int(g, "stress_samples", (long long)p->n_stress_samples);
+  if (rc == 0) rc = cr_h5_scale_group(g, "z_m");
   H5Gclose(g);
   return rc ? -1 : 0;
 }

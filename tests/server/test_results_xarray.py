@@ -1,0 +1,127 @@
+"""results_xarray: the result files of the three daemon kinds open in xarray
+(h5netcdf engine) with named dimensions, coordinates and str units
+(docs/results-hdf5.md): landscape profiles along x_m / x_face_m, flux_fit
+data along S, a sweep's angle profiles along z_m and its root along
+theta_deg and perturbation_m.  Every root carries creepd_version, job_id
+(the job's id through the daemon, 0 from `creepd run`), spec_hash (the
+job's), the canonical spec and created_utc; a NaN beta has a beta_reason.
+The numbers equal result.json's.
+
+Usage: test_results_xarray.py CREEPD_BINARY EXAMPLES_DIR
+"""
+import json
+import math
+import os
+import re
+import subprocess
+import tempfile
+
+import h5py
+import numpy as np
+import xarray as xr
+
+from harness import check, main, with_daemon
+from sweep_util import sweep_spec
+
+
+def provenance(path, job_id, spec_hash, kind):
+    with h5py.File(path, "r") as f:
+        a = f.attrs
+        for key in ("creepd_version", "spec_hash", "spec", "created_utc", "kind"):
+            check(isinstance(a[key], str), "%s: %s is %r, not str" % (path, key, type(a[key])))
+        check(int(a["job_id"]) == job_id, "%s: job_id %r, want %d" % (path, a["job_id"], job_id))
+        check(a["spec_hash"] == spec_hash, "%s: spec_hash %s, want %s" % (path, a["spec_hash"], spec_hash))
+        spec = json.loads(a["spec"])
+        check(spec["kind"] == kind and isinstance(spec["params"], dict), "%s: spec %r" % (path, spec))
+        check(re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", a["created_utc"]) is not None,
+              "%s: created_utc %r" % (path, a["created_utc"]))
+
+
+def open_group(path, group):
+    return xr.open_dataset(path, engine="h5netcdf", group=group)
+
+
+def landscape_checks(path, res):
+    with open_group(path, "final") as ds:
+        check(ds["z_m"].dims == ("x_m",), "z_m dims %r" % (ds["z_m"].dims,))
+        check(ds["S"].dims == ("x_face_m",), "S dims %r" % (ds["S"].dims,))
+        check("x_m" in ds.coords and ds["x_m"].attrs["units"] == "m", "x_m coordinate")
+        check(ds["q_m2_per_yr"].attrs["units"] == "m^2/yr", "q units %r" % ds["q_m2_per_yr"].attrs)
+        check(isinstance(ds["z_m"].attrs["long_name"], str), "long_name is str")
+        check(np.array_equal(ds["z_m"].values, res["final"]["z_m"]), "final z_m = result.json")
+        check(np.array_equal(ds["x_m"].values, res["final"]["x_m"]), "x_m = result.json")
+    for k, snap in enumerate(res["snapshots"]):
+        with open_group(path, "snapshots/%d" % k) as ds:
+            check(ds["z_m"].dims == ("x_m",), "snapshot %d dims" % k)
+            check(np.array_equal(ds["z_m"].values, snap["z_m"]), "snapshot %d z_m" % k)
+    with open_group(path, "snapshots") as ds:
+        check(list(ds.coords) == ["t_yr"], "snapshot times are a coordinate: %r" % list(ds.coords))
+
+
+def flux_fit_checks(path, res):
+    with open_group(path, "data") as ds:
+        check(ds["q_m2_per_yr"].dims == ("S",), "q dims %r" % (ds["q_m2_per_yr"].dims,))
+    with open_group(path, "curves") as ds:
+        check(all(v.dims == ("S",) for v in ds.data_vars.values()), "curves along S")
+
+
+def sweep_checks(path, res):
+    with open_group(path, "/") as ds:
+        check(set(ds.dims) == {"theta_deg", "perturbation_m"}, "sweep root dims %r" % dict(ds.dims))
+        check(ds["theta_deg"].attrs["units"] == "deg", "theta units")
+    run = res["angles"][0] if "angles" in res else None
+    with h5py.File(path, "r") as f:
+        groups = [k for k in f if k.startswith("theta_deg=")]
+        beta = f.attrs.get("beta")
+        if beta is not None and math.isnan(beta):
+            check(isinstance(f.attrs.get("beta_reason"), str) and "flow branch" in f.attrs["beta_reason"],
+                  "NaN beta without a reason: %r" % dict(f.attrs))
+    check(groups, "no angle groups")
+    for g in groups:
+        name = "%s/perturbation_m=0/profile" % g
+        with open_group(path, name) as ds:
+            check(ds["u_x_m_s"].dims == ("z_m",), "%s: u_x dims %r" % (name, ds["u_x_m_s"].dims))
+            check(ds["z_m"].attrs["units"] == "m", "%s: z units" % name)
+    check(run is None or isinstance(run, dict), "result angles")
+
+
+def via_daemon(d, examples):
+    cases = [("landscape", json.load(open(os.path.join(examples, "landscape-ocr-fig5.json"))), landscape_checks),
+             ("flux_fit", json.load(open(os.path.join(examples, "flux_fit-synthetic.json"))), flux_fit_checks),
+             ("dem_sweep", sweep_spec("xarray"), sweep_checks)]
+    for kind, spec, checks in cases:
+        job = d.submit(**spec)
+        done = d.wait_state(job["id"], ("succeeded", "failed"), timeout=120)
+        check(done["state"] == "succeeded", "%s job: %r" % (kind, done))
+        status, body, headers = d.get("/v1/jobs/%d/result.h5" % job["id"])
+        check(status == 200, "%s result.h5 -> %d" % (kind, status))
+        status, res, _ = d.get("/v1/jobs/%d/result" % job["id"])
+        with tempfile.NamedTemporaryFile(suffix=".h5") as tmp:
+            tmp.write(body)
+            tmp.flush()
+            provenance(tmp.name, job["id"], done["spec_hash"], kind)
+            checks(tmp.name, res)
+
+
+def via_run(binary, examples):
+    """`creepd run` stamps job_id 0 and the same spec_hash it prints."""
+    out = tempfile.mkdtemp(prefix="creepd-xr-")
+    p = subprocess.run([binary, "run", os.path.join(examples, "landscape-ocr-fig5.json"),
+                        "--out", out], capture_output=True, text=True, timeout=120)
+    check(p.returncode == 0, "creepd run: %s" % p.stderr)
+    printed = re.search(r"spec_hash ([0-9a-f]{12})", p.stderr).group(1)
+    path = os.path.join(out, "result.h5")
+    with h5py.File(path, "r") as f:
+        full = f.attrs["spec_hash"]
+    check(full.startswith(printed), "spec_hash %s vs printed %s" % (full, printed))
+    provenance(path, 0, full, "landscape")
+    subprocess.run(["rm", "-rf", out], check=False)
+
+
+def test(binary, examples):
+    with_daemon(binary, lambda d: via_daemon(d, examples))
+    via_run(binary, examples)
+
+
+if __name__ == "__main__":
+    main(test)
