@@ -13,8 +13,11 @@ info:
     Conventions:
     * Every request and response body is JSON (`application/json`) except
       `GET /v1/jobs/{id}/result.h5` and `GET /v1/packings/{id}.h5` (HDF5),
-      `POST /v1/packings` (a LAMMPS data file or an HDF5 packing) and
-      `GET /metrics` (Prometheus text).
+      `POST /v1/packings` (a LAMMPS data file or an HDF5 packing),
+      `GET /metrics` (Prometheus text), `GET /v1/jobs/{id}/result.csv`
+      (CSV) and `GET /v1/openapi.yaml` (this document).
+    * The HDF5 files answer HEAD, and one byte range (`Range`, 206; 416
+      when it cannot be served) for resumable downloads.
     * Every error answer has the body `{"error": {"code", "message", "field"?}}`.
       `field` names the offending field as a JSON path (`params.flux_law.beta`)
       or, for the query string, the parameter name (`limit`).
@@ -254,7 +257,12 @@ paths:
         Streamed from the stored file, with Content-Length.  409 unless the
         job is `succeeded` (or a cancelled dem_sweep with a partial result,
         as for `/result`).  The stored SHA-256 of the file is sent in the
-        `X-Content-SHA256` header.
+        `X-Content-SHA256` header.  One byte range may be asked for
+        (`Range: bytes=FIRST-LAST`, `FIRST-` or `-SUFFIX`): 206 with those
+        bytes, for resuming a download; the hash is still the whole file's.
+        The layout of the file: docs/results-hdf5.md.
+      parameters:
+        - $ref: '#/components/parameters/Range'
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
@@ -262,17 +270,108 @@ paths:
           headers:
             Content-Length:
               schema: {type: integer}
-            X-Content-SHA256:
-              description: SHA-256 of the file, 64 lowercase hex digits.
-              schema: {type: string, pattern: '^[0-9a-f]{64}$'}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
             Content-Disposition:
               schema: {type: string, examples: ['attachment; filename="job-42.h5"']}
           content:
             application/x-hdf5:
               schema: {type: string, contentMediaType: application/x-hdf5}
+        '206': {$ref: '#/components/responses/PartialHdf5'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
         '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobResultHdf5
+      summary: The headers of the HDF5 result, without the file
+      description: The answer GET would give (Content-Length, X-Content-SHA256, Accept-Ranges), with no body.
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The file's headers.
+          headers:
+            Content-Length:
+              schema: {type: integer}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+        '206':
+          description: The headers of the range's answer.
+          headers:
+            Content-Range: {$ref: '#/components/headers/ContentRange'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/jobs/{id}/result.csv:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultCsv
+      summary: The job's rows of one SQL table as CSV
+      description: |
+        The rows the job's kind stored for it (docs/daemon.md, "Tables"), as
+        RFC 4180 CSV with a header of the table's columns; NULL is an empty
+        field.  `table` is `summaries` (every kind's summary row),
+        `angles` (dem_sweep_angles) or `profiles` (dem_sweep_bins, one row per
+        angle and depth bin).  A reused job's rows are the reused job's.
+      parameters:
+        - name: table
+          in: query
+          required: true
+          description: summaries, angles or profiles.
+          schema: {type: string, examples: [angles]}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The rows.
+          headers:
+            Content-Disposition:
+              schema: {type: string, examples: ['attachment; filename="job-42-angles.csv"']}
+          content:
+            text/csv:
+              schema: {type: string}
+              example: "job_id,theta_deg,perturbation_m,state\r\n42,26,0,done\r\n"
+        '404':
+          description: No such job (or another user's), or no table of that name (code `not_found`, field `table`).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Error'}
+              example: {error: {code: not_found, message: 'no table "bins": the tables are summaries, angles, profiles', field: table}}
+        '409':
+          description: The job has no result yet, or its kind has no such table (code `conflict`, field `table`).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Error'}
+              example: {error: {code: conflict, message: "a landscape job has no angles table: only dem_sweep jobs have angles and profiles", field: table}}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobResultCsv
+      summary: The headers of the CSV export, without the rows
+      parameters:
+        - name: table
+          in: query
+          required: true
+          description: summaries, angles or profiles.
+          schema: {type: string}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The export's headers.
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/packings:
@@ -369,7 +468,10 @@ paths:
       description: |
         Streamed from the stored file, with Content-Length and the file's
         SHA-256 in `X-Content-SHA256`.  The file has one group, `/packing`,
-        which `POST /v1/packings` accepts back as it is.
+        which `POST /v1/packings` accepts back as it is.  One byte range
+        may be asked for, as for a job's result.h5.
+      parameters:
+        - $ref: '#/components/parameters/Range'
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
@@ -377,15 +479,38 @@ paths:
           headers:
             Content-Length:
               schema: {type: integer}
-            X-Content-SHA256:
-              description: SHA-256 of the file, 64 lowercase hex digits.
-              schema: {type: string, pattern: '^[0-9a-f]{64}$'}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
             Content-Disposition:
               schema: {type: string, examples: ['attachment; filename="pk-0001.h5"']}
           content:
             application/x-hdf5:
               schema: {type: string, contentMediaType: application/x-hdf5}
+        '206': {$ref: '#/components/responses/PartialHdf5'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [packings]
+      operationId: headPackingHdf5
+      summary: The headers of the packing's HDF5 file, without the file
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The file's headers.
+          headers:
+            Content-Length:
+              schema: {type: integer}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+        '206':
+          description: The headers of the range's answer.
+          headers:
+            Content-Range: {$ref: '#/components/headers/ContentRange'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/health:
@@ -418,6 +543,21 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Version'}
         '413': {$ref: '#/components/responses/TooLarge'}
+
+  /v1/openapi.yaml:
+    get:
+      tags: [system]
+      operationId: getOpenApi
+      summary: This document
+      description: The OpenAPI document the daemon was built with (embedded at build time).
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The document.
+          content:
+            application/yaml:
+              schema: {type: string}
+        '500': {$ref: '#/components/responses/Internal'}
 
   /metrics:
     get:
@@ -567,6 +707,28 @@ components:
         404.
       schema: {type: string, pattern: '^pk-[0-9]{4,18}$', examples: [pk-0001]}
 
+    Range:
+      name: Range
+      in: header
+      required: false
+      description: |
+        One byte range of the file: `bytes=FIRST-LAST` (inclusive),
+        `bytes=FIRST-` (to the end) or `bytes=-SUFFIX` (the last SUFFIX
+        bytes).  A range past the end, reversed, several ranges or another
+        unit are 416.
+      schema: {type: string, pattern: '^bytes=', examples: ['bytes=1048576-']}
+
+  headers:
+    AcceptRanges:
+      description: Single byte ranges are served (`bytes`).
+      schema: {type: string, enum: [bytes]}
+    ContentSha256:
+      description: SHA-256 of the whole file, 64 lowercase hex digits (a range's answer too).
+      schema: {type: string, pattern: '^[0-9a-f]{64}$'}
+    ContentRange:
+      description: The range served and the file's size, `bytes FIRST-LAST/SIZE`; a 416 has `bytes */SIZE`.
+      schema: {type: string, examples: ['bytes 0-99/52014']}
+
   securitySchemes:
     bearer:
       type: http
@@ -676,6 +838,25 @@ components:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: gone, message: "the result of job 42 was purged (retain_days); the job's row is kept"}}
+    PartialHdf5:
+      description: The requested byte range of the file.
+      headers:
+        Content-Length:
+          schema: {type: integer}
+        Content-Range: {$ref: '#/components/headers/ContentRange'}
+        Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+        X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+      content:
+        application/x-hdf5:
+          schema: {type: string, contentMediaType: application/x-hdf5}
+    RangeNotSatisfiable:
+      description: The Range cannot be served (code `range_not_satisfiable`, field `Range`).
+      headers:
+        Content-Range: {$ref: '#/components/headers/ContentRange'}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: range_not_satisfiable, message: 'Range "bytes=99999-": one range bytes=FIRST-LAST, FIRST- or -SUFFIX within the file''s 52014 bytes is served', field: Range}}
     Internal:
       description: A server-side failure (code `internal_error` or `io_error`).
       content:
@@ -699,7 +880,7 @@ components:
                 Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
                 validation_failed, gone, too_many_requests, unavailable,
-                insufficient_storage, internal_error, io_error.
+                insufficient_storage, range_not_satisfiable, internal_error, io_error.
                 In a job's `error` (a failed run) also cancelled,
                 no_steady_state, out_of_memory, interrupted.
             message: {type: string, description: 'Human-readable, names the field: "FIELD: RULE".'}

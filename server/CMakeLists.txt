@@ -2,15 +2,23 @@
 # creepd_core so that the tests link the same code (and a test binary can add
 # its own kinds through CREEPD_EXTRA_KINDS).
 add_library(creepd_core STATIC
-  api.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
+  api.c api_export.c api_files.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
   http.c job_json.c http_errors.c log.c metrics.c packings.c
-  job_runner.c result_stamp.c router.c sha256.c signals.c spec_resolve.c store.c store_jobs.c
-  store_kinds.c store_packings.c store_rows.c store_schema.c submission.c
+  job_runner.c result_stamp.c router.c signals.c text_buf.c spec_resolve.c store.c store_jobs.c
+  store_export.c store_kinds.c store_packings.c store_rows.c store_schema.c submission.c
   summaries.c timeutil.c worker.c auth.c token.c users.c user_admin.c audit.c request_id.c quota.c store_quota.c
   store_purge.c purge.c retention.c gc.c api_users.c
   peer_auth.c tls.c)
 target_include_directories(creepd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(creepd_core PUBLIC CREEPD_VERSION="${PROJECT_VERSION}")
+# GET /v1/openapi.yaml: the API document, embedded at build time.
+set(CREEPD_OPENAPI ${PROJECT_SOURCE_DIR}/schemas/openapi.yaml)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/openapi_doc.c
+  COMMAND ${CMAKE_COMMAND} -DIN=${CREEPD_OPENAPI} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/openapi_doc.c
+          -DNAME=creepd_openapi_yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${CREEPD_OPENAPI} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding schemas/openapi.yaml")
+target_sources(creepd_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/openapi_doc.c)
 target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON
   PkgConfig::MHD PkgConfig::SQLITE Threads::Threads m)
 

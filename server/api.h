@@ -39,6 +39,7 @@ typedef struct api_request {
   auth_result auth;
   const user_info *caller;
   const char *request_id;   /* X-Request-Id (request_id.h); may be NULL */
+  const char *range;        /* the Range header of a file route (api_files.h); NULL */
 } api_request;
 
 typedef struct api_response {
@@ -50,6 +51,9 @@ typedef struct api_response {
   const char *content_type;
   int fd;                    /* a file body (fd >= 0) of fd_size bytes */
   uint64_t fd_size;
+  uint64_t fd_offset;        /* from this byte of the file (a 206) */
+  char content_range[80];    /* a 206 or 416: Content-Range */
+  int accept_ranges;         /* a file route: Accept-Ranges: bytes */
   char location[64];
   char allow[32];
   char disposition[96];
@@ -96,6 +100,11 @@ void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
 /* DELETE /v1/packings/{id}: purges an uploaded packing. */
 void api_packing_delete(const api_request *rq, int64_t id, api_response *rs);
 
+/* GET /v1/openapi.yaml: the API document creepd was built with. */
+void api_openapi(api_response *rs);
+/* GET /v1/jobs/{id}/result.csv?table=summaries|angles|profiles (api_export.c). */
+void api_job_result_csv(const api_request *rq, int64_t id, api_response *rs);
+
 /* /v1/users (api_users.c), for admins. */
 void api_users_list(api_response *rs);
 void api_users_create(const api_request *rq, api_response *rs);
@@ -105,5 +114,10 @@ void api_user_new_token(const api_request *rq, const char *name, api_response *r
 
 /* Shared by the handlers. */
 const api_config *api_cfg(void);
+/* Reads the row of a job with a result: succeeded, or cancelled with the
+** partial result its kind kept (a sweep's finished angles); 0, or -1 with
+** rs answered 404/409/410 (api_jobs.c). */
+int api_job_with_result(const user_info *caller, int64_t id, job_row *row,
+                        api_response *rs);
 
 #endif

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "api_files.h"
 #include "canon.h"
 #include "job_json.h"
 #include "http_errors.h"
@@ -401,11 +402,8 @@ void api_job_delete(const api_request *rq, int64_t id, api_response *rs) {
   else job_cancel(rq, id, rs);
 }
 
-/* Reads the row of a job with a result: succeeded, or cancelled with the
-** partial result its kind kept (a sweep's finished angles); answers 404/409
-** otherwise. */
-static int succeeded_job(const user_info *caller, int64_t id, job_row *row,
-                         api_response *rs) {
+int api_job_with_result(const user_info *caller, int64_t id, job_row *row,
+                        api_response *rs) {
   int found = readable_job(caller, id, 0, row);
   if (found < 0) {
     api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
@@ -441,7 +439,7 @@ static void result_path(const job_row *row, const char *name, char *out, size_t 
 
 void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
-  if (succeeded_job(rq->caller, id, &row, rs) < 0) return;
+  if (api_job_with_result(rq->caller, id, &row, rs) < 0) return;
   char path[2048];
   result_path(&row, RESULT_JSON_NAME, path, sizeof path);
   int64_t computed_by = row.reused_from > 0 ? row.reused_from : id;
@@ -475,25 +473,12 @@ void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
 
 void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
-  if (succeeded_job(rq->caller, id, &row, rs) < 0) return;
-  char path[2048];
+  if (api_job_with_result(rq->caller, id, &row, rs) < 0) return;
+  char path[2048], sha[65], name[48], what[48];
   result_path(&row, RESULT_H5_NAME, path, sizeof path);
-  snprintf(rs->sha256, sizeof rs->sha256, "%s", row.result_sha256);
+  snprintf(sha, sizeof sha, "%s", row.result_sha256);
   job_row_free(&row);
-  int fd = open(path, O_RDONLY | O_CLOEXEC);
-  struct stat st;
-  if (fd < 0 || fstat(fd, &st) < 0) {
-    log_error(id, "result file %s: %s", path, strerror(errno));
-    if (fd >= 0) close(fd);
-    rs->sha256[0] = '\0';
-    api_error(rs, 500, "io_error", NULL, "the stored HDF5 file of job %lld cannot be read",
-              (long long)id);
-    return;
-  }
-  rs->fd = fd;
-  rs->fd_size = (uint64_t)st.st_size;
-  rs->content_type = "application/x-hdf5";
-  snprintf(rs->disposition, sizeof rs->disposition, "attachment; filename=\"job-%lld.h5\"",
-           (long long)id);
-  rs->status = 200;
+  snprintf(name, sizeof name, "job-%lld.h5", (long long)id);
+  snprintf(what, sizeof what, "the HDF5 result of job %lld", (long long)id);
+  api_file_answer(rq, path, "application/x-hdf5", name, sha, what, rs);
 }

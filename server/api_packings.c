@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "api_files.h"
 #include "http_errors.h"
 #include "log.h"
 #include "packings.h"
@@ -93,23 +94,12 @@ void api_packing_get(const api_request *rq, int64_t id, api_response *rs) {
 void api_packing_h5(const api_request *rq, int64_t id, api_response *rs) {
   store_packing p;
   if (find_packing(rq, id, &p, rs) < 0) return;
-  char path[1400], idtext[PACKING_ID_MAX];
+  char path[1400], idtext[PACKING_ID_MAX], name[PACKING_ID_MAX + 4], what[PACKING_ID_MAX + 16];
   packings_abs_path(&p, path, sizeof path);
   store_packing_id_text(id, idtext);
-  int fd = open(path, O_RDONLY | O_CLOEXEC);
-  struct stat st;
-  if (fd < 0 || fstat(fd, &st) < 0) {
-    log_error(0, "packing %s: %s: %s", idtext, path, strerror(errno));
-    if (fd >= 0) close(fd);
-    api_error(rs, 500, "io_error", NULL, "the file of packing %s cannot be read", idtext);
-    return;
-  }
-  rs->fd = fd;
-  rs->fd_size = (uint64_t)st.st_size;
-  rs->content_type = "application/x-hdf5";
-  snprintf(rs->sha256, sizeof rs->sha256, "%s", p.sha256);
-  snprintf(rs->disposition, sizeof rs->disposition, "attachment; filename=\"%s.h5\"", idtext);
-  rs->status = 200;
+  snprintf(name, sizeof name, "%s.h5", idtext);
+  snprintf(what, sizeof what, "packing %s", idtext);
+  api_file_answer(rq, path, "application/x-hdf5", name, p.sha256, what, rs);
 }
 
 void api_packing_delete(const api_request *rq, int64_t id, api_response *rs) {

@@ -9,27 +9,11 @@
 #include <string.h>
 
 #include "sha256.h"
+#include "text_buf.h"
 
-typedef struct buf {
-  char *p;
-  size_t len, cap;
-  int failed;
-} buf;
+typedef text_buf buf;
 
-static void put(buf *b, const char *s, size_t n) {
-  if (b->failed) return;
-  if (b->len + n + 1 > b->cap) {
-    size_t cap = b->cap ? b->cap : 256;
-    while (cap < b->len + n + 1) cap *= 2;
-    char *p = realloc(b->p, cap);
-    if (!p) { b->failed = 1; return; }
-    b->p = p;
-    b->cap = cap;
-  }
-  memcpy(b->p + b->len, s, n);
-  b->len += n;
-  b->p[b->len] = '\0';
-}
+static void put(buf *b, const char *s, size_t n) { text_buf_put(b, s, n); }
 
 static void puts_(buf *b, const char *s) { put(b, s, strlen(s)); }
 

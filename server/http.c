@@ -171,7 +171,7 @@ static void add_header(struct MHD_Response *resp, const char *name, const char *
 static struct MHD_Response *make_response(api_response *rs) {
   struct MHD_Response *resp = NULL;
   if (rs->fd >= 0) {
-    resp = MHD_create_response_from_fd64(rs->fd_size, rs->fd);
+    resp = MHD_create_response_from_fd_at_offset64(rs->fd_size, rs->fd, rs->fd_offset);
     if (resp) rs->fd = -1; /* MHD closes it */
   } else {
     size_t len = 0;
@@ -200,6 +200,8 @@ static struct MHD_Response *make_response(api_response *rs) {
   add_header(resp, MHD_HTTP_HEADER_ALLOW, rs->allow);
   add_header(resp, "Content-Disposition", rs->disposition);
   add_header(resp, "X-Content-SHA256", rs->sha256);
+  add_header(resp, MHD_HTTP_HEADER_CONTENT_RANGE, rs->content_range);
+  if (rs->accept_ranges) add_header(resp, MHD_HTTP_HEADER_ACCEPT_RANGES, "bytes");
   add_header(resp, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store");
   if (rs->retry_after_s > 0) {
     char secs[16];
@@ -311,6 +313,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   rq.body = r->body;
   rq.body_len = r->len;
   rq.body_too_large = r->too_large;
+  rq.range = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_RANGE);
   set_caller(&rq, r);
   if (r->is_upload) {
     upload_close(r, 1);

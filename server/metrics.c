@@ -13,8 +13,8 @@
 #include "store.h"
 #include "worker.h"
 
-static const int statuses[] = {200, 201, 400, 401, 403, 404, 405, 409, 410,
-                               413, 415, 422, 429, 500, 503, 507};
+static const int statuses[] = {200, 201, 206, 400, 401, 403, 404, 405, 409, 410,
+                               413, 415, 416, 422, 429, 500, 503, 507};
 #define N_STATUS (sizeof statuses / sizeof statuses[0] + 1) /* + "other" */
 
 static const double buckets_s[] = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025,

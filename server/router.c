@@ -23,16 +23,18 @@ static const route_def routes[] = {
     {ROUTE_JOBS, "/v1/jobs", 0, "", METHOD_GET | METHOD_POST},
     {ROUTE_JOB, "/v1/jobs/", 1, "", METHOD_GET | METHOD_DELETE},
     {ROUTE_JOB_RESULT, "/v1/jobs/", 1, "/result", METHOD_GET},
-    {ROUTE_JOB_RESULT_H5, "/v1/jobs/", 1, "/result.h5", METHOD_GET},
+    {ROUTE_JOB_RESULT_H5, "/v1/jobs/", 1, "/result.h5", METHOD_GET | METHOD_HEAD},
     {ROUTE_HEALTH, "/v1/health", 0, "", METHOD_GET},
     {ROUTE_VERSION, "/v1/version", 0, "", METHOD_GET},
     {ROUTE_METRICS, "/metrics", 0, "", METHOD_GET},
     {ROUTE_PACKINGS, "/v1/packings", 0, "", METHOD_POST},
     {ROUTE_PACKING, "/v1/packings/", ID_PACKING, "", METHOD_GET | METHOD_DELETE},
-    {ROUTE_PACKING_H5, "/v1/packings/", ID_PACKING, ".h5", METHOD_GET},
+    {ROUTE_PACKING_H5, "/v1/packings/", ID_PACKING, ".h5", METHOD_GET | METHOD_HEAD},
     {ROUTE_USERS, "/v1/users", 0, "", METHOD_GET | METHOD_POST},
     {ROUTE_USER, "/v1/users/", ID_USER, "", METHOD_GET | METHOD_DELETE},
     {ROUTE_USER_TOKEN, "/v1/users/", ID_USER, "/token", METHOD_POST},
+    {ROUTE_OPENAPI, "/v1/openapi.yaml", 0, "", METHOD_GET},
+    {ROUTE_JOB_RESULT_CSV, "/v1/jobs/", 1, "/result.csv", METHOD_GET | METHOD_HEAD},
 };
 
 const char *route_label(route_id r) {
@@ -41,7 +43,7 @@ const char *route_label(route_id r) {
       "/v1/jobs/{id}/result.h5", "/v1/health", "/v1/version",
       "/metrics",       "/v1/packings",  "/v1/packings/{id}",
       "/v1/packings/{id}.h5", "/v1/users", "/v1/users/{name}",
-      "/v1/users/{name}/token", "other"};
+      "/v1/users/{name}/token", "/v1/openapi.yaml", "/v1/jobs/{id}/result.csv", "other"};
   return (r >= 0 && r < ROUTE_COUNT) ? labels[r] : "other";
 }
 
@@ -49,6 +51,7 @@ http_method router_method(const char *m) {
   if (strcmp(m, "GET") == 0) return METHOD_GET;
   if (strcmp(m, "POST") == 0) return METHOD_POST;
   if (strcmp(m, "DELETE") == 0) return METHOD_DELETE;
+  if (strcmp(m, "HEAD") == 0) return METHOD_HEAD;
   return METHOD_OTHER;
 }
 
@@ -87,9 +90,14 @@ static int matches(const route_def *d, const char *path, int64_t *id, char user[
 }
 
 static void allow_text(unsigned methods, char out[32]) {
-  snprintf(out, 32, "%s%s%s", (methods & METHOD_GET) ? "GET" : "",
-           (methods & METHOD_POST) ? ((methods & METHOD_GET) ? ", POST" : "POST") : "",
-           (methods & METHOD_DELETE) ? ((methods & (METHOD_GET | METHOD_POST)) ? ", DELETE" : "DELETE") : "");
+  static const struct { unsigned bit; const char *name; } order[] = {
+      {METHOD_GET, "GET"}, {METHOD_HEAD, "HEAD"}, {METHOD_POST, "POST"},
+      {METHOD_DELETE, "DELETE"}};
+  size_t n = 0;
+  out[0] = '\0';
+  for (size_t i = 0; i < sizeof order / sizeof order[0]; i++)
+    if (methods & order[i].bit)
+      n += (size_t)snprintf(out + n, 32 - n, "%s%s", n ? ", " : "", order[i].name);
 }
 
 int router_match(const char *method, const char *path, route_match *m) {

@@ -28,11 +28,17 @@ typedef enum {
   ROUTE_USERS,           /* /v1/users (admins) */
   ROUTE_USER,            /* /v1/users/{name} */
   ROUTE_USER_TOKEN,      /* /v1/users/{name}/token */
+  ROUTE_OPENAPI,         /* /v1/openapi.yaml */
+  ROUTE_JOB_RESULT_CSV,  /* /v1/jobs/{id}/result.csv?table=... */
   ROUTE_NONE,            /* no match (metrics label "other") */
   ROUTE_COUNT
 } route_id;
 
-typedef enum { METHOD_GET = 1, METHOD_POST = 2, METHOD_DELETE = 4, METHOD_OTHER = 8 } http_method;
+/* HEAD is allowed on the routes that serve files (api_files.h) and answered
+** by their GET handler; libmicrohttpd sends the headers only. */
+typedef enum {
+  METHOD_GET = 1, METHOD_POST = 2, METHOD_DELETE = 4, METHOD_OTHER = 8, METHOD_HEAD = 16
+} http_method;
 
 typedef struct route_match {
   route_id route;
@@ -41,7 +47,7 @@ typedef struct route_match {
   int64_t packing_id; /* for packing routes: the number of "pk-0001" */
   char user[40];      /* for user routes: a valid user name (users.h) */
   int status;         /* 0: matched; 404; 405 */
-  char allow[32];     /* for 405: "GET, POST" */
+  char allow[32];     /* for 405: "GET, POST", "GET, HEAD" */
 } route_match;
 
 http_method router_method(const char *method);

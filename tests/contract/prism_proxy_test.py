@@ -113,6 +113,8 @@ class Runner:
     def __init__(self, spec_path):
         with open(spec_path) as f:
             self.doc = yaml.safe_load(f)
+        with open(spec_path, "rb") as f:
+            self.doc_bytes = f.read()  # what GET /v1/openapi.yaml serves
         self.passed = 0
         self.failed = 0
         self.strict_port = None
@@ -353,6 +355,36 @@ def retry_check(_, headers, data):
     return [] if got.isdigit() and int(got) >= 1 else [f"Retry-After {got!r}"]
 
 
+def drive_exports(r, fid):
+    """HEAD and byte ranges of result.h5, the CSV export and the served
+    document (issue 17), on the finished flux_fit job fid."""
+    h5 = f"/v1/jobs/{fid}/result.h5"
+    r.strict("HEAD result.h5", "HEAD", h5, 200,
+             check=lambda v, h, d: [] if h.get("accept-ranges") == "bytes" and d == b""
+             else [f"Accept-Ranges {h.get('accept-ranges')!r}, {len(d)} bytes"])
+    r.strict("result.h5 first bytes", "GET", h5, 206, headers={"Range": "bytes=0-7"},
+             # (Prism re-encodes binary bodies as text: the bytes are checked in server.exports)
+             check=lambda v, h, d: [] if d.endswith(b"HDF\r\n\x1a\n") and h.get("content-range", "").startswith("bytes 0-7/")
+             else [f"{d!r} {h.get('content-range')!r}"])
+    r.strict("result.h5 last bytes", "GET", h5, 206, headers={"Range": "bytes=-4"})
+    r.strict("HEAD result.h5 range", "HEAD", h5, 206, headers={"Range": "bytes=1-2"})
+    r.strict("result.h5 range past the end", "GET", h5, 416, headers={"Range": "bytes=999999999-"},
+             check=lambda v, h, d: [] if v["error"]["field"] == "Range" and h.get("content-range", "").startswith("bytes */")
+             else [f"{v} {h.get('content-range')!r}"])
+    r.strict("summaries as CSV", "GET", f"/v1/jobs/{fid}/result.csv?table=summaries", 200,
+             check=lambda v, h, d: [] if d.startswith(b"job_id,") and d.count(b"\r\n") == 2
+             else [f"{d[:200]!r}"])
+    r.strict("HEAD CSV", "HEAD", f"/v1/jobs/{fid}/result.csv?table=summaries", 200)
+    r.strict("CSV of an unknown table", "GET", f"/v1/jobs/{fid}/result.csv?table=bins", 404,
+             check=lambda v, h, d: [] if v["error"].get("field") == "table" else [f"{v}"])
+    r.strict("CSV angles of a flux_fit", "GET", f"/v1/jobs/{fid}/result.csv?table=angles", 409,
+             check=lambda v, h, d: [] if "flux_fit job has no angles" in v["error"]["message"] else [f"{v}"])
+    r.strict("CSV of unknown job", "GET", "/v1/jobs/987654321/result.csv?table=summaries", 404)
+    r.lenient("CSV without a table", "GET", f"/v1/jobs/{fid}/result.csv", 422, field="table")
+    r.strict("the API document", "GET", "/v1/openapi.yaml", 200,
+             check=lambda v, h, d: [] if d == r.doc_bytes else ["not schemas/openapi.yaml"])
+
+
 def drive_users(r):
     """/v1/users: admins only; add, one, a new token, revoke."""
     user = {"Authorization": "Bearer " + USER_TOKEN}
@@ -418,6 +450,7 @@ def drive(r, tmp):
     drive_auth(r, fid)
     drive_quota(r)
     drive_users(r)
+    drive_exports(r, fid)
 
     # a running job keeps the one worker busy; a second one waits queued
     slow, _, _ = r.strict("submit slow", "POST", "/v1/jobs", 201, body=SLOW_SPEC,

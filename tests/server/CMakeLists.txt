@@ -63,3 +63,6 @@ endforeach()
 # Result files that xarray (python3-xarray, python3-h5netcdf) opens with
 # named dimensions, and their provenance attributes (docs/results-hdf5.md).
 server_py_test(results_xarray "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/schemas/examples)
+# HEAD and Range on stored files, GET /v1/openapi.yaml, result.csv exports.
+server_py_test(exports "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/schemas/openapi.yaml
+               ${PROJECT_SOURCE_DIR}/schemas/examples)

@@ -171,7 +171,7 @@ def test(binary, *_unused):
             if field:
                 check(field in err["message"], "%s: message %r names %s" % (what, err["message"], field))
             if status == 405:
-                check(hdrs.get("allow") in ("GET", "GET, POST", "GET, DELETE"), "%s: Allow %r" % (what, hdrs.get("allow")))
+                check(hdrs.get("allow") in ("GET", "GET, HEAD", "GET, POST", "GET, DELETE"), "%s: Allow %r" % (what, hdrs.get("allow")))
         status, headers, data = d.request("HEAD", "/v1/health")
         check(status == 405 and headers.get("allow") == "GET", "HEAD -> %d" % status)
         oversized(d)
