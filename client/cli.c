@@ -19,7 +19,9 @@ enum {
   OPT_LIMIT = 1 << 4,
   OPT_CURSOR = 1 << 5,
   OPT_OUTPUT = 1 << 6,
-  OPT_ADMIN = 1 << 7
+  OPT_ADMIN = 1 << 7,
+  OPT_FORMAT = 1 << 8,
+  OPT_TABLE = 1 << 9
 };
 
 typedef struct {
@@ -38,7 +40,7 @@ static const command_def COMMANDS[] = {
   {"cancel", CTL_CMD_CANCEL, 1, 1, 0},
   {"purge", CTL_CMD_PURGE, 1, 1, 0},
   {"result", CTL_CMD_RESULT, 1, 1, 0},
-  {"fetch", CTL_CMD_FETCH, 1, 1, OPT_OUTPUT},
+  {"fetch", CTL_CMD_FETCH, 1, 1, OPT_OUTPUT | OPT_FORMAT | OPT_TABLE},
   {"health", CTL_CMD_HEALTH, 0, 0, 0},
   {"user", CTL_CMD_USER, 2, 0, OPT_ADMIN}, /* user SUB [NAME]: check_user */
 };
@@ -49,7 +51,8 @@ static const char *const STATES[] = {"queued", "running", "succeeded",
 
 static const char *const OPTION_NAMES[] = {"--wait", "--quiet", "--state",
                                            "--kind", "--limit", "--cursor",
-                                           "--output", "--admin"};
+                                           "--output", "--admin", "--format",
+                                           "--table"};
 
 static const command_def *find_command(const char *name) {
   for (size_t i = 0; i < N_COMMANDS; i++)
@@ -137,10 +140,15 @@ static int parse_option(int argc, char *const argv[], int *i, ctl_args *a,
   if ((v = opt_value("--state", argc, argv, i, &missing))) { ps->seen |= OPT_STATE; a->state = v; return 0; }
   if ((v = opt_value("--kind", argc, argv, i, &missing))) { ps->seen |= OPT_KIND; a->kind = v; return 0; }
   if ((v = opt_value("--cursor", argc, argv, i, &missing))) { ps->seen |= OPT_CURSOR; a->cursor = v; return 0; }
+  if ((v = opt_value("--format", argc, argv, i, &missing))) { ps->seen |= OPT_FORMAT; a->format = v; return 0; }
+  if ((v = opt_value("--table", argc, argv, i, &missing))) { ps->seen |= OPT_TABLE; a->table = v; return 0; }
   if ((v = opt_value("--limit", argc, argv, i, &missing))) { ps->seen |= OPT_LIMIT; ps->limit_text = v; return 0; }
   if (missing) return fail(err, errn, "option %s needs a value", arg);
   return fail(err, errn, "unknown option '%s'", arg);
 }
+
+static int check_fetch(const ctl_args *a, char *err, size_t errn);
+static int check_limit(const parse_state *ps, char *err, size_t errn, long long *limit);
 
 static int check_values(const ctl_args *a, const parse_state *ps, char *err,
                         size_t errn, long long *limit) {
@@ -154,6 +162,27 @@ static int check_values(const ctl_args *a, const parse_state *ps, char *err,
   }
   if (a->kind && !*a->kind) return fail(err, errn, "--kind needs a kind name", NULL);
   if (a->output && !*a->output) return fail(err, errn, "-o needs a file name", NULL);
+  return check_fetch(a, err, errn) ? CTL_EXIT_USAGE : check_limit(ps, err, errn, limit);
+}
+
+/* fetch --format h5 (the default) or csv with --table (the export names of
+** server/api_export.c; the server answers 404 for any other). */
+static int check_fetch(const ctl_args *a, char *err, size_t errn) {
+  if (a->format && strcmp(a->format, "h5") != 0 && strcmp(a->format, "csv") != 0)
+    return fail(err, errn, "--format must be h5 or csv, got '%s'", a->format);
+  int csv = a->format && !strcmp(a->format, "csv");
+  if (csv && !a->table)
+    return fail(err, errn, "--format csv needs --table summaries, angles or profiles", NULL);
+  if (!csv && a->table) return fail(err, errn, "--table goes only with --format csv", NULL);
+  for (const char *t = a->table; t && *t; t++)
+    if (!((*t >= 'a' && *t <= 'z') || *t == '_'))
+      return fail(err, errn, "--table must be a table name (summaries, angles, profiles), got '%s'",
+                  a->table);
+  if (a->table && !*a->table) return fail(err, errn, "--table needs a table name", NULL);
+  return 0;
+}
+
+static int check_limit(const parse_state *ps, char *err, size_t errn, long long *limit) {
   if (ps->limit_text && parse_limit(ps->limit_text, limit) != 0)
     return fail(err, errn, "--limit must be an integer from 1 to 1000000, got '%s'", ps->limit_text);
   return 0;
@@ -252,7 +281,12 @@ const char *ctl_usage_text(void) {
 "  cancel ID                       cancel a queued or running job\n"
 "  purge ID                        remove a finished job, its result and rows\n"
 "  result ID                       a readable summary of a job's result\n"
-"  fetch ID [-o FILE.h5]           download the HDF5 result (default job-ID.h5)\n"
+"  fetch ID [-o FILE.h5]           download the HDF5 result (default job-ID.h5),\n"
+"                                  checked against the server's SHA-256; an\n"
+"                                  interrupted download resumes when run again\n"
+"  fetch ID --format csv --table T [-o FILE.csv]\n"
+"                                  a job's rows as CSV (T: summaries, angles,\n"
+"                                  profiles; default job-ID-T.csv)\n"
 "  health                          check that the daemon answers\n"
 "  user add NAME [--admin]         (admins) a new user; prints its token once\n"
 "  user list                       (admins) every user: admin, active, created\n"

@@ -44,6 +44,8 @@ typedef struct ctl_args {
   const char *cursor;  /* list --cursor */
   long long limit;     /* list --limit; 0: the server's default */
   const char *output;  /* fetch -o; NULL: job-ID.h5 */
+  const char *format;  /* fetch --format h5 (NULL too) or csv */
+  const char *table;   /* fetch --table, with --format csv */
   const char *user_sub;  /* user: add, list, revoke or token */
   const char *user_name; /* user add|revoke|token NAME */
   int admin;             /* user add --admin */

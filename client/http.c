@@ -4,8 +4,11 @@
 #include "http.h"
 
 #include <curl/curl.h>
+#include <unistd.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 /* A request that gets no byte for this long is treated as a dead daemon; a
 ** download may be long but never silent. */
@@ -36,6 +39,9 @@ typedef struct {
   buffer error_body;
   long long written;
   int sink_failed;
+  ctl_response *resp; /* headers land here */
+  long long from;     /* the Range asked for (0: none) */
+  int restarted;      /* a 200 to a Range: the sink was emptied */
 } download;
 
 ctl_http *ctl_http_new(const char *base_url) {
@@ -95,8 +101,51 @@ static size_t on_download(char *data, size_t size, size_t nmemb, void *user) {
   curl_easy_getinfo(d->curl, CURLINFO_RESPONSE_CODE, &status);
   if (status < 200 || status >= 300)
     return buffer_append(&d->error_body, data, n) == 0 ? n : 0;
+  /* A resume the server answered with the whole file: start the sink over. */
+  if (d->from > 0 && status == 200 && !d->restarted) {
+    d->restarted = 1;
+    if (fflush(d->sink) != 0 || ftruncate(fileno(d->sink), 0) != 0 ||
+        fseeko(d->sink, 0, SEEK_SET) != 0) {
+      d->sink_failed = 1;
+      return 0;
+    }
+  }
   if (fwrite(data, 1, n, d->sink) != n) { d->sink_failed = 1; return 0; }
   d->written += (long long)n;
+  return n;
+}
+
+/* "Name: value\r\n" -> value (NUL-terminated in out) if the name matches. */
+static int header_value(const char *line, size_t n, const char *name, char *out, size_t outn) {
+  size_t k = strlen(name);
+  if (n <= k + 1 || strncasecmp(line, name, k) != 0 || line[k] != ':') return 0;
+  const char *v = line + k + 1, *end = line + n;
+  while (v < end && (*v == ' ' || *v == '\t')) v++;
+  while (end > v && (end[-1] == '\r' || end[-1] == '\n' || end[-1] == ' ')) end--;
+  size_t len = (size_t)(end - v);
+  if (len >= outn) return 0;
+  memcpy(out, v, len);
+  out[len] = '\0';
+  return 1;
+}
+
+/* X-Content-SHA256, and Content-Range: "bytes FIRST-LAST/SIZE" or, in a 416,
+** "bytes * / SIZE" without the spaces (the file's size). */
+static size_t on_header(char *data, size_t size, size_t nmemb, void *user) {
+  download *d = user;
+  size_t n = size * nmemb;
+  char v[128];
+  if (header_value(data, n, "X-Content-SHA256", v, sizeof v) && strlen(v) == 64)
+    memcpy(d->resp->sha256, v, 65);
+  if (header_value(data, n, "Content-Range", v, sizeof v)) {
+    long long first, last, total;
+    if (sscanf(v, "bytes %lld-%lld/%lld", &first, &last, &total) == 3) {
+      d->resp->range_first = first;
+      d->resp->total_size = total;
+    } else if (sscanf(v, "bytes */%lld", &total) == 1) {
+      d->resp->total_size = total;
+    }
+  }
   return n;
 }
 
@@ -187,15 +236,27 @@ ctl_http_rc ctl_http_request(ctl_http *h, const char *method, const char *path,
 
 ctl_http_rc ctl_http_download(ctl_http *h, const char *path, FILE *sink,
                               ctl_response *resp, char *err, size_t errn) {
-  char curl_err[CURL_ERROR_SIZE] = "";
-  download d = {.curl = h->curl, .sink = sink};
+  return ctl_http_download_from(h, path, 0, sink, resp, err, errn);
+}
+
+ctl_http_rc ctl_http_download_from(ctl_http *h, const char *path, long long from,
+                                   FILE *sink, ctl_response *resp, char *err,
+                                   size_t errn) {
+  char curl_err[CURL_ERROR_SIZE] = "", range[48];
+  download d = {.curl = h->curl, .sink = sink, .resp = resp, .from = from};
   memset(resp, 0, sizeof *resp);
-  resp->content_length = -1;
+  resp->content_length = resp->range_first = resp->total_size = -1;
   set_common(h, path, curl_err);
   curl_easy_setopt(h->curl, CURLOPT_LOW_SPEED_LIMIT, LOW_SPEED_BYTES);
   curl_easy_setopt(h->curl, CURLOPT_LOW_SPEED_TIME, LOW_SPEED_TIME_S);
   curl_easy_setopt(h->curl, CURLOPT_WRITEFUNCTION, on_download);
   curl_easy_setopt(h->curl, CURLOPT_WRITEDATA, &d);
+  curl_easy_setopt(h->curl, CURLOPT_HEADERFUNCTION, on_header);
+  curl_easy_setopt(h->curl, CURLOPT_HEADERDATA, &d);
+  if (from > 0) {
+    snprintf(range, sizeof range, "%lld-", from);
+    curl_easy_setopt(h->curl, CURLOPT_RANGE, range);
+  }
   CURLcode rc = curl_easy_perform(h->curl);
   resp->bytes_written = d.written;
   if (rc != CURLE_OK) {

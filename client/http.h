@@ -27,6 +27,9 @@ typedef struct ctl_response {
   size_t len;
   long long bytes_written; /* downloads: bytes streamed into the sink */
   long long content_length; /* -1 if the server sent none */
+  char sha256[65];          /* downloads: X-Content-SHA256, "" if none */
+  long long range_first;    /* downloads: a 206's first byte; -1: not a range */
+  long long total_size;     /* downloads: a 206's or 416's file size; -1: none */
 } ctl_response;
 
 /* base_url: "http://host:port" or with a path prefix; trailing '/' ignored.
@@ -57,6 +60,12 @@ ctl_http_rc ctl_http_request(ctl_http *h, const char *method, const char *path,
 ** other status's body is kept in resp->body for the error message. */
 ctl_http_rc ctl_http_download(ctl_http *h, const char *path, FILE *sink,
                               ctl_response *resp, char *err, size_t errn);
+/* The same from byte `from` on (Range: bytes=FROM-, to resume; 0: the
+** whole file, no Range): a 206 appends to sink, a 200 means the server sent
+** the whole file (the caller must start sink over: see resp->range_first). */
+ctl_http_rc ctl_http_download_from(ctl_http *h, const char *path, long long from,
+                                   FILE *sink, ctl_response *resp, char *err,
+                                   size_t errn);
 
 void ctl_response_free(ctl_response *resp);
 

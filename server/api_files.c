@@ -68,6 +68,7 @@ void api_file_answer(const api_request *rq, const char *path, const char *conten
   }
   uint64_t size = (uint64_t)st.st_size, first = 0, last = 0;
   rs->accept_ranges = 1;
+  snprintf(rs->sha256, sizeof rs->sha256, "%s", sha256 ? sha256 : "");
   int ranged = api_range_parse(rq->range, size, &first, &last);
   if (ranged < 0) {
     close(fd);
@@ -78,7 +79,6 @@ void api_file_answer(const api_request *rq, const char *path, const char *conten
   rs->fd_offset = ranged ? first : 0;
   rs->fd_size = ranged ? last - first + 1 : size;
   rs->content_type = content_type;
-  snprintf(rs->sha256, sizeof rs->sha256, "%s", sha256 ? sha256 : "");
   snprintf(rs->disposition, sizeof rs->disposition, "attachment; filename=\"%s\"", filename);
   if (ranged)
     snprintf(rs->content_range, sizeof rs->content_range, "bytes %llu-%llu/%llu",

@@ -66,3 +66,5 @@ server_py_test(results_xarray "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOU
 # HEAD and Range on stored files, GET /v1/openapi.yaml, result.csv exports.
 server_py_test(exports "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/schemas/openapi.yaml
                ${PROJECT_SOURCE_DIR}/schemas/examples)
+# creepctl fetch: X-Content-SHA256 checked, Range resumes, CSV exports.
+server_py_test(fetch_resume "sanitize" 300 $<TARGET_FILE:creepd> ${CREEPCTL})
