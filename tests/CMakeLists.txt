@@ -32,7 +32,7 @@ if(CREEPD_CONTRACT_TESTS)
   endforeach()
 endif()
 
-foreach(area io landscape flux_fit server client dem lammps sweep)
+foreach(area io landscape flux_fit server client dem lammps sweep python)
   add_subdirectory(${area})
 endforeach()
 if(CREEPD_CONTRACT_TESTS)
