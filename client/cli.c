@@ -3,6 +3,7 @@
 */
 #include "cli.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,7 +22,8 @@ enum {
   OPT_OUTPUT = 1 << 6,
   OPT_ADMIN = 1 << 7,
   OPT_FORMAT = 1 << 8,
-  OPT_TABLE = 1 << 9
+  OPT_TABLE = 1 << 9,
+  OPT_ANGLE = 1 << 10
 };
 
 typedef struct {
@@ -40,7 +42,7 @@ static const command_def COMMANDS[] = {
   {"cancel", CTL_CMD_CANCEL, 1, 1, 0},
   {"purge", CTL_CMD_PURGE, 1, 1, 0},
   {"result", CTL_CMD_RESULT, 1, 1, 0},
-  {"fetch", CTL_CMD_FETCH, 1, 1, OPT_OUTPUT | OPT_FORMAT | OPT_TABLE},
+  {"fetch", CTL_CMD_FETCH, 1, 1, OPT_OUTPUT | OPT_FORMAT | OPT_TABLE | OPT_ANGLE},
   {"health", CTL_CMD_HEALTH, 0, 0, 0},
   {"user", CTL_CMD_USER, 2, 0, OPT_ADMIN}, /* user SUB [NAME]: check_user */
 };
@@ -52,7 +54,7 @@ static const char *const STATES[] = {"queued", "running", "succeeded",
 static const char *const OPTION_NAMES[] = {"--wait", "--quiet", "--state",
                                            "--kind", "--limit", "--cursor",
                                            "--output", "--admin", "--format",
-                                           "--table"};
+                                           "--table", "--theta"};
 
 static const command_def *find_command(const char *name) {
   for (size_t i = 0; i < N_COMMANDS; i++)
@@ -142,6 +144,8 @@ static int parse_option(int argc, char *const argv[], int *i, ctl_args *a,
   if ((v = opt_value("--cursor", argc, argv, i, &missing))) { ps->seen |= OPT_CURSOR; a->cursor = v; return 0; }
   if ((v = opt_value("--format", argc, argv, i, &missing))) { ps->seen |= OPT_FORMAT; a->format = v; return 0; }
   if ((v = opt_value("--table", argc, argv, i, &missing))) { ps->seen |= OPT_TABLE; a->table = v; return 0; }
+  if ((v = opt_value("--theta", argc, argv, i, &missing))) { ps->seen |= OPT_ANGLE; a->theta = v; return 0; }
+  if ((v = opt_value("--perturbation", argc, argv, i, &missing))) { ps->seen |= OPT_ANGLE; a->perturbation = v; return 0; }
   if ((v = opt_value("--limit", argc, argv, i, &missing))) { ps->seen |= OPT_LIMIT; ps->limit_text = v; return 0; }
   if (missing) return fail(err, errn, "option %s needs a value", arg);
   return fail(err, errn, "unknown option '%s'", arg);
@@ -165,11 +169,38 @@ static int check_values(const ctl_args *a, const parse_state *ps, char *err,
   return check_fetch(a, err, errn) ? CTL_EXIT_USAGE : check_limit(ps, err, errn, limit);
 }
 
-/* fetch --format h5 (the default) or csv with --table (the export names of
-** server/api_export.c; the server answers 404 for any other). */
+/* A finite decimal number (it goes into the query string as it is). */
+static int number_text(const char *s) {
+  if (!s || !*s || strlen(s) > 32 || strspn(s, "0123456789.eE-") != strlen(s)) return 0;
+  char *end;
+  double v = strtod(s, &end);
+  return *end == '\0' && isfinite(v);
+}
+
+/* fetch --format lammps-data|dump: --theta T [--perturbation A] pick the angle. */
+static int check_angle(const ctl_args *a, char *err, size_t errn) {
+  int lammps = a->format && (!strcmp(a->format, "lammps-data") || !strcmp(a->format, "dump"));
+  if (!lammps && (a->theta || a->perturbation))
+    return fail(err, errn, "--theta and --perturbation go only with --format lammps-data or dump", NULL);
+  if (lammps && !a->theta)
+    return fail(err, errn, "--format %s needs --theta DEG (and --perturbation M unless 0)", a->format);
+  if (a->theta && !number_text(a->theta))
+    return fail(err, errn, "--theta must be a number, got '%s'", a->theta);
+  if (a->perturbation && !number_text(a->perturbation))
+    return fail(err, errn, "--perturbation must be a number, got '%s'", a->perturbation);
+  return 0;
+}
+
+/* fetch --format h5 (the default), csv with --table (the export names of
+** server/api_export.c; the server answers 404 for any other), lammps-data
+** or dump with --theta (server/api_final_state.c). */
 static int check_fetch(const ctl_args *a, char *err, size_t errn) {
-  if (a->format && strcmp(a->format, "h5") != 0 && strcmp(a->format, "csv") != 0)
-    return fail(err, errn, "--format must be h5 or csv, got '%s'", a->format);
+  static const char *const formats[] = {"h5", "csv", "lammps-data", "dump", NULL};
+  int known = !a->format;
+  for (const char *const *f = formats; a->format && *f; f++) known |= !strcmp(*f, a->format);
+  if (!known)
+    return fail(err, errn, "--format must be h5, csv, lammps-data or dump, got '%s'", a->format);
+  if (check_angle(a, err, errn)) return CTL_EXIT_USAGE;
   int csv = a->format && !strcmp(a->format, "csv");
   if (csv && !a->table)
     return fail(err, errn, "--format csv needs --table summaries, angles or profiles", NULL);
@@ -287,6 +318,9 @@ const char *ctl_usage_text(void) {
 "  fetch ID --format csv --table T [-o FILE.csv]\n"
 "                                  a job's rows as CSV (T: summaries, angles,\n"
 "                                  profiles; default job-ID-T.csv)\n"
+"  fetch ID --format lammps-data|dump --theta DEG [--perturbation M] [-o FILE]\n"
+"                                  a sweep angle's final grains for LAMMPS or\n"
+"                                  OVITO (default job-ID-thetaDEG-AM.data|.dump)\n"
 "  health                          check that the daemon answers\n"
 "  user add NAME [--admin]         (admins) a new user; prints its token once\n"
 "  user list                       (admins) every user: admin, active, created\n"

@@ -46,6 +46,8 @@ typedef struct ctl_args {
   const char *output;  /* fetch -o; NULL: job-ID.h5 */
   const char *format;  /* fetch --format h5 (NULL too) or csv */
   const char *table;   /* fetch --table, with --format csv */
+  const char *theta;   /* fetch --theta, with --format lammps-data or dump */
+  const char *perturbation; /* fetch --perturbation; NULL: 0 */
   const char *user_sub;  /* user: add, list, revoke or token */
   const char *user_name; /* user add|revoke|token NAME */
   int admin;             /* user add --admin */

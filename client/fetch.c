@@ -1,5 +1,6 @@
 /*
-** fetch: `creepctl fetch ID [-o FILE] [--format h5|csv --table T]`.
+** fetch: `creepctl fetch ID [-o FILE] [--format h5|csv --table T|
+** lammps-data|dump --theta DEG [--perturbation M]]`.
 **
 ** The HDF5 result streams into FILE.part beside FILE, is checked against
 ** the server's Content-Length and X-Content-SHA256 (the whole file's),
@@ -7,9 +8,11 @@
 ** never leaves a file under the name a user (or a script) will open.  An
 ** interrupted download keeps FILE.part, and the same command resumes it
 ** with a Range request; a flock on FILE.part keeps two fetches from
-** writing it at once.  CSV exports (server/api_export.c) are small and
-** carry no checksum: they are fetched whole, through the same temporary
-** file.
+** writing it at once.  A sweep angle's LAMMPS data file or dump
+** (server/api_final_state.c) is written the same each time and comes with
+** its checksum: fetched the same way.  CSV exports (server/api_export.c)
+** are small and carry no checksum: they are fetched whole, through the
+** same temporary file.
 */
 #include <errno.h>
 #include <fcntl.h>
@@ -169,7 +172,14 @@ int ctl_cmd_fetch(ctl_ctx *ctx) {
   const ctl_args *a = ctx->args;
   char dflt[128], path[256];
   int csv = a->format && strcmp(a->format, "csv") == 0;
-  if (csv) {
+  int lammps = a->format && (!strcmp(a->format, "lammps-data") || !strcmp(a->format, "dump"));
+  if (lammps) {
+    const char *ext = strcmp(a->format, "dump") == 0 ? "dump" : "data";
+    const char *amp = a->perturbation ? a->perturbation : "0";
+    snprintf(path, sizeof path, "/v1/jobs/%lld/final.%s?theta_deg=%s&perturbation_m=%s", a->id,
+             ext, a->theta, amp);
+    snprintf(dflt, sizeof dflt, "job-%lld-theta%s-A%s.%s", a->id, a->theta, amp, ext);
+  } else if (csv) {
     snprintf(path, sizeof path, "/v1/jobs/%lld/result.csv?table=%s", a->id, a->table);
     snprintf(dflt, sizeof dflt, "job-%lld-%s.csv", a->id, a->table);
   } else {

@@ -15,8 +15,9 @@ info:
       `GET /v1/jobs/{id}/result.h5` and `GET /v1/packings/{id}.h5` (HDF5),
       `POST /v1/packings` (a LAMMPS data file or an HDF5 packing),
       `GET /metrics` (Prometheus text), `GET /v1/jobs/{id}/result.csv`
-      (CSV) and `GET /v1/openapi.yaml` (this document).
-    * The HDF5 files answer HEAD, and one byte range (`Range`, 206; 416
+      (CSV), `GET /v1/jobs/{id}/final.data` and `final.dump` (LAMMPS
+      text) and `GET /v1/openapi.yaml` (this document).
+    * The HDF5 files and LAMMPS exports answer HEAD, and one byte range (`Range`, 206; 416
       when it cannot be served) for resumable downloads.
     * Every error answer has the body `{"error": {"code", "message", "field"?}}`.
       `field` names the offending field as a JSON path (`params.flux_law.beta`)
@@ -374,6 +375,86 @@ paths:
         '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
 
+  /v1/jobs/{id}/final.data:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - $ref: '#/components/parameters/ThetaDeg'
+      - $ref: '#/components/parameters/PerturbationM'
+    get:
+      tags: [jobs]
+      operationId: getJobFinalData
+      summary: A dem_sweep angle's final grains as a LAMMPS data file
+      description: |
+        The grains of one angle at the end of its run (the result file's
+        `<angle>/final_state`), as a LAMMPS data file (atom_style sphere,
+        with Velocities) that `read_data` and OVITO read.  The same bytes
+        each time, so HEAD, one Range and X-Content-SHA256 work as for
+        result.h5.  Angles run on the lammps engine keep no final state (409).
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {$ref: '#/components/responses/LammpsText'}
+        '206': {$ref: '#/components/responses/PartialLammpsText'}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobFinalData
+      summary: The headers of the LAMMPS data file, without it
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {description: The file's headers.}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/jobs/{id}/final.dump:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - $ref: '#/components/parameters/ThetaDeg'
+      - $ref: '#/components/parameters/PerturbationM'
+    get:
+      tags: [jobs]
+      operationId: getJobFinalDump
+      summary: A dem_sweep angle's final grains as a LAMMPS dump (OVITO)
+      description: |
+        The same grains as final.data as one frame of a LAMMPS text dump
+        (`ITEM: ATOMS id type x y z ix iy iz vx vy vz diameter`, the
+        timestep the angle's step count), which OVITO opens and LAMMPS's
+        `read_dump` reads.  HEAD, Range and X-Content-SHA256 as for
+        final.data.
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {$ref: '#/components/responses/LammpsText'}
+        '206': {$ref: '#/components/responses/PartialLammpsText'}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobFinalDump
+      summary: The headers of the LAMMPS dump, without it
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {description: The file's headers.}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+
   /v1/packings:
     post:
       tags: [packings]
@@ -718,6 +799,19 @@ components:
         unit are 416.
       schema: {type: string, pattern: '^bytes=', examples: ['bytes=1048576-']}
 
+    ThetaDeg:
+      name: theta_deg
+      in: query
+      required: true
+      description: The inclination of one of the sweep's angles, in degrees.
+      schema: {type: number, examples: [26]}
+    PerturbationM:
+      name: perturbation_m
+      in: query
+      required: false
+      description: The angle's perturbation amplitude in metres (default 0).
+      schema: {type: number, default: 0, examples: [0]}
+
   headers:
     AcceptRanges:
       description: Single byte ranges are served (`bytes`).
@@ -849,6 +943,38 @@ components:
       content:
         application/x-hdf5:
           schema: {type: string, contentMediaType: application/x-hdf5}
+    LammpsText:
+      description: The file.
+      headers:
+        Content-Length:
+          schema: {type: integer}
+        Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+        X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+        Content-Disposition:
+          schema: {type: string, examples: ['attachment; filename="job-42-theta26-A0.data"']}
+      content:
+        text/plain:
+          schema: {type: string}
+    PartialLammpsText:
+      description: The requested byte range of the file.
+      headers:
+        Content-Range: {$ref: '#/components/headers/ContentRange'}
+        X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+      content:
+        text/plain:
+          schema: {type: string}
+    NoSuchAngle:
+      description: No such job (or another user's), or the sweep has no such angle (code `not_found`, field `theta_deg`).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: not_found, message: "the sweep has no angle theta_deg=11, perturbation_m=0", field: theta_deg}}
+    NoFinalState:
+      description: The job has no result, is not a dem_sweep, or the angle kept no final state (code `conflict`).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: conflict, message: "a landscape job has no DEM final states: only dem_sweep jobs have them"}}
     RangeNotSatisfiable:
       description: The Range cannot be served (code `range_not_satisfiable`, field `Range`).
       headers:

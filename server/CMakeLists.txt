@@ -2,7 +2,7 @@
 # creepd_core so that the tests link the same code (and a test binary can add
 # its own kinds through CREEPD_EXTRA_KINDS).
 add_library(creepd_core STATIC
-  api.c api_export.c api_files.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
+  api.c api_export.c api_files.c api_final_state.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
   http.c job_json.c http_errors.c log.c metrics.c packings.c
   job_runner.c result_stamp.c router.c signals.c text_buf.c spec_resolve.c store.c store_jobs.c
   store_export.c store_kinds.c store_packings.c store_rows.c store_schema.c submission.c

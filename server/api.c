@@ -126,6 +126,8 @@ void api_handle(const api_request *rq, api_response *rs) {
   case ROUTE_USER_TOKEN: api_user_new_token(rq, m.user, rs); break;
   case ROUTE_OPENAPI: api_openapi(rs); break;
   case ROUTE_JOB_RESULT_CSV: api_job_result_csv(rq, m.job_id, rs); break;
+  case ROUTE_JOB_FINAL_DATA: api_job_final_data(rq, m.job_id, rs); break;
+  case ROUTE_JOB_FINAL_DUMP: api_job_final_dump(rq, m.job_id, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }
   auth_set_current(NULL);

@@ -105,6 +105,11 @@ void api_openapi(api_response *rs);
 /* GET /v1/jobs/{id}/result.csv?table=summaries|angles|profiles (api_export.c). */
 void api_job_result_csv(const api_request *rq, int64_t id, api_response *rs);
 
+/* GET /v1/jobs/{id}/final.data and final.dump?theta_deg=T&perturbation_m=A:
+** a dem_sweep angle's last state for LAMMPS and OVITO (api_final_state.c). */
+void api_job_final_data(const api_request *rq, int64_t id, api_response *rs);
+void api_job_final_dump(const api_request *rq, int64_t id, api_response *rs);
+
 /* /v1/users (api_users.c), for admins. */
 void api_users_list(api_response *rs);
 void api_users_create(const api_request *rq, api_response *rs);

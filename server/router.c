@@ -35,6 +35,8 @@ static const route_def routes[] = {
     {ROUTE_USER_TOKEN, "/v1/users/", ID_USER, "/token", METHOD_POST},
     {ROUTE_OPENAPI, "/v1/openapi.yaml", 0, "", METHOD_GET},
     {ROUTE_JOB_RESULT_CSV, "/v1/jobs/", 1, "/result.csv", METHOD_GET | METHOD_HEAD},
+    {ROUTE_JOB_FINAL_DATA, "/v1/jobs/", 1, "/final.data", METHOD_GET | METHOD_HEAD},
+    {ROUTE_JOB_FINAL_DUMP, "/v1/jobs/", 1, "/final.dump", METHOD_GET | METHOD_HEAD},
 };
 
 const char *route_label(route_id r) {
@@ -43,7 +45,8 @@ const char *route_label(route_id r) {
       "/v1/jobs/{id}/result.h5", "/v1/health", "/v1/version",
       "/metrics",       "/v1/packings",  "/v1/packings/{id}",
       "/v1/packings/{id}.h5", "/v1/users", "/v1/users/{name}",
-      "/v1/users/{name}/token", "/v1/openapi.yaml", "/v1/jobs/{id}/result.csv", "other"};
+      "/v1/users/{name}/token", "/v1/openapi.yaml", "/v1/jobs/{id}/result.csv",
+      "/v1/jobs/{id}/final.data", "/v1/jobs/{id}/final.dump", "other"};
   return (r >= 0 && r < ROUTE_COUNT) ? labels[r] : "other";
 }
 

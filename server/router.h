@@ -30,6 +30,8 @@ typedef enum {
   ROUTE_USER_TOKEN,      /* /v1/users/{name}/token */
   ROUTE_OPENAPI,         /* /v1/openapi.yaml */
   ROUTE_JOB_RESULT_CSV,  /* /v1/jobs/{id}/result.csv?table=... */
+  ROUTE_JOB_FINAL_DATA,  /* /v1/jobs/{id}/final.data?theta_deg=... */
+  ROUTE_JOB_FINAL_DUMP,  /* /v1/jobs/{id}/final.dump?theta_deg=... */
   ROUTE_NONE,            /* no match (metrics label "other") */
   ROUTE_COUNT
 } route_id;

@@ -259,6 +259,13 @@ int cr_native_angle_run(const cr_sweep_angle_job *job,
   r.t_start = cr_mono_s();
   snprintf(r.ckpt, sizeof r.ckpt, "%s/checkpoint.h5", job->dir);
   int rc = run_all(&r);
+  /* the angle's last state, exported as LAMMPS data and dump files by the
+  ** daemon (sweep_result.c copies it into the result) */
+  if (rc == 0) {
+    char path[CR_SWEEP_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/" CR_SWEEP_END_STATE, job->dir);
+    rc = dem_packing_write_h5(path, dem_sim_state(r.sim), err) ? err->code : 0;
+  }
   if (rc == 0) {
     snprintf(r.rec.engine, sizeof r.rec.engine, "native");
     r.rec.steps = dem_sim_step(r.sim);

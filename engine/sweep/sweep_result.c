@@ -7,8 +7,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "dem_result.h"
+#include "sweep_angle.h"
 #include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
@@ -20,6 +22,26 @@ static const char *const engine_names[] = {"native", "lammps"};
 static hid_t open_or_create(hid_t loc, const char *name) {
   if (H5Lexists(loc, name, H5P_DEFAULT) > 0) return H5Gopen2(loc, name, H5P_DEFAULT);
   return cr_h5_group(loc, name);
+}
+
+/* The angle's end state (CR_SWEEP_END_STATE) as group final_state of g;
+** an angle without one (the LAMMPS engine, a result from before) has none. */
+static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r) {
+  char path[CR_SWEEP_PATH_MAX + 32];
+  if (!r->dir) return 0;
+  snprintf(path, sizeof path, "%s/" CR_SWEEP_END_STATE, r->dir);
+  if (access(path, F_OK) != 0) return 0;
+  hid_t src = cr_h5_open_read(path);
+  if (src < 0) return -1;
+  int rc = H5Ocopy(src, "packing", g, "final_state", H5P_DEFAULT, H5P_DEFAULT) < 0 ? -1 : 0;
+  hid_t fs = rc == 0 ? H5Gopen2(g, "final_state", H5P_DEFAULT) : -1;
+  if (fs >= 0) {
+    rc = cr_h5_attr_string(fs, "description", "the grains at the end of the angle's run "
+                           "(GET /v1/jobs/{id}/final.data and final.dump)");
+    H5Gclose(fs);
+  }
+  H5Fclose(src);
+  return rc;
 }
 
 static int write_run(hid_t f, const cr_sweep_run_outcome *r) {
@@ -36,6 +58,7 @@ static int write_run(hid_t f, const cr_sweep_run_outcome *r) {
     rc |= cr_h5_attr_double(g, "wall_s", r->wall_s);
     if (r->done) {
       rc |= cr_dem_result_write_h5(g, r->angle, r->res);
+      rc |= copy_end_state(g, r);
     } else {
       rc |= cr_h5_attr_double(g, "theta_deg", r->angle->sim.theta_deg);
       rc |= cr_h5_attr_double(g, "perturbation_m", r->angle->sim.perturbation_m);

@@ -39,6 +39,7 @@ typedef struct cr_sweep_run_outcome {
   const cr_dem_angle_spec *angle;
   const char *engine;
   double wall_s;
+  const char *dir;                   /* the angle's work directory (its end state) */
 } cr_sweep_run_outcome;
 
 typedef struct cr_sweep_outcome {

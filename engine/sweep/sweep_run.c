@@ -425,7 +425,7 @@ static int write_results(sweep_run *r, const char *h5_path, int partial,
         .error = sl->error[0] ? sl->error : NULL, .res = &sl->result,
         .angle = &sl->job.angle,
         .engine = s->engine == CR_SWEEP_ENGINE_LAMMPS ? "lammps" : "native",
-        .wall_s = atomic_load(&sl->status.wall_s)};
+        .wall_s = atomic_load(&sl->status.wall_s), .dir = sl->job.dir};
     res[k] = sl->done ? &sl->result : NULL;
   }
   size_t n_col = 0;

@@ -381,6 +381,9 @@ def drive_exports(r, fid):
              check=lambda v, h, d: [] if "flux_fit job has no angles" in v["error"]["message"] else [f"{v}"])
     r.strict("CSV of unknown job", "GET", "/v1/jobs/987654321/result.csv?table=summaries", 404)
     r.lenient("CSV without a table", "GET", f"/v1/jobs/{fid}/result.csv", 422, field="table")
+    r.strict("final.data of a flux_fit", "GET", f"/v1/jobs/{fid}/final.data?theta_deg=20", 409)
+    r.strict("final.dump of unknown job", "GET", "/v1/jobs/987654321/final.dump?theta_deg=20", 404)
+    r.lenient("final.data without theta", "GET", f"/v1/jobs/{fid}/final.data", 422, field="theta_deg")
     r.strict("the API document", "GET", "/v1/openapi.yaml", 200,
              check=lambda v, h, d: [] if d == r.doc_bytes else ["not schemas/openapi.yaml"])
 
@@ -607,6 +610,15 @@ def drive_sweep(r):
              check=lambda v, h, d: [] if v.get("kind") == "dem_sweep" and len(v.get("angles", [])) == 2
              and v.get("packing_id") else ["result without two angles or packing_id"])
     r.direct("sweep result.h5 bytes", "GET", f"/v1/jobs/{jid}/result.h5", 200, check=h5_check)
+    # the angles' final states as LAMMPS files (issue 17)
+    r.strict("final.data", "GET", f"/v1/jobs/{jid}/final.data?theta_deg=10", 200,
+             check=lambda v, h, d: [] if b"Atoms # sphere" in d else [f"{d[:200]!r}"])
+    r.strict("final.dump range", "GET", f"/v1/jobs/{jid}/final.dump?theta_deg=35&perturbation_m=0", 206,
+             headers={"Range": "bytes=0-13"},
+             check=lambda v, h, d: [] if d == b"ITEM: TIMESTEP" else [f"{d!r}"])
+    r.strict("HEAD final.dump", "HEAD", f"/v1/jobs/{jid}/final.dump?theta_deg=35", 200)
+    r.strict("final.data of no such angle", "GET", f"/v1/jobs/{jid}/final.data?theta_deg=11", 404,
+             check=lambda v, h, d: [] if v["error"].get("field") == "theta_deg" else [f"{v}"])
 
 
 def start(cmd, log_path):

@@ -68,3 +68,13 @@ server_py_test(exports "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR
                ${PROJECT_SOURCE_DIR}/schemas/examples)
 # creepctl fetch: X-Content-SHA256 checked, Range resumes, CSV exports.
 server_py_test(fetch_resume "sanitize" 300 $<TARGET_FILE:creepd> ${CREEPCTL})
+# A sweep angle's final state as LAMMPS data and dump files over the API,
+# read back by the project's readers; with LAMMPS (label lammps) by
+# read_data and read_dump too.
+server_py_test(final_state "sanitize" 300 $<TARGET_FILE:creepd> ${CREEPCTL} $<TARGET_FILE:lammps_cat>)
+if(CREEPD_LAMMPS_TESTS)
+  add_test(NAME server.final_state_lammps
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_final_state.py
+                   $<TARGET_FILE:creepd> ${CREEPCTL} $<TARGET_FILE:lammps_cat> --lammps)
+  set_tests_properties(server.final_state_lammps PROPERTIES LABELS "lammps" TIMEOUT 300)
+endif()

@@ -147,6 +147,18 @@ class Client:
         path = os.fspath(path or "job-%d.h5" % job_id)
         return fetch_file(self, "/v1/jobs/%d/result.h5" % job_id, path, chunk_bytes, on_chunk)
 
+    def fetch_final(self, job_id, theta_deg, perturbation_m=0.0, fmt="data", path=None,
+                    chunk_bytes=1 << 16, on_chunk=None):
+        """A dem_sweep angle's final grains as a LAMMPS data file (fmt
+        "data") or a one-frame dump OVITO opens ("dump"), downloaded and
+        checked as fetch does; returns the path."""
+        if fmt not in ("data", "dump"):
+            raise ValueError("fmt must be 'data' or 'dump', got %r" % (fmt,))
+        path = os.fspath(path or "job-%d-theta%g-A%g.%s" % (job_id, theta_deg, perturbation_m, fmt))
+        url = "/v1/jobs/%d/final.%s?theta_deg=%r&perturbation_m=%r" % (
+            job_id, fmt, float(theta_deg), float(perturbation_m))
+        return fetch_file(self, url, path, chunk_bytes, on_chunk)
+
     def dataset(self, job_id, path=None):
         """The job's result as an xarray.Dataset (creepd.open_dataset of the
         fetched file; path keeps it, else a temporary file is used)."""

@@ -153,6 +153,24 @@ def test_fetch_resumes_a_part_and_rejects_a_corrupt_one(client, jobs, tmp_path):
     assert not os.path.exists(out + ".part")
 
 
+def test_fetch_final_data_and_dump(client, jobs, tmp_path):
+    job_id = jobs["dem_sweep"]["id"]
+    data = client.fetch_final(job_id, 35, path=tmp_path / "f.data")
+    dump = client.fetch_final(job_id, 35, 0, fmt="dump", path=tmp_path / "f.dump")
+    text = open(data).read()
+    assert "Atoms # sphere" in text and "200 atoms" in text
+    frame = open(dump).read()
+    assert frame.startswith("ITEM: TIMESTEP\n") and "ITEM: ATOMS id type x y z" in frame
+    with pytest.raises(creepd.ApiError) as e:
+        client.fetch_final(job_id, 11, path=tmp_path / "none.data")
+    assert (e.value.status, e.value.field) == (404, "theta_deg")
+    with pytest.raises(creepd.ApiError) as e:
+        client.fetch_final(jobs["landscape"]["id"], 10, path=tmp_path / "l.data")
+    assert e.value.status == 409
+    with pytest.raises(ValueError):
+        client.fetch_final(job_id, 35, fmt="xyz")
+
+
 # -- datasets ---------------------------------------------------------------
 
 def test_dataset_landscape(client, jobs):
