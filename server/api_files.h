@@ -20,7 +20,7 @@ void api_file_answer(const api_request *rq, const char *path, const char *conten
 
 /* Parses a Range header against a file of size bytes: 1 with [*first,
 ** *last] (inclusive), 0 when there is none (answer the whole file), -1 when
-** it cannot be served (416).  For the unit tests. */
+** it cannot be served (416).  (tests/server/test_api.c checks it.) */
 int api_range_parse(const char *header, uint64_t size, uint64_t *first, uint64_t *last);
 
 #endif

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "api_files.h"
 #include "check.h"
 #include "kinds.h"
 #include "job_runner.h"
@@ -426,8 +427,32 @@ static void sweep(void) {
   CHECK_INT(result_remove_stale_tmp(cmd), 0);
 }
 
+/* The Range header of the file routes (api_files.h), against a 100-byte
+** file: served ranges, the whole file, and what is answered 416. */
+static void byte_ranges(void) {
+  uint64_t a = 0, b = 0;
+  CHECK_INT(api_range_parse(NULL, 100, &a, &b), 0);
+  CHECK_INT(api_range_parse("bytes=0-0", 100, &a, &b), 1);
+  CHECK(a == 0 && b == 0);
+  CHECK_INT(api_range_parse("bytes=10-", 100, &a, &b), 1);
+  CHECK(a == 10 && b == 99);
+  CHECK_INT(api_range_parse("bytes=90-500", 100, &a, &b), 1);
+  CHECK(a == 90 && b == 99);
+  CHECK_INT(api_range_parse("bytes=-1", 100, &a, &b), 1);
+  CHECK(a == 99 && b == 99);
+  CHECK_INT(api_range_parse("bytes=-1000", 100, &a, &b), 1);
+  CHECK(a == 0 && b == 99);
+  const char *const refused[] = {"bytes=100-", "bytes=5-4", "bytes=-0", "bytes=-", "bytes=",
+                                 "bytes=1-2,4-5", "bytes=a-", "bytes=1-b", "items=0-1",
+                                 "bytes= 1-2", "bytes=99999999999999999999-"};
+  for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++)
+    CHECK_INT(api_range_parse(refused[i], 100, &a, &b), -1);
+  CHECK_INT(api_range_parse("bytes=0-", 0, &a, &b), -1);
+}
+
 int main(void) {
   json_object_seed(0);
+  byte_ranges();
   selftest_register_kinds();
   kinds_init();
   snprintf(dir, sizeof dir, "/tmp/test_api_%ld", (long)getpid());

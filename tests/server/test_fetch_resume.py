@@ -69,7 +69,10 @@ def csv_cases(d, creepctl, job_id, tmp):
     rc, so, se = ctl(d, creepctl, "fetch", str(job_id), "--format", "csv", "--table", "summaries")
     check(rc == 0 and os.path.exists("job-%d-summaries.csv" % job_id), "default csv name: %r" % se)
     os.unlink("job-%d-summaries.csv" % job_id)
-    for args, code, words in ((["--format", "pdf"], 4, "--format must be h5 or csv"),
+    for args, code, words in ((["--format", "pdf"], 4, "--format must be h5, csv, lammps-data or dump"),
+                              (["--theta", "10"], 4, "only with --format lammps-data or dump"),
+                              (["--format", "dump"], 4, "needs --theta"),
+                              (["--format", "dump", "--theta", "1+1"], 4, "--theta must be a number"),
                               (["--format", "csv"], 4, "needs --table"),
                               (["--table", "angles"], 4, "only with --format csv"),
                               (["--format", "csv", "--table", "a&b=1"], 4, "table name"),
