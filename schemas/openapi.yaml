@@ -13,8 +13,12 @@ info:
     Conventions:
     * Every request and response body is JSON (`application/json`) except
       `GET /v1/jobs/{id}/result.h5` and `GET /v1/packings/{id}.h5` (HDF5),
-      `POST /v1/packings` (a LAMMPS data file or an HDF5 packing) and
-      `GET /metrics` (Prometheus text).
+      `POST /v1/packings` (a LAMMPS data file or an HDF5 packing),
+      `GET /metrics` (Prometheus text), `GET /v1/jobs/{id}/result.csv`
+      (CSV), `GET /v1/jobs/{id}/final.data` and `final.dump` (LAMMPS
+      text) and `GET /v1/openapi.yaml` (this document).
+    * The HDF5 files and LAMMPS exports answer HEAD, and one byte range (`Range`, 206; 416
+      when it cannot be served) for resumable downloads.
     * Every error answer has the body `{"error": {"code", "message", "field"?}}`.
       `field` names the offending field as a JSON path (`params.flux_law.beta`)
       or, for the query string, the parameter name (`limit`).
@@ -270,7 +274,12 @@ paths:
         Streamed from the stored file, with Content-Length.  409 unless the
         job is `succeeded` (or a cancelled dem_sweep with a partial result,
         as for `/result`).  The stored SHA-256 of the file is sent in the
-        `X-Content-SHA256` header.
+        `X-Content-SHA256` header.  One byte range may be asked for
+        (`Range: bytes=FIRST-LAST`, `FIRST-` or `-SUFFIX`): 206 with those
+        bytes, for resuming a download; the hash is still the whole file's.
+        The layout of the file: docs/results-hdf5.md.
+      parameters:
+        - $ref: '#/components/parameters/Range'
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
@@ -278,17 +287,188 @@ paths:
           headers:
             Content-Length:
               schema: {type: integer}
-            X-Content-SHA256:
-              description: SHA-256 of the file, 64 lowercase hex digits.
-              schema: {type: string, pattern: '^[0-9a-f]{64}$'}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
             Content-Disposition:
               schema: {type: string, examples: ['attachment; filename="job-42.h5"']}
           content:
             application/x-hdf5:
               schema: {type: string, contentMediaType: application/x-hdf5}
+        '206': {$ref: '#/components/responses/PartialHdf5'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
         '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobResultHdf5
+      summary: The headers of the HDF5 result, without the file
+      description: The answer GET would give (Content-Length, X-Content-SHA256, Accept-Ranges), with no body.
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The file's headers.
+          headers:
+            Content-Length:
+              schema: {type: integer}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+        '206':
+          description: The headers of the range's answer.
+          headers:
+            Content-Range: {$ref: '#/components/headers/ContentRange'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/jobs/{id}/result.csv:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultCsv
+      summary: The job's rows of one SQL table as CSV
+      description: |
+        The rows the job's kind stored for it (docs/daemon.md, "Tables"), as
+        RFC 4180 CSV with a header of the table's columns; NULL is an empty
+        field.  `table` is `summaries` (every kind's summary row),
+        `angles` (dem_sweep_angles) or `profiles` (dem_sweep_bins, one row per
+        angle and depth bin).  A reused job's rows are the reused job's.
+      parameters:
+        - name: table
+          in: query
+          required: true
+          description: summaries, angles or profiles.
+          schema: {type: string, examples: [angles]}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The rows.
+          headers:
+            Content-Disposition:
+              schema: {type: string, examples: ['attachment; filename="job-42-angles.csv"']}
+          content:
+            text/csv:
+              schema: {type: string}
+              example: "job_id,theta_deg,perturbation_m,state\r\n42,26,0,done\r\n"
+        '404':
+          description: No such job (or another user's), or no table of that name (code `not_found`, field `table`).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Error'}
+              example: {error: {code: not_found, message: 'no table "bins": the tables are summaries, angles, profiles', field: table}}
+        '409':
+          description: The job has no result yet, or its kind has no such table (code `conflict`, field `table`).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Error'}
+              example: {error: {code: conflict, message: "a landscape job has no angles table: only dem_sweep jobs have angles and profiles", field: table}}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobResultCsv
+      summary: The headers of the CSV export, without the rows
+      parameters:
+        - name: table
+          in: query
+          required: true
+          description: summaries, angles or profiles.
+          schema: {type: string}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The export's headers.
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/jobs/{id}/final.data:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - $ref: '#/components/parameters/ThetaDeg'
+      - $ref: '#/components/parameters/PerturbationM'
+    get:
+      tags: [jobs]
+      operationId: getJobFinalData
+      summary: A dem_sweep angle's final grains as a LAMMPS data file
+      description: |
+        The grains of one angle at the end of its run (the result file's
+        `<angle>/final_state`), as a LAMMPS data file (atom_style sphere,
+        with Velocities) that `read_data` and OVITO read.  The same bytes
+        each time, so HEAD, one Range and X-Content-SHA256 work as for
+        result.h5.  Angles run on the lammps engine keep no final state (409).
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {$ref: '#/components/responses/LammpsText'}
+        '206': {$ref: '#/components/responses/PartialLammpsText'}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobFinalData
+      summary: The headers of the LAMMPS data file, without it
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {description: The file's headers.}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/jobs/{id}/final.dump:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - $ref: '#/components/parameters/ThetaDeg'
+      - $ref: '#/components/parameters/PerturbationM'
+    get:
+      tags: [jobs]
+      operationId: getJobFinalDump
+      summary: A dem_sweep angle's final grains as a LAMMPS dump (OVITO)
+      description: |
+        The same grains as final.data as one frame of a LAMMPS text dump
+        (`ITEM: ATOMS id type x y z ix iy iz vx vy vz diameter`, the
+        timestep the angle's step count), which OVITO opens and LAMMPS's
+        `read_dump` reads.  HEAD, Range and X-Content-SHA256 as for
+        final.data.
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {$ref: '#/components/responses/LammpsText'}
+        '206': {$ref: '#/components/responses/PartialLammpsText'}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [jobs]
+      operationId: headJobFinalDump
+      summary: The headers of the LAMMPS dump, without it
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200': {description: The file's headers.}
+        '404': {$ref: '#/components/responses/NoSuchAngle'}
+        '409': {$ref: '#/components/responses/NoFinalState'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '422': {$ref: '#/components/responses/ValidationFailed'}
         '500': {$ref: '#/components/responses/Internal'}
         '400': {$ref: '#/components/responses/MalformedRequest'}
 
@@ -391,7 +571,10 @@ paths:
       description: |
         Streamed from the stored file, with Content-Length and the file's
         SHA-256 in `X-Content-SHA256`.  The file has one group, `/packing`,
-        which `POST /v1/packings` accepts back as it is.
+        which `POST /v1/packings` accepts back as it is.  One byte range
+        may be asked for, as for a job's result.h5.
+      parameters:
+        - $ref: '#/components/parameters/Range'
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
@@ -399,15 +582,38 @@ paths:
           headers:
             Content-Length:
               schema: {type: integer}
-            X-Content-SHA256:
-              description: SHA-256 of the file, 64 lowercase hex digits.
-              schema: {type: string, pattern: '^[0-9a-f]{64}$'}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
             Content-Disposition:
               schema: {type: string, examples: ['attachment; filename="pk-0001.h5"']}
           content:
             application/x-hdf5:
               schema: {type: string, contentMediaType: application/x-hdf5}
+        '206': {$ref: '#/components/responses/PartialHdf5'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
+        '500': {$ref: '#/components/responses/Internal'}
+    head:
+      tags: [packings]
+      operationId: headPackingHdf5
+      summary: The headers of the packing's HDF5 file, without the file
+      parameters:
+        - $ref: '#/components/parameters/Range'
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The file's headers.
+          headers:
+            Content-Length:
+              schema: {type: integer}
+            Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+            X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+        '206':
+          description: The headers of the range's answer.
+          headers:
+            Content-Range: {$ref: '#/components/headers/ContentRange'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '416': {$ref: '#/components/responses/RangeNotSatisfiable'}
         '500': {$ref: '#/components/responses/Internal'}
         '400': {$ref: '#/components/responses/MalformedRequest'}
 
@@ -443,6 +649,21 @@ paths:
               schema: {$ref: '#/components/schemas/Version'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '400': {$ref: '#/components/responses/MalformedRequest'}
+
+  /v1/openapi.yaml:
+    get:
+      tags: [system]
+      operationId: getOpenApi
+      summary: This document
+      description: The OpenAPI document the daemon was built with (embedded at build time).
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The document.
+          content:
+            application/yaml:
+              schema: {type: string}
+        '500': {$ref: '#/components/responses/Internal'}
 
   /metrics:
     get:
@@ -598,6 +819,41 @@ components:
         404.
       schema: {type: string, pattern: '^pk-[0-9]{4,18}$', examples: [pk-0001]}
 
+    Range:
+      name: Range
+      in: header
+      required: false
+      description: |
+        One byte range of the file: `bytes=FIRST-LAST` (inclusive),
+        `bytes=FIRST-` (to the end) or `bytes=-SUFFIX` (the last SUFFIX
+        bytes).  A range past the end, reversed, several ranges or another
+        unit are 416.
+      schema: {type: string, pattern: '^bytes=', examples: ['bytes=1048576-']}
+
+    ThetaDeg:
+      name: theta_deg
+      in: query
+      required: true
+      description: The inclination of one of the sweep's angles, in degrees.
+      schema: {type: number, examples: [26]}
+    PerturbationM:
+      name: perturbation_m
+      in: query
+      required: false
+      description: The angle's perturbation amplitude in metres (default 0).
+      schema: {type: number, default: 0, examples: [0]}
+
+  headers:
+    AcceptRanges:
+      description: Single byte ranges are served (`bytes`).
+      schema: {type: string, enum: [bytes]}
+    ContentSha256:
+      description: SHA-256 of the whole file, 64 lowercase hex digits (a range's answer too).
+      schema: {type: string, pattern: '^[0-9a-f]{64}$'}
+    ContentRange:
+      description: The range served and the file's size, `bytes FIRST-LAST/SIZE`; a 416 has `bytes */SIZE`.
+      schema: {type: string, examples: ['bytes 0-99/52014']}
+
   securitySchemes:
     bearer:
       type: http
@@ -726,6 +982,57 @@ components:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: gone, message: "the result of job 42 was purged (retain_days); the job's row is kept"}}
+    PartialHdf5:
+      description: The requested byte range of the file.
+      headers:
+        Content-Length:
+          schema: {type: integer}
+        Content-Range: {$ref: '#/components/headers/ContentRange'}
+        Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+        X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+      content:
+        application/x-hdf5:
+          schema: {type: string, contentMediaType: application/x-hdf5}
+    LammpsText:
+      description: The file.
+      headers:
+        Content-Length:
+          schema: {type: integer}
+        Accept-Ranges: {$ref: '#/components/headers/AcceptRanges'}
+        X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+        Content-Disposition:
+          schema: {type: string, examples: ['attachment; filename="job-42-theta26-A0.data"']}
+      content:
+        text/plain:
+          schema: {type: string}
+    PartialLammpsText:
+      description: The requested byte range of the file.
+      headers:
+        Content-Range: {$ref: '#/components/headers/ContentRange'}
+        X-Content-SHA256: {$ref: '#/components/headers/ContentSha256'}
+      content:
+        text/plain:
+          schema: {type: string}
+    NoSuchAngle:
+      description: No such job (or another user's), or the sweep has no such angle (code `not_found`, field `theta_deg`).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: not_found, message: "the sweep has no angle theta_deg=11, perturbation_m=0", field: theta_deg}}
+    NoFinalState:
+      description: The job has no result, is not a dem_sweep, or the angle kept no final state (code `conflict`).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: conflict, message: "a landscape job has no DEM final states: only dem_sweep jobs have them"}}
+    RangeNotSatisfiable:
+      description: The Range cannot be served (code `range_not_satisfiable`, field `Range`).
+      headers:
+        Content-Range: {$ref: '#/components/headers/ContentRange'}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+          example: {error: {code: range_not_satisfiable, message: 'Range "bytes=99999-": one range bytes=FIRST-LAST, FIRST- or -SUFFIX within the file''s 52014 bytes is served', field: Range}}
     Internal:
       description: A server-side failure (code `internal_error` or `io_error`).
       content:
@@ -749,7 +1056,7 @@ components:
                 Machine-readable: unauthorized, forbidden, malformed_json, not_found, method_not_allowed,
                 conflict, payload_too_large, unsupported_media_type,
                 validation_failed, gone, too_many_requests, unavailable,
-                insufficient_storage, internal_error, io_error;
+                insufficient_storage, range_not_satisfiable, internal_error, io_error;
                 from the HTTP layer malformed_request, forbidden_origin,
                 request_timeout, headers_too_large, http_version_not_supported.
                 In a job's `error` (a failed run) also cancelled,

@@ -239,7 +239,7 @@ static struct MHD_Response *stream_response(int fd, uint64_t offset, uint64_t le
 static struct MHD_Response *make_response(api_response *rs) {
   struct MHD_Response *resp = NULL;
   if (rs->fd >= 0) {
-    resp = stream_response(rs->fd, 0, rs->fd_size, rs->suffix, rs->suffix_len);
+    resp = stream_response(rs->fd, rs->fd_offset, rs->fd_size, rs->suffix, rs->suffix_len);
     rs->fd = -1; /* stream_response owns them now */
     rs->suffix = NULL;
   } else {
@@ -269,6 +269,8 @@ static struct MHD_Response *make_response(api_response *rs) {
   add_header(resp, MHD_HTTP_HEADER_ALLOW, rs->allow);
   add_header(resp, "Content-Disposition", rs->disposition);
   add_header(resp, "X-Content-SHA256", rs->sha256);
+  add_header(resp, MHD_HTTP_HEADER_CONTENT_RANGE, rs->content_range);
+  if (rs->accept_ranges) add_header(resp, MHD_HTTP_HEADER_ACCEPT_RANGES, "bytes");
   add_header(resp, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store");
   /* One request per connection: each passes the gate's checks (http_gate.h). */
   add_header(resp, MHD_HTTP_HEADER_CONNECTION, "close");
@@ -382,6 +384,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   rq.body = r->body;
   rq.body_len = r->len;
   rq.body_too_large = r->too_large;
+  rq.range = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_RANGE);
   set_caller(&rq, r);
   if (r->is_upload) {
     upload_close(r, 1);

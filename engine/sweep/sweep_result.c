@@ -7,8 +7,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "dem_result.h"
+#include "sweep_angle.h"
+#include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
 
@@ -19,6 +22,26 @@ static const char *const engine_names[] = {"native", "lammps"};
 static hid_t open_or_create(hid_t loc, const char *name) {
   if (H5Lexists(loc, name, H5P_DEFAULT) > 0) return H5Gopen2(loc, name, H5P_DEFAULT);
   return cr_h5_group(loc, name);
+}
+
+/* The angle's end state (CR_SWEEP_END_STATE) as group final_state of g;
+** an angle without one (the LAMMPS engine, a result from before) has none. */
+static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r) {
+  char path[CR_SWEEP_PATH_MAX + 32];
+  if (!r->dir) return 0;
+  snprintf(path, sizeof path, "%s/" CR_SWEEP_END_STATE, r->dir);
+  if (access(path, F_OK) != 0) return 0;
+  hid_t src = cr_h5_open_read(path);
+  if (src < 0) return -1;
+  int rc = H5Ocopy(src, "packing", g, "final_state", H5P_DEFAULT, H5P_DEFAULT) < 0 ? -1 : 0;
+  hid_t fs = rc == 0 ? H5Gopen2(g, "final_state", H5P_DEFAULT) : -1;
+  if (fs >= 0) {
+    rc = cr_h5_attr_string(fs, "description", "the grains at the end of the angle's run "
+                           "(GET /v1/jobs/{id}/final.data and final.dump)");
+    H5Gclose(fs);
+  }
+  H5Fclose(src);
+  return rc;
 }
 
 static int write_run(hid_t f, const cr_sweep_run_outcome *r) {
@@ -35,6 +58,7 @@ static int write_run(hid_t f, const cr_sweep_run_outcome *r) {
     rc |= cr_h5_attr_double(g, "wall_s", r->wall_s);
     if (r->done) {
       rc |= cr_dem_result_write_h5(g, r->angle, r->res);
+      rc |= copy_end_state(g, r);
     } else {
       rc |= cr_h5_attr_double(g, "theta_deg", r->angle->sim.theta_deg);
       rc |= cr_h5_attr_double(g, "perturbation_m", r->angle->sim.perturbation_m);
@@ -75,14 +99,19 @@ static int write_root(hid_t f, const cr_sweep_outcome *o) {
            cr_h5_attr_int(f, "average_steps", s->d.average_steps) |
            cr_h5_attr_double(f, "wall_s", o->wall_s);
   free(params);
-  if (c)
+  if (c) {
+    char why[160];
+    cr_sweep_collapse_flow_reason(c, why, sizeof why);
     rc |= cr_h5_attr_double(f, "repose_angle_deg", c->repose.theta_deg) |
           cr_h5_attr_double(f, "mu_c", c->mu_c) |
-          cr_h5_attr_double(f, "beta", c->flow_ok ? c->flow.beta : NAN);
+          cr_h5_attr_double_why(f, "beta", c->flow_ok ? c->flow.beta : NAN, why);
+  }
   rc |= cr_h5_write_doubles(f, "theta_deg", s->theta_deg, s->n_theta, "deg",
                             "the sweep's inclinations");
   rc |= cr_h5_write_doubles(f, "perturbation_m", s->perturbation_m,
                             s->n_perturbation, "m", "the sweep's perturbation amplitudes");
+  /* coordinates of the angles' groups (docs/results-hdf5.md) */
+  rc |= cr_h5_make_scale(f, "theta_deg") | cr_h5_make_scale(f, "perturbation_m");
   return rc ? -1 : 0;
 }
 

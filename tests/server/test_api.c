@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "api_files.h"
 #include "check.h"
 #include "kinds.h"
 #include "job_runner.h"
@@ -26,7 +27,7 @@ static user_info admin;
 static api_response call(const char *method, const char *path, const char *ct,
                          const char *body, const api_query_arg *args, size_t nargs) {
   api_request rq = {method, path, ct, body, body ? strlen(body) : 0, 0, args, nargs, NULL, 0,
-                    AUTH_OK, &admin, NULL};
+                    AUTH_OK, &admin, NULL, NULL};
   api_response rs;
   api_response_init(&rs);
   api_handle(&rq, &rs);
@@ -194,7 +195,7 @@ static void bad_inputs(void) {
   api_response_free(&rs);
   /* An oversized body (flagged by http.c) is 413. */
   api_request big = {"POST", "/v1/jobs", "application/json", "{}", 2, 1, NULL, 0, NULL, 0,
-                     AUTH_OK, &admin, NULL};
+                     AUTH_OK, &admin, NULL, NULL};
   api_response_init(&rs);
   api_handle(&big, &rs);
   CHECK_INT(rs.status, 413);
@@ -299,7 +300,7 @@ static int64_t run_one_job(void) {
   cr_error err;
   cr_error_clear(&err);
   json_t *result = NULL;
-  CHECK_INT(result_run_into(&selftest_kind, params, NULL, jobdir, &result, sha, &err), CR_OK);
+  CHECK_INT(result_run_into(&selftest_kind, params, NULL, jobdir, 7, &result, sha, &err), CR_OK);
   CHECK(store_finish_succeeded(cl.id, rel, sha, NULL) == 0);
   json_decref(params);
   json_decref(result);
@@ -449,8 +450,32 @@ static void sweep(void) {
   CHECK_INT(result_remove_stale_tmp(cmd), 0);
 }
 
+/* The Range header of the file routes (api_files.h), against a 100-byte
+** file: served ranges, the whole file, and what is answered 416. */
+static void byte_ranges(void) {
+  uint64_t a = 0, b = 0;
+  CHECK_INT(api_range_parse(NULL, 100, &a, &b), 0);
+  CHECK_INT(api_range_parse("bytes=0-0", 100, &a, &b), 1);
+  CHECK(a == 0 && b == 0);
+  CHECK_INT(api_range_parse("bytes=10-", 100, &a, &b), 1);
+  CHECK(a == 10 && b == 99);
+  CHECK_INT(api_range_parse("bytes=90-500", 100, &a, &b), 1);
+  CHECK(a == 90 && b == 99);
+  CHECK_INT(api_range_parse("bytes=-1", 100, &a, &b), 1);
+  CHECK(a == 99 && b == 99);
+  CHECK_INT(api_range_parse("bytes=-1000", 100, &a, &b), 1);
+  CHECK(a == 0 && b == 99);
+  const char *const refused[] = {"bytes=100-", "bytes=5-4", "bytes=-0", "bytes=-", "bytes=",
+                                 "bytes=1-2,4-5", "bytes=a-", "bytes=1-b", "items=0-1",
+                                 "bytes= 1-2", "bytes=99999999999999999999-"};
+  for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++)
+    CHECK_INT(api_range_parse(refused[i], 100, &a, &b), -1);
+  CHECK_INT(api_range_parse("bytes=0-", 0, &a, &b), -1);
+}
+
 int main(void) {
   json_object_seed(0);
+  byte_ranges();
   selftest_register_kinds();
   kinds_init();
   snprintf(dir, sizeof dir, "/tmp/test_api_%ld", (long)getpid());
