@@ -87,13 +87,15 @@ static size_t append_param(char *buf, size_t n, size_t at, const char *key, cons
   return append_encoded(buf, n, at, value);
 }
 
-void ctl_api_list_path(char *buf, size_t n, const char *state,
-                       const char *kind, long long limit, const char *cursor) {
+void ctl_api_list_path(char *buf, size_t n, const ctl_list_filter *f) {
   char limit_text[24];
-  snprintf(limit_text, sizeof limit_text, "%lld", limit);
+  snprintf(limit_text, sizeof limit_text, "%lld", f->limit);
   size_t at = (size_t)snprintf(buf, n, "/v1/jobs");
-  at = append_param(buf, n, at, "state", state);
-  at = append_param(buf, n, at, "kind", kind);
-  at = append_param(buf, n, at, "limit", limit > 0 ? limit_text : NULL);
-  append_param(buf, n, at, "cursor", cursor);
+  at = append_param(buf, n, at, "state", f->state);
+  at = append_param(buf, n, at, "kind", f->kind);
+  at = append_param(buf, n, at, "name", f->name_prefix);
+  at = append_param(buf, n, at, "created_after", f->created_after);
+  at = append_param(buf, n, at, "created_before", f->created_before);
+  at = append_param(buf, n, at, "limit", f->limit > 0 ? limit_text : NULL);
+  append_param(buf, n, at, "cursor", f->cursor);
 }

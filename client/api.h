@@ -30,9 +30,17 @@ int ctl_api_call(ctl_client *c, const char *method, const char *path,
 int ctl_api_get_job(ctl_client *c, long long id, json_t **job, char **raw,
                     int quiet_connect);
 
-/* "/v1/jobs?state=..&kind=..&limit=..&cursor=.." (absent ones left out),
-** percent-encoded, into buf. */
-void ctl_api_list_path(char *buf, size_t n, const char *state,
-                       const char *kind, long long limit, const char *cursor);
+/* GET /v1/jobs's filters; NULL (0 for limit) leaves one out. */
+typedef struct ctl_list_filter {
+  const char *state, *kind;
+  const char *name_prefix;
+  const char *created_after, *created_before; /* RFC 3339 UTC */
+  long long limit;
+  const char *cursor;
+} ctl_list_filter;
+
+/* "/v1/jobs?state=..&kind=..&name=..&created_after=..&created_before=..
+** &limit=..&cursor=.." (absent ones left out), percent-encoded, into buf. */
+void ctl_api_list_path(char *buf, size_t n, const ctl_list_filter *filter);
 
 #endif

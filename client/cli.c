@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "exit_codes.h"
+#include "suggest.h"
 
 /* Options seen, as bits, checked against the command once it is known
 ** (options may come before the command name). */
@@ -19,7 +20,11 @@ enum {
   OPT_LIMIT = 1 << 4,
   OPT_CURSOR = 1 << 5,
   OPT_OUTPUT = 1 << 6,
-  OPT_ADMIN = 1 << 7
+  OPT_ADMIN = 1 << 7,
+  OPT_NAME = 1 << 8,
+  OPT_PRIORITY = 1 << 9,
+  OPT_CREATED_AFTER = 1 << 10,
+  OPT_CREATED_BEFORE = 1 << 11
 };
 
 typedef struct {
@@ -31,8 +36,10 @@ typedef struct {
 } command_def;
 
 static const command_def COMMANDS[] = {
-  {"submit", CTL_CMD_SUBMIT, 1, 0, OPT_WAIT | OPT_QUIET},
-  {"list", CTL_CMD_LIST, 0, 0, OPT_STATE | OPT_KIND | OPT_LIMIT | OPT_CURSOR},
+  {"submit", CTL_CMD_SUBMIT, 1, 0, OPT_WAIT | OPT_QUIET | OPT_NAME | OPT_PRIORITY},
+  {"list", CTL_CMD_LIST, 0, 0,
+   OPT_STATE | OPT_KIND | OPT_LIMIT | OPT_CURSOR | OPT_NAME | OPT_CREATED_AFTER |
+       OPT_CREATED_BEFORE},
   {"status", CTL_CMD_STATUS, 1, 1, 0},
   {"wait", CTL_CMD_WAIT, 1, 1, 0},
   {"cancel", CTL_CMD_CANCEL, 1, 1, 0},
@@ -47,9 +54,22 @@ static const command_def COMMANDS[] = {
 static const char *const STATES[] = {"queued", "running", "succeeded",
                                      "failed", "cancelled", NULL};
 
+/* In the order of the OPT_ bits. */
 static const char *const OPTION_NAMES[] = {"--wait", "--quiet", "--state",
                                            "--kind", "--limit", "--cursor",
-                                           "--output", "--admin"};
+                                           "--output", "--admin", "--name",
+                                           "--priority", "--created-after",
+                                           "--created-before"};
+
+/* Every long option, for the "did you mean" of an unknown one. */
+static const char *const LONG_OPTIONS[] = {
+    "--wait", "--quiet", "--state", "--kind", "--limit", "--cursor", "--output",
+    "--admin", "--name", "--priority", "--created-after", "--created-before",
+    "--server", "--token", "--socket", "--json", "--help", "--version", NULL};
+
+static const char *const COMMAND_NAMES[] = {"submit", "list", "status", "wait", "cancel",
+                                            "purge", "result", "fetch", "health", "user",
+                                            "help", NULL};
 
 static const command_def *find_command(const char *name) {
   for (size_t i = 0; i < N_COMMANDS; i++)
@@ -80,6 +100,37 @@ static int parse_limit(const char *s, long long *out) {
   return 0;
 }
 
+/* -100 .. 100, the server's range for a job's priority. */
+static int parse_priority(const char *s, int *out) {
+  long long v;
+  int neg = s[0] == '-';
+  if (ctl_parse_job_id(s + neg, &v) != 0) {
+    if (strcmp(s + neg, "0") != 0) return -1;
+    v = 0;
+  }
+  if (v > 100) return -1;
+  *out = (int)(neg ? -v : v);
+  return 0;
+}
+
+/* "YYYY-MM-DDTHH:MM:SS[.fff]Z": the form the server prints created_at in
+** and accepts in ?created_after= (docs/daemon.md); checked here so that a
+** typo names the flag. */
+int ctl_valid_timestamp(const char *s) {
+  static const char shape[] = "dddd-dd-ddTdd:dd:dd";
+  size_t i = 0;
+  for (; shape[i]; i++) {
+    char c = s[i];
+    if (shape[i] == 'd' ? (c < '0' || c > '9') : c != shape[i]) return 0;
+  }
+  if (s[i] == '.') {
+    size_t digits = 0;
+    for (i++; s[i] >= '0' && s[i] <= '9'; i++) digits++;
+    if (digits < 1 || digits > 3) return 0;
+  }
+  return s[i] == 'Z' && s[i + 1] == '\0';
+}
+
 static int valid_server(const char *url) {
   const char *rest = NULL;
   if (strncmp(url, "http://", 7) == 0) rest = url + 7;
@@ -89,6 +140,16 @@ static int valid_server(const char *url) {
 
 static int fail(char *err, size_t errn, const char *fmt, const char *arg) {
   snprintf(err, errn, fmt, arg ? arg : "");
+  return CTL_EXIT_USAGE;
+}
+
+/* "WHAT 'word'", and the nearest known name when there is one; a value
+** given with '=' is left out of the comparison. */
+static int unknown(char *err, size_t errn, const char *what, const char *word,
+                   const char *const *known) {
+  char name[80], hint[120];
+  snprintf(name, sizeof name, "%.*s", (int)strcspn(word, "="), word);
+  snprintf(err, errn, "%s '%s'%s", what, word, cr_suggest_text(hint, sizeof hint, name, known));
   return CTL_EXIT_USAGE;
 }
 
@@ -110,6 +171,7 @@ typedef struct {
   const char *positional[3];
   int n_positional;
   const char *limit_text;
+  const char *priority_text;
 } parse_state;
 
 /* One option token; returns 0, or CTL_EXIT_USAGE. */
@@ -138,11 +200,15 @@ static int parse_option(int argc, char *const argv[], int *i, ctl_args *a,
   if ((v = opt_value("--kind", argc, argv, i, &missing))) { ps->seen |= OPT_KIND; a->kind = v; return 0; }
   if ((v = opt_value("--cursor", argc, argv, i, &missing))) { ps->seen |= OPT_CURSOR; a->cursor = v; return 0; }
   if ((v = opt_value("--limit", argc, argv, i, &missing))) { ps->seen |= OPT_LIMIT; ps->limit_text = v; return 0; }
+  if ((v = opt_value("--name", argc, argv, i, &missing))) { ps->seen |= OPT_NAME; a->name = v; return 0; }
+  if ((v = opt_value("--priority", argc, argv, i, &missing))) { ps->seen |= OPT_PRIORITY; ps->priority_text = v; return 0; }
+  if ((v = opt_value("--created-after", argc, argv, i, &missing))) { ps->seen |= OPT_CREATED_AFTER; a->created_after = v; return 0; }
+  if ((v = opt_value("--created-before", argc, argv, i, &missing))) { ps->seen |= OPT_CREATED_BEFORE; a->created_before = v; return 0; }
   if (missing) return fail(err, errn, "option %s needs a value", arg);
-  return fail(err, errn, "unknown option '%s'", arg);
+  return unknown(err, errn, "unknown option", arg, LONG_OPTIONS);
 }
 
-static int check_values(const ctl_args *a, const parse_state *ps, char *err,
+static int check_values(ctl_args *a, const parse_state *ps, char *err,
                         size_t errn, long long *limit) {
   if (!valid_server(a->server))
     return fail(err, errn, "server URL must start with http:// or https:// and name a host, got '%s'", a->server);
@@ -156,6 +222,13 @@ static int check_values(const ctl_args *a, const parse_state *ps, char *err,
   if (a->output && !*a->output) return fail(err, errn, "-o needs a file name", NULL);
   if (ps->limit_text && parse_limit(ps->limit_text, limit) != 0)
     return fail(err, errn, "--limit must be an integer from 1 to 1000000, got '%s'", ps->limit_text);
+  if (ps->priority_text && parse_priority(ps->priority_text, &a->priority) != 0)
+    return fail(err, errn, "--priority must be an integer from -100 to 100, got '%s'", ps->priority_text);
+  a->has_priority = ps->priority_text != NULL;
+  if (a->created_after && !ctl_valid_timestamp(a->created_after))
+    return fail(err, errn, "--created-after must be a UTC time YYYY-MM-DDTHH:MM:SSZ, got '%s'", a->created_after);
+  if (a->created_before && !ctl_valid_timestamp(a->created_before))
+    return fail(err, errn, "--created-before must be a UTC time YYYY-MM-DDTHH:MM:SSZ, got '%s'", a->created_before);
   return 0;
 }
 
@@ -226,7 +299,7 @@ int ctl_args_parse(int argc, char *const argv[], const char *env_url,
   if (ps.n_positional == 0) return fail(err, errn, "no command given", NULL);
   if (!strcmp(ps.positional[0], "help")) { a->help = 1; return 0; }
   const command_def *cmd = find_command(ps.positional[0]);
-  if (!cmd) return fail(err, errn, "unknown command '%s'", ps.positional[0]);
+  if (!cmd) return unknown(err, errn, "unknown command", ps.positional[0], COMMAND_NAMES);
   a->command = cmd->command;
   int rc = check_values(a, &ps, err, errn, &a->limit);
   if (rc) return rc;
@@ -240,12 +313,18 @@ const char *ctl_usage_text(void) {
 "Talks to a creepd daemon over its HTTP API (/v1).\n"
 "\n"
 "Commands:\n"
-"  submit FILE.json [--wait] [-q]  submit a job spec (FILE '-' reads stdin);\n"
+"  submit FILE.json [--wait] [-q] [--name NAME] [--priority P]\n"
+"                                  submit a job spec (FILE '-' reads stdin), or\n"
+"                                  a JSON array of specs (all or none stored);\n"
 "                                  --wait follows it to the end, -q prints\n"
-"                                  only the new job's id\n"
-"  list [--state S] [--kind K] [--limit N] [--cursor C]\n"
+"                                  only the new job's id; --name and\n"
+"                                  --priority (-100..100) replace the spec's\n"
+"  list [--state S] [--kind K] [--name PREFIX] [--created-after T]\n"
+"       [--created-before T] [--limit N] [--cursor C]\n"
 "                                  list jobs, newest first (S: queued, running,\n"
-"                                  succeeded, failed, cancelled)\n"
+"                                  succeeded, failed, cancelled; T: UTC as\n"
+"                                  2026-12-22T04:00:00Z, after inclusive,\n"
+"                                  before exclusive)\n"
 "  status ID                       show one job\n"
 "  wait ID                         follow a job to the end: a live progress bar\n"
 "                                  with ETA on a terminal, plain lines otherwise\n"

@@ -47,6 +47,11 @@ typedef struct ctl_args {
   const char *user_sub;  /* user: add, list, revoke or token */
   const char *user_name; /* user add|revoke|token NAME */
   int admin;             /* user add --admin */
+  const char *name;      /* submit --name: the job's name; list --name: a prefix */
+  int priority;          /* submit --priority, when has_priority */
+  int has_priority;
+  const char *created_after;  /* list --created-after (RFC 3339 UTC) */
+  const char *created_before; /* list --created-before */
 } ctl_args;
 
 /* Returns 0, or CTL_EXIT_USAGE with a one-line reason in err. */
@@ -57,6 +62,9 @@ int ctl_args_parse(int argc, char *const argv[], const char *env_url,
 int ctl_parse_job_id(const char *s, long long *id);
 
 const char *ctl_command_name(ctl_command c);
+
+/* "YYYY-MM-DDTHH:MM:SS[.f{1,3}]Z", the API's timestamps. */
+int ctl_valid_timestamp(const char *s);
 
 /* The full --help text. */
 const char *ctl_usage_text(void);

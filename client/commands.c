@@ -41,32 +41,45 @@ static char *slurp(FILE *f, size_t *len) {
   return buf;
 }
 
-/* The spec's bytes, checked to be a JSON object so that a typo is reported
-** with its line and column here rather than as a bare 400. */
-static int read_spec(ctl_ctx *ctx, char **body, size_t *len) {
+/* The spec file as JSON: one spec (an object) or several (an array of
+** objects), checked here so that a typo is reported with its line and column
+** rather than as a bare 400. */
+static int read_spec(ctl_ctx *ctx, json_t **doc) {
   const char *path = ctx->args->file;
   int use_stdin = !strcmp(path, "-");
   FILE *f = use_stdin ? stdin : fopen(path, "rb");
+  *doc = NULL;
   if (!f) {
     fprintf(ctx->client.err, "creepctl: cannot open %s: %s\n", path, strerror(errno));
     return CTL_EXIT_LOCAL;
   }
-  *body = slurp(f, len);
+  size_t len = 0;
+  char *body = slurp(f, &len);
   if (!use_stdin) fclose(f);
-  if (!*body) {
+  if (!body) {
     fprintf(ctx->client.err, "creepctl: cannot read %s (or larger than %u MiB)\n", path, MAX_SPEC_BYTES >> 20);
     return CTL_EXIT_LOCAL;
   }
   json_error_t jerr;
-  json_t *doc = json_loadb(*body, *len, 0, &jerr);
-  int ok = json_is_object(doc);
-  if (!doc)
+  *doc = json_loadb(body, len, JSON_REJECT_DUPLICATES, &jerr);
+  free(body);
+  int ok = json_is_object(*doc) || (json_is_array(*doc) && json_array_size(*doc) > 0);
+  for (size_t i = 0; ok && json_is_array(*doc) && i < json_array_size(*doc); i++)
+    ok = json_is_object(json_array_get(*doc, i));
+  if (!*doc)
     fprintf(ctx->client.err, "creepctl: %s:%d:%d: not valid JSON: %s\n", path, jerr.line, jerr.column, jerr.text);
   else if (!ok)
-    fprintf(ctx->client.err, "creepctl: %s: a job spec must be a JSON object\n", path);
-  json_decref(doc);
-  if (!ok) { free(*body); *body = NULL; return CTL_EXIT_LOCAL; }
+    fprintf(ctx->client.err, "creepctl: %s: a job spec must be a JSON object, or a non-empty array of them\n", path);
+  if (!ok) { json_decref(*doc); *doc = NULL; return CTL_EXIT_LOCAL; }
   return CTL_EXIT_OK;
+}
+
+/* --name and --priority replace the spec's own (each spec's, in an array). */
+static int apply_overrides(const ctl_args *a, json_t *spec) {
+  int ok = 1;
+  if (a->name) ok &= json_object_set_new(spec, "name", json_string(a->name)) == 0;
+  if (a->has_priority) ok &= json_object_set_new(spec, "priority", json_integer(a->priority)) == 0;
+  return ok ? 0 : -1;
 }
 
 static void print_submitted(ctl_ctx *ctx, const json_t *job, FILE *out) {
@@ -90,26 +103,69 @@ static int wait_for(ctl_ctx *ctx, long long id, FILE *out) {
   return ctl_wait_job(&ctx->client, id, &opts, NULL);
 }
 
+/* The jobs the server answered with: one job, or {"jobs": [...]} for an
+** array; each must name its id. */
+static int submitted_jobs(ctl_ctx *ctx, json_t *answer, json_t **jobs) {
+  *jobs = json_is_array(json_object_get(answer, "jobs")) ? json_incref(json_object_get(answer, "jobs"))
+                                                         : json_pack("[O]", answer);
+  size_t i;
+  json_t *job;
+  json_array_foreach(*jobs, i, job)
+    if (json_integer_value(json_object_get(job, "id")) <= 0) {
+      fprintf(ctx->client.err, "creepctl: the server's answer names no job id\n");
+      json_decref(*jobs);
+      *jobs = NULL;
+      return CTL_EXIT_LOCAL;
+    }
+  return *jobs ? CTL_EXIT_OK : CTL_EXIT_LOCAL;
+}
+
+/* Waits for each job in turn; the exit status is the first job's that did
+** not succeed (or success). */
+static int wait_all(ctl_ctx *ctx, const json_t *jobs, FILE *out) {
+  int worst = CTL_EXIT_OK;
+  size_t i;
+  const json_t *job;
+  json_array_foreach(jobs, i, job) {
+    int code = wait_for(ctx, json_integer_value(json_object_get(job, "id")), out);
+    if (code == CTL_EXIT_INTERRUPTED || code == CTL_EXIT_CONNECT) return code;
+    if (worst == CTL_EXIT_OK) worst = code;
+  }
+  return worst;
+}
+
 int ctl_cmd_submit(ctl_ctx *ctx) {
-  char *body = NULL;
-  size_t len = 0;
-  int code = read_spec(ctx, &body, &len);
+  json_t *doc = NULL;
+  int code = read_spec(ctx, &doc);
   if (code) return code;
-  json_t *job = NULL;
-  code = ctl_api_call(&ctx->client, "POST", "/v1/jobs", body, len, &job, NULL, 0);
-  free(body);
-  if (code) return code;
-  long long id = json_integer_value(json_object_get(job, "id"));
-  if (id <= 0) {
-    fprintf(ctx->client.err, "creepctl: the server's answer names no job id\n");
-    json_decref(job);
+  int ok = 1;
+  if (json_is_array(doc)) {
+    size_t i;
+    json_t *spec;
+    json_array_foreach(doc, i, spec) ok &= apply_overrides(ctx->args, spec) == 0;
+  } else {
+    ok = apply_overrides(ctx->args, doc) == 0;
+  }
+  char *body = ok ? json_dumps(doc, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
+  json_decref(doc);
+  if (!body) {
+    fprintf(ctx->client.err, "creepctl: out of memory\n");
     return CTL_EXIT_LOCAL;
   }
-  /* with -q, stdout carries only the id, so progress goes to stderr */
+  json_t *answer = NULL, *jobs = NULL;
+  code = ctl_api_call(&ctx->client, "POST", "/v1/jobs", body, strlen(body), &answer, NULL, 0);
+  free(body);
+  if (!code) code = submitted_jobs(ctx, answer, &jobs);
+  json_decref(answer);
+  if (code) return code;
+  /* with -q, stdout carries only the ids, so progress goes to stderr */
   FILE *progress_out = ctx->args->quiet ? ctx->client.err : ctx->out;
-  print_submitted(ctx, job, progress_out);
-  json_decref(job);
-  return ctx->args->wait ? wait_for(ctx, id, progress_out) : CTL_EXIT_OK;
+  size_t i;
+  json_t *job;
+  json_array_foreach(jobs, i, job) print_submitted(ctx, job, progress_out);
+  code = ctx->args->wait ? wait_all(ctx, jobs, progress_out) : CTL_EXIT_OK;
+  json_decref(jobs);
+  return code;
 }
 
 static void print_raw(FILE *out, const char *raw) {
@@ -121,7 +177,9 @@ static void print_raw(FILE *out, const char *raw) {
 int ctl_cmd_list(ctl_ctx *ctx) {
   const ctl_args *a = ctx->args;
   char path[1024];
-  ctl_api_list_path(path, sizeof path, a->state, a->kind, a->limit, a->cursor);
+  ctl_list_filter f = {a->state, a->kind, a->name, a->created_after, a->created_before,
+                       a->limit, a->cursor};
+  ctl_api_list_path(path, sizeof path, &f);
   json_t *page = NULL;
   char *raw = NULL;
   int code = ctl_api_call(&ctx->client, "GET", path, NULL, 0, &page, &raw, 0);

@@ -56,7 +56,7 @@ void ctl_live_end(ctl_live *live);
 /* Plain lines: printed when the state or the integer percent changes. */
 typedef struct ctl_plain {
   FILE *out;
-  char last_state[16];
+  char last_state[96]; /* the state as shown ("queued, position 2 in the queue") */
   int last_percent;
 } ctl_plain;
 void ctl_plain_update(ctl_plain *p, long long id, const char *state, const ctl_bar *bar);

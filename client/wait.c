@@ -48,7 +48,17 @@ typedef struct {
   int contacted; /* the daemon has answered at least once */
 } watcher;
 
-/* Draws the job; returns whether its state changed since the last poll. */
+/* "queued, 3rd in the queue" from queue_position; else the state. */
+static void state_text(char *buf, size_t n, const char *state, const json_t *job) {
+  const json_t *pos = json_object_get(job, "queue_position");
+  if (!strcmp(state, "queued") && json_is_integer(pos))
+    snprintf(buf, n, "queued, position %lld in the queue", (long long)json_integer_value(pos));
+  else
+    snprintf(buf, n, "%s", state);
+}
+
+/* Draws the job; returns whether its state changed since the last poll.  A
+** final state is left to finish(), which prints it once. */
 static int show(watcher *w, const json_t *job, long long id) {
   const char *state = json_string_value(json_object_get(job, "state"));
   const json_t *p = json_object_get(job, "progress");
@@ -56,16 +66,19 @@ static int show(watcher *w, const json_t *job, long long id) {
   ctl_bar bars[1 + CTL_MAX_SUB_BARS];
   double eta = ctl_eta_update(&w->eta, now_s(), f);
   ctl_progress_job_bar(job, eta, &bars[0]);
+  int final = ctl_exit_for_state(state) >= 0;
   if (state && !strcmp(state, "succeeded")) { bars[0].fraction = 1; bars[0].eta_s = 0; }
   int changed = strcmp(state ? state : "", w->last_state) != 0;
   snprintf(w->last_state, sizeof w->last_state, "%s", state ? state : "");
+  char shown[96];
+  state_text(shown, sizeof shown, state ? state : "?", job);
   if (w->opts->live) {
     size_t n = ctl_progress_sub_bars(job, bars + 1, CTL_MAX_SUB_BARS);
     if (state && strcmp(state, "running") && strcmp(state, "succeeded"))
-      snprintf(bars[0].message, sizeof bars[0].message, "%s", state);
+      snprintf(bars[0].message, sizeof bars[0].message, "%s", shown);
     ctl_live_draw(&w->live, bars, 1 + n);
-  } else {
-    ctl_plain_update(&w->plain, id, state ? state : "?", &bars[0]);
+  } else if (!final) {
+    ctl_plain_update(&w->plain, id, shown, &bars[0]);
   }
   return changed;
 }

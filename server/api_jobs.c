@@ -24,6 +24,8 @@
 #include "purge.h"
 #include "quota.h"
 #include "submission.h"
+#include "suggest.h"
+#include "timeutil.h"
 #include "users.h"
 #include "worker.h"
 
@@ -51,9 +53,19 @@ static int readable_job(const user_info *caller, int64_t id, int full, job_row *
   return found;
 }
 
+/* A queued job's place in the queue, for its JSON; -1 on a store error. */
+static int add_queue_position(job_row *row) {
+  row->queue_position = 0;
+  return row->state == JOB_QUEUED ? store_queue_position(row->id, &row->queue_position) : 0;
+}
+
 static void answer_job(const user_info *caller, api_response *rs, int status, int64_t id) {
   job_row row;
   int found = readable_job(caller, id, 1, &row);
+  if (found == 1 && add_queue_position(&row) < 0) {
+    job_row_free(&row);
+    found = -1;
+  }
   if (found <= 0) {
     if (found == 0) api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
     else api_error(rs, 500, "internal_error", NULL, "cannot read job %lld", (long long)id);
@@ -166,7 +178,8 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
              rq->caller->name, reused ? " (reused)" : "");
     if (!reused) workers_notify();
     /* The answer is the row as committed (queued), even if a worker has
-    ** already picked it up. */
+    ** already picked it up; its queue position is as of now. */
+    if (add_queue_position(&row) < 0) row.queue_position = 0;
     rs->json = job_to_json(&row, 1);
     rs->status = rs->json ? 201 : 500;
     if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
@@ -253,9 +266,30 @@ static int read_list_query(const api_request *rq, store_list_query *q,
       }
     } else if (strcmp(k, "owner") == 0) {
       if (read_owner(rq, v, q, rs) < 0) return -1;
+    } else if (strcmp(k, "name") == 0) {
+      if (!*v || strlen(v) > 4 * SUBMISSION_NAME_MAX_CHARS) {
+        api_error(rs, 422, "validation_failed", "name",
+                  "name: must be a non-empty prefix of at most %d characters",
+                  SUBMISSION_NAME_MAX_CHARS);
+        return -1;
+      }
+      q->name_prefix = v;
+    } else if (strcmp(k, "created_after") == 0 || strcmp(k, "created_before") == 0) {
+      int64_t *bound = k[8] == 'a' ? &q->created_after_ms : &q->created_before_ms;
+      if (time_parse_rfc3339(v, bound) < 0) {
+        api_error(rs, 422, "validation_failed", k,
+                  "%s: must be a UTC time as 2026-01-31T12:00:00Z (fraction optional), got \"%.64s\"",
+                  k, v);
+        return -1;
+      }
     } else {
+      static const char *const known[] = {"state", "kind", "limit", "cursor", "owner", "name",
+                                          "created_after", "created_before", NULL};
+      char hint[96];
       api_error(rs, 422, "validation_failed", k,
-                "%.64s: unknown query parameter; known: state, kind, limit, cursor, owner", k);
+                "%.64s: unknown query parameter%s; known: state, kind, name, created_after, "
+                "created_before, limit, cursor, owner",
+                k, cr_suggest_text(hint, sizeof hint, k, known));
       return -1;
     }
   }

@@ -73,6 +73,8 @@ json_t *job_to_json(const job_row *r, int full) {
   if (full) {
     cr_json_set(j, "spec", parsed(r->spec), &ok);
     cr_json_set(j, "params", parsed(r->params), &ok);
+    cr_json_set(j, "queue_position",
+                r->queue_position > 0 ? json_integer(r->queue_position) : json_null(), &ok);
   }
   cr_json_set(j, "spec_hash", json_string(r->spec_hash), &ok);
   cr_json_set(j, "error", error_object(r), &ok);

@@ -56,6 +56,7 @@ typedef struct job_row {
   int64_t purged_at_ms;     /* a tombstone: its result was purged; 0: not */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
+  int64_t queue_position;   /* set by the API for a queued job; 0: none */
 } job_row;
 
 void job_row_free(job_row *r);
@@ -147,6 +148,9 @@ typedef struct store_list_query {
   int64_t before_id;  /* 0: from the newest */
   int limit;
   int64_t owner_id;   /* 0: every owner's */
+  const char *name_prefix;  /* NULL: any name (a prefix never matches no name) */
+  int64_t created_after_ms;  /* created_at >= this; 0: no bound */
+  int64_t created_before_ms; /* created_at < this; 0: no bound */
 } store_list_query;
 
 /* Newest first; *rows malloc'd (free each with job_row_free, then free);
@@ -309,5 +313,10 @@ int store_packing_purge_pending(int64_t **ids, size_t *n);
 /* Jobs per state. */
 int store_count_by_state(int64_t counts[JOB_STATE_COUNT]);
 int store_queue_depth(int64_t *depth);
+/* Where a queued job stands: 1 + the queued jobs (everyone's) ahead of it
+** in priority-then-age order, through the queue's index.  Fair share may
+** start another user's job first, so it is where the job stands, not a
+** promise.  *position = 0 when the job is not queued. */
+int store_queue_position(int64_t id, int64_t *position);
 
 #endif

@@ -36,7 +36,7 @@ typedef enum {
   ST_CLAIM_PICK, ST_CLAIM, ST_SLOTS, ST_PROGRESS, ST_PROGRESS_DETAIL,
   ST_SUCCEEDED, ST_FAILED, ST_CANCELLED, ST_CANCELLED_PARTIAL, ST_REQUEUE,
   ST_RUNNING_IDS, ST_RECOVER,
-  ST_COUNTS, ST_QUEUE_DEPTH,
+  ST_COUNTS, ST_QUEUE_DEPTH, ST_QUEUE_POSITION,
   ST_COUNT
 } stmt_id;
 
@@ -63,8 +63,12 @@ static const char *const stmt_sql[ST_COUNT] = {
     /* A job whose purge has begun reads as absent. */
     [ST_GET] = "SELECT " JOB_COLS " FROM jobs WHERE id = ?1 AND purge_pending = 0",
     [ST_GET_FULL] = "SELECT " JOB_COLS_FULL " FROM jobs WHERE id = ?1 AND purge_pending = 0",
+/* The name and time filters ride along each statement: they narrow the rows
+** the index walk finds and never choose the index. */
 #define LIST_SQL(where) \
     "SELECT " JOB_COLS " FROM jobs WHERE " where "purge_pending = 0 AND id < ?1 " \
+    "AND (?6 IS NULL OR substr(name, 1, length(?6)) = ?6) " \
+    "AND created_at >= ?7 AND created_at < ?8 " \
     "ORDER BY id DESC LIMIT ?2"
     [ST_LIST] = LIST_SQL(""),
     [ST_LIST + LIST_KIND] = LIST_SQL("kind = ?4 AND "),
@@ -163,6 +167,10 @@ static const char *const stmt_sql[ST_COUNT] = {
         "WHERE id = ?1 AND state = 'running'",
     [ST_COUNTS] = "SELECT state, n FROM job_counts",
     [ST_QUEUE_DEPTH] = "SELECT n FROM job_counts WHERE state = 'queued'",
+    [ST_QUEUE_POSITION] =
+        "SELECT (SELECT count(*) FROM jobs AS a WHERE a.state = 'queued' AND "
+        "(a.priority > j.priority OR (a.priority = j.priority AND a.id < j.id))) + 1 "
+        "FROM jobs AS j WHERE j.id = ?1 AND j.state = 'queued'",
 };
 
 _Static_assert((int)ST_COUNT <= (int)STORE_ST_USERS_BASE, "the jobs' statements fit the cache");
@@ -392,7 +400,10 @@ int store_list_jobs(const store_list_query *q, job_row **rows, size_t *n,
       (q->state >= 0 && sqlite3_bind_text(s, 3, job_state_name((job_state)q->state),
                                           -1, SQLITE_STATIC)) ||
       (q->kind && sqlite3_bind_text(s, 4, q->kind, -1, SQLITE_STATIC)) ||
-      (q->owner_id > 0 && sqlite3_bind_int64(s, 5, q->owner_id)))
+      (q->owner_id > 0 && sqlite3_bind_int64(s, 5, q->owner_id)) ||
+      bind_text_or_null(s, 6, q->name_prefix) ||
+      sqlite3_bind_int64(s, 7, q->created_after_ms) ||
+      sqlite3_bind_int64(s, 8, q->created_before_ms > 0 ? q->created_before_ms : INT64_MAX))
     return store_bind_failed(c, s);
   job_row *out = calloc((size_t)q->limit + 1, sizeof *out);
   if (!out) return -1;
@@ -663,5 +674,21 @@ int store_queue_depth(int64_t *depth) {
   *depth = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : 0;
   sqlite3_reset(s);
   if (rc != SQLITE_ROW) { store_log_db_error(c->db, "queue depth"); return -1; }
+  return 0;
+}
+
+int store_queue_position(int64_t id, int64_t *position) {
+  store_conn *c = store_conn_get();
+  if (!c) return -1;
+  sqlite3_stmt *s = stmt(c, ST_QUEUE_POSITION);
+  if (!s) return -1;
+  if (sqlite3_bind_int64(s, 1, id)) return store_bind_failed(c, s);
+  int rc = sqlite3_step(s);
+  *position = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : 0;
+  sqlite3_reset(s);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+    store_log_db_error(c->db, "queue position");
+    return -1;
+  }
   return 0;
 }

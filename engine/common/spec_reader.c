@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "json_build.h"
+#include "suggest.h"
 
 void cr_path_key(char out[CR_PATH_MAX], const char *parent, const char *key) {
   int w = (parent && parent[0]) ? snprintf(out, CR_PATH_MAX, "%s.%s", parent, key)
@@ -54,7 +55,9 @@ int cr_spec_no_unknown_keys(const json_t *obj, const char *path,
     if (!known) {
       char field[CR_PATH_MAX];
       cr_path_key(field, path, key);
-      cr_error_set(err, CR_EINVAL, field, "unknown field");
+      char hint[CR_PATH_MAX];
+      cr_error_set(err, CR_EINVAL, field, "unknown field%s",
+                   cr_suggest_text(hint, sizeof hint, key, allowed));
       return -1;
     }
   }

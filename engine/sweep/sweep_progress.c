@@ -47,18 +47,6 @@ json_t *cr_sweep_progress_detail(const cr_sweep_progress *p) {
                 : NULL;
 }
 
-static void format_eta(double s, char *out, size_t n) {
-  if (s < 0 || !isfinite(s)) {
-    snprintf(out, n, "ETA unknown");
-  } else if (s < 3600) {
-    snprintf(out, n, "ETA %dm%02ds", (int)(s / 60), (int)fmod(s, 60));
-  } else if (s < 86400 * 3) {
-    snprintf(out, n, "ETA %dh%02dm", (int)(s / 3600), (int)fmod(s / 60, 60));
-  } else {
-    snprintf(out, n, "ETA %.1f d", s / 86400);
-  }
-}
-
 void cr_sweep_progress_message(const cr_sweep_progress *p, char *out, size_t n) {
   if (n == 0) return;
   out[0] = '\0';
@@ -81,8 +69,6 @@ void cr_sweep_progress_message(const cr_sweep_progress *p, char *out, size_t n) 
     if (w < 0 || (size_t)w >= n - used) return; /* truncated */
     used += (size_t)w;
   }
-  char eta[64];
-  format_eta(p->eta_s, eta, sizeof eta);
-  w = snprintf(out + used, n - used, " | %s", eta);
-  (void)w;
+  /* The ETA is progress.eta_s alone: a second one in the text disagreed
+  ** with the client's (issue 18). */
 }

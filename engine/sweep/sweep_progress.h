@@ -53,7 +53,8 @@ typedef struct cr_sweep_progress {
 
 /* The detail JSON above (a new reference), NULL when out of memory. */
 json_t *cr_sweep_progress_detail(const cr_sweep_progress *p);
-/* The one-line message (truncated to n bytes). */
+/* The one-line message, per angle (truncated to n bytes); the ETA is not
+** in it but in progress.eta_s. */
 void cr_sweep_progress_message(const cr_sweep_progress *p, char *out, size_t n);
 
 #endif
