@@ -72,12 +72,30 @@ paths:
         `succeeded`, with `reused_from` set to that job's id; it shares that
         job's result files (results are immutable, so they are shared, not
         copied).  Otherwise the job is queued as usual.
+
+        A JSON array of 1 to 100 submissions is validated whole before
+        anything is stored, then stored in one transaction: all or none.
+        The answer is then `{"jobs": [...]}` in the array's order (Location
+        names the first); a refusal names the element, as field
+        `[2].params.n`.  `after` makes a job wait for others (docs/daemon.md,
+        "Dependencies").
       requestBody:
         required: true
         content:
           application/json:
-            schema: {$ref: '#/components/schemas/Submission'}
+            schema:
+              oneOf:
+                - {$ref: '#/components/schemas/Submission'}
+                - type: array
+                  minItems: 1
+                  maxItems: 100
+                  items: {$ref: '#/components/schemas/Submission'}
             examples:
+              chain:
+                summary: Two jobs, the second after the first (an array, all or none)
+                value:
+                  - {kind: landscape, name: spin-up, preset: ocr-fig5}
+                  - {kind: flux_fit, name: fit-after, after: [{array_index: 0}], preset: table-s1-yoo2007}
               landscape:
                 summary: The ocr-fig5 landscape preset
                 value: {kind: landscape, name: ocr-fig5, preset: ocr-fig5, params: {}}
@@ -113,7 +131,10 @@ paths:
               schema: {type: string, examples: [/v1/jobs/42]}
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/Job'}
+              schema:
+                oneOf:
+                  - {$ref: '#/components/schemas/Job'}
+                  - {$ref: '#/components/schemas/JobBatch'}
         '400': {$ref: '#/components/responses/MalformedJson'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
@@ -149,6 +170,18 @@ paths:
           in: query
           description: Admins only (403 otherwise); the jobs of this user.  Without it a user lists their own jobs, an admin everyone's.
           schema: {type: string, pattern: '^[a-z_][a-z0-9_-]{0,31}$'}
+        - name: name
+          in: query
+          description: Jobs whose name starts with this (case-sensitive; jobs without a name never match).
+          schema: {type: string, minLength: 1, maxLength: 800}
+        - name: created_after
+          in: query
+          description: Jobs created at or after this UTC time (YYYY-MM-DDTHH:MM:SS, optional .fff, then Z).
+          schema: {type: string, format: date-time, examples: ['2026-12-22T04:00:00Z']}
+        - name: created_before
+          in: query
+          description: Jobs created before this UTC time (same form).
+          schema: {type: string, format: date-time, examples: ['2026-12-23T00:00:00Z']}
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
@@ -786,6 +819,25 @@ components:
           type: boolean
           default: false
           description: Make the job (spec, progress, result) readable by every user; only its owner and admins cancel it.
+        after:
+          type: array
+          maxItems: 64
+          description: |
+            Jobs this one waits for: it stays queued (out of the queue order,
+            `queue_position` null) until each has succeeded, and fails with
+            error code `dependency_failed` (field `after`) if one fails or is
+            cancelled.  An entry is an existing job's id that the submitter
+            can read (not failed or cancelled), or, in an array submission,
+            `{"array_index": N}` for another element.  Entries are distinct;
+            a cycle among array elements is answered 422.  Not with `reuse`.
+          items:
+            oneOf:
+              - {type: integer, minimum: 1}
+              - type: object
+                additionalProperties: false
+                required: [array_index]
+                properties:
+                  array_index: {type: integer, minimum: 0, maximum: 99}
         preset:
           type: string
           description: |
@@ -915,7 +967,8 @@ components:
       type: object
       additionalProperties: false
       required: [id, kind, name, priority, state, progress, created_at, started_at,
-                 finished_at, spec, params, spec_hash, error, reused_from, owner, shared, links]
+                 finished_at, spec, params, spec_hash, error, reused_from, owner, shared, links,
+                 after, queue_position]
       properties:
         id: {type: integer, minimum: 1}
         kind: {type: string}
@@ -943,6 +996,29 @@ components:
           $ref: '#/components/schemas/Timestamp'
           description: When retain_days purged the result (a tombstone; its result routes answer 410); null otherwise.
         links: {$ref: '#/components/schemas/JobLinks'}
+        after:
+          type: array
+          items: {type: integer, minimum: 1}
+          description: The jobs this one waits for ("after" at submission); empty if none.
+        queue_position:
+          type: [integer, 'null']
+          minimum: 1
+          description: |
+            A queued job's place: 1 + the queued jobs (everyone's) before it
+            in priority-then-age order.  Fair share may start another user's
+            job first, so it is where the job stands, not a promise.  Null
+            unless queued, and while it waits for a job named in `after`.
+
+    JobBatch:
+      description: The jobs of an array submission, in the array's order.
+      type: object
+      additionalProperties: false
+      required: [jobs]
+      properties:
+        jobs:
+          type: array
+          minItems: 1
+          items: {$ref: '#/components/schemas/Job'}
 
     JobList:
       type: object

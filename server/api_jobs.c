@@ -19,6 +19,7 @@
 #include "kinds.h"
 #include "log.h"
 #include "job_runner.h"
+#include "spec_reader.h"
 #include "spec_resolve.h"
 #include "store.h"
 #include "purge.h"
@@ -92,31 +93,232 @@ static json_t *parse_body(const api_request *rq, api_response *rs) {
   return spec;
 }
 
-/* 0 stored (*reused says how), 2 refused by a quota (*refusal), -1 error. */
-static int store_submission(const api_request *rq, const json_t *spec,
-                            const submission *sub, const store_quota *quota,
-                            store_refusal *refusal, int64_t *id, int *reused,
-                            job_row *row) {
-  const user_info *caller = rq->caller;
-  char *spec_text = canon_dump(spec, 0, NULL);
-  /* Params are stored in jansson's own form, which keeps reals real ("1.0"),
-  ** so that the worker hands run() exactly the types validate() produced;
-  ** the canonical form serves only the hash. */
-  char *params_text = json_dumps(sub->params, JSON_COMPACT | JSON_SORT_KEYS |
-                                                  JSON_REAL_PRECISION(17));
-  int rc = -1;
-  *reused = 0;
-  if (spec_text && params_text) {
-    store_new_job nj = {sub->kind->name, sub->name, sub->priority, spec_text,
-                        params_text, sub->spec_hash, caller->id, sub->shared,
-                        caller->admin, rq->request_id, quota, refusal};
-    rc = sub->reuse ? store_insert_reused(&nj, id, row) : 0;
-    if (rc == 1) *reused = 1;
-    else if (rc == 0) rc = store_insert_job(&nj, id, row);
+/* ---- submission ---------------------------------------------------- */
+
+#define SUBMIT_ARRAY_MAX 100
+
+/* One spec of a submission: what is validated, then what is stored. */
+typedef struct pending_job {
+  submission sub;
+  int valid;
+  char *spec_text, *params_text;
+  store_dep after[SUBMISSION_AFTER_MAX];
+} pending_job;
+
+/* An error of element index (-1: a single spec) as the API's 422: in an
+** array the field and message start with "[index]". */
+static void answer_spec_error(api_response *rs, long index, const cr_error *err) {
+  if (index < 0) {
+    api_error_from_cr(rs, err);
+    return;
   }
-  free(spec_text);
-  free(params_text);
-  return rc < 0 ? -1 : rc == 2 ? 2 : 0;
+  cr_error e;
+  cr_error_clear(&e);
+  char field[CR_PATH_MAX];
+  snprintf(field, sizeof field, "[%ld]%s%s", index, err->field[0] ? "." : "", err->field);
+  cr_error_set(&e, err->code, NULL, "[%ld]%s%s", index, err->field[0] ? "." : ": ", err->message);
+  snprintf(e.field, sizeof e.field, "%s", field);
+  api_error_from_cr(rs, &e);
+}
+
+/* Element index (of n; -1 and 1 for a single spec) validated into p; 0, or
+** -1 with rs answered. */
+static int validate_one(const api_request *rq, const json_t *spec, long index, size_t n,
+                        pending_job *p, api_response *rs) {
+  cr_spec_opts opts = {.allow_paths = 0};
+  cr_error err;
+  cr_error_clear(&err);
+  json_t *resolved = json_is_object(spec) ? spec_resolve_refs(spec, api_cfg()->data_dir, &err)
+                                          : json_incref((json_t *)spec);
+  int invalid = !resolved || submission_validate(resolved, 1, &opts, &p->sub, &err) < 0;
+  json_decref(resolved);
+  for (size_t k = 0; !invalid && k < p->sub.n_after; k++) {
+    const submission_dep *d = &p->sub.after[k];
+    char f[CR_PATH_MAX];
+    snprintf(f, sizeof f, "after[%zu].array_index", k);
+    if (d->id == 0 && index < 0)
+      invalid = cr_error_set(&err, CR_EINVAL, f, "only in an array submission; name a job by its id");
+    else if (d->id == 0 && d->index >= n)
+      invalid = cr_error_set(&err, CR_EINVAL, f, "must be < %zu (the array's length), got %zu", n,
+                             d->index);
+    else if (d->id == 0 && d->index == (size_t)index)
+      invalid = cr_error_set(&err, CR_EINVAL, f, "names this job itself: a dependency cycle");
+    p->after[k] = (store_dep){d->id, d->index};
+  }
+  if (invalid) {
+    answer_spec_error(rs, index, &err);
+    return -1;
+  }
+  p->valid = 1;
+  /* Priority orders a user's own jobs; above the default class only an
+  ** admin may put one (fair share would be moot otherwise). */
+  if (p->sub.priority > 0 && !rq->caller->admin) {
+    char field[32];
+    snprintf(field, sizeof field, index < 0 ? "priority" : "[%ld].priority", index);
+    api_error(rs, 403, "forbidden", field, "%s: only admins submit above 0, got %d", field,
+              p->sub.priority);
+    return -1;
+  }
+  return 0;
+}
+
+/* Depth-first search for a cycle through array_index entries; 1 found,
+** with the path ("[0] -> [2] -> [0]") in path. */
+static int find_cycle(const pending_job *jobs, size_t n, size_t at, unsigned char *mark,
+                      size_t *stack, size_t depth, char *path, size_t pathn) {
+  mark[at] = 1;
+  stack[depth] = at;
+  for (size_t k = 0; k < jobs[at].sub.n_after; k++) {
+    const submission_dep *d = &jobs[at].sub.after[k];
+    if (d->id != 0) continue;
+    if (mark[d->index] == 1) {
+      size_t used = 0, from = 0;
+      while (stack[from] != d->index) from++;
+      for (size_t i = from; i <= depth && used < pathn; i++)
+        used += (size_t)snprintf(path + used, pathn - used, "[%zu] -> ", stack[i]);
+      if (used < pathn) snprintf(path + used, pathn - used, "[%zu]", d->index);
+      return 1;
+    }
+    if (mark[d->index] == 0 &&
+        find_cycle(jobs, n, d->index, mark, stack, depth + 1, path, pathn))
+      return 1;
+  }
+  mark[at] = 2;
+  return 0;
+}
+
+/* 0, or -1 with a 422 naming the cycle. */
+static int check_cycles(const pending_job *jobs, size_t n, api_response *rs) {
+  unsigned char mark[SUBMIT_ARRAY_MAX] = {0};
+  size_t stack[SUBMIT_ARRAY_MAX];
+  char path[512];
+  for (size_t i = 0; i < n; i++)
+    if (mark[i] == 0 && find_cycle(jobs, n, i, mark, stack, 0, path, sizeof path)) {
+      char field[32];
+      snprintf(field, sizeof field, "[%zu].after", i);
+      api_error(rs, 422, "validation_failed", field,
+                "%s: a dependency cycle: %s (each waits for the next)", field, path);
+      return -1;
+    }
+  return 0;
+}
+
+/* The store's refusal of a dependency as a 422 naming the entry. */
+static void answer_dep_refusal(api_response *rs, long index, const store_batch_refusal *why) {
+  char field[64];
+  if (index < 0) snprintf(field, sizeof field, "after[%zu]", why->dep);
+  else snprintf(field, sizeof field, "[%ld].after[%zu]", index, why->dep);
+  if (!why->state[0])
+    api_error(rs, 422, "validation_failed", field, "%s: no job %lld (or not yours to read)",
+              field, (long long)why->after_id);
+  else
+    api_error(rs, 422, "validation_failed", field,
+              "%s: job %lld %s; a job after it would never start", field,
+              (long long)why->after_id,
+              strcmp(why->state, "failed") ? "was cancelled" : "failed");
+}
+
+/* Stores every pending job in one transaction; 0 with rs answered 201, or
+** -1 with rs answered. */
+static int store_all(const api_request *rq, pending_job *jobs, size_t n, int array,
+                     api_response *rs) {
+  store_quota quota;
+  store_refusal refusal;
+  if (quota_for(rq->caller, &quota, rs) < 0) return -1;
+  store_new_job nj[SUBMIT_ARRAY_MAX];
+  int64_t ids[SUBMIT_ARRAY_MAX];
+  int reused[SUBMIT_ARRAY_MAX];
+  job_row rows[SUBMIT_ARRAY_MAX];
+  const user_info *caller = rq->caller;
+  for (size_t i = 0; i < n; i++) {
+    const submission *sub = &jobs[i].sub;
+    if (!jobs[i].spec_text || !jobs[i].params_text) {
+      api_error(rs, 500, "internal_error", NULL, "out of memory");
+      return -1;
+    }
+    nj[i] = (store_new_job){sub->kind->name, sub->name, sub->priority, jobs[i].spec_text,
+                            jobs[i].params_text, sub->spec_hash, caller->id, sub->shared,
+                            caller->admin, rq->request_id, &quota, &refusal, sub->reuse,
+                            jobs[i].after, sub->n_after};
+  }
+  store_batch_refusal why;
+  int rc = store_insert_batch(nj, n, ids, reused, rows, &why);
+  if (rc == 2) {
+    log_info(0, "refused %zu job(s) of %s: over %s = %lld", n, caller->name,
+             quota_name(refusal.which), (long long)refusal.limit);
+    quota_refuse(rs, &refusal);
+    return -1;
+  }
+  if (rc == 3) {
+    answer_dep_refusal(rs, array ? (long)why.job : -1, &why);
+    return -1;
+  }
+  if (rc < 0) {
+    api_error(rs, 500, "internal_error", NULL, "could not store the job");
+    return -1;
+  }
+  json_t *answers = json_array();
+  int ok = answers != NULL, any_queued = 0;
+  for (size_t i = 0; i < n; i++) {
+    log_info(ids[i], "accepted kind=%s priority=%d user=%s%s", nj[i].kind, nj[i].priority,
+             caller->name, reused[i] ? " (reused)" : "");
+    any_queued |= !reused[i];
+    /* The answer is the row as committed (queued), even if a worker has
+    ** already picked it up; its queue position is as of now. */
+    if (add_queue_position(&rows[i]) < 0) rows[i].queue_position = 0;
+    if (ok) cr_json_append(answers, job_to_json(&rows[i], 1), &ok);
+    job_row_free(&rows[i]);
+  }
+  if (any_queued) workers_notify();
+  answers = cr_json_done(answers, ok);
+  if (!answers) {
+    api_error(rs, 500, "internal_error", NULL, "out of memory");
+    return -1;
+  }
+  rs->json = array ? json_pack("{s:o}", "jobs", answers) : json_incref(json_array_get(answers, 0));
+  if (!array) json_decref(answers);
+  rs->status = rs->json ? 201 : 500;
+  if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
+  snprintf(rs->location, sizeof rs->location, "/v1/jobs/%lld", (long long)ids[0]);
+  return 0;
+}
+
+/* Validates each spec (all of them, before anything is stored), then
+** stores them together. */
+static void submit(const api_request *rq, const json_t *body, api_response *rs) {
+  int array = json_is_array(body);
+  size_t n = array ? json_array_size(body) : 1;
+  if (array && (n == 0 || n > SUBMIT_ARRAY_MAX)) {
+    api_error(rs, 422, "validation_failed", NULL,
+              "an array submission holds 1 to %d specs, got %zu", SUBMIT_ARRAY_MAX, n);
+    return;
+  }
+  pending_job *jobs = calloc(n, sizeof *jobs);
+  if (!jobs) {
+    api_error(rs, 500, "internal_error", NULL, "out of memory");
+    return;
+  }
+  int ok = 1;
+  for (size_t i = 0; ok && i < n; i++) {
+    const json_t *spec = array ? json_array_get(body, i) : body;
+    ok = validate_one(rq, spec, array ? (long)i : -1, n, &jobs[i], rs) == 0;
+    if (ok) {
+      jobs[i].spec_text = canon_dump(spec, 0, NULL);
+      /* Params are stored in jansson's own form, which keeps reals real
+      ** ("1.0"), so that the worker hands run() exactly the types
+      ** validate() produced; the canonical form serves only the hash. */
+      jobs[i].params_text = json_dumps(jobs[i].sub.params, JSON_COMPACT | JSON_SORT_KEYS |
+                                                               JSON_REAL_PRECISION(17));
+    }
+  }
+  if (ok && array) ok = check_cycles(jobs, n, rs) == 0;
+  if (ok) store_all(rq, jobs, n, array, rs);
+  for (size_t i = 0; i < n; i++) {
+    if (jobs[i].valid) submission_free(&jobs[i].sub);
+    free(jobs[i].spec_text);
+    free(jobs[i].params_text);
+  }
+  free(jobs);
 }
 
 void api_jobs_create(const api_request *rq, api_response *rs) {
@@ -135,59 +337,10 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
     api_error(rs, 503, "unavailable", NULL, "creepd is shutting down; submit again later");
     return;
   }
-  json_t *spec = parse_body(rq, rs);
-  if (!spec) return;
-  cr_spec_opts opts = {.allow_paths = 0};
-  submission sub;
-  cr_error err;
-  cr_error_clear(&err);
-  json_t *resolved = json_is_object(spec) ? spec_resolve_refs(spec, api_cfg()->data_dir, &err)
-                                          : json_incref(spec);
-  int invalid = !resolved || submission_validate(resolved, 1, &opts, &sub, &err) < 0;
-  json_decref(resolved);
-  if (invalid) {
-    api_error_from_cr(rs, &err);
-    json_decref(spec);
-    return;
-  }
-  /* Priority orders a user's own jobs; above the default class only an
-  ** admin may put one (fair share would be moot otherwise). */
-  if (sub.priority > 0 && !rq->caller->admin) {
-    api_error(rs, 403, "forbidden", "priority",
-              "priority: only admins submit above 0, got %d", sub.priority);
-    submission_free(&sub);
-    json_decref(spec);
-    return;
-  }
-  int64_t id = 0;
-  int reused = 0, stored = -1;
-  job_row row;
-  memset(&row, 0, sizeof row);
-  store_quota quota;
-  store_refusal refusal;
-  if (quota_for(rq->caller, &quota, rs) == 0)
-    stored = store_submission(rq, spec, &sub, &quota, &refusal, &id, &reused, &row);
-  if (stored == 2) {
-    log_info(0, "refused a %s job of %s: over %s = %lld", sub.kind->name, rq->caller->name,
-             quota_name(refusal.which), (long long)refusal.limit);
-    quota_refuse(rs, &refusal);
-  } else if (stored < 0) {
-    if (rs->status == 0) api_error(rs, 500, "internal_error", NULL, "could not store the job");
-  } else {
-    log_info(id, "accepted kind=%s priority=%d user=%s%s", sub.kind->name, sub.priority,
-             rq->caller->name, reused ? " (reused)" : "");
-    if (!reused) workers_notify();
-    /* The answer is the row as committed (queued), even if a worker has
-    ** already picked it up; its queue position is as of now. */
-    if (add_queue_position(&row) < 0) row.queue_position = 0;
-    rs->json = job_to_json(&row, 1);
-    rs->status = rs->json ? 201 : 500;
-    if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
-    snprintf(rs->location, sizeof rs->location, "/v1/jobs/%lld", (long long)id);
-    job_row_free(&row);
-  }
-  submission_free(&sub);
-  json_decref(spec);
+  json_t *body = parse_body(rq, rs);
+  if (!body) return;
+  submit(rq, body, rs);
+  json_decref(body);
 }
 
 /* ---- list ---------------------------------------------------------- */

@@ -73,6 +73,7 @@ json_t *job_to_json(const job_row *r, int full) {
   if (full) {
     cr_json_set(j, "spec", parsed(r->spec), &ok);
     cr_json_set(j, "params", parsed(r->params), &ok);
+    cr_json_set(j, "after", r->after ? parsed(r->after) : json_array(), &ok);
     cr_json_set(j, "queue_position",
                 r->queue_position > 0 ? json_integer(r->queue_position) : json_null(), &ok);
   }

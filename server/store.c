@@ -67,7 +67,10 @@ static sqlite3 *open_db(void) {
     return NULL;
   }
   sqlite3_busy_timeout(db, BUSY_TIMEOUT_MS);
+  /* recursive_triggers: a failed job fails the dependents of its
+  ** dependents too (store_schema.c, migration 15). */
   if (exec(db, "PRAGMA foreign_keys = ON") < 0 ||
+      exec(db, "PRAGMA recursive_triggers = ON") < 0 ||
       exec(db, sync_full_g ? "PRAGMA synchronous = FULL"
                            : "PRAGMA synchronous = NORMAL") < 0) {
     sqlite3_close(db);

@@ -56,6 +56,7 @@ typedef struct job_row {
   int64_t purged_at_ms;     /* a tombstone: its result was purged; 0: not */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
+  char *after;              /* JSON array of the ids it runs after; only with full */
   int64_t queue_position;   /* set by the API for a queued job; 0: none */
 } job_row;
 
@@ -110,6 +111,13 @@ int store_user_counts(int64_t owner_id, store_user_count **out, size_t *n);
 /* The owner's stored bytes (results and uploads). */
 int store_user_stored_bytes(int64_t owner_id, int64_t *bytes);
 
+/* One "after" entry of a new job: an existing job (id > 0), or (id 0) the
+** element index of the same submission. */
+typedef struct store_dep {
+  int64_t id;
+  size_t index;
+} store_dep;
+
 typedef struct store_new_job {
   const char *kind;
   const char *name;     /* may be NULL */
@@ -128,6 +136,11 @@ typedef struct store_new_job {
   ** insert returns 2 and *refusal says which. */
   const store_quota *quota;
   store_refusal *refusal;
+  /* Only store_insert_batch reads these: answer from an identical job
+  ** (as store_insert_reused), and the jobs to wait for. */
+  int reuse;
+  const store_dep *after;
+  size_t n_after;
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
@@ -138,6 +151,24 @@ int store_insert_job(const store_new_job *j, int64_t *id, job_row *row);
 ** its result and returns 1 (*id and *row set as above); 0 if none (nothing
 ** inserted), 2 over a quota. */
 int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row);
+
+/* Why store_insert_batch refused (3): element job's after[dep] names
+** after_id, which is in state ("failed", "cancelled"; "" when there is no
+** such job or the submitter may not read it).  For a quota (2), job. */
+typedef struct store_batch_refusal {
+  size_t job, dep;
+  int64_t after_id;
+  char state[16];
+} store_batch_refusal;
+
+/* Inserts n jobs in one transaction, all or none: each queued, or with
+** reuse answered by an identical succeeded job (reused[i] = 1).  Each one's
+** after[] become job_deps rows; one that waits for a job not yet succeeded
+** is queued with blocked > 0 and out of the pick until they have.  ids[i]
+** and rows[i] (if rows) set.  0 stored; 2 over a quota; 3 a dependency
+** refused; -1 error (*why says which element for 2 and 3). */
+int store_insert_batch(const store_new_job *js, size_t n, int64_t *ids, int *reused,
+                       job_row *rows, store_batch_refusal *why);
 
 /* 1 found, 0 no such job. */
 int store_get_job(int64_t id, int full, job_row *out);

@@ -24,7 +24,8 @@
   "spec_hash, error_code, error_message, error_field, reused_from, "        \
   "result_dir, result_sha256, progress_detail, owner_id, shared, "          \
   "(SELECT name FROM users WHERE users.id = jobs.owner_id), purge_pending, purged_at"
-#define JOB_COLS_FULL JOB_COLS ", spec, params"
+#define JOB_COLS_FULL JOB_COLS ", spec, params, " \
+  "(SELECT json_group_array(after_id) FROM job_deps WHERE job_id = jobs.id)"
 
 typedef enum {
   ST_INSERT = STORE_ST_JOBS_BASE, ST_FIND_REUSABLE, ST_INSERT_REUSED,
@@ -37,6 +38,7 @@ typedef enum {
   ST_SUCCEEDED, ST_FAILED, ST_CANCELLED, ST_CANCELLED_PARTIAL, ST_REQUEUE,
   ST_RUNNING_IDS, ST_RECOVER,
   ST_COUNTS, ST_QUEUE_DEPTH, ST_QUEUE_POSITION,
+  ST_DEP_READ, ST_DEP_INSERT, ST_BLOCK,
   ST_COUNT
 } stmt_id;
 
@@ -93,8 +95,8 @@ static const char *const stmt_sql[ST_COUNT] = {
     ** lookups, so the pick costs O(users log n), not a scan of the queue. */
     [ST_CLAIM_PICK] =
         "SELECT q.next, q.n FROM ("
-        " SELECT (SELECT id FROM jobs WHERE state = 'queued' AND owner_id IS o.id"
-        "         ORDER BY priority DESC, id LIMIT 1) AS next,"
+        " SELECT (SELECT id FROM jobs WHERE state = 'queued' AND blocked = 0"
+        "         AND owner_id IS o.id ORDER BY priority DESC, id LIMIT 1) AS next,"
         "        (SELECT coalesce(sum(slots), 0) FROM jobs"
         "         WHERE state = 'running' AND owner_id IS o.id) AS n"
         " FROM (SELECT id FROM users UNION ALL SELECT NULL) AS o) AS q "
@@ -168,9 +170,16 @@ static const char *const stmt_sql[ST_COUNT] = {
     [ST_COUNTS] = "SELECT state, n FROM job_counts",
     [ST_QUEUE_DEPTH] = "SELECT n FROM job_counts WHERE state = 'queued'",
     [ST_QUEUE_POSITION] =
-        "SELECT (SELECT count(*) FROM jobs AS a WHERE a.state = 'queued' AND "
-        "(a.priority > j.priority OR (a.priority = j.priority AND a.id < j.id))) + 1 "
-        "FROM jobs AS j WHERE j.id = ?1 AND j.state = 'queued'",
+        "SELECT (SELECT count(*) FROM jobs AS a WHERE a.state = 'queued' AND a.blocked = 0 "
+        "AND (a.priority > j.priority OR (a.priority = j.priority AND a.id < j.id))) + 1 "
+        "FROM jobs AS j WHERE j.id = ?1 AND j.state = 'queued' AND j.blocked = 0",
+    /* A job the submitter may read (?3: an admin, who reads all). */
+    [ST_DEP_READ] =
+        "SELECT state FROM jobs WHERE id = ?1 AND purge_pending = 0 "
+        "AND (?3 <> 0 OR owner_id IS ?2 OR shared = 1)",
+    [ST_DEP_INSERT] = "INSERT OR IGNORE INTO job_deps (job_id, after_id) VALUES (?1, ?2)",
+    [ST_BLOCK] =
+        "UPDATE jobs SET blocked = ?2, progress_message = ?3 WHERE id = ?1 AND state = 'queued'",
 };
 
 _Static_assert((int)ST_COUNT <= (int)STORE_ST_USERS_BASE, "the jobs' statements fit the cache");
@@ -251,7 +260,8 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
   if (full) {
     r->spec = col_dup(s, 26);
     r->params = col_dup(s, 27);
-    if (!r->spec || !r->params) return -1;
+    r->after = col_dup(s, 28);
+    if (!r->spec || !r->params || !r->after) return -1;
   }
   return 0;
 }
@@ -259,7 +269,7 @@ static int read_row(sqlite3_stmt *s, int full, job_row *r) {
 void job_row_free(job_row *r) {
   if (!r) return;
   CR_FREE_ALL(r->name, r->error_message, r->result_dir, r->progress_detail,
-              r->spec, r->params);
+              r->spec, r->params, r->after);
   memset(r, 0, sizeof *r);
 }
 
@@ -301,47 +311,29 @@ static int quota_check(store_conn *c, const store_new_job *j) {
   return store_quota_check_tx(c, j->owner_id, j->quota, j->refusal);
 }
 
-int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
-  store_conn *c = store_conn_get();
-  if (!c) return -1;
+/* Inside a transaction: inserts j queued; *id set. */
+static int insert_queued_tx(store_conn *c, const store_new_job *j, int64_t *id) {
   sqlite3_stmt *s = stmt(c, ST_INSERT);
-  if (!s || store_tx_begin(c) < 0) return -1;
-  int over = quota_check(c, j);
-  if (over != 0) {
-    store_tx_end(c, -1); /* nothing written: the rollback is the answer */
-    return over < 0 ? -1 : 2;
-  }
+  if (!s) return -1;
   int rc = bind_new_job(s, j, 8) || sqlite3_bind_int64(s, 7, time_now_ms())
                ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
-  if (rc == 0) rc = read_back(c, *id, row);
-  rc = store_tx_end(c, rc);
-  if (rc < 0 && row) job_row_free(row);
   return rc;
 }
 
-int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
-  store_conn *c = store_conn_get();
-  if (!c) return -1;
+/* Inside a transaction: 1 inserted j as a reuse of an identical succeeded
+** job (*id set), 0 none to reuse (nothing written), -1 error. */
+static int insert_reused_tx(store_conn *c, const store_new_job *j, int64_t *id) {
   sqlite3_stmt *find = stmt(c, ST_FIND_REUSABLE);
   sqlite3_stmt *ins = stmt(c, ST_INSERT_REUSED);
-  if (!find || !ins || store_tx_begin(c) < 0) return -1;
-  int over = quota_check(c, j);
-  if (over != 0) {
-    store_tx_end(c, -1);
-    return over < 0 ? -1 : 2;
-  }
+  if (!find || !ins) return -1;
   if (sqlite3_bind_text(find, 1, j->spec_hash, -1, SQLITE_STATIC) ||
-      sqlite3_bind_int64(find, 2, j->reuse_any ? 0 : j->owner_id)) {
-    store_bind_failed(c, find);
-    store_tx_end(c, -1);
-    return -1;
-  }
+      sqlite3_bind_int64(find, 2, j->reuse_any ? 0 : j->owner_id))
+    return store_bind_failed(c, find);
   int rc = sqlite3_step(find);
   if (rc != SQLITE_ROW) {
     if (rc != SQLITE_DONE) store_log_db_error(c->db, "find reusable");
     sqlite3_reset(find);
-    store_tx_end(c, rc == SQLITE_DONE ? 0 : -1);
     return rc == SQLITE_DONE ? 0 : -1;
   }
   int64_t from = sqlite3_column_int64(find, 0);
@@ -356,12 +348,117 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
   sqlite3_reset(find);
   rc = bad ? store_bind_failed(c, ins) : store_step_done(c, ins);
   if (rc == 0) *id = sqlite3_last_insert_rowid(c->db);
-  if (rc == 0) rc = read_back(c, *id, row);
+  return rc == 0 ? 1 : -1;
+}
+
+/* One job in its own transaction: with reuse 1 reused, 0 nothing to reuse
+** (nothing written); else 0 queued; 2 over a quota. */
+static int insert_single(const store_new_job *j, int reuse, int64_t *id, job_row *row) {
+  store_conn *c = store_conn_get();
+  if (!c || store_tx_begin(c) < 0) return -1;
+  int over = quota_check(c, j);
+  if (over != 0) {
+    store_tx_end(c, -1); /* nothing written: the rollback is the answer */
+    return over < 0 ? -1 : 2;
+  }
+  int got = reuse ? insert_reused_tx(c, j, id) : insert_queued_tx(c, j, id);
+  int inserted = reuse ? got == 1 : got == 0;
+  int rc = got < 0 ? -1 : inserted ? read_back(c, *id, row) : 0;
   if (store_tx_end(c, rc) < 0) {
-    if (row) job_row_free(row);
+    if (inserted && row) job_row_free(row);
     return -1;
   }
-  return 1;
+  return got;
+}
+
+int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
+  return insert_single(j, 0, id, row);
+}
+
+int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
+  return insert_single(j, 1, id, row);
+}
+
+/* Inside the batch's transaction: job id waits for dep (an existing job or
+** an element of the batch, already inserted).  *waits = 1 when that job has
+** not yet succeeded; 3 with *why set when it cannot be waited for. */
+static int add_dep_tx(store_conn *c, const store_new_job *j, int64_t id, const int64_t *ids,
+                      const store_dep *dep, int *waits, store_batch_refusal *why) {
+  int64_t after = dep->id > 0 ? dep->id : ids[dep->index];
+  sqlite3_stmt *rd = stmt(c, ST_DEP_READ), *ins = stmt(c, ST_DEP_INSERT);
+  if (!rd || !ins) return -1;
+  if (sqlite3_bind_int64(rd, 1, after) || sqlite3_bind_int64(rd, 2, j->owner_id) ||
+      sqlite3_bind_int(rd, 3, j->reuse_any))
+    return store_bind_failed(c, rd);
+  int rc = sqlite3_step(rd);
+  why->after_id = after;
+  why->state[0] = '\0';
+  if (rc == SQLITE_ROW) col_copy(rd, 0, why->state, sizeof why->state);
+  sqlite3_reset(rd);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+    store_log_db_error(c->db, "read a dependency");
+    return -1;
+  }
+  int st = rc == SQLITE_ROW ? job_state_parse(why->state) : -1;
+  if (st < 0 || st == JOB_FAILED || st == JOB_CANCELLED) return 3;
+  *waits = st != JOB_SUCCEEDED;
+  if (sqlite3_bind_int64(ins, 1, id) || sqlite3_bind_int64(ins, 2, after))
+    return store_bind_failed(c, ins);
+  return store_step_done(c, ins);
+}
+
+/* Inside the batch's transaction: job i's after[] rows and blocked count. */
+static int add_deps_tx(store_conn *c, const store_new_job *js, size_t i, const int64_t *ids,
+                       store_batch_refusal *why) {
+  int blocked = 0;
+  int64_t first_waited = 0;
+  for (size_t k = 0; k < js[i].n_after; k++) {
+    int waits = 0;
+    int rc = add_dep_tx(c, &js[i], ids[i], ids, &js[i].after[k], &waits, why);
+    if (rc != 0) {
+      why->job = i;
+      why->dep = k;
+      return rc;
+    }
+    if (waits && !blocked++) first_waited = why->after_id;
+  }
+  if (!blocked) return 0;
+  sqlite3_stmt *s = stmt(c, ST_BLOCK);
+  if (!s) return -1;
+  char message[80];
+  snprintf(message, sizeof message, "waiting for job %lld%s", (long long)first_waited,
+           blocked > 1 ? " and others" : "");
+  if (sqlite3_bind_int64(s, 1, ids[i]) || sqlite3_bind_int(s, 2, blocked) ||
+      sqlite3_bind_text(s, 3, message, -1, SQLITE_TRANSIENT))
+    return store_bind_failed(c, s);
+  return store_step_done(c, s);
+}
+
+int store_insert_batch(const store_new_job *js, size_t n, int64_t *ids, int *reused,
+                       job_row *rows, store_batch_refusal *why) {
+  store_conn *c = store_conn_get();
+  if (!c || store_tx_begin(c) < 0) return -1;
+  memset(why, 0, sizeof *why);
+  int rc = 0;
+  for (size_t i = 0; rc == 0 && i < n; i++) {
+    int over = quota_check(c, &js[i]);
+    if (over != 0) {
+      why->job = i;
+      rc = over < 0 ? -1 : 2;
+      break;
+    }
+    reused[i] = js[i].reuse ? insert_reused_tx(c, &js[i], &ids[i]) : 0;
+    if (reused[i] < 0) rc = -1;
+    else if (reused[i] == 0) rc = insert_queued_tx(c, &js[i], &ids[i]);
+  }
+  for (size_t i = 0; rc == 0 && i < n; i++) rc = add_deps_tx(c, js, i, ids, why);
+  size_t read = 0;
+  for (; rc == 0 && rows && read < n; read++) rc = read_back(c, ids[read], &rows[read]);
+  int committed = store_tx_end(c, rc == 0 ? 0 : -1) == 0;
+  if (rows && (rc != 0 || !committed))
+    for (size_t i = 0; i < read; i++) job_row_free(&rows[i]);
+  if (rc != 0) return rc;
+  return committed ? 0 : -1;
 }
 
 /* ---- reading jobs -------------------------------------------------- */

@@ -184,6 +184,44 @@ const store_migration store_migrations[] = {
      "    WHERE NEW.state IN ('queued','running')\n"
      "    ON CONFLICT (owner_id, state) DO UPDATE SET n = n + 1;\n"
      "END;\n"},
+    /* "after": a queued job with blocked > 0 waits for that many of the
+    ** jobs it names in job_deps (docs/daemon.md, "Dependencies").  The
+    ** owner's queue index leaves it out, so the fair-share pick stays one
+    ** index lookup per owner.  The triggers are the only code that moves a
+    ** dependent: every way a job ends (finish, cancel, recovery after a
+    ** crash) is an UPDATE of state, and the connection turns on
+    ** recursive_triggers so that a failure reaches the dependents of
+    ** dependents. */
+    {15, "after: job dependencies, blocked jobs out of the queue index",
+     "ALTER TABLE jobs ADD COLUMN blocked INTEGER NOT NULL DEFAULT 0;\n"
+     "CREATE TABLE job_deps (\n"
+     "  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,\n"
+     "  after_id INTEGER NOT NULL,\n"
+     "  PRIMARY KEY (job_id, after_id)\n"
+     ") WITHOUT ROWID;\n"
+     "CREATE INDEX job_deps_after ON job_deps(after_id);\n"
+     "DROP INDEX jobs_owner_queue;\n"
+     "CREATE INDEX jobs_owner_queue ON jobs(owner_id, priority DESC, id)\n"
+     "  WHERE state = 'queued' AND blocked = 0;\n"
+     "CREATE TRIGGER job_deps_succeeded AFTER UPDATE OF state ON jobs\n"
+     "  WHEN NEW.state = 'succeeded' AND OLD.state <> 'succeeded' BEGIN\n"
+     "  UPDATE jobs SET blocked = blocked - 1,\n"
+     "    progress_message = CASE WHEN blocked = 1 THEN 'queued' ELSE progress_message END\n"
+     "    WHERE state = 'queued' AND blocked > 0\n"
+     "    AND id IN (SELECT job_id FROM job_deps WHERE after_id = NEW.id);\n"
+     "END;\n"
+     "CREATE TRIGGER job_deps_failed AFTER UPDATE OF state ON jobs\n"
+     "  WHEN NEW.state IN ('failed','cancelled') AND OLD.state NOT IN ('failed','cancelled')\n"
+     "  BEGIN\n"
+     "  UPDATE jobs SET state = 'failed', finished_at = NEW.finished_at,\n"
+     "    progress_message = 'failed', eta_s = NULL, blocked = 0,\n"
+     "    error_code = 'dependency_failed', error_field = 'after',\n"
+     "    error_message = 'job ' || NEW.id || ', which this job runs after, ' ||\n"
+     "      CASE NEW.state WHEN 'failed' THEN 'failed' ELSE 'was cancelled' END ||\n"
+     "      '; this job did not start'\n"
+     "    WHERE state = 'queued'\n"
+     "    AND id IN (SELECT job_id FROM job_deps WHERE after_id = NEW.id);\n"
+     "END;\n"},
 };
 
 const int store_migrations_count =

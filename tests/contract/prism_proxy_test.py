@@ -431,6 +431,8 @@ def drive(r, tmp):
             r.record("slow job is still running", [f"state {running['state']}: make SLOW_SPEC slower"])
         qid = queued["id"]
         r.strict("queued job", "GET", f"/v1/jobs/{qid}", 200, check=job_check("flux_fit", "queued"))
+        r.strict("queued job's place", "GET", f"/v1/jobs/{qid}", 200,
+                 check=lambda v, h, d: [] if v["queue_position"] == 1 else [f"queue_position {v['queue_position']}"])
         r.strict("result of a queued job", "GET", f"/v1/jobs/{qid}/result", 409)
         r.strict("result.h5 of a queued job", "GET", f"/v1/jobs/{qid}/result.h5", 409)
         r.strict("cancel queued", "DELETE", f"/v1/jobs/{qid}", 200, check=job_check(state="cancelled"))
@@ -441,6 +443,28 @@ def drive(r, tmp):
         gone = r.wait_state(slow["id"], ("cancelled", "succeeded", "failed"), timeout_s=30)
         r.record("running job ends cancelled",
                  [] if gone and gone["state"] == "cancelled" else [f"job: {gone and gone['state']}"])
+
+    # an array submission: the second waits for the first; a refused one
+    batch, _, _ = r.strict("submit an array", "POST", "/v1/jobs", 201,
+                           body=[dict(FAST_SPEC, name="contract-first"),
+                                 dict(FAST_SPEC, name="contract-after", after=[{"array_index": 0}])],
+                           check=lambda v, h, d: [] if len(v["jobs"]) == 2 and
+                           v["jobs"][1]["after"] == [v["jobs"][0]["id"]] else [f"jobs {v.get('jobs')}"])
+    if batch:
+        last = r.wait_state(batch["jobs"][1]["id"], ("succeeded", "failed", "cancelled"))
+        r.record("the dependent job succeeds after its parent",
+                 [] if last and last["state"] == "succeeded" else [f"job: {last}"])
+    r.strict("an array with one bad spec", "POST", "/v1/jobs", 422,
+             body=[FAST_SPEC, {"kind": "flux_fit", "params": {"S": "steep"}}],
+             check=lambda v, h, d: [] if v["error"]["field"].startswith("[1].params") else [f"field {v['error']}"])
+    r.strict("a dependency cycle", "POST", "/v1/jobs", 422,
+             body=[dict(FAST_SPEC, after=[{"array_index": 1}]), dict(FAST_SPEC, after=[{"array_index": 0}])],
+             check=lambda v, h, d: [] if v["error"]["field"] == "[0].after" else [f"field {v['error']}"])
+    r.strict("list by name prefix and time", "GET",
+             "/v1/jobs?name=contract-f&created_after=2000-01-01T00:00:00Z&created_before=2999-01-01T00:00:00.5Z",
+             200, check=lambda v, h, d: [] if v["jobs"] and all(j["name"].startswith("contract-f") for j in v["jobs"])
+             else [f"names {[j['name'] for j in v['jobs']]}"])
+    r.lenient("a bad time", "GET", "/v1/jobs?created_after=yesterday", 422, field="created_after")
 
     # listing and paging
     r.strict("list", "GET", "/v1/jobs", 200,

@@ -22,7 +22,7 @@
 static char db_path[256];
 
 static int64_t add_job(const char *kind, int priority, const char *hash) {
-  store_new_job j = {kind, NULL, priority, "{\"kind\":\"x\"}", "{\"n\":1}", hash, 0, 0, 1, NULL, NULL, NULL};
+  store_new_job j = {kind, NULL, priority, "{\"kind\":\"x\"}", "{\"n\":1}", hash, 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
   int64_t id = 0;
   CHECK(store_insert_job(&j, &id, NULL) == 0);
   return id;
@@ -87,7 +87,7 @@ static void raw_text(const char *sql, char *out, size_t n) {
 
 /* The newest migration (store_schema.c appends them). */
 #define LATEST (store_migrations[store_migrations_count - 1].version)
-#define LATEST_TEXT "14"
+#define LATEST_TEXT "15"
 
 static void migrations(void) {
   CHECK_INT(LATEST, atoi(LATEST_TEXT));
@@ -144,7 +144,7 @@ static void migrations(void) {
 }
 
 static void insert_returns_row(void) {
-  store_new_job j = {"k", "named", 7, "{\"kind\":\"k\"}", "{\"n\":2}", "h-row", 0, 0, 1, NULL, NULL, NULL};
+  store_new_job j = {"k", "named", 7, "{\"kind\":\"k\"}", "{\"n\":2}", "h-row", 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
   int64_t id = 0;
   job_row r;
   CHECK(store_insert_job(&j, &id, &r) == 0);
@@ -244,11 +244,90 @@ static void claim_order_and_transitions(void) {
   CHECK_INT(claim(), 0);
 }
 
+/* A batch: all or nothing; "after" blocks a job until its parents
+** succeed, and a parent's failure fails its dependents, theirs too. */
+static void dependencies(void) {
+  store_new_job base = {"k", NULL, 0, "{}", "{\"n\":1}", "h-dep", 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
+  store_new_job js[3] = {base, base, base};
+  store_dep on0 = {0, 0}, on1 = {0, 1};
+  js[1].after = &on0;
+  js[1].n_after = 1;
+  js[2].after = &on1;
+  js[2].n_after = 1;
+  int64_t ids[3];
+  int reused[3];
+  job_row rows[3];
+  store_batch_refusal why;
+  CHECK_INT(store_insert_batch(js, 3, ids, reused, rows, &why), 0);
+  CHECK_HAS(rows[1].progress_message, "waiting for job");
+  CHECK_STR(rows[0].after, "[]");
+  for (int i = 0; i < 3; i++) job_row_free(&rows[i]);
+  job_row r = get(ids[2]);
+  char want[32];
+  snprintf(want, sizeof want, "[%lld]", (long long)ids[1]);
+  CHECK_STR(r.after, want);
+  job_row_free(&r);
+  int64_t pos;
+  CHECK(store_queue_position(ids[0], &pos) == 0);
+  CHECK_INT(pos, 1);
+  CHECK(store_queue_position(ids[1], &pos) == 0);
+  CHECK_INT(pos, 0); /* blocked: not in the queue yet */
+  CHECK_INT(claim(), ids[0]);
+  CHECK_INT(claim(), 0); /* the others wait */
+  CHECK(store_finish_succeeded(ids[0], "results/d0", "d0", NULL) == 0);
+  r = get(ids[1]);
+  CHECK_STR(r.progress_message, "queued");
+  job_row_free(&r);
+  CHECK_INT(claim(), ids[1]);
+  cr_error e;
+  cr_error_clear(&e);
+  cr_error_set(&e, CR_EIO, "", "disk on fire");
+  CHECK(store_finish_failed(ids[1], &e) == 0);
+  r = get(ids[2]);
+  CHECK_INT(r.state, JOB_FAILED);
+  CHECK_STR(r.error_code, "dependency_failed");
+  CHECK_STR(r.error_field, "after");
+  CHECK(strstr(r.error_message, "failed") != NULL);
+  job_row_free(&r);
+  CHECK_INT(claim(), 0);
+
+  /* A cascade through a queued parent that is cancelled. */
+  store_new_job chain[3] = {base, base, base};
+  chain[1].after = &on0;
+  chain[1].n_after = 1;
+  chain[2].after = &on1;
+  chain[2].n_after = 1;
+  CHECK_INT(store_insert_batch(chain, 3, ids, reused, NULL, &why), 0);
+  cancel_outcome out;
+  CHECK(store_cancel(ids[0], &out) == 0);
+  CHECK_INT(state_of(ids[1]), JOB_FAILED);
+  CHECK_INT(state_of(ids[2]), JOB_FAILED);
+  r = get(ids[1]);
+  CHECK(strstr(r.error_message, "was cancelled") != NULL);
+  job_row_free(&r);
+
+  /* A failed parent is refused, and nothing of the batch is stored. */
+  long long before = raw_count("SELECT count(*) FROM jobs");
+  store_dep failed = {ids[2], 0};
+  store_new_job late[2] = {base, base};
+  late[1].after = &failed;
+  late[1].n_after = 1;
+  CHECK_INT(store_insert_batch(late, 2, ids, reused, NULL, &why), 3);
+  CHECK_INT(why.job, 1);
+  CHECK_INT(why.dep, 0);
+  CHECK_STR(why.state, "failed");
+  store_dep absent = {987654, 0};
+  late[1].after = &absent;
+  CHECK_INT(store_insert_batch(late, 2, ids, reused, NULL, &why), 3);
+  CHECK_STR(why.state, "");
+  CHECK_INT(raw_count("SELECT count(*) FROM jobs"), before);
+}
+
 static void reuse(void) {
   int64_t orig = add_job("k", 0, "same-hash");
   CHECK_INT(claim(), orig);
   CHECK(store_finish_succeeded(orig, "results/x", "cafe", NULL) == 0);
-  store_new_job j = {"k", "again", 0, "{}", "{\"n\":1}", "same-hash", 0, 0, 1, NULL, NULL, NULL};
+  store_new_job j = {"k", "again", 0, "{}", "{\"n\":1}", "same-hash", 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
   int64_t id = 0, id2 = 0;
   CHECK_INT(store_insert_reused(&j, &id, NULL), 1);
   job_row r = get(id);
@@ -264,7 +343,7 @@ static void reuse(void) {
   CHECK_INT(r.reused_from, orig);
   job_row_free(&r);
   long long before = raw_count("SELECT count(*) FROM jobs");
-  store_new_job k = {"k", NULL, 0, "{}", "{}", "no-such-hash", 0, 0, 1, NULL, NULL, NULL};
+  store_new_job k = {"k", NULL, 0, "{}", "{}", "no-such-hash", 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
   CHECK_INT(store_insert_reused(&k, &id, NULL), 0);
   CHECK_INT(raw_count("SELECT count(*) FROM jobs"), before);
 }
@@ -380,10 +459,10 @@ static void bind_failures(void) {
   CHECK_STR(r.progress_detail, "{\"k\":1}");
   job_row_free(&r);
 
-  store_new_job j = {"bind", NULL, 0, big, "{}", "b2", 0, 0, 1, NULL, NULL, NULL};
+  store_new_job j = {"bind", NULL, 0, big, "{}", "b2", 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
   int64_t id2 = 0;
   CHECK_INT(store_insert_job(&j, &id2, NULL), -1);
-  store_new_job k = {"bind", NULL, 0, "{}", "{}", big, 0, 0, 1, NULL, NULL, NULL};
+  store_new_job k = {"bind", NULL, 0, "{}", "{}", big, 0, 0, 1, NULL, NULL, NULL, 0, NULL, 0};
   CHECK_INT(store_insert_reused(&k, &id2, NULL), -1);
   CHECK_INT(raw_count("SELECT count(*) FROM jobs"), 1);
 
@@ -547,6 +626,7 @@ int main(void) {
   CHECK(store_open(db_path, 0, 0, err, sizeof err) == 0);
   insert_returns_row();
   claim_order_and_transitions();
+  dependencies();
   reuse();
   recovery();
   paging();
