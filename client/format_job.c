@@ -36,15 +36,21 @@ static const char *str_or(const json_t *obj, const char *key, const char *dflt) 
   return s ? s : dflt;
 }
 
-/* "42.0% (eta 3m20s) message" for a running job; "" otherwise. */
+/* "42.0% (eta 3m20s) message" for a running job, what a queued one waits
+** for; "" otherwise. */
 static void progress_text(char *buf, size_t n, const json_t *job) {
   const json_t *p = json_object_get(job, "progress");
   const char *state = str_or(job, "state", "");
   buf[0] = '\0';
+  const char *msg = str_or(p, "message", "");
+  /* A queued job's message says what it waits for ("waiting for job 6"). */
+  if (!strcmp(state, "queued") && *msg && strcmp(msg, "queued") != 0) {
+    snprintf(buf, n, "%s", msg);
+    return;
+  }
   if (strcmp(state, "running") != 0 || !json_is_object(p)) return;
   const json_t *f = json_object_get(p, "fraction");
   const json_t *eta = json_object_get(p, "eta_s");
-  const char *msg = str_or(p, "message", "");
   char eta_txt[32] = "";
   if (json_is_number(eta)) {
     char d[24];
@@ -79,6 +85,22 @@ static void row_time(FILE *out, const char *label, const json_t *job, const char
   row(out, label, t);
 }
 
+/* "job 3, job 5" from the job's after[], when it names any. */
+static void after_row(FILE *out, const json_t *job) {
+  const json_t *after = json_object_get(job, "after");
+  char buf[512];
+  size_t used = 0, i;
+  const json_t *id;
+  buf[0] = '\0';
+  json_array_foreach(after, i, id) {
+    int w = snprintf(buf + used, sizeof buf - used, "%sjob %lld", i ? ", " : "",
+                     (long long)json_integer_value(id));
+    if (w < 0 || (size_t)w >= sizeof buf - used) break;
+    used += (size_t)w;
+  }
+  if (used) row(out, "after", buf);
+}
+
 void ctl_format_job(FILE *out, const json_t *job) {
   char buf[512];
   const char *name = str_or(job, "name", NULL);
@@ -89,6 +111,13 @@ void ctl_format_job(FILE *out, const json_t *job) {
   char state[600];
   snprintf(state, sizeof state, "%s%s%s", str_or(job, "state", "?"), *buf ? ", " : "", buf);
   row(out, "state", state);
+  const json_t *pos = json_object_get(job, "queue_position");
+  if (json_is_integer(pos)) {
+    long long ahead = (long long)json_integer_value(pos) - 1;
+    snprintf(buf, sizeof buf, "position %lld (%lld job%s ahead)", ahead + 1, ahead, ahead == 1 ? "" : "s");
+    row(out, "queue", buf);
+  }
+  after_row(out, job);
   ctl_format_number(buf, sizeof buf, json_object_get(job, "priority"));
   row(out, "priority", buf);
   row_time(out, "created", job, "created_at");

@@ -48,11 +48,15 @@ typedef struct {
   int contacted; /* the daemon has answered at least once */
 } watcher;
 
-/* "queued, 3rd in the queue" from queue_position; else the state. */
+/* "queued, position 3 in the queue" from queue_position, or what a queued
+** job waits for ("queued, waiting for job 6"); else the state. */
 static void state_text(char *buf, size_t n, const char *state, const json_t *job) {
   const json_t *pos = json_object_get(job, "queue_position");
+  const char *msg = json_string_value(json_object_get(json_object_get(job, "progress"), "message"));
   if (!strcmp(state, "queued") && json_is_integer(pos))
     snprintf(buf, n, "queued, position %lld in the queue", (long long)json_integer_value(pos));
+  else if (!strcmp(state, "queued") && msg && *msg && strcmp(msg, "queued") != 0)
+    snprintf(buf, n, "queued, %.70s", msg);
   else
     snprintf(buf, n, "%s", state);
 }

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "log.h"
+#include "suggest.h"
 
 void config_defaults(creepd_config *c) {
   memset(c, 0, sizeof *c);
@@ -257,9 +258,8 @@ void config_usage(void) {
           "Flags override the config file; see deploy/creepd.conf.example.\n");
 }
 
-/* Flag name (without "--") -> config key. */
-static const char *flag_key(const char *flag) {
-  static const char *const map[][2] = {{"listen", "listen"},
+/* The flags of `creepd serve` (without "--") and the settings they set. */
+static const char *const flag_map[][2] = {{"listen", "listen"},
                                        {"port", "port"},
                                        {"data-dir", "data_dir"},
                                        {"workers", "workers"},
@@ -274,9 +274,21 @@ static const char *flag_key(const char *flag) {
                                        {"tls-cert", "tls_cert"},
                                        {"tls-key", "tls_key"},
                                        {"insecure-http", "insecure_http"}};
-  for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
-    if (strcmp(map[i][0], flag) == 0) return map[i][1];
+#define N_FLAGS (sizeof flag_map / sizeof flag_map[0])
+
+static const char *flag_key(const char *flag) {
+  for (size_t i = 0; i < N_FLAGS; i++)
+    if (strcmp(flag_map[i][0], flag) == 0) return flag_map[i][1];
   return NULL;
+}
+
+/* "unknown flag --NAME", with the nearest known flag when one is near. */
+static void unknown_flag(const char *name, char *err, size_t errlen) {
+  const char *names[N_FLAGS + 3] = {"config", "help"};
+  for (size_t i = 0; i < N_FLAGS; i++) names[2 + i] = flag_map[i][0];
+  const char *near = cr_suggest(name, names);
+  snprintf(err, errlen, "unknown flag --%s%s%s%s", name, near ? " (did you mean --" : "",
+           near ? near : "", near ? "?)" : "");
 }
 
 /* Splits "--name=value" or "--name value"; advances *i past what it used. */
@@ -323,7 +335,7 @@ int config_from_args(creepd_config *c, int argc, char **argv, char *err,
     if (strcmp(name, "config") == 0) continue;
     const char *key = flag_key(name);
     if (!key) {
-      snprintf(err, errlen, "unknown flag --%s", name);
+      unknown_flag(name, err, errlen);
       return -1;
     }
     char msg[512];

@@ -34,6 +34,7 @@
 #include "signals.h"
 #include "store.h"
 #include "submission.h"
+#include "suggest.h"
 #include "timeutil.h"
 #include "user_admin.h"
 #include "worker.h"
@@ -204,25 +205,66 @@ static int run_usage(void) {
   return 2;
 }
 
+/* A flag's value as "--flag VALUE" or "--flag=VALUE"; NULL if argv[*i] is
+** not that flag; *missing when it is but no value follows. */
+static const char *run_flag(const char *flag, int argc, char **argv, int *i, int *missing) {
+  size_t n = strlen(flag);
+  if (strncmp(argv[*i], flag, n) != 0) return NULL;
+  if (argv[*i][n] == '=') return argv[*i] + n + 1;
+  if (argv[*i][n] != '\0') return NULL;
+  if (*i + 1 >= argc) { *missing = 1; return NULL; }
+  return argv[++*i];
+}
+
+/* 1 .. 1024, decimal digits only. */
+static int parse_threads(const char *s, int *threads) {
+  if (!*s || strlen(s) > 4 || strspn(s, "0123456789") != strlen(s)) return -1;
+  *threads = atoi(s);
+  return *threads >= 1 && *threads <= 1024 ? 0 : -1;
+}
+
+/* The command line of `creepd run`; a refusal names the flag and the rule
+** (and the nearest known flag for a misspelt one). */
 static int run_args(int argc, char **argv, const char **spec, const char **out,
-                    int *threads) {
+                    int *threads, char *err, size_t errn) {
+  static const char *const flags[] = {"--out", "--threads", NULL};
   *spec = *out = NULL;
   *threads = 1;
   for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) *out = argv[++i];
-    else if (strncmp(argv[i], "--out=", 6) == 0) *out = argv[i] + 6;
-    else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc) *threads = atoi(argv[++i]);
-    else if (strncmp(argv[i], "--threads=", 10) == 0) *threads = atoi(argv[i] + 10);
-    else if (argv[i][0] != '-' && !*spec) *spec = argv[i];
-    else return -1;
+    const char *v;
+    int missing = 0;
+    if ((v = run_flag("--out", argc, argv, &i, &missing))) {
+      if (!*v) return snprintf(err, errn, "--out needs a directory"), -1;
+      *out = v;
+    } else if ((v = run_flag("--threads", argc, argv, &i, &missing))) {
+      if (parse_threads(v, threads) < 0)
+        return snprintf(err, errn, "--threads must be an integer from 1 to 1024, got '%s'", v), -1;
+    } else if (missing) {
+      return snprintf(err, errn, "%s needs a value", argv[i]), -1;
+    } else if (argv[i][0] == '-') {
+      char name[64], hint[96];
+      snprintf(name, sizeof name, "%.*s", (int)strcspn(argv[i], "="), argv[i]);
+      return snprintf(err, errn, "unknown option '%s'%s", argv[i],
+                      cr_suggest_text(hint, sizeof hint, name, flags)), -1;
+    } else if (*spec) {
+      return snprintf(err, errn, "one SPEC.json only; '%s' is a second", argv[i]), -1;
+    } else {
+      *spec = argv[i];
+    }
   }
-  return (*spec && *out && *threads >= 1 && *threads <= 1024) ? 0 : -1;
+  if (!*spec) return snprintf(err, errn, "no SPEC.json given"), -1;
+  if (!*out) return snprintf(err, errn, "--out DIR is required (where result.h5 and result.json go)"), -1;
+  return 0;
 }
 
 static int cmd_run(int argc, char **argv) {
   const char *spec_path, *out;
   int threads;
-  if (run_args(argc, argv, &spec_path, &out, &threads) < 0) return run_usage();
+  char err_text[256];
+  if (run_args(argc, argv, &spec_path, &out, &threads, err_text, sizeof err_text) < 0) {
+    fprintf(stderr, "creepd run: %s\n", err_text);
+    return run_usage();
+  }
   json_error_t jerr;
   json_t *spec = json_load_file(spec_path, JSON_REJECT_DUPLICATES, &jerr);
   if (!spec) {

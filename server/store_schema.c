@@ -216,7 +216,7 @@ const store_migration store_migrations[] = {
      "  UPDATE jobs SET state = 'failed', finished_at = NEW.finished_at,\n"
      "    progress_message = 'failed', eta_s = NULL, blocked = 0,\n"
      "    error_code = 'dependency_failed', error_field = 'after',\n"
-     "    error_message = 'job ' || NEW.id || ', which this job runs after, ' ||\n"
+     "    error_message = 'after: job ' || NEW.id || ', which this job runs after, ' ||\n"
      "      CASE NEW.state WHEN 'failed' THEN 'failed' ELSE 'was cancelled' END ||\n"
      "      '; this job did not start'\n"
      "    WHERE state = 'queued'\n"

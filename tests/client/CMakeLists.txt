@@ -2,7 +2,7 @@
 # daemon; the end-to-end tests start a real creepd.
 set(CLIENT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-foreach(t cli format progress)
+foreach(t cli format progress suggest)
   add_executable(test_client_${t} test_${t}.c)
   target_link_libraries(test_client_${t} PRIVATE creepctl_core)
   target_include_directories(test_client_${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)

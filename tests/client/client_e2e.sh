@@ -38,6 +38,8 @@ run "submit --wait" 0 submit --wait "$spec" && {
   # (queued, or already running: the worker may take it before the answer)
   has "submit prints the job" "$tmp/out" "submitted job 1 (landscape, "
   has "wait ends succeeded" "$tmp/out" "job 1 landscape: succeeded"
+  [ "$(grep -c succeeded "$tmp/out")" = 1 ] && pass "the final state is printed once" ||
+    fail "the final state more than once: $(cat "$tmp/out")"
 }
 run "submit -q" 0 submit -q "$spec"
 id=$(cat "$tmp/out")
@@ -113,6 +115,58 @@ for _ in $(seq 1 100); do
 done
 run "status of the queued job" 0 status "$queued" && has "it is queued" "$tmp/out" "  state        queued"
 run "list shows the user's counts" 0 list && has "the counts" "$tmp/out" "user admin: 1 running, 1 queued"
+
+# --- arrays, "after", --name/--priority, list filters, the queue (golden) --------
+cat >"$tmp/pair.json" <<'JSON'
+[{"kind": "landscape", "preset": "ocr-fig5", "name": "pair-a"},
+ {"kind": "landscape", "preset": "ocr-fig5", "name": "pair-b", "after": [{"array_index": 0}]}]
+JSON
+pa=$((queued + 1)) pb=$((queued + 2))
+run "submit an array" 0 submit --priority -3 "$tmp/pair.json" && {
+  printf 'submitted job %s (landscape, queued)\nsubmitted job %s (landscape, queued)\n' "$pa" "$pb" >"$tmp/want"
+  diff "$tmp/want" "$tmp/out" >/dev/null && pass "submit of an array: golden text" ||
+    { fail "submit of an array:"; diff "$tmp/want" "$tmp/out"; }
+}
+run "status of the array's first" 0 status "$pa" && {
+  sed -n '1,4p' "$tmp/out" >"$tmp/got"
+  printf 'job %s: landscape "pair-a"\n  state        queued\n  queue        position 2 (1 job ahead)\n  priority     -3\n' "$pa" >"$tmp/want"
+  diff "$tmp/want" "$tmp/got" >/dev/null && pass "status of a queued job: golden text" ||
+    { fail "status of a queued job:"; diff "$tmp/want" "$tmp/got"; }
+}
+run "status of its dependent" 0 status "$pb" && {
+  sed -n '1,4p' "$tmp/out" >"$tmp/got"
+  printf 'job %s: landscape "pair-b"\n  state        queued, waiting for job %s\n  after        job %s\n  priority     -3\n' "$pb" "$pa" "$pa" >"$tmp/want"
+  diff "$tmp/want" "$tmp/got" >/dev/null && pass "status of a waiting job: golden text" ||
+    { fail "status of a waiting job:"; diff "$tmp/want" "$tmp/got"; }
+}
+run "list --name" 0 list --name pair- && {
+  [ "$(grep -c ' pair-' "$tmp/out")" = 2 ] && pass "list --name finds the two" || fail "list --name: $(cat "$tmp/out")"
+}
+run "list --created-before" 0 list --name pair- --created-before 2000-01-01T00:00:00Z &&
+  has "none before 2000" "$tmp/out" "no jobs"
+run "submit --name" 0 submit -q --name renamed "$spec"
+named=$(cat "$tmp/out")
+run "status of the renamed job" 0 status "$named" && has "its name" "$tmp/out" "job $named: landscape \"renamed\""
+run "list --created-after" 0 list --name renamed --created-after 2000-01-01T00:00:00Z &&
+  [ "$(grep -c ' renamed' "$tmp/out")" = 1 ] && pass "list --created-after" || fail "list --created-after: $(cat "$tmp/out")"
+run "a misspelt flag" 4 list --nmae pair- && has "the nearest flag" "$tmp/err" "unknown option '--nmae' (did you mean \"--name\"?)"
+# plain wait lines (not a terminal): where a queued job stands, once (the
+# renamed job, at priority 0, is now ahead of pair-a at -3)
+for j in "$pa" "$pb"; do
+  timeout --preserve-status -s INT 1.5 "$ctl" wait "$j" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  [ "$rc" = 130 ] && pass "wait on queued job $j, interrupted (exit 130)" || fail "wait on job $j exited $rc"
+  [ "$j" = "$pa" ] && want="job $pa: queued, position 3 in the queue" || want="job $pb: queued, waiting for job $pa"
+  printf '%s\n' "$want" >"$tmp/want"
+  diff "$tmp/want" "$tmp/out" >/dev/null && pass "wait line of queued job $j: golden text" ||
+    { fail "wait line of queued job $j:"; diff "$tmp/want" "$tmp/out"; }
+done
+run "cancel the array's first" 0 cancel "$pa"
+run "its dependent fails" 1 wait "$pb" && {
+  has "the reason" "$tmp/out" "dependency_failed: after: job $pa, which this job runs after, was cancelled"
+  has "the field" "$tmp/out" "field: after"
+}
+run "cancel the renamed job" 0 cancel "$named"
 run "result of a queued job is an HTTP error" 6 result "$queued" &&
   has "the server's message" "$tmp/err" "creepctl: server answered 409 conflict:"
 run "cancel queued" 0 cancel "$queued" && has "cancelled at once" "$tmp/out" "job $queued: cancelled"

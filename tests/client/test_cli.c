@@ -45,6 +45,20 @@ static void test_commands(void) {
   CHECK_STR(a.kind, "landscape");
   CHECK_INT(a.limit, 20);
   CHECK(a.cursor == NULL);
+  CHECK_INT(P(NULL, "submit", "s.json", "--name", "run 3", "--priority", "-5"), 0);
+  CHECK_STR(a.name, "run 3");
+  CHECK_INT(a.has_priority, 1);
+  CHECK_INT(a.priority, -5);
+  CHECK_INT(P(NULL, "submit", "s.json", "--priority=0"), 0);
+  CHECK_INT(a.has_priority, 1);
+  CHECK_INT(a.priority, 0);
+  CHECK_INT(P(NULL, "submit", "s.json"), 0);
+  CHECK_INT(a.has_priority, 0);
+  CHECK_INT(P(NULL, "list", "--name", "fig", "--created-after", "2026-12-22T04:00:00Z",
+              "--created-before=2026-12-23T00:00:00.5Z"), 0);
+  CHECK_STR(a.name, "fig");
+  CHECK_STR(a.created_after, "2026-12-22T04:00:00Z");
+  CHECK_STR(a.created_before, "2026-12-23T00:00:00.5Z");
   CHECK_INT(P(NULL, "list", "--cursor", "abc=="), 0);
   CHECK_STR(a.cursor, "abc==");
   CHECK_INT(a.limit, 0);
@@ -123,6 +137,19 @@ static void test_refused(void) {
   refused("option --limit needs a value", P(NULL, "list", "--limit"), err);
   refused("option -o needs a file name", P(NULL, "fetch", "3", "-o"), err);
   refused("unknown option '--bogus'", P(NULL, "list", "--bogus"), err);
+  /* The nearest known name, for flags (a value given with '=' aside) and
+  ** commands; none when nothing is near. */
+  refused("unknown option '--limti' (did you mean \"--limit\"?)", P(NULL, "list", "--limti", "3"), err);
+  refused("unknown option '--stat=queued' (did you mean \"--state\"?)", P(NULL, "list", "--stat=queued"), err);
+  refused("unknown command 'lsit' (did you mean \"list\"?)", P(NULL, "lsit"), err);
+  CHECK(strstr((P(NULL, "list", "--bogus"), err), "did you mean") == NULL);
+  refused("--priority must be an integer from -100 to 100, got 'high'", P(NULL, "submit", "f", "--priority", "high"), err);
+  refused("--priority must be an integer from -100 to 100, got '101'", P(NULL, "submit", "f", "--priority=101"), err);
+  refused("--priority does not apply", P(NULL, "list", "--priority", "1"), err);
+  refused("--created-after must be a UTC time YYYY-MM-DDTHH:MM:SSZ, got 'yesterday'",
+          P(NULL, "list", "--created-after", "yesterday"), err);
+  refused("--created-before must be a UTC time", P(NULL, "list", "--created-before", "2026-12-22T04:00:00"), err);
+  refused("--created-after does not apply", P(NULL, "status", "3", "--created-after", "2026-12-22T04:00:00Z"), err);
   refused("must start with http:// or https://", P(NULL, "--server", "127.0.0.1:8080", "list"), err);
   refused("must start with http://", P("ftp://x", "list"), err);
   refused("name a host", P(NULL, "--server", "http://", "list"), err);

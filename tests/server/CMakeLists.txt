@@ -43,6 +43,8 @@ foreach(t auth users_api socket tls)
   server_py_test(${t} "sanitize" 300 ${SELFTEST} ${CREEPCTL})
 endforeach()
 server_py_test(fair_share "sanitize" 300 ${SELFTEST})
+# Array submissions, "after" (kill -9 included), queue position, list filters.
+server_py_test(jobs_after "sanitize" 300 ${SELFTEST})
 server_py_test(quotas "sanitize" 300 ${SELFTEST})
 server_py_test(retention "sanitize;fault" 300 ${SELFTEST})
 # The production binary, with its landscape kinds.

@@ -64,6 +64,20 @@ def test(binary, *_unused):
 
         p = subprocess.run([binary, "run", "--out", out], capture_output=True, text=True, timeout=30)
         check(p.returncode == 2 and "usage" in p.stderr, "usage exit %d" % p.returncode)
+        # Each refusal names the flag and the rule, or the nearest flag.
+        spec_path = os.path.join(work, "spec.json")
+        for args, said in ((["--out", out, "--threads", "abc"],
+                            "--threads must be an integer from 1 to 1024, got 'abc'"),
+                           (["--out", out, "--threads=0"], "got '0'"),
+                           (["--out", out, "--threds", "2"],
+                            "unknown option '--threds' (did you mean \"--threads\"?)"),
+                           (["--threads", "2"], "--out DIR is required"),
+                           (["--out"], "--out needs a value")):
+            p = subprocess.run([binary, "run", spec_path] + args, capture_output=True, text=True, timeout=30)
+            check(p.returncode == 2 and said in p.stderr, "creepd run %r -> %d: %s" % (args, p.returncode, p.stderr))
+        p = subprocess.run([binary, "serve", "--prot", "1"], capture_output=True, text=True, timeout=30)
+        check(p.returncode == 2 and "unknown flag --prot (did you mean --port?)" in p.stderr,
+              "creepd serve --prot -> %d: %s" % (p.returncode, p.stderr))
         for root, _d, files in os.walk(work):
             check(not [f for f in files if ".tmp." in f], "temporary files in %s" % root)
     finally:
