@@ -55,6 +55,11 @@ json_t *cr_preset_apply(const cr_preset_table *t, const json_t *params,
     json_decref(base);
     return NULL;
   }
+  if (t->aliases && cr_spec_respell_like(base, params, t->aliases) < 0) {
+    json_decref(base);
+    cr_error_set(err, CR_ENOMEM, "params", "out of memory");
+    return NULL;
+  }
   json_t *merged = cr_json_merge(base, params);
   int ok = merged != NULL;
   const char *key;

@@ -25,6 +25,9 @@ typedef struct cr_preset_table {
   const char *const *params; /* the JSON text of each one's params, same order */
   const char *const *whole;  /* members replaced whole; NULL or NULL-terminated */
   const char *const *typed;  /* replaced whole on another "type"; likewise */
+  /* Fields renamed to carry their unit; a spec's old spelling wins the
+  ** merge (cr_spec_respell_like).  NULL: none. */
+  const struct cr_spec_alias_site *aliases;
 } cr_preset_table;
 
 /* The params of preset name (a new reference), or NULL if there is none. */

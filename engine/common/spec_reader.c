@@ -273,3 +273,39 @@ json_t *cr_json_merge(const json_t *base, const json_t *over) {
   }
   return cr_json_done(out, ok);
 }
+
+const char *cr_spec_spelling(const json_t *obj, const char *path, const cr_spec_alias *a,
+                             cr_error *err) {
+  int has_new = json_object_get(obj, a->name) != NULL;
+  if (!json_object_get(obj, a->old_name)) return a->name;
+  if (!has_new) return a->old_name;
+  char field[CR_PATH_MAX];
+  cr_path_key(field, path, a->old_name);
+  cr_error_set(err, CR_EINVAL, field, "is the old name of %s; give one of them, not both", a->name);
+  return NULL;
+}
+
+/* The object at a dotted path below root ("" is root); NULL if absent. */
+static json_t *object_at(json_t *root, const char *at) {
+  json_t *obj = root;
+  char seg[CR_PATH_MAX];
+  while (obj && *at) {
+    size_t n = strcspn(at, ".");
+    snprintf(seg, sizeof seg, "%.*s", (int)n, at);
+    obj = json_object_get(obj, seg);
+    at += n + (at[n] == '.');
+  }
+  return json_is_object(obj) ? obj : NULL;
+}
+
+int cr_spec_respell_like(json_t *base, const json_t *params, const cr_spec_alias_site *sites) {
+  for (const cr_spec_alias_site *site = sites; site->at; site++) {
+    json_t *b = object_at(base, site->at), *p = object_at((json_t *)params, site->at);
+    for (const cr_spec_alias *a = site->aliases; b && p && a->name; a++) {
+      json_t *v = json_object_get(b, a->name);
+      if (!v || !json_object_get(p, a->old_name)) continue;
+      if (json_object_set(b, a->old_name, v) < 0 || json_object_del(b, a->name) < 0) return -1;
+    }
+  }
+  return 0;
+}

@@ -60,6 +60,32 @@ int cr_rule_range(double v, double lo, double hi, const char *field, cr_error *e
 int cr_rule_one_of(const char *s, const char *const *choices, const char *field,
                    int *index, cr_error *err);
 
+/* A field renamed to carry its unit ("q_sc" -> "q_sc_m2_per_yr"); the old
+** name stays accepted (docs/landscape.md, "Units in names"). */
+typedef struct cr_spec_alias {
+  const char *name;     /* the documented name */
+  const char *old_name; /* accepted on input */
+} cr_spec_alias;
+
+/* The spelling obj uses for a: name, or old_name when only that is given
+** (name when neither is); NULL with err set when both are.  Readers read
+** the key it returns, so that an error names what the spec says. */
+const char *cr_spec_spelling(const json_t *obj, const char *path, const cr_spec_alias *a,
+                             cr_error *err);
+
+/* Where renamed fields sit: a dotted path of objects below params
+** ("flux_law", "glassy.fixed"; "" for params itself) and their aliases,
+** ending with {NULL}. */
+typedef struct cr_spec_alias_site {
+  const char *at;
+  const cr_spec_alias *aliases;
+} cr_spec_alias_site;
+
+/* Before a preset (base, the kind's own text, which uses the new names)
+** is merged under a spec's params: each field the spec spells the old way
+** is renamed so in base, so that the merge never holds both spellings. */
+int cr_spec_respell_like(json_t *base, const json_t *params, const cr_spec_alias_site *sites);
+
 /* Deep merge for presets: a new object, base's keys overridden by over's;
 ** nested objects merge, anything else (arrays included) is replaced. */
 json_t *cr_json_merge(const json_t *base, const json_t *over);

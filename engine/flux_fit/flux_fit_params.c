@@ -17,8 +17,17 @@
 
 static const char *const LAW_NAMES[CR_FIT_LAWS] = {"glassy", "nonlinear",
                                                    "linear"};
+/* The fixed parameters as canonical params store them (the old names keep
+** spec hashes), and as specs spell them (a unit in the name, issue 18). */
 static const char *const GLASSY_NAMES[4] = {"S_c", "q_sc", "A", "beta"};
 static const char *const NONLINEAR_NAMES[2] = {"K", "S_c"};
+static const cr_spec_alias GLASSY_ALIASES[] = {{"q_sc_m2_per_yr", "q_sc"}, {NULL, NULL}};
+static const cr_spec_alias NONLINEAR_ALIASES[] = {{"K_m2_per_yr", "K"}, {NULL, NULL}};
+/* Each fixed parameter's alias (NULL: a dimensionless one, not renamed). */
+static const cr_spec_alias *const GLASSY_KEYS[4] = {NULL, &GLASSY_ALIASES[0], NULL, NULL};
+static const cr_spec_alias *const NONLINEAR_KEYS[2] = {&NONLINEAR_ALIASES[0], NULL};
+static const cr_spec_alias_site cr_fit_alias_sites[] = {
+    {"glassy.fixed", GLASSY_ALIASES}, {"nonlinear.fixed", NONLINEAR_ALIASES}, {NULL, NULL}};
 
 /* Table S1: by-eye critical gradient and flux at each field site; a preset
 ** fixes the glassy law's S_c and q_sc (merged as every kind's presets are,
@@ -26,7 +35,8 @@ static const char *const NONLINEAR_NAMES[2] = {"K", "S_c"};
 const char *const cr_fit_preset_names[] = {
     "table-s1-yoo2007", "table-s1-gabet2003", "table-s1-martin2000a",
     "table-s1-martin2000b", "table-s1-roering1999", NULL};
-#define FIXED(S_c, q_sc) "{\"glassy\": {\"fixed\": {\"S_c\": " S_c ", \"q_sc\": " q_sc "}}}"
+#define FIXED(S_c, q_sc) \
+  "{\"glassy\": {\"fixed\": {\"S_c\": " S_c ", \"q_sc_m2_per_yr\": " q_sc "}}}"
 static const char *const PRESET_TEXTS[] = {
     FIXED("0.229", "1.66e-4"), /* Frog's Hollow, NSW */
     FIXED("0.513", "1.11e-4"), /* Santa Ynez Valley, CA */
@@ -34,7 +44,8 @@ static const char *const PRESET_TEXTS[] = {
     FIXED("0.4", "1.23e-3"),   /* Queen Charlotte Is., group B */
     FIXED("0.487", "2.0e-3"),  /* Oregon Coast Range */
 };
-static const cr_preset_table PRESETS = {cr_fit_preset_names, PRESET_TEXTS, NULL, NULL};
+static const cr_preset_table PRESETS = {cr_fit_preset_names, PRESET_TEXTS, NULL, NULL,
+                                        cr_fit_alias_sites};
 
 json_t *cr_fit_apply_preset(const json_t *params, const char *name,
                             cr_error *err) {
@@ -93,24 +104,31 @@ static int read_laws(const json_t *params, cr_fit_params *p, cr_error *err) {
   return 0;
 }
 
-/* A "fixed" object: each named parameter > 0 and <= its bound. */
+/* A "fixed" object: each named parameter > 0 and <= its bound, under its
+** name or, for one renamed to carry its unit, either spelling. */
 static int read_fixed(const json_t *law_obj, const char *path,
-                      const char *const *names, const double *hi, size_t k,
-                      double *fixed, cr_error *err) {
+                      const char *const *names, const cr_spec_alias *const *aliases,
+                      const double *hi, size_t k, double *fixed, cr_error *err) {
   char fpath[CR_PATH_MAX];
   cr_path_key(fpath, path, "fixed");
   const json_t *fx;
   for (size_t a = 0; a < k; a++) fixed[a] = NAN;
   if (cr_spec_object(law_obj, path, "fixed", 0, &fx, err) < 0) return -1;
   if (!fx) return 0;
-  const char *allowed[5] = {NULL};
-  for (size_t a = 0; a < k; a++) allowed[a] = names[a];
+  const char *allowed[9] = {NULL};
+  size_t n_allowed = 0;
+  for (size_t a = 0; a < k; a++) {
+    allowed[n_allowed++] = aliases[a] ? aliases[a]->name : names[a];
+    if (aliases[a]) allowed[n_allowed++] = aliases[a]->old_name;
+  }
   if (cr_spec_no_unknown_keys(fx, fpath, allowed, err) < 0) return -1;
   for (size_t a = 0; a < k; a++) {
-    if (!json_object_get(fx, names[a])) continue;
+    const char *key = aliases[a] ? cr_spec_spelling(fx, fpath, aliases[a], err) : names[a];
+    if (!key) return -1;
+    if (!json_object_get(fx, key)) continue;
     char field[CR_PATH_MAX];
-    cr_path_key(field, fpath, names[a]);
-    if (cr_spec_number(fx, fpath, names[a], 1, 0, &fixed[a], err) < 0 ||
+    cr_path_key(field, fpath, key);
+    if (cr_spec_number(fx, fpath, key, 1, 0, &fixed[a], err) < 0 ||
         cr_rule_gt(fixed[a], 0, field, err) < 0 ||
         cr_rule_le(fixed[a], hi[a], field, err) < 0)
       return -1;
@@ -134,11 +152,11 @@ static int read_law_options(const json_t *params, cr_fit_params *p,
       cr_spec_no_unknown_keys(g ? g : empty, "params.glassy", gkeys, err) == 0 &&
       cr_spec_enum(g ? g : empty, "params.glassy", "creep_form", 0,
                    "zero_at_flat", forms, &form, err) == 0 &&
-      read_fixed(g ? g : empty, "params.glassy", GLASSY_NAMES, glassy_hi, 4,
+      read_fixed(g ? g : empty, "params.glassy", GLASSY_NAMES, GLASSY_KEYS, glassy_hi, 4,
                  p->glassy_fixed, err) == 0 &&
       cr_spec_no_unknown_keys(nl ? nl : empty, "params.nonlinear", nkeys,
                               err) == 0 &&
-      read_fixed(nl ? nl : empty, "params.nonlinear", NONLINEAR_NAMES,
+      read_fixed(nl ? nl : empty, "params.nonlinear", NONLINEAR_NAMES, NONLINEAR_KEYS,
                  nonlinear_hi, 2, p->nonlinear_fixed, err) == 0)
     rc = 0;
   p->creep_form = form == 1 ? CR_CREEP_PAPER : CR_CREEP_ZERO_AT_FLAT;

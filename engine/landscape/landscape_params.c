@@ -70,6 +70,19 @@ static int strictly_increasing(const double *a, size_t n, const char *field,
   return 0;
 }
 
+enum { ALIAS_D, ALIAS_K, ALIAS_Q_SC };
+static const cr_spec_alias LAW_ALIASES[] = {
+    [ALIAS_D] = {"D_m2_per_yr", "D"}, [ALIAS_K] = {"K_m2_per_yr", "K"},
+    [ALIAS_Q_SC] = {"q_sc_m2_per_yr", "q_sc"}, {NULL, NULL}};
+const cr_spec_alias_site cr_landscape_alias_sites[] = {{"flux_law", LAW_ALIASES}, {NULL, NULL}};
+
+/* A law's field of unit m^2/yr, by whichever name the spec gives it. */
+static int law_m2_per_yr(const json_t *fl, const char *path, int alias, double *out,
+                         cr_error *err) {
+  const char *key = cr_spec_spelling(fl, path, &LAW_ALIASES[alias], err);
+  return key ? num_range(fl, path, key, 1, 0, 0, 1, 1e6, out, err) : -1;
+}
+
 static int read_law(const json_t *params, cr_flux_law *law, cr_error *err) {
   const char *path = "params.flux_law";
   const json_t *fl;
@@ -80,23 +93,23 @@ static int read_law(const json_t *params, cr_flux_law *law, cr_error *err) {
   memset(law, 0, sizeof *law);
   law->type = (cr_law_type)t;
   if (law->type == CR_LAW_LINEAR) {
-    static const char *const keys[] = {"type", "D", NULL};
+    static const char *const keys[] = {"type", "D_m2_per_yr", "D", NULL};
     if (cr_spec_no_unknown_keys(fl, path, keys, err) < 0) return -1;
-    return num_range(fl, path, "D", 1, 0, 0, 1, 1e6, &law->D, err);
+    return law_m2_per_yr(fl, path, ALIAS_D, &law->D, err);
   }
   if (law->type == CR_LAW_NONLINEAR) {
-    static const char *const keys[] = {"type", "K", "S_c", NULL};
+    static const char *const keys[] = {"type", "K_m2_per_yr", "K", "S_c", NULL};
     if (cr_spec_no_unknown_keys(fl, path, keys, err) < 0) return -1;
-    if (num_range(fl, path, "K", 1, 0, 0, 1, 1e6, &law->K, err) < 0) return -1;
+    if (law_m2_per_yr(fl, path, ALIAS_K, &law->K, err) < 0) return -1;
     return num_range(fl, path, "S_c", 1, 0, 0, 1, 10, &law->S_c, err);
   }
-  static const char *const keys[] = {"type", "S_c", "q_sc", "A", "beta",
-                                     "creep_form", NULL};
+  static const char *const keys[] = {"type", "S_c", "q_sc_m2_per_yr", "q_sc", "A",
+                                     "beta", "creep_form", NULL};
   if (cr_spec_no_unknown_keys(fl, path, keys, err) < 0) return -1;
   static const char *const forms[] = {"zero_at_flat", "paper", NULL};
   int form;
   if (num_range(fl, path, "S_c", 1, 0, 0, 1, 10, &law->S_c, err) < 0 ||
-      num_range(fl, path, "q_sc", 1, 0, 0, 1, 1e6, &law->q_sc, err) < 0 ||
+      law_m2_per_yr(fl, path, ALIAS_Q_SC, &law->q_sc, err) < 0 ||
       num_range(fl, path, "A", 1, 0, 0, 1, 1e9, &law->A, err) < 0 ||
       num_range(fl, path, "beta", 1, 0, 0, 1, 20, &law->beta, err) < 0 ||
       cr_spec_enum(fl, path, "creep_form", 0, "zero_at_flat", forms, &form,

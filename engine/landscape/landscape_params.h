@@ -14,6 +14,7 @@
 
 #include "cr_error.h"
 #include "flux_law.h"
+#include "spec_reader.h"
 
 typedef struct cr_phase {
   double duration_yr;
@@ -56,6 +57,11 @@ typedef struct cr_landscape_params {
 /* Reads params (path "params"), filling defaults and checking every rule.
 ** 0 on success; -1 with *err set.  *out must be freed with
 ** cr_landscape_params_free even on failure. */
+/* The flux law's fields renamed to carry their unit (D_m2_per_yr,
+** K_m2_per_yr, q_sc_m2_per_yr); the old short names stay accepted, and
+** canonical params, results and HDF5 keep the old ones (spec hashes). */
+extern const cr_spec_alias_site cr_landscape_alias_sites[];
+
 int cr_landscape_params_read(const json_t *params, cr_landscape_params *out,
                              cr_error *err);
 void cr_landscape_params_free(cr_landscape_params *p);

@@ -12,7 +12,7 @@ static const char OCR_FIG5[] =
     "{\"length_m\": 40.0, \"cells\": 40, \"base_level_m\": 0.0,"
     " \"density_ratio\": 2.0,"
     " \"schedule\": [{\"duration_yr\": 2.0e7, \"uplift_m_per_yr\": 7.5e-5}],"
-    " \"flux_law\": {\"type\": \"glassy\", \"S_c\": 0.5, \"q_sc\": 2.0e-3,"
+    " \"flux_law\": {\"type\": \"glassy\", \"S_c\": 0.5, \"q_sc_m2_per_yr\": 2.0e-3,"
     "               \"A\": 222.0, \"beta\": 2.5, \"creep_form\": \"zero_at_flat\"},"
     " \"initial\": {\"type\": \"flat\"}, \"scheme\": \"implicit\","
     " \"snapshots_yr\": [1.0e5, 1.0e6, 2.0e7], \"stop_at_steady\": false}";
@@ -23,7 +23,7 @@ static const char SANTA_YNEZ_FIGS7[] =
     " \"density_ratio\": 2.0,"
     " \"schedule\": [{\"duration_yr\": 25000.0, \"uplift_m_per_yr\": 5.0e-4},"
     "              {\"duration_yr\": 16500.0, \"uplift_m_per_yr\": 0.0}],"
-    " \"flux_law\": {\"type\": \"glassy\", \"S_c\": 0.513, \"q_sc\": 1.11e-4,"
+    " \"flux_law\": {\"type\": \"glassy\", \"S_c\": 0.513, \"q_sc_m2_per_yr\": 1.11e-4,"
     "               \"A\": 9010.0, \"beta\": 1.5, \"creep_form\": \"zero_at_flat\"},"
     " \"initial\": {\"type\": \"flat\"}, \"scheme\": \"implicit\","
     " \"snapshots_yr\": [25000.0, 41500.0], \"stop_at_steady\": false}";
@@ -34,7 +34,7 @@ static const char *const NAMES[] = {"ocr-fig5", "santa-ynez-figS7", NULL};
 static const char *const TEXTS[] = {OCR_FIG5, SANTA_YNEZ_FIGS7};
 static const char *const WHOLE[] = {"initial", "observed", NULL};
 static const char *const TYPED[] = {"flux_law", NULL};
-static const cr_preset_table TABLE = {NAMES, TEXTS, WHOLE, TYPED};
+static const cr_preset_table TABLE = {NAMES, TEXTS, WHOLE, TYPED, cr_landscape_alias_sites};
 
 json_t *cr_landscape_preset(const char *name) { return cr_preset_params(&TABLE, name); }
 

@@ -52,7 +52,7 @@ static const char PAPER_FIG2_SMALL[] =
 const char *const cr_sweep_preset_names[] = {"paper-fig2", "paper-fig2-small", NULL};
 static const char *const TEXTS[] = {PAPER_FIG2, PAPER_FIG2_SMALL};
 static const char *const TYPED[] = {"side_walls", NULL};
-static const cr_preset_table TABLE = {cr_sweep_preset_names, TEXTS, NULL, TYPED};
+static const cr_preset_table TABLE = {cr_sweep_preset_names, TEXTS, NULL, TYPED, NULL};
 
 json_t *cr_sweep_apply_preset(const json_t *params, const char *preset, cr_error *err) {
   return cr_preset_apply(&TABLE, params, preset, err);

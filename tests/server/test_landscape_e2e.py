@@ -68,6 +68,33 @@ def test(binary, *_unused):
                                        "params": {"initial": {"type": "job", "job_id": job["id"], "z_m": [0]}}})
         check(status == 422 and body["error"]["field"] == "params.initial", "job reference with extras -> %d" % status)
 
+        # Units in names (issue 18): q_sc_m2_per_yr and the old q_sc are one
+        # spec; canonical params keep the old name, so the hash is unchanged.
+        check("q_sc" in done["params"]["flux_law"] and "q_sc_m2_per_yr" not in done["params"]["flux_law"],
+              "canonical params keep q_sc: %r" % done["params"]["flux_law"])
+        for spelling in ("q_sc_m2_per_yr", "q_sc"):
+            same = d.submit({"flux_law": {"type": "glassy", spelling: 2.0e-3}}, kind="landscape",
+                            preset="ocr-fig5", reuse=True)
+            check(same["reused_from"] == job["id"] and same["spec_hash"] == done["spec_hash"],
+                  "%s: the same spec as the preset's: %r" % (spelling, same))
+        status, body, _ = d.post_json({"kind": "landscape", "preset": "ocr-fig5",
+                                       "params": {"flux_law": {"type": "glassy", "q_sc": 1e-3,
+                                                               "q_sc_m2_per_yr": 1e-3}}})
+        check(status == 422 and body["error"]["field"] == "params.flux_law.q_sc"
+              and "old name of q_sc_m2_per_yr" in body["error"]["message"], "both spellings -> %d %r" % (status, body))
+        status, body, _ = d.post_json({"kind": "landscape", "preset": "ocr-fig5",
+                                       "params": {"flux_law": {"type": "glassy", "q_sc": -1}}})
+        check(status == 422 and body["error"]["field"] == "params.flux_law.q_sc", "the old name is named: %r" % body)
+        fixed = d.submit({"S": [0.1, 0.2, 0.3, 0.4, 0.5], "q": [1e-4, 2e-4, 4e-4, 1e-3, 5e-3]}, kind="flux_fit",
+                         preset="table-s1-yoo2007")
+        check(fixed["params"]["glassy"]["fixed"] == {"S_c": 0.229, "q_sc": 1.66e-4}, "a fit preset's canonical fixed: %r"
+              % fixed["params"]["glassy"]["fixed"])
+        for spelling in ("q_sc_m2_per_yr", "q_sc"):
+            over = d.submit({"S": [0.1, 0.2, 0.3, 0.4, 0.5], "q": [1e-4, 2e-4, 4e-4, 1e-3, 5e-3],
+                             "glassy": {"fixed": {spelling: 1.66e-4}}}, kind="flux_fit", preset="table-s1-yoo2007")
+            check(over["spec_hash"] == fixed["spec_hash"], "%s over the preset: the same spec" % spelling)
+        d.wait_state(fixed["id"], ("succeeded", "failed"), timeout=120)
+
         again = d.submit({}, kind="landscape", preset="ocr-fig5", reuse=True)
         check(again["state"] == "succeeded" and again["reused_from"] == job["id"], "reuse of ocr-fig5")
         rc = d.stop()
