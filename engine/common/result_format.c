@@ -28,3 +28,18 @@ void cr_format_row_number(FILE *out, const char *label, const json_t *v, const c
   }
   cr_format_row(out, label, buf);
 }
+
+void cr_result_reason_if_null(json_t *obj, const char *key, const char *reason, int *ok) {
+  if (!*ok || !json_is_null(json_object_get(obj, key)) || !reason) return;
+  char name[128];
+  snprintf(name, sizeof name, "%s_reason", key);
+  if (json_object_set_new(obj, name, json_string(reason)) != 0) *ok = 0;
+}
+
+void cr_format_measured(char *buf, size_t n, const json_t *obj, const char *key) {
+  char name[128];
+  snprintf(name, sizeof name, "%s_reason", key);
+  const char *reason = json_string_value(json_object_get(obj, name));
+  if (json_is_null(json_object_get(obj, key)) && reason) snprintf(buf, n, "- (%s)", reason);
+  else cr_format_number(buf, n, json_object_get(obj, key));
+}

@@ -21,4 +21,13 @@ void cr_format_row(FILE *out, const char *label, const char *value);
 void cr_format_row_number(FILE *out, const char *label, const json_t *value,
                           const char *unit);
 
+/* Why a value is missing: a result that cannot give a number gives null
+** and, beside it, "KEY_reason": a sentence (issue 18).  This sets that
+** reason when obj.key is null (and nothing otherwise), so a result builder
+** calls it once per measured field after packing its numbers. */
+void cr_result_reason_if_null(json_t *obj, const char *key, const char *reason, int *ok);
+
+/* cr_format_number of obj.key; for a null with a reason, "- (REASON)". */
+void cr_format_measured(char *buf, size_t n, const json_t *obj, const char *key);
+
 #endif

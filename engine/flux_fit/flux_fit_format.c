@@ -14,16 +14,18 @@ static int in_array(const json_t *a, const char *s) {
   return 0;
 }
 
-/* One fitted parameter: "value ± sigma", "(fixed)", or "± ?" when the data
-** cannot constrain it (sigma null). */
-static void fit_parameter(FILE *out, const json_t *fit, const char *name) {
-  char buf[96];
+/* One fitted parameter: "value ± sigma UNIT", "value UNIT (fixed)", or
+** "± ?" when the data cannot constrain it (sigma null); unit from the fit's
+** param_units, none for a dimensionless one ("1"). */
+static void fit_parameter(FILE *out, const json_t *fit, const char *name, const char *unit) {
+  char buf[128], u[32] = "";
   const json_t *v = json_object_get(json_object_get(fit, "params"), name);
   const json_t *sigma = json_object_get(json_object_get(fit, "sigma"), name);
+  if (unit && strcmp(unit, "1") != 0) snprintf(u, sizeof u, " %s", unit);
   if (!json_is_number(v)) snprintf(buf, sizeof buf, "-");
-  else if (in_array(json_object_get(fit, "fixed"), name)) snprintf(buf, sizeof buf, "%.6g (fixed)", json_number_value(v));
-  else if (json_is_number(sigma)) snprintf(buf, sizeof buf, "%.6g ± %.3g", json_number_value(v), json_number_value(sigma));
-  else snprintf(buf, sizeof buf, "%.6g ± ? (not identifiable)", json_number_value(v));
+  else if (in_array(json_object_get(fit, "fixed"), name)) snprintf(buf, sizeof buf, "%.6g%s (fixed)", json_number_value(v), u);
+  else if (json_is_number(sigma)) snprintf(buf, sizeof buf, "%.6g ± %.3g%s", json_number_value(v), json_number_value(sigma), u);
+  else snprintf(buf, sizeof buf, "%.6g%s ± ? (not identifiable)", json_number_value(v), u);
   cr_format_row(out, name, buf);
 }
 
@@ -41,11 +43,14 @@ static void flux_fit_one(FILE *out, const char *law, const json_t *fit) {
   size_t i;
   const json_t *name;
   if (json_is_array(names)) {
-    json_array_foreach(names, i, name) if (json_is_string(name)) fit_parameter(out, fit, json_string_value(name));
+    const json_t *units = json_object_get(fit, "param_units");
+    json_array_foreach(names, i, name)
+      if (json_is_string(name))
+        fit_parameter(out, fit, json_string_value(name), json_string_value(json_array_get(units, i)));
   } else {
     const char *key;
     const json_t *v;
-    json_object_foreach(json_object_get(fit, "params"), key, v) fit_parameter(out, fit, key);
+    json_object_foreach(json_object_get(fit, "params"), key, v) fit_parameter(out, fit, key, NULL);
   }
   cr_format_row_number(out, "rms log residual", json_object_get(fit, "rms_log_residual"), "");
 }

@@ -90,11 +90,12 @@ static int make_collapse(fit_run *r) {
   return 0;
 }
 
-static json_t *fit_json(const cr_fit_result *f) {
+static json_t *fit_json(const cr_fit_result *f, int l) {
   json_t *j = json_pack("{s:b, s:s}", "ok", f->ok, "message", f->message);
   if (!j || !f->ok) return j;
   json_t *vals = json_object(), *sig = json_object(), *names = json_array(),
-         *fixed = json_array(), *cov = json_array(), *iv = json_object();
+         *fixed = json_array(), *cov = json_array(), *iv = json_object(),
+         *units = json_array();
   size_t k = f->n_params;
   int ok = 1;
   for (size_t a = 0; a < k; a++) {
@@ -105,6 +106,7 @@ static json_t *fit_json(const cr_fit_result *f) {
                             : json_pack("[o, o]", cr_jnum(f->lo[a]), cr_jnum(f->hi[a])),
                 &ok);
     cr_json_append(names, json_string(f->names[a]), &ok);
+    cr_json_append(units, json_string(UNITS[l][a]), &ok);
     if (f->fixed[a]) cr_json_append(fixed, json_string(f->names[a]), &ok);
     cr_json_append(cov, cr_jarray(&f->cov[a * k], k), &ok);
   }
@@ -112,6 +114,7 @@ static json_t *fit_json(const cr_fit_result *f) {
   cr_json_set(j, "sigma", sig, &ok);
   cr_json_set(j, "interval_1sigma", iv, &ok);
   cr_json_set(j, "param_names", names, &ok);
+  cr_json_set(j, "param_units", units, &ok); /* "1": dimensionless */
   cr_json_set(j, "fixed", fixed, &ok);
   cr_json_set(j, "covariance", cov, &ok);
   /* The largest correlation between free parameters: near 1, the data do
@@ -143,7 +146,7 @@ static json_t *result_json(const fit_run *r, double wall_s) {
   cr_json_set(curves, "S", cr_jarray(r->curve_S, (size_t)p->curve_points), &ok);
   for (int l = 0; l < CR_FIT_LAWS; l++) {
     if (!p->want[l]) continue;
-    cr_json_set(fits, LAW_NAMES[l], fit_json(&r->fit[l]), &ok);
+    cr_json_set(fits, LAW_NAMES[l], fit_json(&r->fit[l], l), &ok);
     if (r->curve_q[l])
       cr_json_set(curves, LAW_NAMES[l], cr_jarray(r->curve_q[l], (size_t)p->curve_points),
                   &ok);

@@ -91,6 +91,21 @@ static void landscape_cells(FILE *out, const json_t *final) {
   }
 }
 
+/* The comparison with params.observed: its RMSEs, or why one is missing. */
+static void landscape_field(FILE *out, const json_t *fc) {
+  if (!json_is_object(fc)) return;
+  char buf[160];
+  cr_format_row_number(out, "observed points", json_object_get(fc, "points"), "");
+  if (json_is_number(json_object_get(fc, "rmse_z_m")))
+    cr_format_row_number(out, "RMSE elevation", json_object_get(fc, "rmse_z_m"), "m");
+  else {
+    cr_format_measured(buf, sizeof buf, fc, "rmse_z_m");
+    cr_format_row(out, "RMSE elevation", buf);
+  }
+  cr_format_measured(buf, sizeof buf, fc, "rmse_S");
+  cr_format_row(out, "RMSE gradient", buf);
+}
+
 void cr_landscape_format_result(const json_t *r, FILE *out) {
   const json_t *final = json_object_get(r, "final");
   char buf[96], s1[32], s2[32];
@@ -107,8 +122,12 @@ void cr_landscape_format_result(const json_t *r, FILE *out) {
     cr_format_row(out, "max gradient", s1);
   }
   const json_t *x_c = json_object_get(r, "x_c_m");
+  const char *x_c_why = json_string_value(json_object_get(r, "x_c_m_reason"));
   if (json_is_number(x_c)) cr_format_row_number(out, "x_c (S > S_c from)", x_c, "m");
-  else cr_format_row(out, "x_c (S > S_c from)", "none: S stays below S_c");
+  else {
+    snprintf(buf, sizeof buf, "none: %s", x_c_why ? x_c_why : "S stays below S_c");
+    cr_format_row(out, "x_c (S > S_c from)", buf);
+  }
   landscape_steady(out, r);
   cr_format_row_number(out, "mass-balance error", json_object_get(r, "mass_balance_error"), "");
   cr_format_number(s1, sizeof s1, json_object_get(r, "steps"));
@@ -116,4 +135,5 @@ void cr_landscape_format_result(const json_t *r, FILE *out) {
   snprintf(buf, sizeof buf, "%s (%s rejected)", s1, s2);
   cr_format_row(out, "steps", buf);
   landscape_snapshots(out, r);
+  landscape_field(out, json_object_get(r, "field_comparison"));
 }

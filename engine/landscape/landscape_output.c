@@ -12,6 +12,7 @@
 #include "h5util.h"
 #include "json_build.h"
 #include "json_util.h"
+#include "result_format.h"
 
 #ifndef CREEPD_VERSION
 #define CREEPD_VERSION "unknown"
@@ -275,6 +276,8 @@ static json_t *field_json(const cr_observed *ob, const cr_field_fit *ff) {
     cr_json_set(j, "S_obs", cr_jarray(ob->S, ob->n), &ok);
     cr_json_set(j, "S_model", cr_jarray(ff->S_model, ob->n), &ok);
   }
+  cr_result_reason_if_null(j, "rmse_z_m", "params.observed gives no z_m", &ok);
+  cr_result_reason_if_null(j, "rmse_S", "params.observed gives no S", &ok);
   return cr_json_done(j, ok);
 }
 
@@ -313,6 +316,9 @@ static json_t *result_json(cr_land_out *o, const cr_stepper *st,
   cr_json_set(res, "wall_time_s", cr_jnum(r->wall_time_s), &ok);
   if (p->observed.n > 0)
     cr_json_set(res, "field_comparison", field_json(&p->observed, ff), &ok);
+  cr_result_reason_if_null(res, "x_c_m", p->law.type == CR_LAW_LINEAR
+                                             ? "the linear law has no critical gradient S_c"
+                                             : "S stays below S_c everywhere", &ok);
   return cr_json_done(res, ok);
 }
 

@@ -39,6 +39,12 @@ static const cr_kind_migration landscape_migrations[] = {
      "  wall_time_s REAL\n"
      ");\n",
      2},
+    /* The field comparison (params.observed), NULL without one. */
+    {2, "landscape summaries: the comparison with an observed profile",
+     "ALTER TABLE landscape_summaries ADD COLUMN observed_points INTEGER;\n"
+     "ALTER TABLE landscape_summaries ADD COLUMN rmse_z_m REAL;\n"
+     "ALTER TABLE landscape_summaries ADD COLUMN rmse_S REAL;\n",
+     0},
 };
 
 static const cr_kind_column landscape_cols[] = {
@@ -66,6 +72,9 @@ static const cr_kind_column landscape_cols[] = {
     {"steps", CR_COL_RESULT, "steps"},
     {"rejected_steps", CR_COL_RESULT, "rejected_steps"},
     {"wall_time_s", CR_COL_RESULT, "wall_time_s"},
+    {"observed_points", CR_COL_RESULT, "field_comparison.points"},
+    {"rmse_z_m", CR_COL_RESULT, "field_comparison.rmse_z_m"},
+    {"rmse_S", CR_COL_RESULT, "field_comparison.rmse_S"},
 };
 
 const cr_kind_tables cr_landscape_tables = {

@@ -12,6 +12,7 @@
 #include "h5util.h"
 #include "json_build.h"
 #include "profiles.h"
+#include "result_format.h"
 #include "transition.h"
 #include "free_all.h"
 
@@ -135,6 +136,28 @@ static json_t *numbers(const double *v, size_t n) {
   return cr_json_done(arr, ok);
 }
 
+/* "KEY_reason" beside each null of the collapse's results. */
+static void add_reasons(json_t *o, const cr_sweep_collapse *c, int *ok) {
+  char flow[256], mu[160];
+  if (c->runs_used == 0)
+    snprintf(mu, sizeof mu, "none of the %zu angle%s run showed a creep-flow transition (z_c)",
+             (size_t)c->n_runs, c->n_runs == 1 ? "" : "s");
+  else
+    snprintf(mu, sizeof mu, "one angle with a transition gives mu_c but no spread");
+  if (c->runs_used == 0)
+    snprintf(flow, sizeof flow, "%s, so the collapse has no points", mu);
+  else
+    snprintf(flow, sizeof flow,
+             "the flow branch (mu/mu_c above %g) holds fewer than 3 collapse points from the "
+             "%zu angle%s with a transition", CR_SWEEP_FLOW_X_LO, (size_t)c->runs_used,
+             c->runs_used == 1 ? "" : "s");
+  cr_result_reason_if_null(o, "beta", flow, ok);
+  cr_result_reason_if_null(o, "beta_err", c->flow_ok ? "the flow fit gives no error" : flow, ok);
+  cr_result_reason_if_null(o, "mu_c", mu, ok);
+  cr_result_reason_if_null(o, "mu_c_err", c->runs_used == 0 ? mu
+                           : "the spread of mu_c needs at least 2 angles with a transition", ok);
+}
+
 json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
   double nan = NAN;
   json_t *flow = json_pack(
@@ -173,6 +196,7 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
   /* absent without a tilt chain, likewise */
   if (c->hysteresis.chain != CR_SWEEP_CHAIN_NONE)
     cr_json_set(o, "hysteresis", cr_sweep_hysteresis_to_json(&c->hysteresis), &ok);
+  add_reasons(o, c, &ok);
   return cr_json_done(o, ok);
 }
 

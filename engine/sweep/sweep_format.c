@@ -32,6 +32,14 @@ static void sweep_table(FILE *out, const json_t *angles) {
     for (int k = 0; k < 6; k++) cr_format_number(c[k], sizeof c[k], json_object_get(a, keys[k]));
     fprintf(out, "  %9s %13s %11s %14s %9s %15s\n", c[0], c[1], c[2], c[3], c[4], c[5]);
   }
+  /* Why a cell shows "-", once per angle and reason. */
+  json_array_foreach(angles, i, a) {
+    const char *why = json_string_value(json_object_get(a, "z_c_m_reason"));
+    const char *surface = json_string_value(json_object_get(a, "surface_u_x_m_s_reason"));
+    double th = json_number_value(json_object_get(a, "theta_deg"));
+    if (why) fprintf(out, "  theta %g: z_c, u_x(z_c), mu_c -: %s\n", th, why);
+    if (surface) fprintf(out, "  theta %g: surface u_x -: %s\n", th, surface);
+  }
 }
 
 void cr_sweep_format_result(const json_t *r, FILE *out) {
@@ -41,9 +49,11 @@ void cr_sweep_format_result(const json_t *r, FILE *out) {
   if (json_array_size(angles) > 0) sweep_table(out, angles);
   const json_t *collapse = json_object_get(r, "collapse");
   if (json_is_object(collapse)) {
-    char beta[96], mu_c[32];
+    char beta[320], mu_c[320];
     value_with_error(beta, sizeof beta, collapse, "beta");
-    cr_format_number(mu_c, sizeof mu_c, json_object_get(collapse, "mu_c"));
+    if (!json_is_number(json_object_get(collapse, "beta")))
+      cr_format_measured(beta, sizeof beta, collapse, "beta");
+    cr_format_measured(mu_c, sizeof mu_c, collapse, "mu_c");
     fprintf(out, "collapse (u_x/u_x(z_c) vs mu/mu_c)\n");
     cr_format_row(out, "flow exponent beta", beta);
     cr_format_row(out, "mu_c", mu_c);

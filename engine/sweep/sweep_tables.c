@@ -100,6 +100,13 @@ static const cr_kind_migration migrations[] = {
      "ALTER TABLE dem_sweep_bins ADD COLUMN u_x_since_tilt_m_s REAL;\n"
      "ALTER TABLE dem_sweep_bins ADD COLUMN u_x_since_tilt_m_s_err REAL;\n",
      0},
+    /* Why a value is NULL: the result's KEY_reason beside its null. */
+    {4, "dem_sweep: the reasons beside missing beta, mu_c, z_c and surface u_x",
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN beta_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN mu_c_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_angles ADD COLUMN z_c_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_angles ADD COLUMN surface_u_x_reason TEXT;\n",
+     0},
 };
 
 static const cr_kind_column summary_cols[] = {
@@ -115,6 +122,8 @@ static const cr_kind_column summary_cols[] = {
     {"mu_c_err", CR_COL_RESULT, "collapse.mu_c_err"},
     {"beta", CR_COL_RESULT, "collapse.beta"},
     {"beta_err", CR_COL_RESULT, "collapse.beta_err"},
+    {"beta_reason", CR_COL_RESULT, "collapse.beta_reason"},
+    {"mu_c_reason", CR_COL_RESULT, "collapse.mu_c_reason"},
     {"creep_k", CR_COL_RESULT, "collapse.creep_fit.k"},
     {"creep_k_err", CR_COL_RESULT, "collapse.creep_fit.k_err"},
     {"packing_source", CR_COL_RESULT, "packing.source"},
@@ -156,6 +165,8 @@ static const cr_kind_column angle_cols[] = {
     {"resumed", CR_COL_ITEM, "run.resumed"},
     {"wall_s", CR_COL_ITEM, "wall_s"},
     {"error", CR_COL_ITEM, "error"},
+    {"z_c_reason", CR_COL_ITEM, "z_c_m_reason"},
+    {"surface_u_x_reason", CR_COL_ITEM, "surface_u_x_m_s_reason"},
 };
 
 /* The angle's (theta, amplitude), the bin's index, then the profile

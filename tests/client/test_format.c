@@ -8,6 +8,7 @@
 
 #include "check.h"
 #include "format.h"
+#include "result_format.h"
 #include "selftest_kind.h"
 
 static const char *data_dir;
@@ -206,12 +207,12 @@ static void test_flux_fit(void) {
             "flux_fit result: 40 points, uncertainties from q_err, creep form zero_at_flat\n"
             "glassy fit (converged, chi2/dof 1.13)\n"
             "  S_c                  0.513 ± 0.012\n"
-            "  q_sc                 0.000111 ± 4e-06\n"
+            "  q_sc                 0.000111 ± 4e-06 m^2/yr\n"
             "  A                    9010 ± ? (not identifiable)\n"
             "  beta                 1.5 ± 0.08\n"
             "  rms log residual     0.031\n"
             "nonlinear fit (NOT converged, chi2/dof 2.05)\n"
-            "  K                    0.0021 ± 0.0003\n"
+            "  K                    0.0021 ± 0.0003 m^2/yr\n"
             "  S_c                  1.25 (fixed)\n"
             "  rms log residual     0.2\n"
             "linear fit failed: too few points with S > 0\n"
@@ -232,6 +233,46 @@ static void test_dem_sweep(void) {
             "  points               3\n"
             "  repose angle         25.5 deg\n");
   free(s);
+}
+
+/* The field comparison's RMSEs, and why one is missing. */
+static void test_landscape_field(void) {
+  json_t *r = json_pack("{s:s, s:n, s:s, s:{s:i, s:f, s:n, s:s}}", "kind", "landscape", "x_c_m",
+                        "x_c_m_reason", "the linear law has no critical gradient S_c",
+                        "field_comparison", "points", 3, "rmse_z_m", 0.5, "rmse_S", "rmse_S_reason",
+                        "params.observed gives no S");
+  char *s = format_text("landscape", r);
+  CHECK_HAS(s, "  x_c (S > S_c from)   none: the linear law has no critical gradient S_c\n");
+  CHECK_HAS(s, "  observed points      3\n  RMSE elevation       0.5 m\n"
+               "  RMSE gradient        - (params.observed gives no S)\n");
+  free(s);
+}
+
+/* A null beside its reason: the summary says why (issue 18). */
+static void test_dem_sweep_reasons(void) {
+  json_t *r = json_pack(
+      "{s:s, s:[{s:f, s:f, s:n, s:s, s:n, s:n, s:f, s:b}],"
+      " s:{s:n, s:s, s:n, s:s, s:[]}}",
+      "kind", "dem_sweep", "angles", "theta_deg", 20.0, "perturbation_m", 0.0, "z_c_m",
+      "z_c_m_reason", "no creep-flow transition", "u_x_c_m_s", "mu_c", "surface_u_x_m_s",
+      1e-6, "flowing", 0, "collapse", "beta", "beta_reason", "none of the 1 angle run showed a "
+      "creep-flow transition (z_c), so the collapse has no points", "mu_c", "mu_c_reason",
+      "none of the 1 angle run showed a creep-flow transition (z_c)", "points");
+  char *s = format_text("dem_sweep", r);
+  CHECK_HAS(s, "  theta 20: z_c, u_x(z_c), mu_c -: no creep-flow transition\n");
+  CHECK_HAS(s, "  flow exponent beta   - (none of the 1 angle run showed a creep-flow transition (z_c), "
+               "so the collapse has no points)\n");
+  CHECK_HAS(s, "  mu_c                 - (none of the 1 angle run showed a creep-flow transition (z_c))\n");
+  free(s);
+  json_t *o = json_pack("{s:n, s:f}", "beta", "mu_c", 0.4);
+  int ok = 1;
+  cr_result_reason_if_null(o, "beta", "why", &ok);
+  cr_result_reason_if_null(o, "mu_c", "not null: no reason", &ok);
+  cr_result_reason_if_null(o, "absent", "absent: no reason", &ok);
+  CHECK(ok);
+  CHECK_STR(json_string_value(json_object_get(o, "beta_reason")), "why");
+  CHECK(json_object_get(o, "mu_c_reason") == NULL && json_object_get(o, "absent_reason") == NULL);
+  json_decref(o);
 }
 
 static void test_unknown_kind(void) {
@@ -259,6 +300,8 @@ int main(int argc, char **argv) {
   test_landscape();
   test_flux_fit();
   test_dem_sweep();
+  test_dem_sweep_reasons();
+  test_landscape_field();
   test_unknown_kind();
   test_registered_kind();
   return check_report("test_format");

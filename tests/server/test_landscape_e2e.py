@@ -95,6 +95,19 @@ def test(binary, *_unused):
             check(over["spec_hash"] == fixed["spec_hash"], "%s over the preset: the same spec" % spelling)
         d.wait_state(fixed["id"], ("succeeded", "failed"), timeout=120)
 
+        # A field comparison: its RMSEs are shown and stored; a missing one says why.
+        obs = d.submit({"observed": {"x_m": [5.0, 20.0, 35.0], "z_m": [9.0, 6.0, 2.0]}},
+                       kind="landscape", preset="ocr-fig5")
+        d.wait_state(obs["id"], "succeeded", timeout=120)
+        status, ores, _ = d.get("/v1/jobs/%d/result" % obs["id"])
+        fc = ores["field_comparison"]
+        check(fc["rmse_z_m"] > 0 and fc["rmse_S"] is None and fc["rmse_S_reason"] == "params.observed gives no S",
+              "field comparison %r" % {k: fc.get(k) for k in ("rmse_z_m", "rmse_S", "rmse_S_reason")})
+        (pts, rz, rs), = d.sql("SELECT observed_points, rmse_z_m, rmse_S FROM landscape_summaries WHERE job_id = ?",
+                               (obs["id"],))
+        check(pts == 3 and rz == fc["rmse_z_m"] and rs is None, "stored RMSEs %r" % ((pts, rz, rs),))
+        check(ores["x_c_m"] is not None or ores.get("x_c_m_reason"), "x_c_m or its reason")
+
         again = d.submit({}, kind="landscape", preset="ocr-fig5", reuse=True)
         check(again["state"] == "succeeded" and again["reused_from"] == job["id"], "reuse of ocr-fig5")
         rc = d.stop()

@@ -574,13 +574,16 @@ static void old_database(int upto) {
   store_close();
   CHECK_INT(raw_count("SELECT count(*) FROM jobs WHERE spec_hash = 'h-old'"), 1);
   if (landscape) {
-    CHECK_INT(kind_version("landscape"), 1);
+    CHECK_INT(kind_version("landscape"), 2); /* 2: the field comparison's RMSEs */
     CHECK_INT(kind_version("flux_fit"), 1);
+    CHECK(has_column("landscape_summaries", "rmse_z_m") && has_column("landscape_summaries", "rmse_S"));
     CHECK_INT(raw_count("SELECT count(*) FROM landscape_summaries WHERE relief_m = 4.25"),
               upto >= 2);
   }
   if (sweep) {
-    CHECK_INT(kind_version("dem_sweep"), 3); /* 3: u_x_since_tilt_m_s */
+    CHECK_INT(kind_version("dem_sweep"), 4); /* 3: u_x_since_tilt_m_s, 4: the reasons */
+    CHECK(has_column("dem_sweep_summaries", "beta_reason") &&
+          has_column("dem_sweep_angles", "z_c_reason"));
     CHECK(has_column("dem_sweep_bins", "mu_grain") && has_column("dem_sweep_bins", "mu_grain_err"));
     CHECK(has_column("dem_sweep_bins", "u_x_since_tilt_m_s") &&
           has_column("dem_sweep_bins", "u_x_since_tilt_m_s_err"));
@@ -608,7 +611,7 @@ static void interrupted_new_database(void) {
   store_close();
   CHECK_INT(kind_version("selftest"), 2);
   if (kinds_find("landscape", NULL)) {
-    CHECK_INT(kind_version("landscape"), 1);
+    CHECK_INT(kind_version("landscape"), 2);
     CHECK_INT(raw_count("SELECT count(*) FROM sqlite_master WHERE name = 'landscape_summaries'"), 1);
   }
   /* Kind tables from a newer creepd are refused. */

@@ -6,9 +6,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "h5util.h"
 #include "json_build.h"
+#include "result_format.h"
 
 json_t *cr_dem_json_number(double v) {
   return isfinite(v) ? json_real(v) : json_null();
@@ -252,6 +254,27 @@ static json_t *normalized_json(const cr_dem_angle_result *res) {
   return o;
 }
 
+/* "KEY_reason" beside each null of the measured fields: why it is missing. */
+static void add_reasons(json_t *o, const cr_dem_angle_result *res, int *ok) {
+  const cr_dem_transition *t = &res->transition;
+  static const char *const at_zc[] = {"z_c_m", "z_c_err_m", "u_x_c_m_s", "u_x_c_err_m_s", "mu_c",
+                                      "mu_c_err"};
+  const char *no_kink = "no creep-flow transition: the velocity profile has too few usable "
+                        "depth bins for the two-branch fit (the layer did not flow, or is too thin)";
+  const char *no_blocks = "its error needs the transition found again with each time block "
+                          "left out, and with fewer than 2 blocks, or a block without it, there is none";
+  for (size_t i = 0; i < sizeof at_zc / sizeof at_zc[0]; i++) {
+    int is_err = strstr(at_zc[i], "_err") != NULL;
+    const char *why = !t->found ? no_kink
+                      : is_err ? no_blocks
+                               : "no stress ratio mu at z_c (the profile has no mu there)";
+    cr_result_reason_if_null(o, at_zc[i], why, ok);
+  }
+  cr_result_reason_if_null(o, "surface_u_x_m_s",
+                           "the surface band (measure.surface_depth_d grains deep) holds fewer "
+                           "grains than measure.min_grains", ok);
+}
+
 json_t *cr_dem_result_to_json(const cr_dem_angle_spec *spec,
                               const cr_dem_angle_result *res) {
   const cr_dem_transition *t = &res->transition;
@@ -269,6 +292,7 @@ json_t *cr_dem_result_to_json(const cr_dem_angle_spec *spec,
       "normalized", normalized_json(res), "run", run_json(spec, res));
   /* absent: "average_last" (results of specs without the field unchanged) */
   int ok = o != NULL;
+  add_reasons(o, res, &ok);
   if (res->velocity_window != CR_DEM_VELOCITY_AVERAGE_LAST) {
     cr_json_set(o, "velocity_window",
                 json_string(cr_dem_velocity_window_names[res->velocity_window]), &ok);
