@@ -134,7 +134,10 @@ def variant(work, name):
         spec = json.load(f)
     return {"variant": name, "perturbation_m": amplitude, "theta_deg": [a["theta_deg"] for a in angles],
             "any_flowing": bool(flowing),
-            "grains": pk.get("grains"), "L_y_d": pk["L_y_m"] / pk["d_mean_m"],
+            # requested_*: the names since issue 18 (docs/grains.md); older
+            # results held the requested values under grains and d_mean_m
+            "grains": pk.get("requested_grains", pk.get("grains")),
+            "L_y_d": pk["L_y_m"] / pk.get("requested_d_mean_m", pk["d_mean_m"]),
             "E_Pa": spec["params"]["contact"]["E_Pa"],
             "hysteresis": col.get("hysteresis"),
             "timestep_s": der.get("timestep_s"), "repose_angle_deg": r.get("repose_angle_deg"),

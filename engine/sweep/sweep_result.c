@@ -133,35 +133,48 @@ static json_t *run_json(const cr_sweep_run_outcome *r) {
   return cr_json_done(o, ok);
 }
 
+/* The packing's grains in the one vocabulary of counts (docs/grains.md):
+** requested (the spec's plan), grains (inserted: every grain of the packing
+** simulated, frozen ones included), frozen_grains (base and rough walls),
+** mobile_grains (the rest); d_mean_m is measured over the mobile grains,
+** requested_d_mean_m the midpoint of the requested diameters. */
 static json_t *packing_json(const cr_sweep_outcome *o) {
   const cr_sweep_spec *s = o->spec;
   const cr_sweep_geometry *g = &s->d.geo;
   static const char *const sources[] = {"prepared", "id", "file"};
-  /* A prepared packing's geometry is the plan (every grain mobile); the
-  ** preparation froze the base (and rough walls) out of it, so count the
-  ** packing itself when there is one (also on a resumed sweep). */
-  long long mobile = g->n_mobile;
+  /* Without a packing (not written) the plan is all there is. */
+  long long inserted = g->n_grains, mobile = g->n_mobile;
+  double d_mean_m = g->d_mean_m;
   if (o->packing) {
+    double sum_d = 0;
+    inserted = (long long)o->packing->n;
     mobile = 0;
-    for (size_t i = 0; i < o->packing->n; i++) mobile += o->packing->type[i] != DEM_TYPE_FROZEN;
+    for (size_t i = 0; i < o->packing->n; i++)
+      if (o->packing->type[i] != DEM_TYPE_FROZEN) {
+        mobile++;
+        sum_d += 2 * o->packing->radius[i];
+      }
+    if (mobile > 0) d_mean_m = sum_d / (double)mobile;
   }
-  json_t *p = json_pack("{s:s,s:I,s:I,s:f,s:f,s:f,s:f,s:f}", "source",
-                        sources[s->packing], "grains", (json_int_t)g->n_grains,
-                        "mobile_grains", (json_int_t)mobile, "d_min_m", g->d_min_m,
-                        "d_max_m", g->d_max_m, "d_mean_m", g->d_mean_m, "L_x_m",
-                        g->L_x_m, "L_y_m", g->L_y_m);
+  json_t *p = json_pack("{s:s,s:I,s:I,s:I,s:I,s:f,s:f,s:f,s:f,s:f,s:f}", "source",
+                        sources[s->packing], "requested_grains", (json_int_t)g->n_grains,
+                        "grains", (json_int_t)inserted, "frozen_grains",
+                        (json_int_t)(inserted - mobile), "mobile_grains", (json_int_t)mobile,
+                        "d_min_m", g->d_min_m, "d_max_m", g->d_max_m, "requested_d_mean_m",
+                        g->d_mean_m, "d_mean_m", d_mean_m, "L_x_m", g->L_x_m, "L_y_m", g->L_y_m);
   int ok = p != NULL;
   if (s->packing == CR_SWEEP_PACKING_ID) cr_json_set(p, "id", json_string(s->packing_id), &ok);
   if (o->prep) {
     const cr_dem_prepare_report *r = o->prep;
+    /* (its frozen count, "prepare.frozen" before issue 18, is frozen_grains) */
     cr_json_set(
         p, "prepare",
-        json_pack("{s:f,s:f,s:I,s:f,s:o,s:b,s:I,s:f}", "insert_height_m",
+        json_pack("{s:f,s:f,s:I,s:f,s:o,s:b,s:f}", "insert_height_m",
                   r->insert_height_m, "insert_packing_fraction",
                   r->insert_packing_fraction, "steps", (json_int_t)r->steps,
                   "settle_time_s", r->settle_time_s, "ke_per_grain_J",
                   cr_dem_json_number(r->ke_per_grain_J), "reached_ke", r->reached_ke,
-                  "frozen", (json_int_t)r->frozen, "layer_top_m", r->layer_top_m),
+                  "layer_top_m", r->layer_top_m),
         &ok);
   }
   return cr_json_done(p, ok);

@@ -101,11 +101,15 @@ static const cr_kind_migration migrations[] = {
      "ALTER TABLE dem_sweep_bins ADD COLUMN u_x_since_tilt_m_s_err REAL;\n",
      0},
     /* Why a value is NULL: the result's KEY_reason beside its null. */
-    {4, "dem_sweep: the reasons beside missing beta, mu_c, z_c and surface u_x",
+    {4, "dem_sweep: the reasons beside missing values; one vocabulary of grain counts",
      "ALTER TABLE dem_sweep_summaries ADD COLUMN beta_reason TEXT;\n"
      "ALTER TABLE dem_sweep_summaries ADD COLUMN mu_c_reason TEXT;\n"
      "ALTER TABLE dem_sweep_angles ADD COLUMN z_c_reason TEXT;\n"
-     "ALTER TABLE dem_sweep_angles ADD COLUMN surface_u_x_reason TEXT;\n",
+     "ALTER TABLE dem_sweep_angles ADD COLUMN surface_u_x_reason TEXT;\n"
+     /* one vocabulary of grain counts (docs/grains.md) */
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN requested_grains INTEGER;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN frozen_grains INTEGER;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN requested_d_mean_m REAL;\n",
      0},
 };
 
@@ -128,8 +132,11 @@ static const cr_kind_column summary_cols[] = {
     {"creep_k_err", CR_COL_RESULT, "collapse.creep_fit.k_err"},
     {"packing_source", CR_COL_RESULT, "packing.source"},
     {"packing_id", CR_COL_RESULT, "packing.id"},
+    {"requested_grains", CR_COL_RESULT, "packing.requested_grains"},
     {"grains", CR_COL_RESULT, "packing.grains"},
+    {"frozen_grains", CR_COL_RESULT, "packing.frozen_grains"},
     {"mobile_grains", CR_COL_RESULT, "packing.mobile_grains"},
+    {"requested_d_mean_m", CR_COL_RESULT, "packing.requested_d_mean_m"},
     {"d_mean_m", CR_COL_RESULT, "packing.d_mean_m"},
     {"L_x_m", CR_COL_RESULT, "packing.L_x_m"},
     {"L_y_m", CR_COL_RESULT, "packing.L_y_m"},

@@ -97,7 +97,14 @@ static void check_volume(const char *h5, const json_t *res) {
             json_integer_value(json_object_get(run, "mobile_grains")));
   CHECK_INT(json_integer_value(json_object_get(pk, "mobile_grains")),
             json_integer_value(json_object_get(pk, "grains")) -
-                json_integer_value(json_object_get(json_object_get(pk, "prepare"), "frozen")));
+                json_integer_value(json_object_get(pk, "frozen_grains")));
+  /* one vocabulary (docs/grains.md): a prepared packing inserts what was
+  ** requested, freezes its base out of it; d_mean_m is the mobile grains' */
+  CHECK_INT(json_integer_value(json_object_get(pk, "requested_grains")),
+            json_integer_value(json_object_get(pk, "grains")));
+  CHECK(json_object_get(json_object_get(pk, "prepare"), "frozen") == NULL);
+  CHECK_NEAR(json_number_value(json_object_get(pk, "d_mean_m")),
+             json_number_value(json_object_get(run, "d_mean_m")), 0, 1e-12);
   double V = 0;
   for (size_t i = 0; r && i < n_r; i++) V += 4.0 / 3.0 * M_PI * r[i] * r[i] * r[i];
   free(r);
