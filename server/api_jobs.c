@@ -218,45 +218,20 @@ static void answer_dep_refusal(api_response *rs, long index, const store_batch_r
               strcmp(why->state, "failed") ? "was cancelled" : "failed");
 }
 
-/* Stores every pending job in one transaction; 0 with rs answered 201, or
-** -1 with rs answered. */
-static int store_all(const api_request *rq, pending_job *jobs, size_t n, int array,
-                     api_response *rs) {
-  store_quota quota;
-  store_refusal refusal;
-  if (quota_for(rq->caller, &quota, rs) < 0) return -1;
+/* The batch's store records, on the heap (see store_all). */
+typedef struct batch_rows {
   store_new_job nj[SUBMIT_ARRAY_MAX];
   int64_t ids[SUBMIT_ARRAY_MAX];
   int reused[SUBMIT_ARRAY_MAX];
   job_row rows[SUBMIT_ARRAY_MAX];
+} batch_rows;
+
+/* The 201 for jobs just stored: the job, or {"jobs": [...]} for an array;
+** 0, or -1 with rs answered 500.  Frees the rows. */
+static int answer_stored(const api_request *rq, const store_new_job *nj, const int64_t *ids,
+                         const int *reused, job_row *rows, size_t n, int array,
+                         api_response *rs) {
   const user_info *caller = rq->caller;
-  for (size_t i = 0; i < n; i++) {
-    const submission *sub = &jobs[i].sub;
-    if (!jobs[i].spec_text || !jobs[i].params_text) {
-      api_error(rs, 500, "internal_error", NULL, "out of memory");
-      return -1;
-    }
-    nj[i] = (store_new_job){sub->kind->name, sub->name, sub->priority, jobs[i].spec_text,
-                            jobs[i].params_text, sub->spec_hash, caller->id, sub->shared,
-                            caller->admin, rq->request_id, &quota, &refusal, sub->reuse,
-                            jobs[i].after, sub->n_after};
-  }
-  store_batch_refusal why;
-  int rc = store_insert_batch(nj, n, ids, reused, rows, &why);
-  if (rc == 2) {
-    log_info(0, "refused %zu job(s) of %s: over %s = %lld", n, caller->name,
-             quota_name(refusal.which), (long long)refusal.limit);
-    quota_refuse(rs, &refusal);
-    return -1;
-  }
-  if (rc == 3) {
-    answer_dep_refusal(rs, array ? (long)why.job : -1, &why);
-    return -1;
-  }
-  if (rc < 0) {
-    api_error(rs, 500, "internal_error", NULL, "could not store the job");
-    return -1;
-  }
   json_t *answers = json_array();
   int ok = answers != NULL, any_queued = 0;
   for (size_t i = 0; i < n; i++) {
@@ -281,6 +256,55 @@ static int store_all(const api_request *rq, pending_job *jobs, size_t n, int arr
   if (!rs->json) api_error(rs, 500, "internal_error", NULL, "out of memory");
   snprintf(rs->location, sizeof rs->location, "/v1/jobs/%lld", (long long)ids[0]);
   return 0;
+}
+
+/* Stores every pending job in one transaction; 0 with rs answered 201, or
+** -1 with rs answered. */
+static int store_all(const api_request *rq, pending_job *jobs, size_t n, int array,
+                     api_response *rs) {
+  store_quota quota;
+  store_refusal refusal;
+  if (quota_for(rq->caller, &quota, rs) < 0) return -1;
+  /* On the heap: 100 rows are too much for an HTTP thread's stack. */
+  batch_rows *b = calloc(1, sizeof *b);
+  if (!b) {
+    api_error(rs, 500, "internal_error", NULL, "out of memory");
+    return -1;
+  }
+  store_new_job *nj = b->nj;
+  int64_t *ids = b->ids;
+  int *reused = b->reused;
+  job_row *rows = b->rows;
+  const user_info *caller = rq->caller;
+  for (size_t i = 0; i < n; i++) {
+    const submission *sub = &jobs[i].sub;
+    if (!jobs[i].spec_text || !jobs[i].params_text) {
+      api_error(rs, 500, "internal_error", NULL, "out of memory");
+      free(b);
+      return -1;
+    }
+    nj[i] = (store_new_job){sub->kind->name, sub->name, sub->priority, jobs[i].spec_text,
+                            jobs[i].params_text, sub->spec_hash, caller->id, sub->shared,
+                            caller->admin, rq->request_id, &quota, &refusal, sub->reuse,
+                            jobs[i].after, sub->n_after};
+  }
+  store_batch_refusal why;
+  int rc = store_insert_batch(nj, n, ids, reused, rows, &why);
+  int answered = rc == 0 ? answer_stored(rq, nj, ids, reused, rows, n, array, rs) : -1;
+  free(b);
+  if (rc == 0) return answered;
+  if (rc == 2) {
+    log_info(0, "refused %zu job(s) of %s: over %s = %lld", n, caller->name,
+             quota_name(refusal.which), (long long)refusal.limit);
+    quota_refuse(rs, &refusal);
+    return -1;
+  }
+  if (rc == 3) {
+    answer_dep_refusal(rs, array ? (long)why.job : -1, &why);
+    return -1;
+  }
+  api_error(rs, 500, "internal_error", NULL, "could not store the job");
+  return -1;
 }
 
 /* Validates each spec (all of them, before anything is stored), then
