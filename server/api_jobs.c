@@ -132,6 +132,7 @@ static int validate_one(const api_request *rq, const json_t *spec, long index, s
                                           : json_incref((json_t *)spec);
   int invalid = !resolved || submission_validate(resolved, 1, &opts, &p->sub, &err) < 0;
   json_decref(resolved);
+  p->valid = !invalid; /* submit() frees what was validated, refused or not */
   for (size_t k = 0; !invalid && k < p->sub.n_after; k++) {
     const submission_dep *d = &p->sub.after[k];
     char f[CR_PATH_MAX];
@@ -149,7 +150,6 @@ static int validate_one(const api_request *rq, const json_t *spec, long index, s
     answer_spec_error(rs, index, &err);
     return -1;
   }
-  p->valid = 1;
   /* Priority orders a user's own jobs; above the default class only an
   ** admin may put one (fair share would be moot otherwise). */
   if (p->sub.priority > 0 && !rq->caller->admin) {
