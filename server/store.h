@@ -56,6 +56,8 @@ typedef struct job_row {
   int64_t purged_at_ms;     /* a tombstone: its result was purged; 0: not */
   char *spec;               /* JSON text; only with full */
   char *params;             /* JSON text; only with full */
+  char *after;              /* JSON array of the ids it runs after; only with full */
+  int64_t queue_position;   /* set by the API for a queued job; 0: none */
 } job_row;
 
 void job_row_free(job_row *r);
@@ -109,6 +111,13 @@ int store_user_counts(int64_t owner_id, store_user_count **out, size_t *n);
 /* The owner's stored bytes (results and uploads). */
 int store_user_stored_bytes(int64_t owner_id, int64_t *bytes);
 
+/* One "after" entry of a new job: an existing job (id > 0), or (id 0) the
+** element index of the same submission. */
+typedef struct store_dep {
+  int64_t id;
+  size_t index;
+} store_dep;
+
 typedef struct store_new_job {
   const char *kind;
   const char *name;     /* may be NULL */
@@ -127,6 +136,11 @@ typedef struct store_new_job {
   ** insert returns 2 and *refusal says which. */
   const store_quota *quota;
   store_refusal *refusal;
+  /* Only store_insert_batch reads these: answer from an identical job
+  ** (as store_insert_reused), and the jobs to wait for. */
+  int reuse;
+  const store_dep *after;
+  size_t n_after;
 } store_new_job;
 
 /* Inserts a queued job; *id set, and *row (if non-NULL; read with full, in
@@ -138,6 +152,24 @@ int store_insert_job(const store_new_job *j, int64_t *id, job_row *row);
 ** inserted), 2 over a quota. */
 int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row);
 
+/* Why store_insert_batch refused (3): element job's after[dep] names
+** after_id, which is in state ("failed", "cancelled"; "" when there is no
+** such job or the submitter may not read it).  For a quota (2), job. */
+typedef struct store_batch_refusal {
+  size_t job, dep;
+  int64_t after_id;
+  char state[16];
+} store_batch_refusal;
+
+/* Inserts n jobs in one transaction, all or none: each queued, or with
+** reuse answered by an identical succeeded job (reused[i] = 1).  Each one's
+** after[] become job_deps rows; one that waits for a job not yet succeeded
+** is queued with blocked > 0 and out of the pick until they have.  ids[i]
+** and rows[i] (if rows) set.  0 stored; 2 over a quota; 3 a dependency
+** refused; -1 error (*why says which element for 2 and 3). */
+int store_insert_batch(const store_new_job *js, size_t n, int64_t *ids, int *reused,
+                       job_row *rows, store_batch_refusal *why);
+
 /* 1 found, 0 no such job. */
 int store_get_job(int64_t id, int full, job_row *out);
 
@@ -147,6 +179,9 @@ typedef struct store_list_query {
   int64_t before_id;  /* 0: from the newest */
   int limit;
   int64_t owner_id;   /* 0: every owner's */
+  const char *name_prefix;  /* NULL: any name (a prefix never matches no name) */
+  int64_t created_after_ms;  /* created_at >= this; 0: no bound */
+  int64_t created_before_ms; /* created_at < this; 0: no bound */
 } store_list_query;
 
 /* Newest first; *rows malloc'd (free each with job_row_free, then free);
@@ -309,5 +344,10 @@ int store_packing_purge_pending(int64_t **ids, size_t *n);
 /* Jobs per state. */
 int store_count_by_state(int64_t counts[JOB_STATE_COUNT]);
 int store_queue_depth(int64_t *depth);
+/* Where a queued job stands: 1 + the queued jobs (everyone's) ahead of it
+** in priority-then-age order, through the queue's index.  Fair share may
+** start another user's job first, so it is where the job stands, not a
+** promise.  *position = 0 when the job is not queued. */
+int store_queue_position(int64_t id, int64_t *position);
 
 #endif
