@@ -8,9 +8,15 @@ add_library(creepd_core STATIC
   store_kinds.c store_packings.c store_rows.c store_schema.c submission.c
   summaries.c timeutil.c worker.c auth.c token.c users.c user_admin.c audit.c request_id.c quota.c store_quota.c
   store_purge.c purge.c retention.c gc.c api_users.c
-  peer_auth.c tls.c)
+  peer_auth.c tls.c
+  events.c job_events.c api_events.c http_events.c web.c)
 target_include_directories(creepd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(creepd_core PUBLIC CREEPD_VERSION="${PROJECT_VERSION}")
+# The web page (web.c): its files in the source tree, for a daemon run from
+# its build tree; installed ones (share/creepd/web beside bin/) come first.
+target_compile_definitions(creepd_core PRIVATE
+  CREEPD_WEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}/web"
+  CREEPD_CHARTJS_PATH="/usr/share/javascript/chart.js/chart.min.js")
 target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON
   PkgConfig::MHD PkgConfig::SQLITE Threads::Threads m)
 
@@ -27,6 +33,8 @@ target_link_libraries(creepd_core PUBLIC creepd_kinds cr_dem cr_lammps)
 
 add_executable(creepd main.c)
 target_link_libraries(creepd PRIVATE creepd_core)
+install(TARGETS creepd RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/ DESTINATION share/creepd/web)
 
 if(CREEPD_BENCH)
   add_subdirectory(bench)

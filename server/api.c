@@ -8,7 +8,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "events.h"
 #include "http_errors.h"
+#include "web.h"
 
 static api_config cfg;
 static atomic_int stopping;
@@ -28,12 +30,13 @@ void api_response_free(api_response *rs) {
   json_decref(rs->json);
   free(rs->text);
   if (rs->fd >= 0) close(rs->fd);
+  events_stream_close(rs->stream);
   api_response_init(rs);
 }
 
 /* GET /v1/health answers anyone: it is what a supervisor or a load
 ** balancer polls, and it says only that creepd is up and how busy. */
-static int public_route(route_id r) { return r == ROUTE_HEALTH; }
+static int public_route(route_id r) { return r == ROUTE_HEALTH || r == ROUTE_WEB; }
 /* /metrics names routes, counts and users; /v1/users makes and revokes
 ** them: admins only. */
 static int admin_route(route_id r) {
@@ -124,6 +127,8 @@ void api_handle(const api_request *rq, api_response *rs) {
     else api_user_get(m.user, rs);
     break;
   case ROUTE_USER_TOKEN: api_user_new_token(rq, m.user, rs); break;
+  case ROUTE_EVENTS: api_events(rq, rs); break;
+  case ROUTE_WEB: api_web_file(rq, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }
   auth_set_current(NULL);

@@ -39,6 +39,7 @@ typedef struct api_request {
   auth_result auth;
   const user_info *caller;
   const char *request_id;   /* X-Request-Id (request_id.h); may be NULL */
+  const char *last_event_id; /* the Last-Event-ID header; NULL if absent */
 } api_request;
 
 typedef struct api_response {
@@ -56,6 +57,7 @@ typedef struct api_response {
   char sha256[65];
   int www_authenticate;      /* a 401: send WWW-Authenticate: Bearer */
   int retry_after_s;         /* > 0: send Retry-After (429, 503) */
+  struct events_stream *stream; /* GET /v1/events: the open stream (events.h) */
 } api_response;
 
 typedef struct api_config {
@@ -95,6 +97,9 @@ void api_packing_get(const api_request *rq, int64_t id, api_response *rs);
 void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
 /* DELETE /v1/packings/{id}: purges an uploaded packing. */
 void api_packing_delete(const api_request *rq, int64_t id, api_response *rs);
+
+/* GET /v1/events (api_events.c): the caller's server-sent event stream. */
+void api_events(const api_request *rq, api_response *rs);
 
 /* /v1/users (api_users.c), for admins. */
 void api_users_list(api_response *rs);

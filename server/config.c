@@ -36,6 +36,9 @@ void config_defaults(creepd_config *c) {
   c->retry_after_s = 30;
   c->retain_check_interval_s = 3600;
   c->progress_interval_ms = 250;
+  c->event_keepalive_s = 15.0;
+  c->max_event_streams = 64;
+  c->max_event_streams_per_user = 8;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
   /* The same defaults as the kind's own (engine/sweep/sweep_limits.c). */
@@ -108,6 +111,9 @@ static const key_def keys[] = {
     {"retain_days", T_DOUBLE, OFF(retain_days), 0, 1e6},
     {"retain_check_interval_s", T_DOUBLE, OFF(retain_check_interval_s), 0.1, 86400},
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
+    {"event_keepalive_s", T_DOUBLE, OFF(event_keepalive_s), 0.1, 3600},
+    {"max_event_streams", T_INT, OFF(max_event_streams), 1, 100000},
+    {"max_event_streams_per_user", T_INT, OFF(max_event_streams_per_user), 1, 100000},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},
     {"sweep_max_grain_steps", T_DOUBLE, OFF(sweep_max_grain_steps), 1, 1e18},

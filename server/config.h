@@ -42,6 +42,9 @@ typedef struct creepd_config {
   double retain_days;            /* results older are purged (tombstones); 0: kept */
   double retain_check_interval_s; /* how often the retention pass runs */
   int progress_interval_ms;      /* progress writes to the store at most this often */
+  double event_keepalive_s;      /* GET /v1/events: a comment after this long idle */
+  int max_event_streams;         /* open event streams, all users: 429 beyond */
+  int max_event_streams_per_user; /* open event streams of one user: 429 beyond */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */
   /* dem_sweep limits and the LAMMPS launch (handed to the kind with the

@@ -23,7 +23,11 @@
 #include "peer_auth.h"
 #include "tls.h"
 #include "canon.h"
+#include "events.h"
 #include "http_errors.h"
+#include "http_events.h"
+#include "job_events.h"
+#include "web.h"
 #include "log.h"
 #include "metrics.h"
 #include "packings.h"
@@ -168,9 +172,11 @@ static void add_header(struct MHD_Response *resp, const char *name, const char *
 }
 
 /* Builds the MHD response from rs; NULL on failure. */
-static struct MHD_Response *make_response(api_response *rs) {
+static struct MHD_Response *make_response(struct MHD_Connection *c, api_response *rs) {
   struct MHD_Response *resp = NULL;
-  if (rs->fd >= 0) {
+  if (rs->stream) {
+    resp = http_events_response(c, rs);
+  } else if (rs->fd >= 0) {
     resp = MHD_create_response_from_fd64(rs->fd_size, rs->fd);
     if (resp) rs->fd = -1; /* MHD closes it */
   } else {
@@ -235,7 +241,7 @@ static void audit_answer(const req *r, const api_response *rs) {
 static enum MHD_Result send_response(struct MHD_Connection *c, req *r,
                                      api_response *rs) {
   if (audit_wanted(r->method)) audit_answer(r, rs);
-  struct MHD_Response *resp = make_response(rs);
+  struct MHD_Response *resp = make_response(c, rs);
   if (!resp) {
     api_response_free(rs);
     return MHD_NO;
@@ -312,6 +318,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   rq.body_len = r->len;
   rq.body_too_large = r->too_large;
   set_caller(&rq, r);
+  rq.last_event_id = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Last-Event-ID");
   if (r->is_upload) {
     upload_close(r, 1);
     rq.upload_path = r->upload_path[0] ? r->upload_path : NULL;
@@ -551,6 +558,14 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   if (tls_prepare(cfg, &tls_g) < 0) return -1;
   if (tls_g.cert) flags |= MHD_USE_TLS;
   MHD_set_panic_func(mhd_panic, NULL);
+  web_init();
+  events_config ec = {cfg->event_keepalive_s, cfg->max_event_streams,
+                      cfg->max_event_streams_per_user};
+  if (events_start(&ec) < 0) {
+    tls_free(&tls_g);
+    return -1;
+  }
+  job_events_start();
   struct MHD_OptionItem common[] = {
       {MHD_OPTION_EXTERNAL_LOGGER, (intptr_t)mhd_log, NULL},
       {MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)cfg->connection_timeout_s, NULL},
@@ -573,6 +588,8 @@ int http_start(const creepd_config *cfg, int *bound_port) {
     log_error(0, "http: cannot listen on %s port %d (in use, not a local address%s?)",
               cfg->listen, cfg->port, tls_g.cert ? ", or a certificate and key that do not go together" : "");
     tls_free(&tls_g);
+    job_events_stop();
+    events_stop(0);
     return -1;
   }
   const union MHD_DaemonInfo *info = MHD_get_daemon_info(daemon_g, MHD_DAEMON_INFO_BIND_PORT);
@@ -595,8 +612,12 @@ void http_stop(void) {
   if (atomic_load(&uploads_in_flight) > 0)
     log_warn(0, "http: %d upload(s) still being checked; stopping anyway",
              atomic_load(&uploads_in_flight));
+  /* Nor with a parked event stream: each is ended and resumed, and sends
+  ** its last chunk. */
+  events_stop(2.0);
   MHD_stop_daemon(daemon_g);
   daemon_g = NULL;
+  job_events_stop();
   tls_free(&tls_g);
   if (socket_g) {
     MHD_stop_daemon(socket_g); /* closes the listening socket it was given */

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "events.h"
 #include "store.h"
 #include "worker.h"
 
@@ -75,6 +76,8 @@ static void emit_jobs(out *o) {
           "creepd_workers %d\n", workers_total());
   emit(o, "# HELP creepd_workers_busy Workers running a job.\n# TYPE creepd_workers_busy gauge\n"
           "creepd_workers_busy %d\n", workers_busy());
+  emit(o, "# HELP creepd_event_streams Open GET /v1/events streams.\n"
+          "# TYPE creepd_event_streams gauge\ncreepd_event_streams %d\n", events_stream_count());
 }
 
 /* Per user: a user name is ^[a-z_][a-z0-9_-]*$, safe in a label. */

@@ -8,6 +8,7 @@
 
 #include "store.h"
 #include "users.h"
+#include "web.h"
 
 typedef struct route_def {
   route_id id;
@@ -33,6 +34,7 @@ static const route_def routes[] = {
     {ROUTE_USERS, "/v1/users", 0, "", METHOD_GET | METHOD_POST},
     {ROUTE_USER, "/v1/users/", ID_USER, "", METHOD_GET | METHOD_DELETE},
     {ROUTE_USER_TOKEN, "/v1/users/", ID_USER, "/token", METHOD_POST},
+    {ROUTE_EVENTS, "/v1/events", 0, "", METHOD_GET},
 };
 
 const char *route_label(route_id r) {
@@ -41,7 +43,7 @@ const char *route_label(route_id r) {
       "/v1/jobs/{id}/result.h5", "/v1/health", "/v1/version",
       "/metrics",       "/v1/packings",  "/v1/packings/{id}",
       "/v1/packings/{id}.h5", "/v1/users", "/v1/users/{name}",
-      "/v1/users/{name}/token", "other"};
+      "/v1/users/{name}/token", "/v1/events", "web", "other"};
   return (r >= 0 && r < ROUTE_COUNT) ? labels[r] : "other";
 }
 
@@ -110,6 +112,11 @@ int router_match(const char *method, const char *path, route_match *m) {
       allow_text(routes[i].methods, m->allow);
     }
     break;
+  }
+  if (m->route == ROUTE_NONE && web_file_find(path)) {
+    m->route = ROUTE_WEB;
+    m->status = m->method == METHOD_GET ? 0 : 405;
+    if (m->status) snprintf(m->allow, sizeof m->allow, "GET");
   }
   return m->status;
 }

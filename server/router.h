@@ -28,6 +28,8 @@ typedef enum {
   ROUTE_USERS,           /* /v1/users (admins) */
   ROUTE_USER,            /* /v1/users/{name} */
   ROUTE_USER_TOKEN,      /* /v1/users/{name}/token */
+  ROUTE_EVENTS,          /* /v1/events (server-sent events) */
+  ROUTE_WEB,             /* the web page's files (web.h) */
   ROUTE_NONE,            /* no match (metrics label "other") */
   ROUTE_COUNT
 } route_id;

@@ -60,6 +60,12 @@ typedef struct job_row {
 
 void job_row_free(job_row *r);
 
+/* Called after each committed change of a job's row (submission, claim,
+** progress, end, cancel, requeue, recovery), with its id, on the thread
+** that made it; the GET /v1/events stream is fed this way (job_events.c). */
+typedef void (*store_job_observer)(int64_t job_id);
+void store_set_job_observer(store_job_observer fn);
+
 /* Opens (creating) the database, sets WAL and applies migrations up to
 ** max_version (0: all).  Call once, before other threads use the store. */
 int store_open(const char *db_path, int sync_full, int max_version, char *err,

@@ -8,6 +8,7 @@
 #include "store.h"
 
 #include <sqlite3.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,18 @@
 #include "store_internal.h"
 #include "timeutil.h"
 #include "free_all.h"
+
+/* The observer of committed job changes (store_set_job_observer). */
+static _Atomic(store_job_observer) observer;
+
+void store_set_job_observer(store_job_observer fn) { atomic_store(&observer, fn); }
+
+/* rc, after telling the observer that job id changed if rc says so. */
+static int changed(int rc, int64_t id) {
+  store_job_observer fn = atomic_load(&observer);
+  if (rc >= 0 && id > 0 && fn) fn(id);
+  return rc;
+}
 
 /* Columns every job read returns, in read_row's order; FULL adds the rest. */
 #define JOB_COLS                                                             \
@@ -309,7 +322,7 @@ int store_insert_job(const store_new_job *j, int64_t *id, job_row *row) {
   if (rc == 0) rc = read_back(c, *id, row);
   rc = store_tx_end(c, rc);
   if (rc < 0 && row) job_row_free(row);
-  return rc;
+  return changed(rc, rc == 0 ? *id : 0);
 }
 
 int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
@@ -353,7 +366,7 @@ int store_insert_reused(const store_new_job *j, int64_t *id, job_row *row) {
     if (row) job_row_free(row);
     return -1;
   }
-  return 1;
+  return changed(1, *id);
 }
 
 /* ---- reading jobs -------------------------------------------------- */
@@ -444,7 +457,8 @@ int store_cancel(int64_t id, cancel_outcome *outcome) {
     ok = -1;
   }
   sqlite3_reset(rd);
-  return store_tx_end(c, ok);
+  ok = store_tx_end(c, ok);
+  return changed(ok, *outcome == CANCEL_DONE || *outcome == CANCEL_REQUESTED ? id : 0);
 }
 
 /* The job fair share starts next (*id 0: none) and its owner's slots. */
@@ -497,7 +511,7 @@ int store_claim_next(int user_slot_cap, job_claim *out) {
     out->params = NULL;
     return -1;
   }
-  return claimed;
+  return changed(claimed, claimed == 1 ? out->id : 0);
 }
 
 int store_job_slots(int64_t id, int slots) {
@@ -520,7 +534,8 @@ static int progress_update(stmt_id which, int64_t id, double fraction, const cha
             sqlite3_bind_text(s, 3, message ? message : "", -1, SQLITE_TRANSIENT) ||
             bind_eta(s, 4, has_eta, eta_s) ||
             (which == ST_PROGRESS_DETAIL && bind_text_or_null(s, 5, detail));
-  return store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s));
+  int rc = store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s));
+  return changed(rc, id);
 }
 
 int store_progress(int64_t id, double fraction, const char *message,
@@ -556,7 +571,7 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
             sqlite3_bind_int64(s, 5, x ? x->result_bytes : 0);
   int rc = bad ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0 && sqlite3_changes(c->db) == 1) rc = insert_extras(c, id, x);
-  return store_tx_end(c, rc);
+  return changed(store_tx_end(c, rc), id);
 }
 
 int store_finish_succeeded(int64_t id, const char *result_dir,
@@ -585,7 +600,7 @@ int store_finish_failed(int64_t id, const cr_error *err) {
             sqlite3_bind_text(s, 4, err->message[0] ? err->message : cr_code_name(err->code),
                               -1, SQLITE_STATIC) ||
             bind_text_or_null(s, 5, err->field[0] ? err->field : NULL);
-  return store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s));
+  return changed(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), id);
 }
 
 static int simple_update(stmt_id which, int64_t id) {
@@ -594,7 +609,7 @@ static int simple_update(stmt_id which, int64_t id) {
   sqlite3_stmt *s = stmt(c, which);
   if (!s || store_tx_begin(c) < 0) return -1;
   int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms());
-  return store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s));
+  return changed(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), id);
 }
 
 int store_finish_cancelled(int64_t id) { return simple_update(ST_CANCELLED, id); }
@@ -631,7 +646,7 @@ int store_recover_running(int max_attempts, store_clean_fn clean, void *user) {
     int bad = sqlite3_bind_int64(s, 1, list[i]) ||
               sqlite3_bind_int64(s, 2, time_now_ms()) ||
               sqlite3_bind_int(s, 3, max_attempts);
-    if (store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)) < 0) { recovered = -1; break; }
+    if (changed(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), list[i]) < 0) { recovered = -1; break; }
     recovered++;
   }
   free(list);

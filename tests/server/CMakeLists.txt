@@ -14,7 +14,7 @@ target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_r
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
 foreach(t test_sha256 test_canon test_router test_store test_api test_config
-    test_json_oom)
+    test_json_oom test_events)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
@@ -42,6 +42,8 @@ endforeach()
 foreach(t auth users_api socket tls)
   server_py_test(${t} "sanitize" 300 ${SELFTEST} ${CREEPCTL})
 endforeach()
+# GET /v1/events: order, resume, slow and closed clients, limits.
+server_py_test(events "sanitize" 300 ${SELFTEST})
 server_py_test(fair_share "sanitize" 300 ${SELFTEST})
 server_py_test(quotas "sanitize" 300 ${SELFTEST})
 server_py_test(retention "sanitize;fault" 300 ${SELFTEST})

@@ -25,7 +25,7 @@ static user_info admin;
 static api_response call(const char *method, const char *path, const char *ct,
                          const char *body, const api_query_arg *args, size_t nargs) {
   api_request rq = {method, path, ct, body, body ? strlen(body) : 0, 0, args, nargs, NULL, 0,
-                    AUTH_OK, &admin, NULL};
+                    AUTH_OK, &admin, NULL, NULL};
   api_response rs;
   api_response_init(&rs);
   api_handle(&rq, &rs);
@@ -193,7 +193,7 @@ static void bad_inputs(void) {
   api_response_free(&rs);
   /* An oversized body (flagged by http.c) is 413. */
   api_request big = {"POST", "/v1/jobs", "application/json", "{}", 2, 1, NULL, 0, NULL, 0,
-                     AUTH_OK, &admin, NULL};
+                     AUTH_OK, &admin, NULL, NULL};
   api_response_init(&rs);
   api_handle(&big, &rs);
   CHECK_INT(rs.status, 413);

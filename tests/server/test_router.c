@@ -36,7 +36,7 @@ int main(void) {
                        "/v1/jobs/1/", "/v1/jobs/", "/v1/jobs//1",
                        "/v1/jobs/1000000000000000000", "/v1/jobs/1/result/", "/v1/jobs/1/result.h5x",
                        "/v1/jobs/1/../2", "/v1/jobs/1%00", "/v1/jobsx", "/v1/job", "/v1",
-                       "/", "", "/V1/jobs", "/v1/health/", "/metrics/x", "/v2/jobs",
+                       "", "/V1/jobs", "/v1/health/", "/metrics/x", "/v2/jobs",
                        "//v1/jobs", "/v1/jobs/1/result/../../2"};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     expect("GET", bad[i], 404, ROUTE_NONE, 0);
@@ -58,7 +58,25 @@ int main(void) {
   CHECK_INT(router_match("HEAD", "/metrics", &m), 405);
   CHECK_INT(router_match("get", "/v1/health", &m), 405); /* methods are case-sensitive */
 
+  /* The event stream, and the web page's allowlisted files (no other path
+  ** under /web/ exists, and none names a file). */
+  expect("GET", "/v1/events", 0, ROUTE_EVENTS, 0);
+  CHECK_INT(router_match("POST", "/v1/events", &m), 405);
+  CHECK_STR(m.allow, "GET");
+  expect("GET", "/", 0, ROUTE_WEB, 0);
+  expect("GET", "/web/app.js", 0, ROUTE_WEB, 0);
+  expect("GET", "/web/chart.js", 0, ROUTE_WEB, 0);
+  const char *not_web[] = {"/web/", "/web", "/web/../server/http.c", "/web/app.js/",
+                           "/web/App.js", "/web//app.js", "/index.html", "/web/index.html",
+                           "/web/%2e%2e/x", "/web/app.js%00"};
+  for (size_t i = 0; i < sizeof not_web / sizeof not_web[0]; i++)
+    expect("GET", not_web[i], 404, ROUTE_NONE, 0);
+  CHECK_INT(router_match("DELETE", "/", &m), 405);
+  CHECK_STR(m.allow, "GET");
+  CHECK_INT(m.route, ROUTE_WEB);
+
   CHECK_STR(route_label(ROUTE_JOB), "/v1/jobs/{id}");
+  CHECK_STR(route_label(ROUTE_EVENTS), "/v1/events");
   CHECK_STR(route_label(ROUTE_NONE), "other");
   return check_report("test_router");
 }
