@@ -8,7 +8,8 @@ PKGS=(build-essential cmake pkg-config git curl ca-certificates
       libmicrohttpd-dev libjansson-dev libsqlite3-dev sqlite3 libhdf5-dev hdf5-tools
       libcurl4-openssl-dev jq openssl
       python3 python3-jsonschema python3-h5py python3-numpy python3-yaml
-      lammps openmpi-bin wrk)
+      lammps openmpi-bin wrk
+      libjs-chart.js)  # the web page's plots (/usr/share/javascript/chart.js), served by creepd
 # Node.js and npm are test-only (contract tools); a machine may already have
 # them from another source, so Debian's are added only when npm is missing.
 command -v npm >/dev/null 2>&1 || PKGS+=(nodejs npm)
@@ -27,7 +28,16 @@ fi
 # Test-only tools from the npm registry (OpenAPI lint and contract proxy).
 if [ "${1:-}" = "--test-tools" ]; then
   here=$(cd "$(dirname "$0")/.." && pwd)
-  if [ ! -x "$here/tests/node/node_modules/.bin/redocly" ] || [ ! -x "$here/tests/node/node_modules/.bin/prism" ]; then
-    (cd "$here/tests/node" && npm ci --no-audit --no-fund --loglevel=error)
+  if [ ! -x "$here/tests/node/node_modules/.bin/redocly" ] || [ ! -x "$here/tests/node/node_modules/.bin/prism" ] ||
+     [ ! -x "$here/tests/node/node_modules/.bin/playwright" ]; then
+    # Playwright drives Debian's chromium (below): it downloads no browser.
+    (cd "$here/tests/node" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
+  fi
+  # The browser test's browser (tests/web).
+  if ! dpkg-query -W -f='${Status}' chromium 2>/dev/null | grep -q 'install ok installed'; then
+    echo "install-deps: installing chromium (browser test)"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends chromium
   fi
 fi

@@ -9,7 +9,7 @@ bash scripts/install-deps.sh --test-tools
 jobs=$(nproc)
 # The test options are named: a cache left by quickstart.sh (CREEPD_TESTS=OFF)
 # must not shrink the suite.
-all_tests=(-DCREEPD_TESTS=ON -DCREEPD_LAMMPS_TESTS=ON -DCREEPD_CONTRACT_TESTS=ON)
+all_tests=(-DCREEPD_TESTS=ON -DCREEPD_LAMMPS_TESTS=ON -DCREEPD_CONTRACT_TESTS=ON -DCREEPD_BROWSER_TESTS=ON)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo "${all_tests[@]}" >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900

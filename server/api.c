@@ -128,6 +128,7 @@ void api_handle(const api_request *rq, api_response *rs) {
     break;
   case ROUTE_USER_TOKEN: api_user_new_token(rq, m.user, rs); break;
   case ROUTE_EVENTS: api_events(rq, rs); break;
+  case ROUTE_JOB_SUMMARY: api_job_summary(rq, m.job_id, rs); break;
   case ROUTE_WEB: api_web_file(rq, rs); break;
   default: api_error(rs, 404, "not_found", NULL, "no such resource");
   }

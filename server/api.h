@@ -98,6 +98,8 @@ void api_packing_h5(const api_request *rq, int64_t id, api_response *rs);
 /* DELETE /v1/packings/{id}: purges an uploaded packing. */
 void api_packing_delete(const api_request *rq, int64_t id, api_response *rs);
 
+/* GET /v1/jobs/{id}/summary (api_summary.c): creepctl's result text. */
+void api_job_summary(const api_request *rq, int64_t id, api_response *rs);
 /* GET /v1/events (api_events.c): the caller's server-sent event stream. */
 void api_events(const api_request *rq, api_response *rs);
 

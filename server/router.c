@@ -35,6 +35,7 @@ static const route_def routes[] = {
     {ROUTE_USER, "/v1/users/", ID_USER, "", METHOD_GET | METHOD_DELETE},
     {ROUTE_USER_TOKEN, "/v1/users/", ID_USER, "/token", METHOD_POST},
     {ROUTE_EVENTS, "/v1/events", 0, "", METHOD_GET},
+    {ROUTE_JOB_SUMMARY, "/v1/jobs/", 1, "/summary", METHOD_GET},
 };
 
 const char *route_label(route_id r) {
@@ -43,7 +44,7 @@ const char *route_label(route_id r) {
       "/v1/jobs/{id}/result.h5", "/v1/health", "/v1/version",
       "/metrics",       "/v1/packings",  "/v1/packings/{id}",
       "/v1/packings/{id}.h5", "/v1/users", "/v1/users/{name}",
-      "/v1/users/{name}/token", "/v1/events", "web", "other"};
+      "/v1/users/{name}/token", "/v1/events", "/v1/jobs/{id}/summary", "web", "other"};
   return (r >= 0 && r < ROUTE_COUNT) ? labels[r] : "other";
 }
 

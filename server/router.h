@@ -29,6 +29,7 @@ typedef enum {
   ROUTE_USER,            /* /v1/users/{name} */
   ROUTE_USER_TOKEN,      /* /v1/users/{name}/token */
   ROUTE_EVENTS,          /* /v1/events (server-sent events) */
+  ROUTE_JOB_SUMMARY,     /* /v1/jobs/{id}/summary */
   ROUTE_WEB,             /* the web page's files (web.h) */
   ROUTE_NONE,            /* no match (metrics label "other") */
   ROUTE_COUNT

@@ -29,6 +29,7 @@ static const web_file files[] = {
     {"/web/jobs.js", "jobs.js", "text/javascript; charset=utf-8"},
     {"/web/job.js", "job.js", "text/javascript; charset=utf-8"},
     {"/web/plots.js", "plots.js", "text/javascript; charset=utf-8"},
+    {"/web/ui.js", "ui.js", "text/javascript; charset=utf-8"},
     {"/web/app.js", "app.js", "text/javascript; charset=utf-8"},
     {"/web/chart.js", CREEPD_CHARTJS_PATH, "text/javascript; charset=utf-8"},
 };

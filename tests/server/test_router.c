@@ -61,6 +61,7 @@ int main(void) {
   /* The event stream, and the web page's allowlisted files (no other path
   ** under /web/ exists, and none names a file). */
   expect("GET", "/v1/events", 0, ROUTE_EVENTS, 0);
+  expect("GET", "/v1/jobs/12/summary", 0, ROUTE_JOB_SUMMARY, 12);
   CHECK_INT(router_match("POST", "/v1/events", &m), 405);
   CHECK_STR(m.allow, "GET");
   expect("GET", "/", 0, ROUTE_WEB, 0);
