@@ -55,6 +55,8 @@ tags:
     description: Health, version and metrics of the daemon.
   - name: users
     description: Users and their tokens (admins only).
+  - name: web
+    description: The web page (docs/web.md) and its stream of job changes.
 
 paths:
   /v1/jobs:
@@ -275,6 +277,130 @@ paths:
         '410': {$ref: '#/components/responses/Gone'}
         '500': {$ref: '#/components/responses/Internal'}
 
+  /v1/jobs/{id}/summary:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs, web]
+      operationId: getJobSummary
+      summary: The job's result as `creepctl result` prints it
+      description: |
+        The kind's readable summary of the result (landscape: relief,
+        gradient, x_c, steady state; flux_fit: each law's parameters;
+        dem_sweep: the angle table, the collapse and the repose angle), as
+        plain text.  The same answers as `/result` when there is none (409,
+        410).
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The summary.
+          content:
+            text/plain:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '410': {$ref: '#/components/responses/Gone'}
+        '500': {$ref: '#/components/responses/Internal'}
+
+  /v1/events:
+    get:
+      tags: [web]
+      operationId: getEvents
+      summary: Server-sent events of the caller's jobs (text/event-stream)
+      description: |
+        A stream that stays open: an `event: job` for every change of a
+        job the caller may read (submission, start, progress, end,
+        cancel), whose `data` is the job as `GET /v1/jobs` lists it; an
+        `event: reset` (data `{"reason": ...}`) when the events after the
+        `Last-Event-ID` sent are no longer held (the ring keeps the last
+        1024 events; ids of an earlier daemon run are unknown), after which
+        the client re-reads the list; and a `: keep-alive` comment after
+        `event_keepalive_s` (15) seconds without output.  Event ids are
+        `BOOT-SEQ`.  At most `max_event_streams_per_user` (8) streams per
+        user and `max_event_streams` (64) in all: beyond, 429.  Read it
+        with `fetch()` (an EventSource cannot send the Authorization
+        header, and tokens are never accepted in a URL); docs/web.md.
+      parameters:
+        - name: Last-Event-ID
+          in: header
+          required: false
+          description: The id of the last event received; the stream resumes after it.
+          schema: {type: string, examples: ['1797915539012-42']}
+      responses:
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '200':
+          description: The stream (chunked, never ends while the daemon runs).
+          content:
+            text/event-stream:
+              schema: {type: string}
+              example: "id: 1797915539012-7\nevent: job\ndata: {\"id\":1,\"kind\":\"landscape\",\"state\":\"running\"}\n\n"
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '429':
+          description: |
+            Too many streams open (code `too_many_requests`): `limit` is
+            `max_event_streams_per_user` or `max_event_streams`.
+          headers:
+            Retry-After:
+              description: Seconds to wait before connecting again.
+              schema: {type: integer, minimum: 1, examples: [10]}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Error'}
+              example: {error: {code: too_many_requests, message: "you have 8 event streams open, the limit of max_event_streams_per_user = 8; close one (a tab) first", limit: max_event_streams_per_user, limit_value: 8}}
+        '503': {$ref: '#/components/responses/Unavailable'}
+
+  /:
+    get:
+      tags: [web]
+      operationId: getWebPage
+      summary: The web page
+      security: []
+      description: |
+        The page's HTML (docs/web.md); it asks for a token, which it keeps
+        in the tab's session storage and sends only as the Authorization
+        header of its API calls.  Public, like its scripts: they hold no
+        data.
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+
+  /web/{file}:
+    parameters:
+      - name: file
+        in: path
+        required: true
+        description: One of the page's files; any other name is 404 (no request names a server path).
+        schema:
+          type: string
+          enum: [style.css, api.js, events.js, jobs.js, job.js, plots.js, ui.js, app.js, chart.js]
+    get:
+      tags: [web]
+      operationId: getWebFile
+      summary: A script or style sheet of the web page
+      security: []
+      description: |
+        `chart.js` is Debian's libjs-chart.js
+        (/usr/share/javascript/chart.js/chart.min.js); the others are
+        installed with creepd (share/creepd/web).  404 naming the missing
+        package when one is not installed.
+      responses:
+        '200':
+          description: The file.
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+
   /v1/packings:
     post:
       tags: [packings]
@@ -426,7 +552,8 @@ paths:
       summary: Prometheus metrics (text exposition format 0.0.4)
       description: |
         creepd_jobs{state}, creepd_queue_depth, creepd_workers,
-        creepd_workers_busy, creepd_user_jobs{user,state} (each user's
+        creepd_workers_busy, creepd_event_streams (open GET /v1/events
+        streams), creepd_user_jobs{user,state} (each user's
         queued and running jobs), creepd_http_requests_total{route,status},
         creepd_http_request_duration_seconds{route} (histogram).
       responses:
@@ -707,7 +834,8 @@ components:
             limit:
               type: string
               description: The quota or limit a 429, 503 or 507 answers for.
-              enum: [queued_jobs, stored_bytes, submissions_per_minute, max_queued_jobs]
+              enum: [queued_jobs, stored_bytes, submissions_per_minute, max_queued_jobs,
+                     max_event_streams, max_event_streams_per_user]
             limit_value: {type: integer, minimum: 0, description: "That limit's value."}
 
     JobPurged:

@@ -251,6 +251,13 @@ void events_stream_close(events_stream *s) {
   free(s);
 }
 
+void events_limits(int *max_streams, int *max_streams_per_user) {
+  pthread_mutex_lock(&lock);
+  *max_streams = cfg_g.max_streams;
+  *max_streams_per_user = cfg_g.max_streams_per_user;
+  pthread_mutex_unlock(&lock);
+}
+
 int events_stream_count(void) {
   pthread_mutex_lock(&lock);
   int n = n_streams;

@@ -68,6 +68,8 @@ ssize_t events_stream_read(events_stream *s, char *buf, size_t max, events_cb pa
 /* Frees the stream (its connection has closed). */
 void events_stream_close(events_stream *s);
 
+/* The configured stream limits (for the 429 that names them). */
+void events_limits(int *max_streams, int *max_streams_per_user);
 /* Open streams, for /metrics and the tests. */
 int events_stream_count(void);
 /* The id of the newest event ("" before the first), into out[32]. */

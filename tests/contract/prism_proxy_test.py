@@ -385,6 +385,21 @@ def drive_quota(r):
         r.strict("a purged job", "GET", f"/v1/jobs/{job['id']}", 404, headers=user)
 
 
+def drive_web(r, fid):
+    """The web page's files and its endpoints (docs/web.md).  The event
+    stream never ends, so only its refusals go through Prism; its stream is
+    tested in tests/server/test_events.py."""
+    r.strict("summary", "GET", f"/v1/jobs/{fid}/summary", 200,
+             check=lambda v, h, d: [] if b"flux_fit" in d or b"glassy" in d else [f"summary {d[:200]!r}"])
+    r.strict("summary of a missing job", "GET", "/v1/jobs/999999/summary", 404)
+    r.strict("page", "GET", "/", 200, headers={"Authorization": None},
+             check=lambda v, h, d: [] if b"/web/app.js" in d else ["no app.js in the page"])
+    for f in ("app.js", "style.css", "chart.js"):
+        r.strict(f"page file {f}", "GET", f"/web/{f}", 200)
+    r.lenient("a file the page does not have", "GET", "/web/passwd", 404)
+    r.lenient("events without a token", "GET", "/v1/events", 401, headers={"Authorization": None})
+
+
 def drive(r, tmp):
     """Every endpoint, in an order that produces each state it needs."""
     # system endpoints
@@ -415,6 +430,7 @@ def drive(r, tmp):
              check=lambda v, h, d: [] if v.get("reused_from") == fid and v.get("state") == "succeeded"
              else [f"reused_from {v.get('reused_from')}, state {v.get('state')}"])
     r.strict("cancel a finished job", "DELETE", f"/v1/jobs/{fid}", 409)
+    drive_web(r, fid)
     drive_auth(r, fid)
     drive_quota(r)
     drive_users(r)

@@ -227,11 +227,16 @@ def test_limits_and_closed(d, bob):
     over = Stream(d.port, bob)
     check(over.status == 429, "a fourth stream of bob's: 429, got %d" % over.status)
     over.pump(0.5)
-    check(b"too_many_streams" in over.body, "429 names the limit: %r" % over.body)
+    err = json.loads(over.body)["error"]
+    check(err["code"] == "too_many_requests" and err["limit"] == "max_event_streams_per_user"
+          and err["limit_value"] == 3, "429 names the limit: %r" % err)
+    check(over.headers.get("retry-after") == "10", "Retry-After: %r" % over.headers)
     over.close()
     admin = [Stream(d.port, d.token) for _ in range(3)]
     full = Stream(d.port, d.token)
     check(full.status == 429, "the seventh stream in all: 429, got %d" % full.status)
+    full.pump(0.5)
+    check(json.loads(full.body)["error"]["limit"] == "max_event_streams", "429 %r" % full.body)
     full.close()
     check(stream_count(d) == 6, "six streams open")
     # Tabs closed without a word (a reset, then a plain close): the
