@@ -39,6 +39,7 @@ endif()
 # Debian's headless Chromium.
 if(CREEPD_BROWSER_TESTS)
   creepd_require_program(CREEPD_BROWSER_TESTS chromium chromium)
+  creepd_require_program(CREEPD_BROWSER_TESTS node nodejs)
   creepd_require_node_tool(CREEPD_BROWSER_TESTS playwright)
   if(NOT EXISTS /usr/share/javascript/chart.js/chart.min.js)
     message(FATAL_ERROR "CREEPD_BROWSER_TESTS is ON but Chart.js is not installed: "

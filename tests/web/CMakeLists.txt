@@ -7,3 +7,7 @@ add_test(NAME web.browser
                  $<TARGET_FILE:creepd> ${CREEPD_NODE_BIN}
                  ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
 set_tests_properties(web.browser PROPERTIES LABELS browser TIMEOUT 600)
+
+# The plot builders on results that lack what a plot needs (node only).
+add_test(NAME web.plots COMMAND ${CREEPD_node_PROGRAM} ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.mjs)
+set_tests_properties(web.plots PROPERTIES LABELS browser TIMEOUT 60)

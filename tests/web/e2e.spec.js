@@ -197,6 +197,17 @@ test('the web page: jobs, live progress, plots, editor, cancel', async ({ page, 
   await expect(page.locator('#result')).toContainText('cancelled before it finished');
   await page.screenshot({ path: path.join(SHOTS, 'job-cancelled.png'), fullPage: true });
 
+  // A failed job: its error with code and field; no plot, in words.
+  const failId = await submit(request, { kind: 'landscape', name: 'fails', preset: 'ocr-fig5',
+                                         params: { solver: { max_steps: 10 } } });
+  await page.goto(`/#/jobs/${failId}`);
+  await expect(page.locator('#job-state')).toHaveText('failed', { timeout: 60000 });
+  await expect(page.locator('#status .notice.error')).toContainText('validation_failed: params.solver.max_steps');
+  await expect(page.locator('#status .notice.error')).toContainText('(field params.solver.max_steps)');
+  await expect(page.locator('#result')).toContainText('The job failed, so it has no result');
+  await expect(page.locator('#plots')).toHaveCount(0);
+  await page.screenshot({ path: path.join(SHOTS, 'job-failed.png'), fullPage: true });
+
   // A job that does not exist: said in words.
   expected.push(['GET', '/v1/jobs/999999', 404]);
   await page.goto('/#/jobs/999999');
