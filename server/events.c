@@ -36,7 +36,10 @@ typedef struct ring_entry {
 
 struct events_stream {
   events_stream *prev, *next;
+  uint64_t serial;     /* unique among the streams of this run */
   user_info user;
+  char *credential;    /* NULL: not rechecked */
+  int revoked;         /* its credential no longer holds: it ends */
   uint64_t next_seq;   /* the next ring event this stream looks at */
   int reset_due;
   char *out;           /* what is being sent, from out_off */
@@ -49,12 +52,13 @@ struct events_stream {
 
 static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
 static pthread_cond_t tick_cond = PTHREAD_COND_INITIALIZER;
-static events_config cfg_g = {15.0, 64, 8};
+static events_config cfg_g = {15.0, 64, 8, NULL};
 static ring_entry ring[EVENTS_RING_SIZE];
 static uint64_t next_seq_g = 1;
 static int64_t boot_ms;
 static events_stream *streams;
 static int n_streams, stopping, ticker_running;
+static uint64_t next_serial = 1;
 static pthread_t ticker;
 
 static uint64_t oldest_seq(void) {
@@ -145,6 +149,7 @@ events_open_result events_stream_open(const user_info *caller, const char *last_
   }
   if (rc == EVENTS_OK) {
     s->user = *caller;
+    s->serial = next_serial++;
     s->next_seq = next_seq_g;
     if (last_event_id && last_event_id[0] && !resume_point(last_event_id, &s->next_seq))
       s->reset_due = 1;
@@ -159,6 +164,16 @@ events_open_result events_stream_open(const user_info *caller, const char *last_
   }
   pthread_mutex_unlock(&lock);
   return rc;
+}
+
+int events_stream_set_credential(events_stream *s, const char *credential) {
+  char *copy = credential ? strdup(credential) : NULL;
+  if (credential && !copy) return -1;
+  pthread_mutex_lock(&lock);
+  free(s->credential);
+  s->credential = copy;
+  pthread_mutex_unlock(&lock);
+  return 0;
 }
 
 void events_stream_set_wake(events_stream *s, events_cb wake, void *arg) {
@@ -218,7 +233,7 @@ ssize_t events_stream_read(events_stream *s, char *buf, size_t max, events_cb pa
   double now = time_mono_s();
   size_t n = 0;
   while (n < max) {
-    if (s->out_off == s->out_len && (stopping || !fill(s, now))) break;
+    if (s->out_off == s->out_len && (stopping || s->revoked || !fill(s, now))) break;
     size_t k = s->out_len - s->out_off;
     if (k > max - n) k = max - n;
     memcpy(buf + n, s->out + s->out_off, k);
@@ -228,7 +243,7 @@ ssize_t events_stream_read(events_stream *s, char *buf, size_t max, events_cb pa
   ssize_t rc = (ssize_t)n;
   if (n > 0) {
     s->last_write_s = now;
-  } else if (stopping) {
+  } else if (stopping || s->revoked) {
     rc = -1;
   } else {
     s->parked = 1;
@@ -248,6 +263,7 @@ void events_stream_close(events_stream *s) {
   pthread_cond_broadcast(&tick_cond);
   pthread_mutex_unlock(&lock);
   free(s->out);
+  free(s->credential);
   free(s);
 }
 
@@ -275,17 +291,57 @@ static struct timespec after_s(double s) {
   return ts;
 }
 
-/* Wakes streams whose keep-alive comment is due: a connection that went
-** away is noticed when that comment cannot be written. */
+typedef struct recheck_item {
+  uint64_t serial;
+  int64_t user_id;
+  char *credential;
+} recheck_item;
+
+/* Ends the streams whose credential no longer holds.  Called with the lock
+** held; drops it while the credentials are checked (a store read each). */
+static void recheck(void) {
+  recheck_item *items = n_streams > 0 ? calloc((size_t)n_streams, sizeof *items) : NULL;
+  size_t n = 0;
+  for (events_stream *s = streams; items && s; s = s->next) {
+    char *credential = s->credential ? strdup(s->credential) : NULL;
+    if (credential) items[n++] = (recheck_item){s->serial, s->user.id, credential};
+  }
+  pthread_mutex_unlock(&lock);
+  for (size_t i = 0; i < n; i++)
+    if (cfg_g.still_allowed(items[i].credential, items[i].user_id)) items[i].serial = 0;
+  pthread_mutex_lock(&lock);
+  for (size_t i = 0; i < n; i++) {
+    for (events_stream *s = streams; items[i].serial && s; s = s->next) {
+      if (s->serial != items[i].serial) continue;
+      s->revoked = 1;
+      if (s->parked && s->wake) {
+        s->parked = 0;
+        s->wake(s->wake_arg);
+      }
+    }
+    free(items[i].credential);
+  }
+  free(items);
+}
+
+/* Wakes streams whose keep-alive comment is due (a connection that went
+** away is noticed when that comment cannot be written), and every
+** keep-alive period ends the streams of revoked tokens. */
 static void *ticker_main(void *arg) {
   (void)arg;
   double period_s = cfg_g.keepalive_s / 4 < 1.0 ? cfg_g.keepalive_s / 4 : 1.0;
+  double last_check_s = time_mono_s();
   pthread_mutex_lock(&lock);
   while (!stopping) {
     struct timespec until = after_s(period_s);
     int rc = pthread_cond_timedwait(&tick_cond, &lock, &until);
     if (rc != 0 && rc != ETIMEDOUT) break;
-    wake_where(keepalive_due, time_mono_s());
+    double now = time_mono_s();
+    wake_where(keepalive_due, now);
+    if (cfg_g.still_allowed && now - last_check_s >= cfg_g.keepalive_s) {
+      last_check_s = now;
+      recheck();
+    }
   }
   pthread_mutex_unlock(&lock);
   return NULL;

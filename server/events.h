@@ -25,10 +25,17 @@
 /* Events kept for Last-Event-ID resumes (docs/web.md). */
 #define EVENTS_RING_SIZE 1024
 
+/* 1 if credential (what the stream was opened with) still authenticates
+** user_id; 0 ends the stream.  Called off the hub's lock. */
+typedef int (*events_check_fn)(const char *credential, int64_t user_id);
+
 typedef struct events_config {
   double keepalive_s;      /* a comment line after this long without output */
   int max_streams;         /* open streams, every user together */
   int max_streams_per_user;
+  /* Checked every keepalive_s for each stream with a credential: a revoked
+  ** or replaced token ends its streams.  NULL: never checked. */
+  events_check_fn still_allowed;
 } events_config;
 
 typedef enum {
@@ -57,6 +64,9 @@ void events_publish(const char *type, const char *data, int64_t owner_id, int sh
 ** if the ring still holds it, else with a "reset" event. */
 events_open_result events_stream_open(const user_info *caller, const char *last_event_id,
                                       events_stream **out);
+/* Keeps a copy of the credential the stream was opened with (the
+** Authorization header), for events_config.still_allowed. */
+int events_stream_set_credential(events_stream *s, const char *credential);
 /* wake(arg) is called, under the hub's lock, when a parked stream has
 ** something to send. */
 void events_stream_set_wake(events_stream *s, events_cb wake, void *arg);

@@ -15,4 +15,7 @@
 ** is closed). */
 struct MHD_Response *http_events_response(struct MHD_Connection *c, api_response *rs);
 
+/* events_check_fn of the daemon: authorization still resolves to user_id. */
+int http_events_still_allowed(const char *authorization, int64_t user_id);
+
 #endif

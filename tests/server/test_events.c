@@ -13,6 +13,11 @@
 #include "events.h"
 
 static int parks, wakes;
+static int64_t revoked_user; /* still_allowed refuses this user */
+static int still_allowed(const char *credential, int64_t user_id) {
+  (void)credential;
+  return user_id != revoked_user;
+}
 static void on_park(void *arg) { (void)arg; parks++; }
 static void on_wake(void *arg) { (void)arg; wakes++; }
 
@@ -53,7 +58,7 @@ static void publish_job(int id, int64_t owner, int shared) {
 }
 
 int main(void) {
-  events_config cfg = {0.2, 5, 2};
+  events_config cfg = {0.2, 5, 2, still_allowed};
   CHECK_INT(events_start(&cfg), 0);
   user_info alice = {.id = 1, .name = "alice"}, bob = {.id = 2, .name = "bob"},
             root = {.id = 3, .name = "root", .admin = 1};
@@ -168,6 +173,25 @@ int main(void) {
   CHECK(wakes > w0);
   t = drain(a);
   CHECK_INT(count(t, ": keep-alive\n\n"), 1);
+
+  /* A revoked token ends its user's streams at the next check; others go on. */
+  CHECK_INT(events_stream_set_credential(a, "Bearer alice's"), 0);
+  CHECK_INT(events_stream_set_credential(r, "Bearer root's"), 0);
+  drain(a);
+  drain(r);
+  revoked_user = alice.id;
+  ssize_t got = 0;
+  char rb[64];
+  for (int i = 0; i < 300; i++) {
+    got = events_stream_read(a, rb, sizeof rb, on_park, NULL);
+    if (got < 0) break;
+    struct timespec ts = {0, 10 * 1000 * 1000};
+    nanosleep(&ts, NULL);
+  }
+  CHECK_INT((int)got, -1);
+  publish_job(10000, root.id, 0);
+  t = drain(r);
+  CHECK(strstr(t, "{\"id\":10000}") != NULL);
 
   /* The stop ends every stream: the next read is -1, after what is due. */
   events_stop(0.05);

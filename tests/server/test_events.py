@@ -1,8 +1,8 @@
 """test_events: GET /v1/events on the real daemon (docs/web.md, "The event
 stream"): auth and ownership, the order of a job's events, Last-Event-ID
 resumes, a client that does not read while the daemon (one HTTP thread)
-goes on answering, the stream limits, closed connections freed, and a
-clean stop with streams open.
+goes on answering, the stream limits, closed connections freed, a replaced
+token ending its stream, and a clean stop with streams open.
 
 Streams are read over raw sockets (HTTP/1.1, chunked) so that the test
 controls when a client reads and how it goes away.
@@ -252,6 +252,24 @@ def test_limits_and_closed(d, bob):
     d.wait_until("closed streams freed", lambda: stream_count(d) == 0, timeout=20)
 
 
+def test_revoked(d):
+    """A token revoked or replaced beside the running daemon ends its streams
+    (within a keep-alive period); a new stream with it is 401."""
+    carol = d.add_user("carol")
+    s = Stream(d.port, carol)
+    check(s.status == 200, "carol's stream")
+    rc, _, err = d.user("token", "carol")
+    check(rc == 0, "creepd user token carol: %s" % err)
+    end = time.monotonic() + 20
+    while s.pump(0.2) and time.monotonic() < end:
+        pass
+    check(s.ended, "a replaced token's stream ended")
+    s.close()
+    again = Stream(d.port, carol)
+    check(again.status == 401, "the old token: 401, got %d" % again.status)
+    again.close()
+
+
 def run(binary, *_):
     with tempfile.NamedTemporaryFile("w", suffix=".conf", delete=False) as conf:
         conf.write(CONF)
@@ -263,6 +281,7 @@ def run(binary, *_):
         test_order_and_resume(d, bob)
         test_slow_client(d)
         test_limits_and_closed(d, bob)
+        test_revoked(d)
         # A stream open at the stop ends; the daemon exits cleanly.
         s = Stream(d.port, d.token)
         s.pump(0.1)
