@@ -93,9 +93,9 @@ export class JobsPage {
       el('td', {}, job.kind),
       el('td', {}, stateBadge(job.state)),
       el('td', {}, job.owner || '–'),
-      el('td', {}, fmtTime(job.created_at)),
-      el('td', { class: 'elapsed' }, fmtDuration(elapsed(job))),
-      el('td', {}, progressView(job)));
+      el('td', { class: 'time' }, fmtTime(job.created_at)),
+      el('td', { class: 'elapsed time' }, fmtDuration(elapsed(job))),
+      el('td', { class: 'progress-cell' }, progressView(job)));
     this.rows.set(job.id, { job, tr });
     return tr;
   }

@@ -51,7 +51,7 @@ export function progressView(job) {
   const eta = job.state === 'running' && pr.eta_s !== null && pr.eta_s !== undefined
     ? ' · ETA ' + fmtDuration(pr.eta_s) : '';
   const box = el('div', { class: 'progress' },
-    bar(pr.fraction, `job ${job.id} progress`), ` ${pct}%${eta}`,
+    el('div', { class: 'bar' }, bar(pr.fraction, `job ${job.id} progress`), ` ${pct}%${eta}`),
     el('div', { class: 'msg' }, pr.message || ''));
   if (Array.isArray(pr.angles) && pr.angles.length) {
     box.append(el('ul', { class: 'angles', 'aria-label': 'angles' }, pr.angles.map(a => {
