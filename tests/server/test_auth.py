@@ -242,10 +242,12 @@ def request_ids_and_audit(d, alice):
     check(status == 201 and hdrs.get("x-request-id") == "sub-42", "submit with an id -> %d" % status)
     job = json.loads(data)["id"]
     d.wait_state(job, "succeeded")
-    log = d.log_text()
+    # The worker logs "succeeded" just after it commits the state this
+    # waited for: wait for the line rather than race it.
     for what in ("accepted", "started", "succeeded", "audit user=alice"):
-        check(any("job=%d req=sub-42 " % job in l and what in l for l in log.splitlines()),
-              "log line '%s' of job %d with req=sub-42" % (what, job))
+        d.wait_until("log line '%s' of job %d with req=sub-42" % (what, job),
+                     lambda: any("job=%d req=sub-42 " % job in l and what in l
+                                 for l in d.log_text().splitlines()), timeout=10)
     rows = d.sql("SELECT user_name, client, method, path, status, outcome, job_id FROM audit "
                  "WHERE request_id = 'sub-42'")
     check(rows == [("alice", "127.0.0.1", "POST", "/v1/jobs", 201, "ok", job)], "audit row %r" % rows)
