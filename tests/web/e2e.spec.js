@@ -216,10 +216,23 @@ test('the web page: jobs, live progress, plots, editor, cancel', async ({ page, 
   allowConsole(/status of 404/);
   expect(expected, 'the provoked 404 happened').toEqual([]);
 
-  // Keyboard: the token field, the links and the buttons are reachable.
+  // Keyboard: from the filters, Tab reaches the newest job's link and
+  // Enter opens its page.
   await page.goto('/');
+  await expect(page.locator('tbody tr').first()).toBeVisible();
+  await page.focus('#filter-kind');
   await page.keyboard.press('Tab');
-  expect(await page.evaluate(() => document.activeElement.tagName)).toBe('A');
+  const newest = await page.locator('tbody tr').first().getAttribute('data-job');
+  expect(await page.evaluate(() => document.activeElement.getAttribute('href'))).toBe(`#/jobs/${newest}`);
+  await page.keyboard.press('Enter');
+  await expect(page.locator('h1')).toContainText(`Job ${newest}`);
+
+  // Every page the test left gave its stream back: one is open, this tab's.
+  const streams = async () => {
+    const text = await (await request.get('/metrics', { headers: auth })).text();
+    return Number(/^creepd_event_streams (\d+)$/m.exec(text)[1]);
+  };
+  await expect.poll(streams, { timeout: 60000 }).toBe(1);
 
   expect(problems, problems.join('\n')).toEqual([]);
 });

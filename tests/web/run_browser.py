@@ -17,7 +17,12 @@ from harness import Daemon, check, check_clean_stop, main  # noqa: E402
 def run(binary, node_bin, artifacts):
     shutil.rmtree(artifacts, ignore_errors=True)
     os.makedirs(artifacts)
-    d = Daemon(binary, workers=2)
+    # Keep-alive comments every second, so that the streams of pages the
+    # test leaves are noticed closed quickly (the test counts them).
+    conf = os.path.join(artifacts, "creepd.conf")
+    with open(conf, "w") as f:
+        f.write("event_keepalive_s = 1\n")
+    d = Daemon(binary, workers=2, extra=["--config", conf])
     try:
         d.start()
         env = dict(os.environ,
