@@ -40,6 +40,7 @@ typedef struct api_request {
   const user_info *caller;
   const char *request_id;   /* X-Request-Id (request_id.h); may be NULL */
   const char *range;        /* the Range header of a file route (api_files.h); NULL */
+  const char *last_event_id; /* the Last-Event-ID header; NULL if absent */
 } api_request;
 
 typedef struct api_response {
@@ -62,6 +63,7 @@ typedef struct api_response {
   char sha256[65];
   int www_authenticate;      /* a 401: send WWW-Authenticate: Bearer */
   int retry_after_s;         /* > 0: send Retry-After (429, 503) */
+  struct events_stream *stream; /* GET /v1/events: the open stream (events.h) */
 } api_response;
 
 typedef struct api_config {
@@ -111,6 +113,15 @@ void api_job_result_csv(const api_request *rq, int64_t id, api_response *rs);
 ** a dem_sweep angle's last state for LAMMPS and OVITO (api_final_state.c). */
 void api_job_final_data(const api_request *rq, int64_t id, api_response *rs);
 void api_job_final_dump(const api_request *rq, int64_t id, api_response *rs);
+/* The stored result object of a job the caller may read, loaded whole (for
+** answers that need it parsed: the summary); NULL with rs set (404, 409 before
+** success or when the file is over max_bytes, 500). */
+json_t *api_job_result_json(const api_request *rq, int64_t id, int64_t max_bytes,
+                            api_response *rs);
+/* GET /v1/jobs/{id}/summary (api_summary.c): creepctl's result text. */
+void api_job_summary(const api_request *rq, int64_t id, api_response *rs);
+/* GET /v1/events (api_events.c): the caller's server-sent event stream. */
+void api_events(const api_request *rq, api_response *rs);
 
 /* /v1/users (api_users.c), for admins. */
 void api_users_list(api_response *rs);

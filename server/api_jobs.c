@@ -725,6 +725,37 @@ void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
   rs->status = 200;
 }
 
+json_t *api_job_result_json(const api_request *rq, int64_t id, int64_t max_bytes,
+                            api_response *rs) {
+  job_row row;
+  if (api_job_with_result(rq->caller, id, &row, rs) < 0) return NULL;
+  char path[2048];
+  result_path(&row, RESULT_JSON_NAME, path, sizeof path);
+  job_row_free(&row);
+  struct stat st;
+  int fd = open_result(id, path, "result", rs, &st);
+  if (fd < 0) return NULL;
+  if (st.st_size > max_bytes) {
+    close(fd);
+    api_error(rs, 409, "conflict", NULL,
+              "the result of job %lld is %lld bytes, over the %lld this answer reads; "
+              "download it from /v1/jobs/%lld/result",
+              (long long)id, (long long)st.st_size, (long long)max_bytes, (long long)id);
+    return NULL;
+  }
+  json_error_t jerr;
+  json_t *result = json_loadfd(fd, 0, &jerr);
+  close(fd);
+  if (!json_is_object(result)) {
+    json_decref(result);
+    log_error(id, "result file %s unreadable: %s", path, jerr.text);
+    api_error(rs, 500, "io_error", NULL, "the stored result of job %lld cannot be read",
+              (long long)id);
+    return NULL;
+  }
+  return result;
+}
+
 void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
   if (api_job_with_result(rq->caller, id, &row, rs) < 0) return;

@@ -24,8 +24,12 @@
 #include "peer_auth.h"
 #include "tls.h"
 #include "canon.h"
+#include "events.h"
 #include "http_errors.h"
 #include "http_gate.h"
+#include "http_events.h"
+#include "job_events.h"
+#include "web.h"
 #include "log.h"
 #include "metrics.h"
 #include "packings.h"
@@ -236,9 +240,11 @@ static struct MHD_Response *stream_response(int fd, uint64_t offset, uint64_t le
 }
 
 /* Builds the MHD response from rs; NULL on failure. */
-static struct MHD_Response *make_response(api_response *rs) {
+static struct MHD_Response *make_response(struct MHD_Connection *c, api_response *rs) {
   struct MHD_Response *resp = NULL;
-  if (rs->fd >= 0) {
+  if (rs->stream) {
+    resp = http_events_response(c, rs);
+  } else if (rs->fd >= 0) {
     resp = stream_response(rs->fd, rs->fd_offset, rs->fd_size, rs->suffix, rs->suffix_len);
     rs->fd = -1; /* stream_response owns them now */
     rs->suffix = NULL;
@@ -308,7 +314,7 @@ static void audit_answer(const req *r, const api_response *rs) {
 static enum MHD_Result send_response(struct MHD_Connection *c, req *r,
                                      api_response *rs) {
   if (audit_wanted(r->method)) audit_answer(r, rs);
-  struct MHD_Response *resp = make_response(rs);
+  struct MHD_Response *resp = make_response(c, rs);
   if (!resp) {
     api_response_free(rs);
     return MHD_NO;
@@ -386,6 +392,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, req *r, const char *url,
   rq.body_too_large = r->too_large;
   rq.range = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_RANGE);
   set_caller(&rq, r);
+  rq.last_event_id = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Last-Event-ID");
   if (r->is_upload) {
     upload_close(r, 1);
     rq.upload_path = r->upload_path[0] ? r->upload_path : NULL;
@@ -456,17 +463,42 @@ static int in_list(const char *list, const char *s) {
   return 0;
 }
 
+/* 1 if host (a Host header: name or address, then an optional :port) names
+** this machine by an address or as localhost.  Only such a page can be the
+** daemon's own: a name could be an attacker's that resolves to this
+** machine (DNS rebinding), with Origin and Host then agreeing. */
+static int host_is_address(const char *host) {
+  size_t n = strcspn(host, ":");
+  if (host[0] == '[') return strchr(host, ']') != NULL; /* an IPv6 literal */
+  if (n == 9 && strncasecmp(host, "localhost", 9) == 0) return 1;
+  if (n == 0 || n > 15) return 0;
+  for (size_t i = 0; i < n; i++)
+    if (!(host[i] == '.' || (host[i] >= '0' && host[i] <= '9'))) return 0;
+  return 1;
+}
+
+/* 1 if origin is the page creepd itself served (its web page at /): the
+** scheme of this listener and the request's own Host, an address. */
+static int own_origin(struct MHD_Connection *c, const char *origin) {
+  const char *host = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host");
+  const char *scheme = tls_g.cert ? "https://" : "http://";
+  size_t k = strlen(scheme);
+  return host && host_is_address(host) && strncmp(origin, scheme, k) == 0 &&
+         strcasecmp(origin + k, host) == 0;
+}
+
 /* A state-changing request that a web page sent (browsers add Origin to
 ** every cross-origin one, simple "text/plain" POSTs included) is refused
 ** unless its origin is allowed: any page a user visits could otherwise
-** submit to a daemon on their machine.  Requests without Origin (creepctl,
+** submit to a daemon on their machine.  The daemon's own page, loaded from
+** an address (own_origin), is allowed.  Requests without Origin (creepctl,
 ** curl, scripts) are not affected. */
 static int foreign_origin(struct MHD_Connection *c, const char *method, api_response *rs) {
   if (strcmp(method, "GET") == 0 || strcmp(method, "HEAD") == 0 ||
       strcmp(method, "OPTIONS") == 0)
     return 0;
   const char *origin = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Origin");
-  if (!origin || in_list(allowed_origins_g, origin)) return 0;
+  if (!origin || in_list(allowed_origins_g, origin) || own_origin(c, origin)) return 0;
   api_error(rs, 403, "forbidden_origin", NULL,
             "%s requests from the web origin \"%.200s\" are refused (allowed_origins)",
             method, origin);
@@ -755,6 +787,14 @@ int http_start(const creepd_config *cfg, int *bound_port) {
                    MHD_ALLOW_SUSPEND_RESUME | MHD_USE_NO_LISTEN_SOCKET;
   if (tls_g.cert) flags |= MHD_USE_TLS;
   MHD_set_panic_func(mhd_panic, NULL);
+  web_init();
+  events_config ec = {cfg->event_keepalive_s, cfg->max_event_streams,
+                      cfg->max_event_streams_per_user, http_events_still_allowed};
+  if (events_start(&ec) < 0) {
+    tls_free(&tls_g);
+    return -1;
+  }
+  job_events_start();
   /* The gate keeps the connection limits; MHD's own are a backstop a little
   ** above them (a shed connection is still MHD's until it closes). */
   struct MHD_OptionItem common[] = {
@@ -780,6 +820,8 @@ int http_start(const creepd_config *cfg, int *bound_port) {
               cfg->listen, cfg->port, tls_g.cert ? ", or a certificate and key that do not go together" : "");
     if (lfd >= 0) close(lfd);
     tls_free(&tls_g);
+    job_events_stop();
+    events_stop(0);
     return -1;
   }
   *bound_port = bound_port_of(lfd);
@@ -812,8 +854,12 @@ void http_stop(void) {
   if (atomic_load(&uploads_in_flight) > 0)
     log_warn(0, "http: %d upload(s) still being checked; stopping anyway",
              atomic_load(&uploads_in_flight));
+  /* Nor with a parked event stream: each is ended and resumed, and sends
+  ** its last chunk. */
+  events_stop(2.0);
   MHD_stop_daemon(daemon_g);
   daemon_g = NULL;
+  job_events_stop();
   tls_free(&tls_g);
   if (socket_g) {
     MHD_stop_daemon(socket_g);

@@ -8,6 +8,7 @@
 
 #include "store.h"
 #include "users.h"
+#include "web.h"
 
 typedef struct route_def {
   route_id id;
@@ -37,6 +38,8 @@ static const route_def routes[] = {
     {ROUTE_JOB_RESULT_CSV, "/v1/jobs/", 1, "/result.csv", METHOD_GET | METHOD_HEAD},
     {ROUTE_JOB_FINAL_DATA, "/v1/jobs/", 1, "/final.data", METHOD_GET | METHOD_HEAD},
     {ROUTE_JOB_FINAL_DUMP, "/v1/jobs/", 1, "/final.dump", METHOD_GET | METHOD_HEAD},
+    {ROUTE_EVENTS, "/v1/events", 0, "", METHOD_GET},
+    {ROUTE_JOB_SUMMARY, "/v1/jobs/", 1, "/summary", METHOD_GET},
 };
 
 const char *route_label(route_id r) {
@@ -46,7 +49,8 @@ const char *route_label(route_id r) {
       "/metrics",       "/v1/packings",  "/v1/packings/{id}",
       "/v1/packings/{id}.h5", "/v1/users", "/v1/users/{name}",
       "/v1/users/{name}/token", "/v1/openapi.yaml", "/v1/jobs/{id}/result.csv",
-      "/v1/jobs/{id}/final.data", "/v1/jobs/{id}/final.dump", "other"};
+      "/v1/jobs/{id}/final.data", "/v1/jobs/{id}/final.dump", "/v1/events",
+      "/v1/jobs/{id}/summary", "web", "other"};
   return (r >= 0 && r < ROUTE_COUNT) ? labels[r] : "other";
 }
 
@@ -121,6 +125,11 @@ int router_match(const char *method, const char *path, route_match *m) {
       allow_text(routes[i].methods, m->allow);
     }
     break;
+  }
+  if (m->route == ROUTE_NONE && web_file_find(path)) {
+    m->route = ROUTE_WEB;
+    m->status = m->method == METHOD_GET ? 0 : 405;
+    if (m->status) snprintf(m->allow, sizeof m->allow, "GET");
   }
   return m->status;
 }

@@ -32,6 +32,9 @@ typedef enum {
   ROUTE_JOB_RESULT_CSV,  /* /v1/jobs/{id}/result.csv?table=... */
   ROUTE_JOB_FINAL_DATA,  /* /v1/jobs/{id}/final.data?theta_deg=... */
   ROUTE_JOB_FINAL_DUMP,  /* /v1/jobs/{id}/final.dump?theta_deg=... */
+  ROUTE_EVENTS,          /* /v1/events (server-sent events) */
+  ROUTE_JOB_SUMMARY,     /* /v1/jobs/{id}/summary */
+  ROUTE_WEB,             /* the web page's files (web.h) */
   ROUTE_NONE,            /* no match (metrics label "other") */
   ROUTE_COUNT
 } route_id;

@@ -68,8 +68,8 @@ def chunked_100mb(d, auth):
 
 def origins(d, auth, allowed):
     spec = b'{"kind": "selftest", "params": {"duration_s": 0}}'
-    def post(origin, path=b"/v1/jobs", ctype=b"application/json", body=spec):
-        head = (b"POST " + path + b" HTTP/1.1\r\nHost: x\r\n" + auth + b"Origin: " + origin + b"\r\n"
+    def post(origin, path=b"/v1/jobs", ctype=b"application/json", body=spec, host=b"x"):
+        head = (b"POST " + path + b" HTTP/1.1\r\nHost: " + host + b"\r\n" + auth + b"Origin: " + origin + b"\r\n"
                 b"Content-Type: " + ctype + b"\r\nContent-Length: %d\r\n\r\n" % len(body))
         got, headers, body_, _ = exchange(d.port, head + body)
         return got, error_of(got, headers, body_)
@@ -81,6 +81,17 @@ def origins(d, auth, allowed):
     check(got == 403 and err["code"] == "forbidden_origin", "text/plain upload from a foreign origin -> %d" % got)
     got, err = post(allowed)
     check(got == 201, "POST from the allowed %r -> %d %r" % (allowed, got, err))
+    # The daemon's own web page, loaded from its address: Origin is the
+    # scheme and Host of the request.  The same agreement under a name is
+    # refused (a DNS-rebinding page), and so is another port.
+    own = b"127.0.0.1:%d" % d.port
+    got, err = post(b"http://" + own, host=own)
+    check(got == 201, "POST from the daemon's own page %r -> %d %r" % (own, got, err))
+    for origin, host in ((b"http://evil.example:%d" % d.port, b"evil.example:%d" % d.port),
+                         (b"http://127.0.0.1:1", own), (b"https://" + own, own)):
+        got, err = post(origin, host=host)
+        check(got == 403 and err["code"] == "forbidden_origin",
+              "POST from %r with Host %r -> %d %r" % (origin, host, got, err))
     status, _, _ = d.request("GET", "/v1/jobs", headers={"Origin": "http://evil.example"})
     check(status == 200, "a read from a foreign origin -> %d" % status)
 
@@ -121,8 +132,9 @@ def test(binary, *_unused):
         chunked_100mb(d, auth)
         check(d.sql("SELECT count(*) FROM jobs")[0][0] == 0, "no job from a refused request")
         origins(d, auth, allowed)
-        check(d.sql("SELECT count(*) FROM jobs")[0][0] == 1, "one job, the allowed origin's")
+        check(d.sql("SELECT count(*) FROM jobs")[0][0] == 2, "two jobs, the allowed origin's and the own page's")
         d.wait_state(1, ("succeeded",))
+        d.wait_state(2, ("succeeded",))
         upload_slots(d, auth)
     with_daemon(binary, {"allowed_origins": "https://other.example, " + allowed.decode(),
                          "max_concurrent_uploads": 1}, body)
