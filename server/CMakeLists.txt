@@ -3,7 +3,7 @@
 # its own kinds through CREEPD_EXTRA_KINDS).
 add_library(creepd_core STATIC
   api.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
-  http.c job_json.c http_errors.c log.c metrics.c packings.c
+  http.c job_json.c http_errors.c log.c metrics.c packings.c disk_health.c outcomes.c path_scrub.c
   job_runner.c router.c sha256.c signals.c spec_resolve.c store.c store_jobs.c
   store_kinds.c store_packings.c store_rows.c store_schema.c submission.c
   summaries.c timeutil.c worker.c auth.c token.c users.c user_admin.c audit.c request_id.c quota.c store_quota.c

@@ -8,7 +8,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "disk_health.h"
 #include "http_errors.h"
+#include "store.h"
 
 static api_config cfg;
 static atomic_int stopping;
@@ -58,7 +60,9 @@ static int authorize(const api_request *rq, route_id route, api_response *rs) {
   }
   if (public_route(route)) return 0;
   if (rq->auth == AUTH_ERROR) {
-    api_error(rs, 500, "internal_error", NULL, "cannot read the users");
+    /* A data directory gone or unfit explains it better than a 500. */
+    if (disk_health_refuse(rs, "request") == 0)
+      api_error(rs, 500, "internal_error", NULL, "cannot read the users");
     return -1;
   }
   if (rq->auth != AUTH_OK || !rq->caller) {
@@ -73,6 +77,7 @@ static int authorize(const api_request *rq, route_id route, api_response *rs) {
 }
 
 void api_handle(const api_request *rq, api_response *rs) {
+  store_thread_refresh();
   route_match m;
   router_match(rq->method, rq->path, &m);
   rs->route = m.route;

@@ -13,11 +13,13 @@
 
 #include "api.h"
 #include "canon.h"
+#include "disk_health.h"
 #include "job_json.h"
 #include "http_errors.h"
 #include "json_build.h"
 #include "kinds.h"
 #include "log.h"
+#include "outcomes.h"
 #include "job_runner.h"
 #include "spec_resolve.h"
 #include "store.h"
@@ -123,6 +125,7 @@ void api_jobs_create(const api_request *rq, api_response *rs) {
     api_error(rs, 503, "unavailable", NULL, "creepd is shutting down; submit again later");
     return;
   }
+  if (disk_health_refuse(rs, "submission") < 0) return;
   json_t *spec = parse_body(rq, rs);
   if (!spec) return;
   cr_spec_opts opts = {.allow_paths = 0};
@@ -332,10 +335,23 @@ static int may_change(const user_info *caller, int64_t id, const char *verb, api
 
 static void job_cancel(const api_request *rq, int64_t id, api_response *rs) {
   if (may_change(rq->caller, id, "cancel", rs) < 0) return;
+  /* A run that ended with its outcome unstored (outcomes.h) is recorded
+  ** first: the cancel then meets the job as it really is. */
   cancel_outcome outcome;
-  if (store_cancel(id, &outcome) < 0) {
-    api_error(rs, 500, "internal_error", NULL, "cannot cancel job %lld", (long long)id);
+  if (outcomes_settle(id) < 0 || store_cancel(id, &outcome) < 0) {
+    if (disk_health_refuse(rs, "cancel") == 0)
+      api_error(rs, 500, "internal_error", NULL, "cannot cancel job %lld", (long long)id);
     return;
+  }
+  /* Running in the store but on no worker: nothing would ever see the
+  ** flag, so the cancel takes effect here. */
+  if (outcome == CANCEL_REQUESTED && !workers_cancel(id)) {
+    if (store_finish_cancelled(id) < 0) {
+      if (disk_health_refuse(rs, "cancel") == 0)
+        api_error(rs, 500, "internal_error", NULL, "cannot cancel job %lld", (long long)id);
+      return;
+    }
+    outcome = CANCEL_DONE;
   }
   if (outcome == CANCEL_NOT_FOUND) {
     api_error(rs, 404, "not_found", NULL, "no job %lld", (long long)id);
@@ -350,7 +366,6 @@ static void job_cancel(const api_request *rq, int64_t id, api_response *rs) {
     if (have) job_row_free(&row);
     return;
   }
-  if (outcome == CANCEL_REQUESTED) workers_cancel(id);
   log_info(id, "%s by %s", outcome == CANCEL_DONE ? "cancelled while queued" : "cancel requested",
            rq->caller->name);
   answer_job(rq->caller, rs, 200, id);

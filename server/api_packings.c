@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "disk_health.h"
 #include "http_errors.h"
 #include "log.h"
 #include "packings.h"
@@ -37,6 +38,7 @@ void api_packings_create(const api_request *rq, api_response *rs) {
     api_error(rs, 503, "unavailable", NULL, "creepd is shutting down; upload again later");
     return;
   }
+  if (disk_health_refuse(rs, "upload") < 0) return;
   if (!rq->upload_path) {
     api_error(rs, 500, "io_error", NULL, "the upload could not be written to disk");
     return;

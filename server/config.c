@@ -38,6 +38,8 @@ void config_defaults(creepd_config *c) {
   c->progress_interval_ms = 250;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
+  c->min_free_bytes = 256u << 20;
+  c->umask = 027;
   /* The same defaults as the kind's own (engine/sweep/sweep_limits.c). */
   c->sweep_max_grain_steps = 1e13;
   c->sweep_max_grains = 5000000;
@@ -66,8 +68,18 @@ static int parse_double(const char *v, double lo, double hi, double *out) {
   return 0;
 }
 
+/* An octal umask that keeps files 0640 or stricter. */
+static int parse_umask(const char *v, int *out) {
+  char *end;
+  errno = 0;
+  long x = strtol(v, &end, 8);
+  if (errno || end == v || *end || x < 0 || x > 0777 || (x & 027) != 027) return -1;
+  *out = (int)x;
+  return 0;
+}
+
 /* T_STR must be non-empty; T_STR0 may be empty ("key =" clears it). */
-typedef enum { T_INT, T_SIZE, T_DOUBLE, T_STR, T_STR0, T_LEVEL, T_SYNC } key_type;
+typedef enum { T_INT, T_SIZE, T_DOUBLE, T_STR, T_STR0, T_LEVEL, T_SYNC, T_UMASK } key_type;
 
 typedef struct key_def {
   const char *name;
@@ -110,6 +122,9 @@ static const key_def keys[] = {
     {"progress_interval_ms", T_INT, OFF(progress_interval_ms), 10, 60000},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},
+    {"min_free_bytes", T_SIZE, OFF(min_free_bytes), 0, 1e18},
+    {"umask", T_UMASK, OFF(umask), 0, 0777},
+    {"log_file", T_STR0, OFF(log_file), 0, sizeof(((creepd_config *)0)->log_file)},
     {"sweep_max_grain_steps", T_DOUBLE, OFF(sweep_max_grain_steps), 1, 1e18},
     {"sweep_max_grains", T_INT, OFF(sweep_max_grains), 10, 1000000000},
     {"sweep_max_angle_runs", T_INT, OFF(sweep_max_angle_runs), 1, 4096},
@@ -155,6 +170,15 @@ int config_set(creepd_config *c, const char *key, const char *value, char *err,
       }
       *(int *)field = lvl;
       return 0;
+    case T_UMASK:
+      if (parse_umask(value, &lvl) < 0) {
+        snprintf(err, errlen, "%s: must be an octal mask from 027 to 0777 that masks at least "
+                 "027 (no group write, nothing for others: files 0640 or stricter), got \"%s\"",
+                 key, value);
+        return -1;
+      }
+      *(int *)field = lvl;
+      return 0;
     case T_SYNC:
       if (strcmp(value, "normal") == 0) *(int *)field = 0;
       else if (strcmp(value, "full") == 0) *(int *)field = 1;
@@ -182,6 +206,7 @@ static json_t *key_json(const creepd_config *c, const key_def *k) {
   switch (k->type) {
   case T_INT:
   case T_LEVEL:
+  case T_UMASK:
   case T_SYNC: return json_integer(*(const int *)field);
   case T_SIZE: return json_integer((json_int_t) * (const size_t *)field);
   case T_DOUBLE: return json_real(*(const double *)field);
@@ -247,6 +272,7 @@ void config_usage(void) {
           "                    [--lammps CMD] [--mpirun CMD] [--hostfile FILE]\n"
           "                    [--max-mpi-ranks N] [--socket PATH]\n"
           "                    [--tls-cert PEM --tls-key PEM] [--insecure-http]\n"
+          "                    [--log-file FILE] [--min-free-bytes N]\n"
           "       creepd run SPEC.json --out DIR [--threads N]\n"
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
           "                                    | set NAME KEY=VALUE...\n"
@@ -273,7 +299,9 @@ static const char *flag_key(const char *flag) {
                                        {"socket", "socket_path"},
                                        {"tls-cert", "tls_cert"},
                                        {"tls-key", "tls_key"},
-                                       {"insecure-http", "insecure_http"}};
+                                       {"insecure-http", "insecure_http"},
+                                       {"log-file", "log_file"},
+                                       {"min-free-bytes", "min_free_bytes"}};
   for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
     if (strcmp(map[i][0], flag) == 0) return map[i][1];
   return NULL;

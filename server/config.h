@@ -44,6 +44,10 @@ typedef struct creepd_config {
   int progress_interval_ms;      /* progress writes to the store at most this often */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */
+  /* Faults (docs/daemon.md, "Faults: disk, signals, permissions"). */
+  size_t min_free_bytes;         /* below it: health degraded, submissions 507 */
+  int umask;                     /* the process's umask; masks at least 027 */
+  char log_file[1024];           /* "": stderr; else appended to, reopened on SIGHUP */
   /* dem_sweep limits and the LAMMPS launch (handed to the kind with the
   ** other settings, config_settings_json); strings may be empty where
   ** noted. */

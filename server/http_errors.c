@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "json_build.h"
+#include "path_scrub.h"
 
 json_t *json_error_body(const char *code, const char *message, const char *field) {
   json_t *e = json_pack("{s:s, s:s}", "code", code, "message", message);
@@ -18,11 +19,12 @@ json_t *json_error_body(const char *code, const char *message, const char *field
 
 void api_error(api_response *rs, int status, const char *code,
                const char *field, const char *fmt, ...) {
-  char message[1024];
+  char raw[1024], message[1024];
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(message, sizeof message, fmt, ap);
+  vsnprintf(raw, sizeof raw, fmt, ap);
   va_end(ap);
+  path_scrub(raw, message, sizeof message); /* no server path leaves creepd */
   json_decref(rs->json);
   rs->status = status;
   rs->json = json_error_body(code, message, field);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "json_build.h"
+#include "path_scrub.h"
 #include "timeutil.h"
 
 static json_t *timestamp(int64_t ms) {
@@ -17,8 +18,10 @@ static json_t *timestamp(int64_t ms) {
 
 static json_t *error_object(const job_row *r) {
   if (!r->error_code[0]) return json_null();
-  json_t *e = json_pack("{s:s, s:s}", "code", r->error_code, "message",
-                        r->error_message ? r->error_message : r->error_code);
+  /* Where an engine's error becomes the API's: its server paths go. */
+  char message[1024];
+  path_scrub(r->error_message ? r->error_message : r->error_code, message, sizeof message);
+  json_t *e = json_pack("{s:s, s:s}", "code", r->error_code, "message", message);
   int ok = e != NULL;
   if (r->error_field[0]) cr_json_set(e, "field", json_string(r->error_field), &ok);
   return cr_json_done(e, ok);

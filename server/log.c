@@ -1,8 +1,10 @@
 /*
-** log: line-per-event logging to stderr (see log.h).
+** log: line-per-event logging to stderr or a log file (see log.h).
 */
 #include "log.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -12,6 +14,34 @@
 #include "timeutil.h"
 
 static atomic_int current_level = LOG_INFO;
+/* Lines go to log_fd; a reopen dup2()s the new file onto it, so that a
+** thread writing meanwhile writes whole lines to the old file or the new. */
+static atomic_int log_fd = STDERR_FILENO;
+static char log_path[1024];
+
+static int open_log(const char *path) {
+  return open(path, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0640);
+}
+
+int log_open_file(const char *path) {
+  int fd = open_log(path);
+  if (fd < 0) return -1;
+  snprintf(log_path, sizeof log_path, "%s", path);
+  atomic_store(&log_fd, fd);
+  return 0;
+}
+
+int log_reopen(void) {
+  int fd = atomic_load(&log_fd);
+  if (!log_path[0]) return 0;
+  int fresh = open_log(log_path);
+  if (fresh < 0) return -1;
+  int rc = dup2(fresh, fd) < 0 ? -1 : 0;
+  int saved = errno;
+  close(fresh);
+  errno = saved;
+  return rc < 0 ? -1 : 1;
+}
 static _Thread_local char request_g[72];
 
 void log_set_request(const char *request_id) {
@@ -49,6 +79,6 @@ void log_msg(log_level level, int64_t job_id, const char *fmt, ...) {
   for (int i = 0; i < n; i++)
     if (line[i] == '\n' || line[i] == '\r') line[i] = ' ';
   line[n++] = '\n';
-  ssize_t w = write(STDERR_FILENO, line, (size_t)n);
+  ssize_t w = write(atomic_load(&log_fd), line, (size_t)n);
   (void)w; /* nowhere left to report a failed log write */
 }

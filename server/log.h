@@ -1,5 +1,5 @@
 /*
-** log: one line per event on stderr:
+** log: one line per event on stderr (or the log file, log_open_file):
 **     2024-05-01T12:34:56.789Z INFO  job=42 started kind=landscape
 ** The job field is "-" for events that concern no job.  While a thread
 ** answers a request or runs a job that a request made, its lines also
@@ -21,6 +21,13 @@ int log_parse_level(const char *name);
 /* The calling thread's request id for its next lines (copied; NULL or ""
 ** for none). */
 void log_set_request(const char *request_id);
+
+/* Lines go to path from now on (appended; created 0640 under the umask).
+** 0, or -1 with errno. */
+int log_open_file(const char *path);
+/* Opens the log file's path again (after a rotation moved it away): 1
+** reopened, 0 no log file (stderr), -1 with errno (lines stay on the old). */
+int log_reopen(void);
 
 /* job_id 0: no job. */
 void log_msg(log_level level, int64_t job_id, const char *fmt, ...)

@@ -16,18 +16,22 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "api.h"
 #include "config.h"
 #include "cr_error.h"
 #include "datadir.h"
+#include "disk_health.h"
 #include "h5util.h"
 #include "http.h"
 #include "kinds.h"
 #include "log.h"
 #include "gc.h"
 #include "packings.h"
+#include "path_scrub.h"
+#include "outcomes.h"
 #include "purge.h"
 #include "retention.h"
 #include "job_runner.h"
@@ -71,6 +75,14 @@ static int configure_kinds(const creepd_config *cfg) {
   return rc ? -1 : 0;
 }
 
+/* SIGHUP: what logrotate sends after moving the log away. */
+static void reopen_log(const creepd_config *cfg) {
+  int rc = log_reopen();
+  if (rc > 0) log_info(0, "received SIGHUP; reopened the log file %s", cfg->log_file);
+  else if (rc == 0) log_info(0, "received SIGHUP; logging to stderr, no log file to reopen");
+  else log_error(0, "received SIGHUP; cannot reopen %s: %s", cfg->log_file, strerror(errno));
+}
+
 static int serve_loop(const creepd_config *cfg, int lock_fd) {
   char db[1200], err[1024];
   datadir_db_path(cfg->data_dir, db, sizeof db);
@@ -78,6 +90,15 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
     log_error(0, "store: %s", err);
     return 1;
   }
+  /* Outcomes a previous run could not store are recorded before recovery,
+  ** which would otherwise re-queue their jobs. */
+  int journaled = outcomes_open(cfg->data_dir);
+  if (journaled > 0) log_info(0, "recorded %d job outcome(s) left in outcomes.journal", journaled);
+  if (journaled < 0)
+    log_warn(0, "outcomes.journal: %s; outcomes the store refuses are kept in memory only",
+             strerror(errno));
+  if (disk_health_init(cfg->data_dir, cfg->min_free_bytes) < 0)
+    log_warn(0, "cannot examine the data directory: %s", strerror(errno));
   int recovered = store_recover_running(cfg->max_attempts, datadir_clean_job,
                                         (void *)cfg->data_dir);
   if (recovered > 0) log_info(0, "recovered %d job(s) left running by the last stop", recovered);
@@ -100,15 +121,17 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
                       cfg->max_queued_jobs},
                      cfg->retry_after_s};
   api_init(&acfg);
+  path_scrub_set_data_dir(cfg->data_dir);
   worker_opts wo = {cfg->workers, cfg->threads_per_job, cfg->worker_nice,
                     cfg->progress_interval_ms, cfg->checkpoint_interval_s,
                     cfg->data_dir, cfg->user_max_running_slots};
   int port = 0;
-  if (workers_start(&wo) < 0 || http_start(cfg, &port) < 0 ||
+  if (outcomes_start() < 0 || workers_start(&wo) < 0 || http_start(cfg, &port) < 0 ||
       retention_start(cfg->data_dir, cfg->retain_days, cfg->retain_check_interval_s) < 0) {
     api_set_stopping(1);
     http_stop();
     workers_stop(cfg->shutdown_grace_s);
+    outcomes_stop();
     store_close();
     kinds_unconfigure();
     return 1;
@@ -120,7 +143,8 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
            strchr(cfg->listen, ':') ? "]" : "", port, cfg->workers,
            cfg->http_threads, cfg->data_dir);
 
-  int sig = signals_wait();
+  int sig;
+  while ((sig = signals_wait()) == SIGHUP) reopen_log(cfg);
   double t0 = time_mono_s();
   log_info(0, "received %s; stopping", strsignal(sig));
   api_set_stopping(1);
@@ -134,6 +158,7 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
              cfg->shutdown_grace_s);
     _exit(0);
   }
+  outcomes_stop();
   store_close();
   kinds_unconfigure();
   log_info(0, "stopped in %.3f s", time_mono_s() - t0);
@@ -152,6 +177,14 @@ static int cmd_serve(int argc, char **argv) {
     return 2;
   }
   log_set_level((log_level)cfg.log_level);
+  /* Before the first file is made: the database, results, checkpoints and
+  ** the log are then 0640 at most (config_set keeps 027 masked). */
+  umask((mode_t)cfg.umask);
+  if (cfg.log_file[0] && log_open_file(cfg.log_file) < 0) {
+    fprintf(stderr, "creepd serve: cannot open the log file %s: %s\n", cfg.log_file,
+            strerror(errno));
+    return 1;
+  }
   if (signals_block() < 0) {
     log_error(0, "cannot block signals");
     return 1;
@@ -273,6 +306,13 @@ static int cmd_run(int argc, char **argv) {
 
 int main(int argc, char **argv) {
   json_object_seed(0); /* before any thread exists (jansson's rule) */
+  /* HDF5 1.10's H5Fclose, when the file's final flush fails (a full or
+  ** read-only disk), frees the file but leaves its id registered; the
+  ** library's atexit handler then closes that id again and crashes
+  ** (SIGSEGV in H5F__close_cb, inside H5_term_library).  Every file creepd
+  ** opens is closed on every path before exit, so the handler has nothing
+  ** to do but that: it is not installed.  Must precede any HDF5 call. */
+  H5dont_atexit();
 #ifdef CREEPD_EXTRA_KINDS
   CREEPD_EXTRA_KINDS();
 #endif

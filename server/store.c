@@ -232,6 +232,12 @@ void store_thread_done(void) {
   conn_free(c);
 }
 
+void store_thread_refresh(void) {
+  if (!opened) return;
+  store_conn *c = pthread_getspecific(conn_key);
+  if (c && sqlite3_db_readonly(c->db, "main") == 1) store_thread_done();
+}
+
 void store_close(void) {
   store_thread_done();
   opened = 0;

@@ -66,6 +66,11 @@ int store_open(const char *db_path, int sync_full, int max_version, char *err,
                size_t errlen);
 /* Closes the calling thread's connection (threads that exit close theirs). */
 void store_thread_done(void);
+/* A connection opened while the data directory could not be written is
+** read-only for good (SQLite's fallback): drops it, so that the thread's
+** next call opens a writable one.  Only where no statement of the thread's
+** is in use (the start of a request, a worker's or retry loop's turn). */
+void store_thread_refresh(void);
 void store_close(void);
 int store_schema_version(void);
 

@@ -52,8 +52,22 @@ static int plain_allowed(const creepd_config *cfg) {
   return 0;
 }
 
+/* Every interface: the API, and its token check, face whatever network
+** reaches the host; worth a line in the log whatever else is set. */
+static void warn_wildcard(const char *addr) {
+  struct in_addr v4;
+  struct in6_addr v6;
+  int any = (inet_pton(AF_INET, addr, &v4) == 1 && v4.s_addr == htonl(INADDR_ANY)) ||
+            (inet_pton(AF_INET6, addr, &v6) == 1 && IN6_IS_ADDR_UNSPECIFIED(&v6));
+  if (any)
+    log_warn(0, "listening on every interface (%s): anyone who can reach this host can "
+                "call the API; listen on one address or firewall the port if that is not "
+                "meant", addr);
+}
+
 int tls_prepare(const creepd_config *cfg, tls_files *files) {
   files->cert = files->key = NULL;
+  warn_wildcard(cfg->listen);
   int have_cert = cfg->tls_cert[0] != '\0', have_key = cfg->tls_key[0] != '\0';
   if (have_cert != have_key) {
     log_error(0, "tls: --tls-cert and --tls-key go together");

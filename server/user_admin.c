@@ -190,6 +190,7 @@ static int cmd_named(const user_args *a) {
 int user_admin_main(int argc, char **argv) {
   user_args a;
   if (parse(argc, argv, &a) < 0) return usage();
+  umask((mode_t)a.cfg.umask); /* a database it creates is the daemon's (0640) */
   int is_list = strcmp(a.command, "list") == 0;
   int is_set = strcmp(a.command, "set") == 0;
   int named = strcmp(a.command, "add") == 0 || strcmp(a.command, "revoke") == 0 ||

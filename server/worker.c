@@ -16,9 +16,11 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "disk_health.h"
 #include "h5util.h"
 #include "kinds.h"
 #include "log.h"
+#include "outcomes.h"
 #include "packings.h"
 #include "job_runner.h"
 #include "run_ctx.h"
@@ -173,6 +175,29 @@ static int commit_result(const job_claim *cl, int partial, const json_t *params,
 /* How a run ended, for what becomes of its work directory. */
 typedef enum { ENDED_SUCCEEDED, ENDED_CANCELLED, ENDED_REQUEUED, ENDED_FAILED } ended;
 
+/* The store refused the outcome (disk full, read-only, gone): the run has
+** ended all the same, so the job must not stay running.  Its outcome is
+** kept and retried (outcomes.h): cancelled stays cancelled, anything else
+** becomes failed (a success whose rows could not be committed included);
+** only a shutdown's re-queue is left to the next start's recovery. */
+static ended keep_outcome(int64_t id, ended how, int rc, const cr_error *err) {
+  if (how == ENDED_REQUEUED) {
+    log_error(id, "could not re-queue the job; the next start does");
+    return how;
+  }
+  if (how == ENDED_CANCELLED) {
+    outcomes_keep(id, NULL);
+    return how;
+  }
+  cr_error e;
+  cr_error_clear(&e);
+  if (rc == CR_OK)
+    cr_error_set(&e, CR_EIO, NULL, "the result was computed but could not be recorded "
+                 "(the data directory refused the write); submit the job again");
+  outcomes_keep(id, rc == CR_OK ? &e : err);
+  return ENDED_FAILED;
+}
+
 static ended finish(slot *s, const job_claim *cl, int rc, const cr_error *err,
                     const json_t *params, const json_t *result,
                     const char *sha256, double seconds) {
@@ -201,11 +226,7 @@ static ended finish(slot *s, const job_claim *cl, int rc, const cr_error *err,
     log_warn(id, "failed after %.3f s: %s: %s", seconds, cr_code_name(err->code),
              err->message);
   }
-  if (stored < 0) {
-    log_error(id, "could not record the outcome; the job stays running and is "
-                  "re-run at the next start");
-    how = ENDED_REQUEUED;
-  }
+  if (stored < 0) how = keep_outcome(id, how, rc, err);
   return how;
 }
 
@@ -266,6 +287,7 @@ static void run_job(slot *s, const job_claim *cl, json_t *params,
   } else {
     rmdir(ckpt); /* only if the kind left it empty */
   }
+  rmdir(dir); /* a job that left nothing (failed early, cancelled) leaves no directory */
   json_decref(result);
 }
 
@@ -299,6 +321,16 @@ static void lower_priority(void) {
     log_warn(0, "worker: setpriority: %s", strerror(errno));
 }
 
+/* No job starts while the data directory is unfit (disk_health.h): it
+** would fail for want of space, or its result would vanish; queued jobs
+** wait for the fault to be fixed instead. */
+static int disk_fit(void) {
+  store_thread_refresh();
+  disk_status st;
+  disk_health_check(&st);
+  return st.problem == DISK_OK;
+}
+
 static void *worker_main(void *arg) {
   slot *s = arg;
   lower_priority();
@@ -310,7 +342,7 @@ static void *worker_main(void *arg) {
   while (!pool.stopping) {
     job_claim cl;
     /* Every slot may be held by a sweep: this thread then waits. */
-    int got = pool.slots_used < pool.n
+    int got = pool.slots_used < pool.n && disk_fit()
                   ? store_claim_next(pool.opts.user_max_running_slots, &cl) : 0;
     if (got <= 0) {
       struct timespec until;

@@ -14,7 +14,7 @@ target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_r
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
 foreach(t test_sha256 test_canon test_router test_store test_api test_config
-    test_json_oom)
+    test_json_oom test_path_scrub)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
@@ -60,3 +60,9 @@ endforeach()
 foreach(t sweep_kill9 sweep_cancel)
   server_py_test(${t} "fault" 600 $<TARGET_FILE:creepd>)
 endforeach()
+
+# Faults of the disk and the process (docs/daemon.md, "Faults: disk,
+# signals, permissions"): tmpfs data directories filled, made read-only and
+# deleted under the daemon, the landscape kind's HDF5 error before SIGTERM
+# (the production binary).  Root only (mount); it fails, saying so, otherwise.
+server_py_test(fault_disk "sanitize;fault" 300 ${SELFTEST} $<TARGET_FILE:creepd>)

@@ -125,7 +125,9 @@ def idle_health(d, timeout=10.0):
 
 def system(d):
     status, health = idle_health(d)
-    check(status == 200 and health == {"status": "ok", "workers": 1, "workers_busy": 0, "queue_depth": 0},
+    disk = health.pop("disk", None)
+    check(status == 200 and health == {"status": "ok", "workers": 1, "workers_busy": 0, "queue_depth": 0}
+          and disk["status"] == "ok" and disk["free_bytes"] >= disk["min_free_bytes"] == 268435456,
           "health %r" % health)
     status, version, _ = d.get("/v1/version")
     check(version["name"] == "creepd" and version["api"] == "v1" and "selftest" in version["kinds"]
