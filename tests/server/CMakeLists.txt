@@ -66,3 +66,7 @@ endforeach()
 # deleted under the daemon, the landscape kind's HDF5 error before SIGTERM
 # (the production binary).  Root only (mount); it fails, saying so, otherwise.
 server_py_test(fault_disk "sanitize;fault" 300 ${SELFTEST} $<TARGET_FILE:creepd>)
+# SIGHUP reopens the log file; files 0640 or stricter (umask), no empty
+# job directory, the 0.0.0.0 warning.
+server_py_test(fault_signals "sanitize;fault" 300 ${SELFTEST})
+server_py_test(permissions "sanitize" 300 ${SELFTEST})
