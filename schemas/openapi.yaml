@@ -189,7 +189,11 @@ paths:
         those that finished as a partial result (`/result` with
         `"partial": true`).  A finished job (succeeded, failed, cancelled) is
         answered 409.  Cancelling a job that is already `cancelling` answers
-        200 again.
+        200 again.  A job whose run ended while the store could not take its
+        outcome (a full, read-only or deleted data directory) is recorded
+        first (then 409); while the store still refuses writes the cancel is
+        503 (507 when the disk is under `min_free_bytes`), never left
+        hanging.
 
         With `purge=true` (the owner or an admin) a finished job's files and
         rows are removed at once (a crash in between leaves it whole or
@@ -215,6 +219,8 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
         '422': {$ref: '#/components/responses/ValidationFailed'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '500': {$ref: '#/components/responses/Internal'}
 
   /v1/jobs/{id}/result:
@@ -394,13 +400,27 @@ paths:
       operationId: getHealth
       summary: Liveness and load
       security: []
-      description: Public (what a supervisor polls); a token in its query string is still refused (401).
+      description: |
+        Public (what a supervisor polls); a token in its query string is still
+        refused (401).  503 with `status` `degraded` when the data directory
+        cannot take what the daemon accepts (`disk.status`): not writable,
+        under `min_free_bytes` free (default 256 MiB), no longer the
+        directory or database the daemon opened (deleted or replaced), or
+        job outcomes the store has not taken yet.  Submissions and uploads
+        are refused meanwhile (503, or 507 for low space) and no queued job
+        starts.
       responses:
         '200':
-          description: The daemon is serving.
+          description: The daemon is serving and its data directory is sound.
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
+        '503':
+          description: Degraded; `disk.message` says why (it names no server path).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+              example: {status: degraded, workers: 2, workers_busy: 0, queue_depth: 3, disk: {status: low_space, free_bytes: 1048576, min_free_bytes: 268435456, message: "the data directory's file system has 1048576 bytes free, under min_free_bytes = 268435456"}}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '500': {$ref: '#/components/responses/Internal'}
@@ -640,7 +660,11 @@ components:
       description: |
         The daemon is shutting down, or (a submission, with Retry-After) the
         server's queue holds `max_queued_jobs` jobs (code `unavailable`;
-        `limit` and `limit_value` then name the limit).
+        `limit` and `limit_value` then name the limit), or (with
+        Retry-After) the data directory is not writable, has been deleted
+        or replaced, or the store still refuses a job's outcome: health is
+        `degraded` (GET /v1/health) and nothing is accepted until it is
+        sound again.
       headers:
         Retry-After:
           description: Seconds to wait before submitting again (a full queue only).
@@ -665,7 +689,10 @@ components:
     InsufficientStorage:
       description: |
         The caller's results and uploads hold their `stored_bytes` quota
-        (code `insufficient_storage`); purging jobs frees it.
+        (code `insufficient_storage`); purging jobs frees it.  Or the data
+        directory's file system has fewer than `min_free_bytes` free
+        (`limit` `min_free_bytes`, default 268435456): nothing is accepted
+        until space is freed.
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
@@ -1030,12 +1057,25 @@ components:
     Health:
       type: object
       additionalProperties: false
-      required: [status, workers, workers_busy, queue_depth]
+      required: [status, workers, workers_busy, queue_depth, disk]
       properties:
-        status: {type: string, enum: [ok]}
+        status: {type: string, enum: [ok, degraded]}
         workers: {type: integer, minimum: 1}
         workers_busy: {type: integer, minimum: 0}
-        queue_depth: {type: integer, minimum: 0}
+        queue_depth:
+          type: [integer, 'null']
+          minimum: 0
+          description: Queued jobs; null when the store cannot be read (degraded only).
+        disk:
+          type: object
+          additionalProperties: false
+          required: [status, free_bytes, min_free_bytes]
+          description: 'The data directory (docs/daemon.md, section "Faults: disk, signals, permissions").'
+          properties:
+            status: {type: string, enum: [ok, not_writable, low_space, replaced, outcomes_pending]}
+            free_bytes: {type: integer, minimum: -1, description: 'Free bytes on its file system for creepd; -1: unknown.'}
+            min_free_bytes: {type: integer, minimum: 0, description: The configured threshold (min_free_bytes).}
+            message: {type: string, description: Why it is degraded; absent when ok.}
 
     Version:
       type: object

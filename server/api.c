@@ -60,8 +60,11 @@ static int authorize(const api_request *rq, route_id route, api_response *rs) {
   }
   if (public_route(route)) return 0;
   if (rq->auth == AUTH_ERROR) {
-    /* A data directory gone or unfit explains it better than a 500. */
-    if (disk_health_refuse(rs, "request") == 0)
+    /* A submission, upload or cancel that meets a data directory gone or
+    ** unfit gets the answer it gets once authorized (503/507); others 500. */
+    int writes = (route == ROUTE_JOBS || route == ROUTE_PACKINGS || route == ROUTE_JOB) &&
+                 strcmp(rq->method, "GET") != 0 && strcmp(rq->method, "HEAD") != 0;
+    if (!writes || disk_health_refuse(rs, "request") == 0)
       api_error(rs, 500, "internal_error", NULL, "cannot read the users");
     return -1;
   }
