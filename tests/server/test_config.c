@@ -77,6 +77,25 @@ int main(void) {
   CHECK(config_set(&c, "db_synchronous", "off", err, sizeof err) < 0);
   CHECK(config_set(&c, "max_body_bytes", "1.5", err, sizeof err) < 0);
 
+  /* Faults: files 0640 or stricter, so a umask must mask 027. */
+  config_defaults(&c);
+  CHECK_INT(c.umask, 027);
+  CHECK_INT(c.min_free_bytes, 256 << 20);
+  CHECK_STR(c.log_file, "");
+  CHECK(config_set(&c, "umask", "077", err, sizeof err) == 0);
+  CHECK_INT(c.umask, 077);
+  const char *loose[] = {"022", "007", "0", "0644", "1000", "8", "", "27x"};
+  for (size_t i = 0; i < sizeof loose / sizeof loose[0]; i++) {
+    err[0] = '\0';
+    CHECK_MSG(config_set(&c, "umask", loose[i], err, sizeof err) < 0, "umask %s accepted", loose[i]);
+    CHECK_HAS(err, "umask: must be an octal mask");
+  }
+  CHECK_INT(c.umask, 077);
+  char *faults[] = {"serve", "--log-file", "/tmp/l.log", "--min-free-bytes", "0"};
+  CHECK_INT(config_from_args(&c, 5, faults, err, sizeof err), 0);
+  CHECK_STR(c.log_file, "/tmp/l.log");
+  CHECK_INT(c.min_free_bytes, 0);
+
   char *bad[] = {"serve", "--colour", "red"};
   CHECK(config_from_args(&c, 3, bad, err, sizeof err) < 0);
   CHECK(strstr(err, "--colour") != NULL);
