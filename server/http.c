@@ -20,6 +20,7 @@
 #include "api.h"
 #include "audit.h"
 #include "auth.h"
+#include "disk_health.h"
 #include "peer_auth.h"
 #include "tls.h"
 #include "canon.h"
@@ -404,6 +405,14 @@ static void start_upload(struct MHD_Connection *c, req *r) {
   const char *ct = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE);
   snprintf(r->content_type, sizeof r->content_type, "%s", ct ? ct : "");
   if (r->auth != AUTH_OK || packings_content_format(ct) == PACKING_FORMAT_NONE) {
+    r->discard = 1;
+    return;
+  }
+  /* An unfit data directory (disk_health.h) takes nothing: the handler
+  ** answers 503 or 507, and a full disk is not filled further. */
+  disk_status disk;
+  disk_health_check(&disk);
+  if (disk.problem != DISK_OK) {
     r->discard = 1;
     return;
   }

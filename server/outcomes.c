@@ -75,45 +75,24 @@ static int store_outcome(const kept_outcome *k) {
   return k->cancelled ? store_finish_cancelled(k->id) : store_finish_failed(k->id, &k->err);
 }
 
-/* Records what the journal holds, then empties it. */
-static int replay(void) {
-  char buf[SLOT_BYTES];
-  int recorded = 0;
-  for (int slot = 0; slot < JOURNAL_SLOTS; slot++) {
-    if (pread(g.journal_fd, buf, sizeof buf, (off_t)slot * SLOT_BYTES) != SLOT_BYTES) return -1;
-    kept_outcome k;
-    if (buf[0] == '\0' || parse_slot(buf, &k) < 0) continue;
-    if (store_outcome(&k) < 0) return -1;
-    log_warn(k.id, "recorded the outcome a previous run could not store: %s",
-             k.cancelled ? "cancelled" : k.err.message);
-    recorded++;
-  }
-  char zero[SLOT_BYTES] = {0};
-  for (int slot = 0; slot < JOURNAL_SLOTS; slot++)
-    if (pwrite(g.journal_fd, zero, sizeof zero, (off_t)slot * SLOT_BYTES) != SLOT_BYTES) return -1;
-  return fdatasync(g.journal_fd) < 0 ? -1 : recorded;
-}
-
-int outcomes_open(const char *data_dir) {
-  char path[1200];
-  snprintf(path, sizeof path, "%s/outcomes.journal", data_dir);
-  g.journal_fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0640);
-  if (g.journal_fd < 0) return -1;
-  off_t size = lseek(g.journal_fd, 0, SEEK_END);
-  if (size < (off_t)JOURNAL_SLOTS * SLOT_BYTES) {
-    /* Written, not only truncated: a sparse file would need blocks later. */
-    char zero[SLOT_BYTES] = {0};
-    for (off_t off = size - size % SLOT_BYTES; off < (off_t)JOURNAL_SLOTS * SLOT_BYTES;
-         off += SLOT_BYTES)
-      if (pwrite(g.journal_fd, zero, sizeof zero, off) != SLOT_BYTES) return -1;
-  }
-  return replay();
-}
-
 static int free_slot(void) {
   for (int i = 0; i < JOURNAL_SLOTS; i++)
     if (!g.slot_used[i]) return i;
   return -1;
+}
+
+/* Adds k to the kept list; g.mutex held. */
+static int append(const kept_outcome *k) {
+  if (g.n == g.cap) {
+    size_t cap = g.cap ? 2 * g.cap : 8;
+    kept_outcome *v = realloc(g.v, cap * sizeof *v);
+    if (!v) return -1;
+    g.v = v;
+    g.cap = cap;
+  }
+  g.v[g.n++] = *k;
+  atomic_store(&g.count, (int)g.n);
+  return 0;
 }
 
 void outcomes_keep(int64_t id, const cr_error *err) {
@@ -121,25 +100,17 @@ void outcomes_keep(int64_t id, const cr_error *err) {
   if (err) k.err = *err;
   else cr_error_set(&k.err, CR_ECANCELLED, NULL, "cancelled");
   pthread_mutex_lock(&g.mutex);
-  if (g.n == g.cap) {
-    size_t cap = g.cap ? 2 * g.cap : 8;
-    kept_outcome *v = realloc(g.v, cap * sizeof *v);
-    if (!v) {
-      pthread_mutex_unlock(&g.mutex);
-      log_error(id, "out of memory: the job's outcome is not kept; it is re-run at the next start");
-      return;
-    }
-    g.v = v;
-    g.cap = cap;
-  }
   char text[SLOT_BYTES];
   k.slot = free_slot();
   snprintf(text, sizeof text, "%lld %d %d %s\n%s", (long long)id, k.cancelled, (int)k.err.code,
            k.err.field[0] ? k.err.field : "-", k.err.message);
   if (journal_write(k.slot, text) == 0) g.slot_used[k.slot] = 1;
   else k.slot = -1;
-  g.v[g.n++] = k;
-  atomic_store(&g.count, (int)g.n);
+  if (append(&k) < 0) {
+    pthread_mutex_unlock(&g.mutex);
+    log_error(id, "out of memory: the job's outcome is kept only in outcomes.journal, if there");
+    return;
+  }
   pthread_mutex_unlock(&g.mutex);
   log_error(id, "the job's outcome cannot be stored now; it is retried every second%s",
             k.slot >= 0 ? " (and noted in outcomes.journal for the next start)" : "");
@@ -174,6 +145,46 @@ int outcomes_pending(void) { return atomic_load(&g.count); }
 static void settle_all(void) {
   for (size_t i = 0; i < g.n;)
     if (settle_at(i) < 0) i++;
+}
+
+/* Takes the journal's records as kept outcomes and stores what the store
+** takes now; the rest stay kept (and journaled) and are retried. */
+static int replay(void) {
+  char buf[SLOT_BYTES];
+  pthread_mutex_lock(&g.mutex);
+  for (int slot = 0; slot < JOURNAL_SLOTS; slot++) {
+    kept_outcome k;
+    if (pread(g.journal_fd, buf, sizeof buf, (off_t)slot * SLOT_BYTES) != SLOT_BYTES) break;
+    if (buf[0] == '\0') continue;
+    int ok = parse_slot(buf, &k) == 0;
+    k.slot = slot;
+    if (!ok || append(&k) < 0) {
+      journal_write(slot, ""); /* unreadable, or no memory: re-queued, as without a journal */
+      continue;
+    }
+    g.slot_used[slot] = 1;
+  }
+  size_t before = g.n;
+  settle_all();
+  int recorded = (int)(before - g.n);
+  pthread_mutex_unlock(&g.mutex);
+  return recorded;
+}
+
+int outcomes_open(const char *data_dir) {
+  char path[1200];
+  snprintf(path, sizeof path, "%s/outcomes.journal", data_dir);
+  g.journal_fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0640);
+  if (g.journal_fd < 0) return -1;
+  off_t size = lseek(g.journal_fd, 0, SEEK_END);
+  if (size < (off_t)JOURNAL_SLOTS * SLOT_BYTES) {
+    /* Written, not only truncated: a sparse file would need blocks later. */
+    char zero[SLOT_BYTES] = {0};
+    for (off_t off = size - size % SLOT_BYTES; off < (off_t)JOURNAL_SLOTS * SLOT_BYTES;
+         off += SLOT_BYTES)
+      if (pwrite(g.journal_fd, zero, sizeof zero, off) != SLOT_BYTES) return -1;
+  }
+  return replay();
 }
 
 static void *retry_main(void *arg) {

@@ -128,8 +128,10 @@ def refused(d, want_status, want_code):
     status, body, _ = d.post_json({"kind": "selftest", "params": {"duration_s": 0}})
     check(status == want_status and body["error"]["code"] == want_code,
           "submission while degraded: %d %r" % (status, body))
-    status, _h, data = d.request("POST", "/v1/packings", b"x", {"Content-Type": "text/plain"})
+    status, _h, data = d.request("POST", "/v1/packings", b"x" * 4096, {"Content-Type": "text/plain"})
     check(status == want_status, "upload while degraded: %d %r" % (status, data))
+    check("cannot create an upload file" not in d.log_text() and not d.tmp_files(),
+          "a refused upload writes nothing")
     return body
 
 
@@ -196,7 +198,7 @@ def case_full_at_stop(selftest, log_dir):
         d.start()
         check(d.job(job_id)["state"] == "failed", "failed at the next start, not re-run: %r" % d.job(job_id))
         ended_failed(d, job_id)
-        check("recorded the outcome a previous run could not store" in d.log_text(), "the journal's note")
+        check("recorded 1 job outcome(s) left in outcomes.journal" in d.log_text(), "the journal's note")
         check(d.stop() == 0, "clean exit")
 
 
