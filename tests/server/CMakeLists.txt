@@ -66,6 +66,8 @@ endforeach()
 # deleted under the daemon, the landscape kind's HDF5 error before SIGTERM
 # (the production binary).  Root only (mount); it fails, saying so, otherwise.
 server_py_test(fault_disk "sanitize;fault" 300 ${SELFTEST} $<TARGET_FILE:creepd>)
+set_tests_properties(server.fault_disk PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-hdf5-close.supp")
 # SIGHUP reopens the log file; files 0640 or stricter (umask), no empty
 # job directory, the 0.0.0.0 warning.
 server_py_test(fault_signals "sanitize;fault" 300 ${SELFTEST})
