@@ -256,6 +256,10 @@ def test(selftest, creepd):
         print("FAIL: test_fault_disk mounts tmpfs file systems and must run as root "
               "(the README's test commands do); it did not pass", file=sys.stderr)
         sys.exit(1)
+    # Killed by SIGTERM or SIGHUP (a runner giving up), unwind anyway: every
+    # daemon is stopped and every tmpfs unmounted by the finally blocks.
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, lambda signum, _frame: sys.exit(128 + signum))
     log_dir = tempfile.mkdtemp(prefix="creepd-fault-log-")
     try:
         for case in (case_full, case_full_at_stop, case_read_only, case_deleted):
