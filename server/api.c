@@ -8,8 +8,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "disk_health.h"
 #include "events.h"
 #include "http_errors.h"
+#include "store.h"
 #include "web.h"
 
 static api_config cfg;
@@ -62,7 +64,12 @@ static int authorize(const api_request *rq, route_id route, api_response *rs) {
   }
   if (public_route(route)) return 0;
   if (rq->auth == AUTH_ERROR) {
-    api_error(rs, 500, "internal_error", NULL, "cannot read the users");
+    /* A submission, upload or cancel that meets a data directory gone or
+    ** unfit gets the answer it gets once authorized (503/507); others 500. */
+    int writes = (route == ROUTE_JOBS || route == ROUTE_PACKINGS || route == ROUTE_JOB) &&
+                 strcmp(rq->method, "GET") != 0 && strcmp(rq->method, "HEAD") != 0;
+    if (!writes || disk_health_refuse(rs, "request") == 0)
+      api_error(rs, 500, "internal_error", NULL, "cannot read the users");
     return -1;
   }
   if (rq->auth != AUTH_OK || !rq->caller) {
@@ -77,6 +84,7 @@ static int authorize(const api_request *rq, route_id route, api_response *rs) {
 }
 
 void api_handle(const api_request *rq, api_response *rs) {
+  store_thread_refresh();
   route_match m;
   router_match(rq->method, rq->path, &m);
   rs->route = m.route;

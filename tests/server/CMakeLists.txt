@@ -14,7 +14,7 @@ target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_r
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
 foreach(t test_sha256 test_canon test_router test_store test_api test_config
-    test_json_oom test_http_head test_events)
+    test_json_oom test_http_head test_events test_path_scrub)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
@@ -90,3 +90,14 @@ if(CREEPD_LAMMPS_TESTS)
                    $<TARGET_FILE:creepd> ${CREEPCTL} $<TARGET_FILE:lammps_cat> --lammps)
   set_tests_properties(server.final_state_lammps PROPERTIES LABELS "lammps" TIMEOUT 300)
 endif()
+# Faults of the disk and the process (docs/daemon.md, "Faults: disk,
+# signals, permissions"): tmpfs data directories filled, made read-only and
+# deleted under the daemon, the landscape kind's HDF5 error before SIGTERM
+# (the production binary).  Root only (mount); it fails, saying so, otherwise.
+server_py_test(fault_disk "sanitize;fault" 300 ${SELFTEST} $<TARGET_FILE:creepd>)
+set_tests_properties(server.fault_disk PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-hdf5-close.supp")
+# SIGHUP reopens the log file; files 0640 or stricter (umask), no empty
+# job directory, the 0.0.0.0 warning.
+server_py_test(fault_signals "sanitize;fault" 300 ${SELFTEST})
+server_py_test(permissions "sanitize" 300 ${SELFTEST})
