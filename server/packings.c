@@ -29,6 +29,11 @@
 /* A LAMMPS Atoms line ("id type diameter density x y z") is longer than
 ** this, so a header declaring more atoms than size / this is a lie. */
 #define MIN_ATOM_LINE_BYTES 14
+/* An HDF5 packing stores 128 bytes a grain (8 values and 3 vectors); its
+** three coordinates alone do not compress below this, so a file declaring
+** more grains than size / this holds unwritten or fabricated datasets (a
+** 5.5 KB file declaring millions once became a 640 MB stored packing). */
+#define MIN_H5_GRAIN_BYTES 16
 
 static char data_dir_g[1024];
 static long long max_grains_g = 5000000;
@@ -158,29 +163,17 @@ static void set_reader_error(cr_error *err, const char *path, const char *what,
   cr_error_set(err, CR_EINVAL, FIELD, "not a usable %s: %s", what, text);
 }
 
-static int finite3(double a, double b, double c) {
-  return isfinite(a) && isfinite(b) && isfinite(c);
-}
-
-/* Grains, box, diameters; refuses what no sweep could run from. */
-static int check_state(const dem_state *s, store_packing *p, cr_error *err) {
+/* The physical rules (dem_packing_check, as every use applies them) with
+** the radius range an HDF5 packing's summary declares, then the figures of
+** the row; refuses what no sweep could run from. */
+static int check_state(const dem_state *s, const dem_packing_rules *rules,
+                       store_packing *p, cr_error *err) {
   if (s->n == 0) return cr_error_set(err, CR_EINVAL, FIELD, "the packing has no grains");
+  if (dem_packing_check(s, rules, FIELD, err)) return -1;
   double d_min = INFINITY, d_max = 0, sum_d = 0;
   long long mobile = 0;
-  for (int k = 0; k < 3; k++)
-    if (!isfinite(s->lo[k]) || !isfinite(s->hi[k]) || !(s->hi[k] > s->lo[k]))
-      return cr_error_set(err, CR_EINVAL, FIELD, "the box is empty or not finite in %c",
-                          "xyz"[k]);
   for (size_t i = 0; i < s->n; i++) {
     double d = 2 * s->radius[i];
-    if (!(d > 0) || !isfinite(d) || !(s->mass[i] > 0) || !isfinite(s->mass[i]))
-      return cr_error_set(err, CR_EINVAL, FIELD, "grain %lld has diameter %g m and mass %g kg",
-                          s->id[i], d, s->mass[i]);
-    if (!finite3(s->x[i], s->y[i], s->z[i]) || !finite3(s->vx[i], s->vy[i], s->vz[i]) ||
-        !finite3(s->wx[i], s->wy[i], s->wz[i]))
-      return cr_error_set(err, CR_EINVAL, FIELD,
-                          "grain %lld has a position or velocity that is not finite",
-                          s->id[i]);
     if (d < d_min) d_min = d;
     if (d > d_max) d_max = d;
     if (s->type[i] != DEM_TYPE_FROZEN) {
@@ -216,7 +209,8 @@ static int refuse(cr_error *err, const char *fmt, ...) {
 ** says so in its side_walls attribute (none when absent); a LAMMPS data
 ** file cannot, and counts as periodic, as the sweep reads it. */
 static int read_packing(const char *path, packing_format fmt, long long size,
-                        dem_state *s, dem_walls_kind *walls, cr_error *err) {
+                        dem_state *s, dem_walls_kind *walls, dem_packing_rules *rules,
+                        cr_error *err) {
   const char *what = fmt == PACKING_HDF5 ? "HDF5 packing" : "LAMMPS data file";
   int h5 = has_hdf5_signature(path);
   if (fmt == PACKING_HDF5 && !h5)
@@ -233,7 +227,8 @@ static int read_packing(const char *path, packing_format fmt, long long size,
                         "not a usable HDF5 packing: no /packing group with an n_grains "
                         "attribute (write it with creepd, or send a LAMMPS data file)");
   long long most = max_grains_g;
-  if (!h5 && size / MIN_ATOM_LINE_BYTES < most) most = size / MIN_ATOM_LINE_BYTES;
+  long long per_grain = h5 ? MIN_H5_GRAIN_BYTES : MIN_ATOM_LINE_BYTES;
+  if (size / per_grain < most) most = size / per_grain;
   if (declared > most)
     return refuse(err,
                         "the %s declares %lld grains; at most %lld are accepted%s", what,
@@ -252,6 +247,13 @@ static int read_packing(const char *path, packing_format fmt, long long size,
   if (rc == 0 && h5 && dem_packing_read_walls_h5(path, walls, &mine) != 0) {
     dem_state_free(s);
     rc = -1;
+  }
+  dem_packing_rules_default(rules);
+  dem_packing_summary declared_sum;
+  cr_error no_summary = {0};
+  if (rc == 0 && h5 && dem_packing_read_summary_h5(path, &declared_sum, &no_summary) == 0) {
+    rules->r_min_m = declared_sum.r_min_m;
+    rules->r_max_m = declared_sum.r_max_m;
   }
   if (rc != 0) {
     set_reader_error(err, path, what, &mine);
@@ -298,8 +300,9 @@ int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
   dem_state s;
   memset(&s, 0, sizeof s);
   dem_walls_kind walls;
-  if (read_packing(path, fmt, (long long)st.st_size, &s, &walls, err) < 0) return -1;
-  int rc = check_state(&s, out, err);
+  dem_packing_rules rules;
+  if (read_packing(path, fmt, (long long)st.st_size, &s, &walls, &rules, err) < 0) return -1;
+  int rc = check_state(&s, &rules, out, err);
   char canon[1200], tmp[1400];
   snprintf(canon, sizeof canon, "%s/packings/new.h5", data_dir_g);
   if (rc == 0 && cr_tmp_path_for(canon, tmp, sizeof tmp) < 0)
@@ -333,7 +336,9 @@ int packings_describe(const char *rel_path, store_packing *out, cr_error *err) {
   cr_error_clear(&mine);
   if (dem_packing_read_h5(abs, &s, &mine) != 0)
     return cr_error_set(err, CR_EIO, NULL, "cannot read %s: %s", rel_path, mine.message), -1;
-  int rc = check_state(&s, out, err);
+  dem_packing_rules rules;
+  dem_packing_rules_default(&rules);
+  int rc = check_state(&s, &rules, out, err);
   dem_state_free(&s);
   if (rc == 0) rc = file_facts(abs, out, err);
   snprintf(out->source, sizeof out->source, "sweep");

@@ -376,6 +376,32 @@ int dem_packing_write_h5_walls(const char *path, const dem_state *s,
 int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
                               cr_error *err);
 
+/* The physical rules of a packing, one checker for an upload and for every
+** use (packing_check.c): a box finite and non-empty in x, y, z; per grain
+** an id >= 1 (no id twice), type DEM_TYPE_MOBILE or DEM_TYPE_FROZEN, radius
+** and mass > 0 and finite, the radius within [r_min_m, r_max_m] when
+** r_max_m > 0 (an HDF5 packing's summary declares it) and narrower than the
+** box, x and y within one period of the box and z within one diameter of
+** it, image counts within +-DEM_IMAGE_MAX, and a speed (and the surface
+** speed of its spin) at most speed_max_m_s.  CR_EINVAL on field naming
+** the grain.
+** DEM_PACKING_SPEED_MAX_M_S bounds what any packing may carry: no
+** gravity-driven flow of grains reaches it (free fall through 50 km); an
+** engine start tightens it to r_min / dt (dem_packing_speed_max_for_step),
+** the speed at which the smallest grain moves its own radius in one step,
+** so that no contact is jumped over (with the default time step that is
+** about 7 times the grains' shear wave speed). */
+#define DEM_PACKING_SPEED_MAX_M_S 1000.0
+#define DEM_IMAGE_MAX (1 << 24)
+typedef struct dem_packing_rules {
+  double speed_max_m_s;
+  double r_min_m, r_max_m; /* declared radius range; r_max_m 0: none */
+} dem_packing_rules;
+void dem_packing_rules_default(dem_packing_rules *r);
+int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
+                      const char *field, cr_error *err);
+double dem_packing_speed_max_for_step(const dem_state *s, double dt_s);
+
 /* Checkpoints: full state (forces included), params, contact and wall
 ** (floor, side walls) history, neighbour list, step counter, time and RNG state, written
 ** atomically (tmp + cr_file_commit).  dem_checkpoint_read gives a sim that

@@ -139,6 +139,7 @@ struct dem_sim {
   double shift_x[9], shift_y[9];
   double cutoff_max;      /* 2 R_max + skin */
   long long sort_count, rebuild_count;
+  long long rebuild_step;  /* the step a rebuild runs at, for its errors */
   int rebuilds_since_sort;
   /* threads */
   int nthreads;

@@ -73,17 +73,33 @@ static void wrap_positions(dem_state *s, int wrap_y) {
   }
 }
 
-/* Grains that strayed more than one period (never in a sane run) are
-** brought back with whole-period shifts so that binning stays valid. */
-static void wrap_far(dem_state *s, int wrap_y) {
-  double px = s->hi[0] - s->lo[0], py = s->hi[1] - s->lo[1];
+/* The domain a run's grains stay in: after wrap_positions, x (and y when
+** periodic) within the box (a grain still outside moved more than one
+** period since the last build, though a build follows every skin/2 of
+** motion: the run blew up); y between the side walls give or take one
+** width; z from one box height below the floor to DEM_DOMAIN_Z_HEIGHTS box
+** heights above its top.  Outside it the run ends, naming the grain and
+** the step, rather than shifting it back period by period (a grain at
+** 1e15 m took ~1e17 shifts, and its image count overflowed). */
+#define DEM_DOMAIN_Z_HEIGHTS 100.0
+static int check_domain(const dem_sim *sim, cr_error *err) {
+  const dem_state *s = &sim->s;
+  double ly = s->hi[1] - s->lo[1], lz = s->hi[2] - s->lo[2];
+  double ylo = sim->periodic_y ? s->lo[1] : s->lo[1] - ly;
+  double yhi = sim->periodic_y ? s->hi[1] : s->hi[1] + ly;
+  double zlo = s->lo[2] - lz, zhi = s->hi[2] + DEM_DOMAIN_Z_HEIGHTS * lz;
   for (size_t i = 0; i < s->n; i++) {
-    while (s->x[i] < s->lo[0]) { s->x[i] += px; s->ix[i]--; }
-    while (s->x[i] >= s->hi[0]) { s->x[i] -= px; s->ix[i]++; }
-    if (!wrap_y) continue;
-    while (s->y[i] < s->lo[1]) { s->y[i] += py; s->iy[i]--; }
-    while (s->y[i] >= s->hi[1]) { s->y[i] -= py; s->iy[i]++; }
+    double p[3] = {s->x[i], s->y[i], s->z[i]};
+    double lo[3] = {s->lo[0], ylo, zlo}, hi[3] = {s->hi[0], yhi, zhi};
+    for (int k = 0; k < 3; k++)
+      if (!(p[k] >= lo[k] && p[k] <= hi[k]))
+        return cr_error_set(err, CR_ENOSTEADY, "",
+                            "grain %lld left the box at step %lld: %c = %g m, outside "
+                            "[%g, %g] m (the run blew up; time step too large for the "
+                            "modulus?)",
+                            s->id[i], sim->rebuild_step, "xyz"[k], p[k], lo[k], hi[k]);
   }
+  return 0;
 }
 
 static int clampi(int v, int lo, int hi) { return v < lo ? lo : v > hi ? hi : v; }
@@ -411,7 +427,7 @@ static int rebuild(dem_sim *sim, int sort, cr_error *err) {
   dem_nlist *nl = &sim->nl;
   size_t n = s->n;
   wrap_positions(s, sim->periodic_y);
-  wrap_far(s, sim->periodic_y);
+  if (check_domain(sim, err)) return -1;
   dem_neighbor_set_shifts(sim);
   if (setup_cells(sim, err)) return -1;
   int *perm = NULL, *old_to_new = malloc((n + 1) * sizeof(int));

@@ -12,6 +12,7 @@
 ** built for in y: side_walls ("none", "flat", "rough") and lammps_boundary
 ** ("p p fm" or "p f fm"), the boundary text saying the same in words.
 */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,20 +71,16 @@ int dem_h5_write_vec3(hid_t loc, const char *name, const double *a,
 
 int dem_h5_read_vec3(hid_t loc, const char *name, double *a, double *b,
                      double *c, size_t n) {
-  double *v;
-  size_t got;
-  if (cr_h5_read_doubles(loc, name, &v, &got)) return -1;
-  if (got != 3 * n) {
-    free(v);
-    return -1;
-  }
-  for (size_t i = 0; i < n; i++) {
+  double *v = malloc((3 * n + 1) * sizeof *v);
+  if (!v) return -1;
+  int rc = cr_h5_read_exact(loc, name, H5T_NATIVE_DOUBLE, v, 3 * n);
+  for (size_t i = 0; i < n && !rc; i++) {
     a[i] = v[3 * i];
     b[i] = v[3 * i + 1];
     c[i] = v[3 * i + 2];
   }
   free(v);
-  return 0;
+  return rc;
 }
 
 static const char *axis[3] = {"x", "y", "z"};
@@ -145,52 +142,73 @@ int dem_packing_write_h5_loc(hid_t loc, const dem_state *s, cr_error *err) {
   return 0;
 }
 
+/* The datasets of a packing and their values per grain. */
+static const struct {
+  const char *name;
+  size_t per_grain;
+} packing_sets[] = {{"id", 1},       {"type", 1},     {"radius", 1},   {"mass", 1},
+                    {"position", 3}, {"image", 3},    {"velocity", 3}, {"omega", 3}};
+
+/* Every dataset holds n_grains (times its width) written values: checked
+** before anything is allocated, since n_grains and the extents are the
+** sender's word (a 10 KB file once declared a 633 TB dataset). */
+static int check_sets(hid_t loc, size_t n, cr_error *err) {
+  for (size_t k = 0; k < sizeof packing_sets / sizeof packing_sets[0]; k++) {
+    char why[160];
+    if (cr_h5_dataset_check(loc, packing_sets[k].name, n * packing_sets[k].per_grain, why,
+                            sizeof why))
+      return cr_error_set(err, CR_EIO, "params.packing.hdf5",
+                          "%s (the packing declares %zu grains x %zu)", why, n,
+                          packing_sets[k].per_grain);
+  }
+  return 0;
+}
+
+/* An integer column into an int array through a long long buffer. */
+static int read_int_column(hid_t loc, const char *name, int *dst, size_t count) {
+  long long *v = malloc((count + 1) * sizeof *v);
+  if (!v) return -1;
+  int rc = cr_h5_read_exact(loc, name, H5T_NATIVE_LLONG, v, count);
+  for (size_t i = 0; i < count && !rc; i++) {
+    if (v[i] < INT_MIN || v[i] > INT_MAX) rc = -1;
+    else dst[i] = (int)v[i];
+  }
+  free(v);
+  return rc;
+}
+
+static int read_images(hid_t loc, dem_state *s) {
+  size_t n = s->n;
+  int *v = malloc((3 * n + 1) * sizeof *v);
+  if (!v) return -1;
+  int rc = read_int_column(loc, "image", v, 3 * n);
+  for (size_t i = 0; i < n && !rc; i++) {
+    s->ix[i] = v[3 * i];
+    s->iy[i] = v[3 * i + 1];
+    s->iz[i] = v[3 * i + 2];
+  }
+  free(v);
+  return rc;
+}
+
 int dem_packing_read_h5_loc(hid_t loc, dem_state *s, cr_error *err) {
   long long n;
   memset(s, 0, sizeof *s);
   if (cr_h5_read_attr_int(loc, "n_grains", &n) || n < 0)
     return cr_error_set(err, CR_EIO, "params.packing.hdf5",
                         "not a creepd packing (no n_grains)");
+  if (check_sets(loc, (size_t)n, err)) return err->code;
   if (dem_state_alloc(s, (size_t)n, err)) return err->code;
+  size_t un = (size_t)n;
   int rc = read_box(loc, s->lo, s->hi);
-  long long *v = NULL;
-  size_t got = 0;
-  if (!rc && !(rc = cr_h5_read_ints(loc, "id", &v, &got)) &&
-      got == (size_t)n)
-    memcpy(s->id, v, got * sizeof *v);
-  else rc = -1;
-  free(v);
-  v = NULL;
-  if (!rc && !(rc = cr_h5_read_ints(loc, "type", &v, &got)) &&
-      got == (size_t)n)
-    for (size_t i = 0; i < got; i++) s->type[i] = (int)v[i];
-  else rc = -1;
-  free(v);
-  v = NULL;
-  double *d = NULL;
-  if (!rc && !(rc = cr_h5_read_doubles(loc, "radius", &d, &got)) &&
-      got == (size_t)n)
-    memcpy(s->radius, d, got * sizeof *d);
-  else rc = -1;
-  free(d);
-  d = NULL;
-  if (!rc && !(rc = cr_h5_read_doubles(loc, "mass", &d, &got)) &&
-      got == (size_t)n)
-    memcpy(s->mass, d, got * sizeof *d);
-  else rc = -1;
-  free(d);
-  if (!rc) rc = dem_h5_read_vec3(loc, "position", s->x, s->y, s->z, (size_t)n);
-  if (!rc && !(rc = cr_h5_read_ints(loc, "image", &v, &got)) &&
-      got == 3 * (size_t)n)
-    for (size_t i = 0; i < (size_t)n; i++) {
-      s->ix[i] = (int)v[3 * i];
-      s->iy[i] = (int)v[3 * i + 1];
-      s->iz[i] = (int)v[3 * i + 2];
-    }
-  else rc = -1;
-  free(v);
-  if (!rc) rc = dem_h5_read_vec3(loc, "velocity", s->vx, s->vy, s->vz, (size_t)n);
-  if (!rc) rc = dem_h5_read_vec3(loc, "omega", s->wx, s->wy, s->wz, (size_t)n);
+  if (!rc) rc = cr_h5_read_exact(loc, "id", H5T_NATIVE_LLONG, s->id, un);
+  if (!rc) rc = read_int_column(loc, "type", s->type, un);
+  if (!rc) rc = cr_h5_read_exact(loc, "radius", H5T_NATIVE_DOUBLE, s->radius, un);
+  if (!rc) rc = cr_h5_read_exact(loc, "mass", H5T_NATIVE_DOUBLE, s->mass, un);
+  if (!rc) rc = dem_h5_read_vec3(loc, "position", s->x, s->y, s->z, un);
+  if (!rc) rc = read_images(loc, s);
+  if (!rc) rc = dem_h5_read_vec3(loc, "velocity", s->vx, s->vy, s->vz, un);
+  if (!rc) rc = dem_h5_read_vec3(loc, "omega", s->wx, s->wy, s->wz, un);
   if (rc) {
     dem_state_free(s);
     return cr_error_set(err, CR_EIO, "params.packing.hdf5",

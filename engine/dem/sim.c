@@ -151,26 +151,14 @@ static int size_buffers(dem_sim *sim, cr_error *err) {
   return 0;
 }
 
-static int check_grains(const dem_sim *sim, cr_error *err) {
-  const dem_state *s = &sim->s;
-  for (int d = 0; d < 2; d++)
-    if (!(s->hi[d] > s->lo[d]) || !isfinite(s->hi[d] - s->lo[d]))
-      return cr_error_set(err, CR_EINVAL, "params.packing",
-                          "box %s range must be finite and non-empty",
-                          d ? "y" : "x");
-  for (size_t i = 0; i < s->n; i++) {
-    if (!(s->radius[i] > 0) || !isfinite(s->radius[i]) || !(s->mass[i] > 0) ||
-        !isfinite(s->mass[i]))
-      return cr_error_set(err, CR_EINVAL, "params.packing",
-                          "grain id %lld: radius and mass must be > 0",
-                          s->id[i]);
-    if (!isfinite(s->x[i]) || !isfinite(s->y[i]) || !isfinite(s->z[i]) ||
-        !isfinite(s->vx[i]) || !isfinite(s->vy[i]) || !isfinite(s->vz[i]))
-      return cr_error_set(err, CR_EINVAL, "params.packing",
-                          "grain id %lld: position/velocity not finite",
-                          s->id[i]);
-  }
-  return 0;
+/* The packing's physical rules (dem_packing_check, the upload's), first
+** with the fixed speed bound, then, once the time step is known, with the
+** speed at which the smallest grain crosses its radius in one step. */
+static int check_grains(const dem_sim *sim, double dt_s, cr_error *err) {
+  dem_packing_rules r;
+  dem_packing_rules_default(&r);
+  if (dt_s > 0) r.speed_max_m_s = dem_packing_speed_max_for_step(&sim->s, dt_s);
+  return dem_packing_check(&sim->s, &r, "params.packing", err) ? -1 : 0;
 }
 
 static void set_wall(dem_sim *sim, int slot, int active, int axis,
@@ -225,7 +213,7 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
   if (!sim->law)
     return cr_error_set(err, CR_EINVAL, "params.contact.model",
                         "unknown contact model '%s'", sim->model);
-  if (check_grains(sim, err)) return -1;
+  if (check_grains(sim, 0, err)) return -1;
   double rmax = 0;
   for (size_t i = 0; i < sim->s.n; i++) {
     if (sim->s.radius[i] > rmax) rmax = sim->s.radius[i];
@@ -234,6 +222,7 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
   sim->cutoff_max = 2 * rmax + p->skin_m;
   if (dem_params_check_box(p, sim->s.lo, sim->s.hi, rmax, err)) return -1;
   if (dem_timestep_resolve(p, &sim->s, &sim->dt, err)) return -1;
+  if (check_grains(sim, sim->dt, err)) return -1;
   if (dem_perturbation_every_steps(p, sim->dt, &sim->perturb_every_run, err))
     return -1;
   if (sim->law->setup(sim->coeffs, &p->contact, sim->dt, err)) return -1;
@@ -647,10 +636,11 @@ static size_t fixes_post_force(dem_sim *sim, size_t a0, size_t a1,
 }
 
 /* Thread 0 rebuilds while the others wait; all see the same outcome. */
-static int team_rebuild(team_job *job, int tid) {
+static int team_rebuild(team_job *job, int tid, long long step) {
   dem_sim *sim = job->sim;
   dem_pool_barrier(sim->pool);
   if (tid == 0) {
+    sim->rebuild_step = step;
     int sort = sim->p.sort_every > 0 &&
                (sim->rebuild_count == 0 ||
                 ++sim->rebuilds_since_sort >= sim->p.sort_every);
@@ -688,7 +678,7 @@ static void team_setup(void *arg, int tid) {
   team_job *job = arg;
   dem_sim *sim = job->sim;
   int virial = job->virial_every > 0;
-  if (!job->dry && team_rebuild(job, tid)) return;
+  if (!job->dry && team_rebuild(job, tid, sim->step)) return;
   dem_worker *w = &sim->workers[tid];
   dem_sim_refresh_packed(sim, w->a0, w->a1);
   clear_forces(sim, w->a0, w->a1, virial);
@@ -825,7 +815,7 @@ static void team_steps(void *arg, int tid) {
     if (need_rebuild(sim)) {
       /* the rebuild works on s and refreshes the packed state from it */
       sync_state(sim, w->a0, w->a1);
-      if (team_rebuild(job, tid)) return;
+      if (team_rebuild(job, tid, step)) return;
       w = &sim->workers[tid];
     }
     update_reach(sim, w);
@@ -922,6 +912,7 @@ int dem_sim_run(dem_sim *sim, long steps, const dem_observer *obs,
 int dem_sim_compute_virial(dem_sim *sim, cr_error *err) {
   if (ensure_virial(sim, err)) return -1;
   if (sim->need_rebuild) {
+    sim->rebuild_step = sim->step;
     if (dem_neighbor_rebuild(sim, sim->p.sort_every > 0, err)) return -1;
     sim->need_rebuild = 0;
   }

@@ -4,6 +4,7 @@
 #include "h5util.h"
 
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -134,14 +135,47 @@ int cr_h5_read_doubles(hid_t loc, const char *name, double **out, size_t *n) {
                       (void **)out, n);
 }
 
-int cr_h5_read_doubles_exact(hid_t loc, const char *name, double *dst, size_t n) {
-  double *v;
-  size_t m;
-  if (cr_h5_read_doubles(loc, name, &v, &m) != 0) return -1;
-  int rc = m == n ? 0 : -1;
-  if (rc == 0 && n) memcpy(dst, v, sizeof(double) * n);
-  free(v);
+int cr_h5_dataset_check(hid_t loc, const char *name, size_t n, char *why,
+                        size_t nwhy) {
+  hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+  if (ds < 0) {
+    snprintf(why, nwhy, "dataset %s is missing", name);
+    return -1;
+  }
+  hid_t space = H5Dget_space(ds);
+  hssize_t count = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+  H5D_space_status_t status = H5D_SPACE_STATUS_ERROR;
+  int rc = 0;
+  if (count < 0) {
+    snprintf(why, nwhy, "dataset %s cannot be read", name);
+    rc = -1;
+  } else if ((size_t)count != n) {
+    snprintf(why, nwhy, "dataset %s holds %lld values, not %zu", name, (long long)count, n);
+    rc = -1;
+  } else if (n > 0 && (H5Dget_space_status(ds, &status) < 0 ||
+                       status != H5D_SPACE_STATUS_ALLOCATED)) {
+    /* a fill value costs the sender nothing and the reader n values */
+    snprintf(why, nwhy, "dataset %s was never written (only its fill value)", name);
+    rc = -1;
+  }
+  if (space >= 0) H5Sclose(space);
+  H5Dclose(ds);
   return rc;
+}
+
+int cr_h5_read_exact(hid_t loc, const char *name, hid_t memtype, void *dst, size_t n) {
+  char why[160];
+  if (cr_h5_dataset_check(loc, name, n, why, sizeof why)) return -1;
+  if (n == 0) return 0;
+  hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+  if (ds < 0) return -1;
+  int rc = H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst) < 0 ? -1 : 0;
+  H5Dclose(ds);
+  return rc;
+}
+
+int cr_h5_read_doubles_exact(hid_t loc, const char *name, double *dst, size_t n) {
+  return cr_h5_read_exact(loc, name, H5T_NATIVE_DOUBLE, dst, n);
 }
 
 int cr_h5_read_ints(hid_t loc, const char *name, long long **out, size_t *n) {

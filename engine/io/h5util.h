@@ -37,8 +37,16 @@ int cr_h5_attr_int(hid_t loc, const char *name, long long value);
 /* Readers: allocate *out (malloc) and set *n; 0 on success. */
 int cr_h5_read_doubles(hid_t loc, const char *name, double **out, size_t *n);
 int cr_h5_read_ints(hid_t loc, const char *name, long long **out, size_t *n);
-/* A dataset of exactly n doubles into dst (caller's); -1 on any other
-** length (checkpoint restores, where a short array means a corrupt file). */
+/* Whether dataset name holds exactly n values and was written (its storage
+** allocated: a dataset left at its fill value costs a sender nothing and a
+** reader n values); 0, else -1 with the reason in why.  Reads no data and
+** allocates nothing, so a file may declare any size. */
+int cr_h5_dataset_check(hid_t loc, const char *name, size_t n, char *why,
+                        size_t nwhy);
+/* A dataset of exactly n values of memtype into dst (caller's), the length
+** checked (cr_h5_dataset_check) before anything is read; -1 on any other
+** length (a short array means a corrupt file). */
+int cr_h5_read_exact(hid_t loc, const char *name, hid_t memtype, void *dst, size_t n);
 int cr_h5_read_doubles_exact(hid_t loc, const char *name, double *dst, size_t n);
 int cr_h5_read_attr_double(hid_t loc, const char *name, double *out);
 int cr_h5_read_attr_int(hid_t loc, const char *name, long long *out);

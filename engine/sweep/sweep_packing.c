@@ -33,6 +33,14 @@ int cr_sweep_packing_load(const char *path, const char *field, dem_state *s,
   if (rc != 0)
     return cr_error_set(err, CR_EINVAL, field, "not a usable packing (%s): %s",
                         h5 ? "HDF5" : "LAMMPS data file", mine.message);
+  /* the upload's rules again: a file named by path never passed them, and
+  ** the LAMMPS backend never starts the native engine that checks them */
+  dem_packing_rules rules;
+  dem_packing_rules_default(&rules);
+  if (dem_packing_check(s, &rules, field, err) != 0) {
+    dem_state_free(s);
+    return err->code;
+  }
   return 0;
 }
 

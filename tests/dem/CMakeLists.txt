@@ -27,6 +27,14 @@ target_link_options(test_dem_oom PRIVATE
 add_test(NAME test_dem_oom COMMAND test_dem_oom)
 set_tests_properties(test_dem_oom PROPERTIES LABELS "sanitize;dem" TIMEOUT 300)
 
+# Hostile packings and runaway grains (issue 15): refused or ended with an
+# error naming the grain, never a hang (an alarm inside turns one into a
+# failure).
+add_executable(test_dem_hostile test_dem_hostile.c)
+target_link_libraries(test_dem_hostile PRIVATE dem_test_support)
+add_test(NAME test_dem_hostile COMMAND test_dem_hostile)
+set_tests_properties(test_dem_hostile PROPERTIES LABELS "sanitize;dem;fault" TIMEOUT 120)
+
 if(CREEPD_LAMMPS_TESTS)
   set(DEM_LAMMPS_WORK ${CMAKE_CURRENT_BINARY_DIR}/lammps_work)
   foreach(c prep forces trajectory floor walls data restitution)

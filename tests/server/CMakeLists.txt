@@ -57,6 +57,9 @@ server_py_test(landscape_e2e "sanitize" 300 $<TARGET_FILE:creepd>)
 foreach(t packings sweep_e2e sweep_bad_input sweep_presets)
   server_py_test(${t} "sanitize" 600 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR}/docs/daemon.md)
 endforeach()
+# Hostile packings (issue 15): physically absurd or size-lying uploads
+# refused before anything is allocated or stored.
+server_py_test(packings_hostile "sanitize;fault" 300 $<TARGET_FILE:creepd>)
 foreach(t sweep_kill9 sweep_cancel)
   server_py_test(${t} "fault" 600 $<TARGET_FILE:creepd>)
 endforeach()

@@ -29,6 +29,9 @@ static int load_packing(const cr_dem_kind_spec *s, dem_state *st,
     cr_error_set(&inner, CR_EINVAL, "", "the packing has no grains");
     rc = CR_EINVAL;
   }
+  dem_packing_rules rules;
+  dem_packing_rules_default(&rules);
+  if (rc == 0) rc = dem_packing_check(st, &rules, "", &inner);
   if (rc) {
     dem_state_free(st);
     return cr_error_set(err, inner.code == CR_ENOMEM ? CR_ENOMEM : CR_EINVAL,

@@ -1,0 +1,134 @@
+/*
+** packing_check: the physical rules of a packing (dem.h), the one checker
+** that an upload (server/packings.c), a sweep or `dem` job loading one
+** (engine/sweep/sweep_packing.c, engine/dem/kind/dem_kind.c) and every
+** engine start (sim.c, dem_sim_prepare) run.
+**
+** Why each rule: a coordinate far outside the box made the neighbour wrap
+** loop ~10^17 times (and overflow the image count); a velocity of 1e300
+** does the same after one step; an image count near INT_MAX overflows on
+** the next wrap; duplicate ids break the contact history (it is filed by
+** partner id) and the LAMMPS data a sweep writes; an unknown type is
+** neither mobile nor frozen in LAMMPS's fix groups.
+*/
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem.h"
+
+static int cmp_ll(const void *a, const void *b) {
+  long long x = *(const long long *)a, y = *(const long long *)b;
+  return (x > y) - (x < y);
+}
+
+/* A duplicate id, or 0; -1 when out of memory. */
+static long long duplicate_id(const dem_state *s) {
+  long long *ids = malloc((s->n ? s->n : 1) * sizeof *ids);
+  if (!ids) return -1;
+  memcpy(ids, s->id, s->n * sizeof *ids);
+  qsort(ids, s->n, sizeof *ids, cmp_ll);
+  long long dup = 0;
+  for (size_t k = 1; k < s->n && !dup; k++)
+    if (ids[k] == ids[k - 1]) dup = ids[k];
+  free(ids);
+  return dup;
+}
+
+static int check_box(const dem_state *s, const char *field, cr_error *err) {
+  for (int k = 0; k < 3; k++)
+    if (!isfinite(s->lo[k]) || !isfinite(s->hi[k]) || !(s->hi[k] > s->lo[k]) ||
+        !isfinite(s->hi[k] - s->lo[k]))
+      return cr_error_set(err, CR_EINVAL, field,
+                          "the box is empty or not finite in %c", "xyz"[k]);
+  return 0;
+}
+
+/* x and y: within one period of the box (the engine wraps one period per
+** neighbour build, and a state saved between builds may lie up to skin/2
+** outside); z: within one grain diameter of the box's floor and top. */
+static int check_position(const dem_state *s, size_t i, const char *field,
+                          cr_error *err) {
+  double p[3] = {s->x[i], s->y[i], s->z[i]};
+  for (int k = 0; k < 3; k++) {
+    double slack = k < 2 ? s->hi[k] - s->lo[k] : 2 * s->radius[i];
+    if (!isfinite(p[k]) || p[k] < s->lo[k] - slack || p[k] > s->hi[k] + slack)
+      return cr_error_set(err, CR_EINVAL, field,
+                          "grain %lld: %c = %g m is outside the box [%g, %g] m", s->id[i],
+                          "xyz"[k], p[k], s->lo[k], s->hi[k]);
+  }
+  int img[3] = {s->ix[i], s->iy[i], s->iz[i]};
+  for (int k = 0; k < 3; k++)
+    if (img[k] > DEM_IMAGE_MAX || img[k] < -DEM_IMAGE_MAX)
+      return cr_error_set(err, CR_EINVAL, field,
+                          "grain %lld: image count %c = %d is beyond +-%d", s->id[i],
+                          "xyz"[k], img[k], DEM_IMAGE_MAX);
+  return 0;
+}
+
+/* Speed and the surface speed of the spin, both at most speed_max. */
+static int check_motion(const dem_state *s, size_t i, double speed_max,
+                        const char *field, cr_error *err) {
+  double v = sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i] + s->vz[i] * s->vz[i]);
+  double w = sqrt(s->wx[i] * s->wx[i] + s->wy[i] * s->wy[i] + s->wz[i] * s->wz[i]);
+  if (!isfinite(v) || v > speed_max)
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld: speed %g m/s is above %g m/s", s->id[i], v,
+                        speed_max);
+  if (!isfinite(w) || w * s->radius[i] > speed_max)
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld: spin %g rad/s (surface speed %g m/s) is above "
+                        "%g m/s", s->id[i], w, w * s->radius[i], speed_max);
+  return 0;
+}
+
+static int check_grain(const dem_state *s, size_t i, const dem_packing_rules *r,
+                       const char *field, cr_error *err) {
+  if (s->id[i] < 1)
+    return cr_error_set(err, CR_EINVAL, field, "grain id %lld must be >= 1", s->id[i]);
+  if (s->type[i] != DEM_TYPE_MOBILE && s->type[i] != DEM_TYPE_FROZEN)
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld: type %d is unknown (%d mobile, %d frozen base)",
+                        s->id[i], s->type[i], DEM_TYPE_MOBILE, DEM_TYPE_FROZEN);
+  double rad = s->radius[i], m = s->mass[i];
+  if (!(rad > 0) || !isfinite(rad) || !(m > 0) || !isfinite(m))
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld has radius %g m and mass %g kg (both must be > 0)",
+                        s->id[i], rad, m);
+  /* the declared range, to a rounding of its stored value */
+  if (r->r_max_m > 0 && (rad < r->r_min_m * (1 - 1e-12) || rad > r->r_max_m * (1 + 1e-12)))
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld: radius %g m is outside the declared range [%g, %g] m",
+                        s->id[i], rad, r->r_min_m, r->r_max_m);
+  if (2 * rad > s->hi[0] - s->lo[0] || 2 * rad > s->hi[1] - s->lo[1])
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld: diameter %g m is wider than the box", s->id[i],
+                        2 * rad);
+  if (check_position(s, i, field, err)) return -1;
+  return check_motion(s, i, r->speed_max_m_s, field, err);
+}
+
+void dem_packing_rules_default(dem_packing_rules *r) {
+  memset(r, 0, sizeof *r);
+  r->speed_max_m_s = DEM_PACKING_SPEED_MAX_M_S;
+}
+
+int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
+                      const char *field, cr_error *err) {
+  if (check_box(s, field, err)) return err->code;
+  for (size_t i = 0; i < s->n; i++)
+    if (check_grain(s, i, r, field, err)) return err->code;
+  long long dup = duplicate_id(s);
+  if (dup < 0) return cr_error_set(err, CR_ENOMEM, field, "out of memory");
+  if (dup > 0)
+    return cr_error_set(err, CR_EINVAL, field, "grain id %lld appears twice", dup);
+  return 0;
+}
+
+double dem_packing_speed_max_for_step(const dem_state *s, double dt_s) {
+  double r_min = INFINITY;
+  for (size_t i = 0; i < s->n; i++)
+    if (s->radius[i] < r_min) r_min = s->radius[i];
+  double v = r_min / dt_s;
+  return isfinite(v) && v < DEM_PACKING_SPEED_MAX_M_S ? v : DEM_PACKING_SPEED_MAX_M_S;
+}
