@@ -72,6 +72,14 @@ paths:
         `succeeded`, with `reused_from` set to that job's id; it shares that
         job's result files (results are immutable, so they are shared, not
         copied).  Otherwise the job is queued as usual.
+
+        A job whose estimated cost exceeds the server's limits is refused
+        422 naming the limit and the estimate: for dem_sweep
+        `sweep_max_grain_steps` and the other sweep limits, for landscape
+        `landscape_max_cell_steps` (cells x solver.max_steps, default 1e13)
+        and `landscape_max_result_json_bytes` / `landscape_max_result_h5_bytes`
+        (the result's estimated size, defaults 64 MiB and 1 GiB; docs/daemon.md,
+        "Limits on hostile input").
       requestBody:
         required: true
         content:
@@ -295,6 +303,13 @@ paths:
         is not a usable packing is answered 422 with `field` `body`; nothing
         is stored.  Name the packing in a dem_sweep with
         `params.packing.id`.
+        The physical rules (docs/daemon.md, "Limits on hostile input"): unique
+        ids >= 1, types 1 or 2, radii within an HDF5 summary's declared range,
+        positions within the box, speeds at most 1000 m/s, every HDF5
+        dataset exactly n_grains long and written (not left at its fill
+        value), and no more grains declared than the body's bytes can hold
+        (14 a grain for a data file, 16 for HDF5), checked before anything
+        is allocated; the 422 names the grain or the dataset.
       requestBody:
         required: true
         content:

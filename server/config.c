@@ -46,6 +46,10 @@ void config_defaults(creepd_config *c) {
   c->sweep_max_mpi_ranks = c->workers;
   snprintf(c->lammps_command, sizeof c->lammps_command, "lmp");
   snprintf(c->mpirun_command, sizeof c->mpirun_command, "mpirun");
+  /* The same defaults as the kind's own (engine/landscape/landscape_limits.c). */
+  c->landscape_max_cell_steps = 1e13;
+  c->landscape_max_result_json_bytes = 64.0 * 1024 * 1024;
+  c->landscape_max_result_h5_bytes = 1024.0 * 1024 * 1024;
 }
 
 static int parse_long(const char *v, long lo, long hi, long *out) {
@@ -119,6 +123,9 @@ static const key_def keys[] = {
     {"mpirun_command", T_STR, OFF(mpirun_command), 0, sizeof(((creepd_config *)0)->mpirun_command)},
     {"mpirun_hostfile", T_STR0, OFF(mpirun_hostfile), 0, sizeof(((creepd_config *)0)->mpirun_hostfile)},
     {"mpirun_extra_args", T_STR0, OFF(mpirun_extra_args), 0, sizeof(((creepd_config *)0)->mpirun_extra_args)},
+    {"landscape_max_cell_steps", T_DOUBLE, OFF(landscape_max_cell_steps), 1, 1e18},
+    {"landscape_max_result_json_bytes", T_DOUBLE, OFF(landscape_max_result_json_bytes), 1024, 1e12},
+    {"landscape_max_result_h5_bytes", T_DOUBLE, OFF(landscape_max_result_h5_bytes), 1024, 1e13},
 };
 
 int config_set(creepd_config *c, const char *key, const char *value, char *err,

@@ -56,6 +56,11 @@ typedef struct creepd_config {
   char mpirun_command[1024];
   char mpirun_hostfile[1024];    /* "" : none */
   char mpirun_extra_args[1024];  /* "" : none */
+  /* landscape limits (engine/landscape/landscape_limits.h): estimated
+  ** cost and result sizes above these: 422 */
+  double landscape_max_cell_steps;
+  double landscape_max_result_json_bytes;
+  double landscape_max_result_h5_bytes;
 } creepd_config;
 
 void config_defaults(creepd_config *c);

@@ -6,10 +6,12 @@
 #include "landscape_kind.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include "field_compare.h"
 #include "integrate.h"
+#include "landscape_limits.h"
 #include "landscape_output.h"
 #include "landscape_params.h"
 #include "steady_exact.h"
@@ -17,12 +19,16 @@
 
 static json_t *landscape_validate(const json_t *params, const char *preset,
                                   const cr_spec_opts *opts, cr_error *err) {
-  (void)opts; /* the landscape kind reads no files */
+  /* the landscape kind reads no files; its config holds the cost limits */
+  cr_landscape_limits defaults;
+  cr_landscape_limits_default(&defaults);
+  const cr_landscape_limits *lim = opts && opts->config ? opts->config : &defaults;
   json_t *merged = cr_landscape_apply_preset(params, preset, err);
   if (!merged) return NULL;
   cr_landscape_params p;
   json_t *canonical = NULL;
-  if (cr_landscape_params_read(merged, &p, err) == 0) {
+  if (cr_landscape_params_read(merged, &p, err) == 0 &&
+      cr_landscape_check_cost(&p, lim, err) == 0) {
     canonical = cr_landscape_params_to_json(&p);
     if (!canonical) cr_error_set(err, CR_ENOMEM, "params", "out of memory");
   }
@@ -105,6 +111,19 @@ static int landscape_run(const json_t *params, const cr_run_ctx *ctx,
 static const cr_kind_job_ref landscape_job_ref = {"initial", "/final/z_m", "profile", "z_m",
                                                   "profile"};
 
+static void *landscape_configure(const json_t *settings, char *note, size_t note_size,
+                                 cr_error *err) {
+  cr_landscape_limits *l = malloc(sizeof *l);
+  if (!l) return cr_error_set(err, CR_ENOMEM, "", "out of memory"), NULL;
+  if (cr_landscape_limits_from_settings(settings, l, err) < 0) {
+    free(l);
+    return NULL;
+  }
+  snprintf(note, note_size, "max %.3g cell-steps, result.json %.3g bytes, result.h5 %.3g bytes",
+           l->max_cell_steps, l->max_result_json_bytes, l->max_result_h5_bytes);
+  return l;
+}
+
 const cr_kind cr_kind_landscape = {
     .name = "landscape",
     .validate = landscape_validate,
@@ -112,4 +131,6 @@ const cr_kind cr_kind_landscape = {
     .tables = &cr_landscape_tables,
     .format_result = cr_landscape_format_result,
     .job_ref = &landscape_job_ref,
+    .configure = landscape_configure,
+    .config_free = free,
 };

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "settings.h"
+
 void cr_sweep_limits_default(cr_sweep_limits *l) {
   memset(l, 0, sizeof *l);
   l->max_grain_steps = 1e13;
@@ -30,18 +32,9 @@ void cr_sweep_limits_get(const void *config, cr_sweep_limits *out) {
   else cr_sweep_limits_default(out);
 }
 
-static int number_key(const json_t *settings, const char *key, double *out, cr_error *err) {
-  const json_t *v = json_object_get(settings, key);
-  if (!v) return 0;
-  if (!json_is_number(v))
-    return cr_error_set(err, CR_EINVAL, key, "%s must be a number", key), -1;
-  *out = json_number_value(v);
-  return 0;
-}
-
 static int int_key(const json_t *settings, const char *key, int *out, cr_error *err) {
   double x = *out;
-  if (number_key(settings, key, &x, err) < 0) return -1;
+  if (cr_settings_number(settings, key, &x, err) < 0) return -1;
   if (!(x >= 1 && x <= 1e9) || x != (double)(int)x)
     return cr_error_set(err, CR_EINVAL, key, "%s must be an integer >= 1", key), -1;
   *out = (int)x;
@@ -64,7 +57,7 @@ int cr_sweep_limits_from_settings(const json_t *settings, cr_sweep_limits *l,
   cr_sweep_limits_default(l);
   if (!settings) return 0;
   int grains = (int)l->max_grains;
-  int rc = number_key(settings, "sweep_max_grain_steps", &l->max_grain_steps, err);
+  int rc = cr_settings_number(settings, "sweep_max_grain_steps", &l->max_grain_steps, err);
   if (rc == 0) rc = int_key(settings, "sweep_max_grains", &grains, err);
   if (rc == 0) rc = int_key(settings, "sweep_max_angle_runs", &l->max_angle_runs, err);
   if (rc == 0)

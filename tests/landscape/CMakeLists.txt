@@ -10,7 +10,7 @@ add_executable(ls_validate_spec validate_spec.c)
 target_link_libraries(ls_validate_spec PRIVATE cr_landscape cr_flux_fit)
 
 foreach(t test_flux_law test_steady_state test_linear_analytic
-          test_explicit_implicit test_kind_api test_json_oom)
+          test_explicit_implicit test_kind_api test_json_oom test_landscape_limits)
   add_executable(ls_${t} ${t}.c)
   target_link_libraries(ls_${t} PRIVATE cr_landscape cr_flux_fit)
   target_include_directories(ls_${t} PRIVATE ${LS_REPO}/tests/common) # check.h

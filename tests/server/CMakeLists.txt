@@ -60,6 +60,8 @@ endforeach()
 # Hostile packings (issue 15): physically absurd or size-lying uploads
 # refused before anything is allocated or stored.
 server_py_test(packings_hostile "sanitize;fault" 300 $<TARGET_FILE:creepd>)
+# Landscape cost limits from the config file (issue 15).
+server_py_test(landscape_limits "sanitize;fault" 120 $<TARGET_FILE:creepd>)
 foreach(t sweep_kill9 sweep_cancel)
   server_py_test(${t} "fault" 600 $<TARGET_FILE:creepd>)
 endforeach()
