@@ -21,9 +21,25 @@ option(CREEPD_CONTRACT_TESTS "Register the API contract tests (node, Redocly CLI
 
 # -Wformat-truncation is off: bounded snprintf into fixed buffers (error
 # messages, JSON paths) truncates on purpose, and GCC 12 cannot tell.
-add_compile_options(-Wall -Wextra -Werror -Wno-format-truncation -D_GNU_SOURCE)
+add_compile_options(-Wall -Wextra -Werror -D_GNU_SOURCE)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-format-truncation)
+endif()
 if(CREEPD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer harnesses (tests/fuzz): clang only.  Everything is built with
+# the fuzzer's coverage instrumentation and ASan+UBSan, so this is a build
+# tree of its own (scripts/test.sh: build-fuzz).
+option(CREEPD_FUZZ "Build the libFuzzer harnesses and their bounded runs (clang)" OFF)
+if(CREEPD_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CREEPD_FUZZ needs clang (CC=clang); this is ${CMAKE_C_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

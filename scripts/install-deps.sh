@@ -13,6 +13,11 @@ PKGS=(build-essential cmake pkg-config git curl ca-certificates
 # them from another source, so Debian's are added only when npm is missing.
 command -v npm >/dev/null 2>&1 || PKGS+=(nodejs npm)
 
+# clang, for its libFuzzer: the fuzzing harnesses (tests/fuzz), test-only.
+if [ "${1:-}" = "--test-tools" ]; then
+  PKGS+=(clang)
+fi
+
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

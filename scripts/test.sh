@@ -18,3 +18,16 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCREEPD_SANITIZE=ON -DCREEPD_
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -L sanitize
+
+# The fuzzing harnesses' bounded libFuzzer runs (ctest label `fuzz`, also
+# `fault`: CREEPD_FUZZ_SECONDS, 30 s, each), in a clang build of its own;
+# install-deps.sh --test-tools installs clang.
+if command -v clang >/dev/null 2>&1; then
+  CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCREEPD_FUZZ=ON \
+    -DCREEPD_BENCH=OFF -DCREEPD_TESTS=ON -DCREEPD_LAMMPS_TESTS=OFF -DCREEPD_CONTRACT_TESTS=OFF >/dev/null
+  cmake --build build-fuzz -j"$jobs" --target fuzz_spec fuzz_lammps_data fuzz_packing_h5 fuzz_http
+  ctest --test-dir build-fuzz --output-on-failure -L fuzz
+else
+  echo "test.sh: clang is missing: the libFuzzer runs (tests/fuzz) did not run" >&2
+  exit 1
+fi

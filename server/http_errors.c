@@ -8,6 +8,32 @@
 
 #include "json_build.h"
 
+/* Length of the valid UTF-8 sequence at s (1 to 4), or 0. */
+static size_t utf8_seq(const unsigned char *s) {
+  size_t n = s[0] < 0x80 ? 1 : (s[0] & 0xe0) == 0xc0 ? 2 : (s[0] & 0xf0) == 0xe0 ? 3
+           : (s[0] & 0xf8) == 0xf0 ? 4 : 0;
+  if (n == 2 && s[0] < 0xc2) return 0; /* overlong */
+  for (size_t k = 1; k < n; k++)
+    if ((s[k] & 0xc0) != 0x80) return 0;
+  if (n == 3 && ((s[0] == 0xe0 && s[1] < 0xa0) || (s[0] == 0xed && s[1] >= 0xa0))) return 0;
+  if (n == 4 && ((s[0] == 0xf0 && s[1] < 0x90) || s[0] > 0xf4 || (s[0] == 0xf4 && s[1] >= 0x90)))
+    return 0;
+  return n;
+}
+
+/* Replaces each byte that is not part of valid UTF-8 with '?': a message
+** may quote what a client sent (a method, a path), and jansson refuses
+** invalid UTF-8, which left such an error answer without its JSON body
+** (found by tests/fuzz/fuzz_http). */
+static void utf8_repair(char *s) {
+  unsigned char *p = (unsigned char *)s;
+  while (*p) {
+    size_t n = utf8_seq(p);
+    if (n == 0) *p++ = '?';
+    else p += n;
+  }
+}
+
 json_t *json_error_body(const char *code, const char *message, const char *field) {
   json_t *e = json_pack("{s:s, s:s}", "code", code, "message", message);
   int ok = e != NULL;
@@ -23,6 +49,13 @@ void api_error(api_response *rs, int status, const char *code,
   va_start(ap, fmt);
   vsnprintf(message, sizeof message, fmt, ap);
   va_end(ap);
+  utf8_repair(message);
+  char field_text[256];
+  if (field) {
+    snprintf(field_text, sizeof field_text, "%s", field);
+    utf8_repair(field_text);
+    field = field_text;
+  }
   json_decref(rs->json);
   rs->status = status;
   rs->json = json_error_body(code, message, field);

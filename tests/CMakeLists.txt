@@ -38,3 +38,6 @@ endforeach()
 if(CREEPD_CONTRACT_TESTS)
   add_subdirectory(contract)
 endif()
+# The fuzzing harnesses: replays of their seeds and regressions everywhere,
+# bounded libFuzzer runs with CREEPD_FUZZ (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)

@@ -93,7 +93,7 @@ static int write_params(hid_t g, const dem_params *p) {
 static int read_params(hid_t g, dem_params *p, char *model, size_t nmodel) {
   dem_params_default(p);
   dem_contact_params *c = &p->contact;
-  long long v;
+  long long v = 0;
   int rc = cr_h5_read_attr_string(g, "contact_model", model, nmodel);
   c->model = model;
   rc = rc || cr_h5_read_attr_double(g, "E_Pa", &c->E_Pa);
@@ -391,7 +391,7 @@ static int read_clock(hid_t g, long long format, dem_sim *sim) {
 
 /* 0, -1 on a bad group, SIM_BAD_FORMAT (*format set) on an unknown format. */
 static int read_sim(hid_t g, dem_sim *sim, long long *format) {
-  long long v, has_list;
+  long long v = 0, has_list = 0;
   double dt;
   *format = -1;
   if (cr_h5_read_attr_int(g, "format", format)) return -1;

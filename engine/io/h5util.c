@@ -145,8 +145,17 @@ int cr_h5_dataset_check(hid_t loc, const char *name, size_t n, char *why,
   hid_t space = H5Dget_space(ds);
   hssize_t count = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
   H5D_space_status_t status = H5D_SPACE_STATUS_ERROR;
+  hid_t type = H5Dget_type(ds);
+  H5T_class_t cls = type >= 0 ? H5Tget_class(type) : H5T_NO_CLASS;
+  size_t width = type >= 0 ? H5Tget_size(type) : 0;
+  if (type >= 0) H5Tclose(type);
   int rc = 0;
-  if (count < 0) {
+  if ((cls != H5T_INTEGER && cls != H5T_FLOAT) || width == 0 || width > 8) {
+    /* a conversion to a native number allocates n stored values: a type
+    ** of 4 GB a value once made one read allocate that (fuzz_packing_h5) */
+    snprintf(why, nwhy, "dataset %s does not hold numbers of at most 8 bytes", name);
+    rc = -1;
+  } else if (count < 0) {
     snprintf(why, nwhy, "dataset %s cannot be read", name);
     rc = -1;
   } else if ((size_t)count != n) {

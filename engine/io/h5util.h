@@ -37,7 +37,8 @@ int cr_h5_attr_int(hid_t loc, const char *name, long long value);
 /* Readers: allocate *out (malloc) and set *n; 0 on success. */
 int cr_h5_read_doubles(hid_t loc, const char *name, double **out, size_t *n);
 int cr_h5_read_ints(hid_t loc, const char *name, long long **out, size_t *n);
-/* Whether dataset name holds exactly n values and was written (its storage
+/* Whether dataset name holds exactly n numbers (integer or floating point
+** of at most 8 bytes each) and was written (its storage
 ** allocated: a dataset left at its fill value costs a sender nothing and a
 ** reader n values); 0, else -1 with the reason in why.  Reads no data and
 ** allocates nothing, so a file may declare any size. */

@@ -97,8 +97,14 @@ static inline void gather_kin(const double *k0, const double *k1, v2 vel[3],
     v2 a, b;
     memcpy(&a, k0 + 2 * h, sizeof a);
     memcpy(&b, k1 + 2 * h, sizeof b);
+#if defined(__clang__) /* the fuzzing build (tests/fuzz); GCC's builtin otherwise */
+    (void)lo, (void)hi;
+    t[2 * h] = __builtin_shufflevector(a, b, 0, 2);
+    t[2 * h + 1] = __builtin_shufflevector(a, b, 1, 3);
+#else
     t[2 * h] = __builtin_shuffle(a, b, lo);
     t[2 * h + 1] = __builtin_shuffle(a, b, hi);
+#endif
   }
   vel[0] = t[0], vel[1] = t[1], vel[2] = t[2];
   omega[0] = t[3], omega[1] = t[4], omega[2] = t[5];

@@ -1,0 +1,51 @@
+# tests/fuzz: libFuzzer harnesses of what reads hostile input (issue 15):
+# the spec validators of the three kinds, the LAMMPS data reader, the HDF5
+# packing reader and the HTTP request path below libmicrohttpd.  Each has
+# a seed corpus (corpus/NAME) and the inputs that once crashed it
+# (regressions/NAME).
+#
+# Every build replays both through each harness (fuzz.NAME.replay, a plain
+# main: GCC has no libFuzzer), in the ASan build too.  With CREEPD_FUZZ=ON
+# (clang; scripts/test.sh turns it on when clang is installed) each harness
+# is also a libFuzzer binary, and fuzz.NAME runs it for
+# CREEPD_FUZZ_SECONDS (default 30) from the seeds, new inputs going to the
+# build tree's corpus, never to the repository's.
+set(CREEPD_FUZZ_SECONDS 30 CACHE STRING "seconds of each bounded libFuzzer run in ctest")
+
+set(FUZZ_LIBS_spec cr_landscape cr_flux_fit cr_sweep)
+set(FUZZ_LIBS_lammps_data cr_lammps cr_dem)
+set(FUZZ_LIBS_packing_h5 cr_dem)
+set(FUZZ_LIBS_http creepd_core)
+# HDF5's own leak on corrupt object headers (lsan-hdf5.supp says which);
+# suppressions match whole allocation stacks, and libhdf5 has no frame
+# pointers: the slow unwinder.
+set(hdf5_leaks "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-hdf5.supp"
+    "ASAN_OPTIONS=fast_unwind_on_malloc=0:detect_leaks=1:abort_on_error=1")
+set(FUZZ_ENV_packing_h5 ${hdf5_leaks})
+set(FUZZ_ENV_http ${hdf5_leaks})
+
+foreach(name spec lammps_data packing_h5 http)
+  set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  add_executable(fuzz_replay_${name} fuzz_${name}.c fuzz_file.c replay_main.c)
+  target_include_directories(fuzz_replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fuzz_replay_${name} PRIVATE ${FUZZ_LIBS_${name}})
+  add_test(NAME fuzz.${name}.replay COMMAND fuzz_replay_${name} ${seeds} ${regressions})
+  set_tests_properties(fuzz.${name}.replay PROPERTIES LABELS "sanitize;fault" TIMEOUT 120
+                       ENVIRONMENT "${FUZZ_ENV_${name}}")
+  if(CREEPD_FUZZ)
+    add_executable(fuzz_${name} fuzz_${name}.c fuzz_file.c)
+    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(fuzz_${name} PRIVATE ${FUZZ_LIBS_${name}})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
+    file(MAKE_DIRECTORY ${work})
+    add_test(NAME fuzz.${name}
+             COMMAND fuzz_${name} -max_total_time=${CREEPD_FUZZ_SECONDS} -timeout=10
+                     -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1
+                     ${work} ${seeds} ${regressions})
+    math(EXPR limit "${CREEPD_FUZZ_SECONDS} * 3 + 60")
+    set_tests_properties(fuzz.${name} PROPERTIES LABELS "fault;fuzz" TIMEOUT ${limit}
+                         ENVIRONMENT "${FUZZ_ENV_${name}}")
+  endif()
+endforeach()
