@@ -29,11 +29,11 @@
 /* A LAMMPS Atoms line ("id type diameter density x y z") is longer than
 ** this, so a header declaring more atoms than size / this is a lie. */
 #define MIN_ATOM_LINE_BYTES 14
-/* An HDF5 packing stores 128 bytes a grain (8 values and 3 vectors); its
-** three coordinates alone do not compress below this, so a file declaring
-** more grains than size / this holds unwritten or fabricated datasets (a
-** 5.5 KB file declaring millions once became a 640 MB stored packing). */
-#define MIN_H5_GRAIN_BYTES 16
+/* An HDF5 packing declaring more grains than its size allows
+** (DEM_PACKING_H5_MIN_GRAIN_BYTES, dem.h) holds unwritten or fabricated
+** datasets (a 5.5 KB file declaring millions once became a 640 MB stored
+** packing); said here in the body's words before the reader says it. */
+#define MIN_H5_GRAIN_BYTES DEM_PACKING_H5_MIN_GRAIN_BYTES
 
 static char data_dir_g[1024];
 static long long max_grains_g = 5000000;

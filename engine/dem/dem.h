@@ -331,7 +331,12 @@ int dem_lammps_dump_append(const char *path, const dem_state *s,
 /* HDF5 packing: datasets id, type, radius, mass, position (n x 3), image
 ** (n x 3), velocity (n x 3), omega (n x 3) and attributes box_lo, box_hi
 ** in a group.  The _loc forms write into / read from an open location (the
-** caller holds cr_h5_lock); the path forms create a file atomically. */
+** caller holds cr_h5_lock); the path forms create a file atomically.
+** The reader refuses, before it allocates, a packing declaring more grains
+** than its file's bytes / DEM_PACKING_H5_MIN_GRAIN_BYTES (creepd writes 128
+** bytes a grain; three coordinates do not compress below 16), and any
+** dataset not exactly n_grains (x 3) numbers long or never written. */
+#define DEM_PACKING_H5_MIN_GRAIN_BYTES 16
 int dem_packing_write_h5(const char *path, const dem_state *s, cr_error *err);
 int dem_packing_read_h5(const char *path, dem_state *s, cr_error *err);
 int dem_packing_write_h5_loc(hid_t loc, const dem_state *s, cr_error *err);

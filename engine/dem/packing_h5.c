@@ -197,6 +197,15 @@ int dem_packing_read_h5_loc(hid_t loc, dem_state *s, cr_error *err) {
   if (cr_h5_read_attr_int(loc, "n_grains", &n) || n < 0)
     return cr_error_set(err, CR_EIO, "params.packing.hdf5",
                         "not a creepd packing (no n_grains)");
+  hid_t file = H5Iget_file_id(loc);
+  hsize_t bytes = 0;
+  int sized = file >= 0 && H5Fget_filesize(file, &bytes) >= 0;
+  if (file >= 0) H5Fclose(file);
+  if (!sized || (unsigned long long)n > bytes / DEM_PACKING_H5_MIN_GRAIN_BYTES)
+    return cr_error_set(err, CR_EIO, "params.packing.hdf5",
+                        "the packing declares %lld grains in a file of %llu bytes "
+                        "(at most one per %d bytes)", n, (unsigned long long)bytes,
+                        DEM_PACKING_H5_MIN_GRAIN_BYTES);
   if (check_sets(loc, (size_t)n, err)) return err->code;
   if (dem_state_alloc(s, (size_t)n, err)) return err->code;
   size_t un = (size_t)n;

@@ -19,10 +19,17 @@ set(FUZZ_LIBS_http creepd_core)
 # HDF5's own leak on corrupt object headers (lsan-hdf5.supp says which);
 # suppressions match whole allocation stacks, and libhdf5 has no frame
 # pointers: the slow unwinder.
+# HDF5 also sizes its metadata buffers from the file (a local heap of
+# 154 GB: regressions/packing_h5/hdf5-local-heap-154gb.h5): malloc returns
+# NULL to it, as glibc does in production, and HDF5 fails the open; such
+# sizes are let through to malloc (FUZZ_MALLOC_MB) while the RSS limit
+# still catches memory actually used.
 set(hdf5_leaks "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-hdf5.supp"
-    "ASAN_OPTIONS=fast_unwind_on_malloc=0:detect_leaks=1:abort_on_error=1")
+    "ASAN_OPTIONS=fast_unwind_on_malloc=0:detect_leaks=1:abort_on_error=1:allocator_may_return_null=1")
 set(FUZZ_ENV_packing_h5 ${hdf5_leaks})
 set(FUZZ_ENV_http ${hdf5_leaks})
+set(FUZZ_MALLOC_MB_packing_h5 16384)
+set(FUZZ_MALLOC_MB_http 16384)
 
 foreach(name spec lammps_data packing_h5 http)
   set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
@@ -40,9 +47,13 @@ foreach(name spec lammps_data packing_h5 http)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
     file(MAKE_DIRECTORY ${work})
+    set(malloc_mb 1024)
+    if(FUZZ_MALLOC_MB_${name})
+      set(malloc_mb ${FUZZ_MALLOC_MB_${name}})
+    endif()
     add_test(NAME fuzz.${name}
              COMMAND fuzz_${name} -max_total_time=${CREEPD_FUZZ_SECONDS} -timeout=10
-                     -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1
+                     -rss_limit_mb=2048 -malloc_limit_mb=${malloc_mb} -print_final_stats=1
                      ${work} ${seeds} ${regressions})
     math(EXPR limit "${CREEPD_FUZZ_SECONDS} * 3 + 60")
     set_tests_properties(fuzz.${name} PROPERTIES LABELS "fault;fuzz" TIMEOUT ${limit}
