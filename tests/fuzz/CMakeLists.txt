@@ -20,16 +20,17 @@ set(FUZZ_LIBS_http creepd_core)
 # suppressions match whole allocation stacks, and libhdf5 has no frame
 # pointers: the slow unwinder.
 # HDF5 also sizes its metadata buffers from the file (a local heap of
-# 154 GB: regressions/packing_h5/hdf5-local-heap-154gb.h5): malloc returns
-# NULL to it, as glibc does in production, and HDF5 fails the open; such
-# sizes are let through to malloc (FUZZ_MALLOC_MB) while the RSS limit
-# still catches memory actually used.
+# 154 GB: regressions/packing_h5/hdf5-local-heap-154gb.h5; of some GB,
+# which ASan takes over 10 s to map and unmap where glibc takes 0.1 s:
+# hdf5-local-heap-slow-under-asan.h5).  Allocations above 1 GB return NULL
+# to it (as glibc does for what the machine cannot hold), and HDF5 fails
+# the open; creepd's own are bounded far below by its checks.
 set(hdf5_leaks "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-hdf5.supp"
-    "ASAN_OPTIONS=fast_unwind_on_malloc=0:detect_leaks=1:abort_on_error=1:allocator_may_return_null=1")
+    "ASAN_OPTIONS=fast_unwind_on_malloc=0:detect_leaks=1:abort_on_error=1:allocator_may_return_null=1:max_allocation_size_mb=1024")
 set(FUZZ_ENV_packing_h5 ${hdf5_leaks})
 set(FUZZ_ENV_http ${hdf5_leaks})
-set(FUZZ_MALLOC_MB_packing_h5 16384)
-set(FUZZ_MALLOC_MB_http 16384)
+set(FUZZ_MALLOC_MB_packing_h5 2048)
+set(FUZZ_MALLOC_MB_http 2048)
 
 foreach(name spec lammps_data packing_h5 http)
   set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
