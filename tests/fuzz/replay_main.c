@@ -26,10 +26,7 @@ static int run_file(const char *path) {
     n += got;
     if (n == cap) {
       uint8_t *more = realloc(buf, cap *= 2);
-      if (!more) {
-        free(buf);
-        buf = NULL;
-      }
+      if (!more) free(buf);
       buf = more;
     }
   }
@@ -61,7 +58,7 @@ static int run_dir(const char *dir) {
     names[n++] = strdup(e->d_name);
   }
   closedir(d);
-  qsort(names, n, sizeof *names, cmp_names);
+  if (n > 1) qsort(names, n, sizeof *names, cmp_names); /* an empty dir has no array */
   int count = 0;
   for (size_t k = 0; k < n; k++) {
     char path[4096];
