@@ -56,6 +56,10 @@ void config_defaults(creepd_config *c) {
   c->sweep_max_mpi_ranks = c->workers;
   snprintf(c->lammps_command, sizeof c->lammps_command, "lmp");
   snprintf(c->mpirun_command, sizeof c->mpirun_command, "mpirun");
+  /* The same defaults as the kind's own (engine/landscape/landscape_limits.c). */
+  c->landscape_max_cell_steps = 1e13;
+  c->landscape_max_result_json_bytes = 64.0 * 1024 * 1024;
+  c->landscape_max_result_h5_bytes = 1024.0 * 1024 * 1024;
 }
 
 static int parse_long(const char *v, long lo, long hi, long *out) {
@@ -151,6 +155,9 @@ static const key_def keys[] = {
     {"max_header_bytes", T_SIZE, OFF(max_header_bytes), 1024, 1048576},
     {"max_concurrent_uploads", T_INT, OFF(max_concurrent_uploads), 1, 1024},
     {"allowed_origins", T_STR0, OFF(allowed_origins), 0, sizeof(((creepd_config *)0)->allowed_origins)},
+    {"landscape_max_cell_steps", T_DOUBLE, OFF(landscape_max_cell_steps), 1, 1e18},
+    {"landscape_max_result_json_bytes", T_DOUBLE, OFF(landscape_max_result_json_bytes), 1024, 1e12},
+    {"landscape_max_result_h5_bytes", T_DOUBLE, OFF(landscape_max_result_h5_bytes), 1024, 1e13},
 };
 
 int config_set(creepd_config *c, const char *key, const char *value, char *err,

@@ -69,6 +69,11 @@ typedef struct creepd_config {
   size_t max_header_bytes;       /* a larger request head: 431 */
   int max_concurrent_uploads;    /* more packing uploads at once: 503 */
   char allowed_origins[1024];    /* Origins allowed to change state, comma-separated */
+  /* landscape limits (engine/landscape/landscape_limits.h): estimated
+  ** cost and result sizes above these: 422 */
+  double landscape_max_cell_steps;
+  double landscape_max_result_json_bytes;
+  double landscape_max_result_h5_bytes;
 } creepd_config;
 
 void config_defaults(creepd_config *c);

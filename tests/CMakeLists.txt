@@ -56,3 +56,6 @@ endif()
 if(CREEPD_BROWSER_TESTS)
   add_subdirectory(web)
 endif()
+# The fuzzing harnesses: replays of their seeds and regressions everywhere,
+# bounded libFuzzer runs with CREEPD_FUZZ (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
