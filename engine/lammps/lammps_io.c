@@ -214,7 +214,8 @@ int dem_lammps_data_read(const char *path, dem_state *s, cr_error *err) {
   int have_atoms = 0;
   while (!rc && section[0]) {
     if (strcmp(section, "Atoms") == 0) {
-      rc = read_atoms(&r, &tmp, &map, err);
+      /* A second Atoms section would overwrite the first and its id map. */
+      rc = have_atoms ? fail(&r, err, "a second Atoms section") : read_atoms(&r, &tmp, &map, err);
       have_atoms = 1;
     } else if (strcmp(section, "Velocities") == 0) {
       if (!have_atoms) rc = fail(&r, err, "Velocities before Atoms");
