@@ -301,8 +301,6 @@ void config_usage(void) {
           "       creepd user [--data-dir DIR] add NAME [--admin] | list | revoke NAME | token NAME\n"
           "                                    | set NAME KEY=VALUE...\n"
           "       creepd gc [--data-dir DIR] [--dry-run]\n"
-          "                                      | set NAME KEY=VALUE...\n"
-          "       creepd gc [--data-dir DIR] [--dry-run]\n"
           "       creepd --version\n"
           "Flags override the config file; see deploy/creepd.conf.example.\n");
 }
