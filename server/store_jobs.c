@@ -30,6 +30,11 @@ static int changed(int rc, int64_t id) {
   return rc;
 }
 
+/* changed(), for a job that has just ended, and then for the jobs waiting on
+** it, which the job_deps triggers changed in the same transaction (failed
+** with it, or one dependency fewer): the observer hears of those too. */
+static int ended(int rc, int64_t id);
+
 /* Columns every job read returns, in read_row's order; FULL adds the rest. */
 #define JOB_COLS                                                             \
   "id, kind, name, priority, state, progress_fraction, progress_message, "  \
@@ -51,7 +56,7 @@ typedef enum {
   ST_SUCCEEDED, ST_FAILED, ST_CANCELLED, ST_CANCELLED_PARTIAL, ST_REQUEUE,
   ST_RUNNING_IDS, ST_RECOVER,
   ST_COUNTS, ST_QUEUE_DEPTH, ST_QUEUE_POSITION,
-  ST_DEP_READ, ST_DEP_INSERT, ST_BLOCK,
+  ST_DEP_READ, ST_DEP_INSERT, ST_BLOCK, ST_DEPENDENTS,
   ST_COUNT
 } stmt_id;
 
@@ -191,6 +196,12 @@ static const char *const stmt_sql[ST_COUNT] = {
         "SELECT state FROM jobs WHERE id = ?1 AND purge_pending = 0 "
         "AND (?3 <> 0 OR owner_id IS ?2 OR shared = 1)",
     [ST_DEP_INSERT] = "INSERT OR IGNORE INTO job_deps (job_id, after_id) VALUES (?1, ?2)",
+    /* Every job that waits on ?1, directly or through others: the rows the
+    ** job_deps triggers change when ?1 ends. */
+    [ST_DEPENDENTS] =
+        "WITH RECURSIVE d(id) AS (SELECT job_id FROM job_deps WHERE after_id = ?1 "
+        "UNION SELECT j.job_id FROM job_deps AS j JOIN d ON j.after_id = d.id) "
+        "SELECT id FROM d",
     [ST_BLOCK] =
         "UPDATE jobs SET blocked = ?2, progress_message = ?3 WHERE id = ?1 AND state = 'queued'",
 };
@@ -200,6 +211,29 @@ _Static_assert((int)ST_COUNT <= (int)STORE_ST_USERS_BASE, "the jobs' statements 
 /* The cached, reset statement; NULL on error. */
 static sqlite3_stmt *stmt(store_conn *c, stmt_id id) {
   return store_stmt(c, (int)id, stmt_sql[id]);
+}
+
+static int ended(int rc, int64_t id) {
+  changed(rc, id);
+  store_job_observer fn = atomic_load(&observer);
+  store_conn *c = rc >= 0 && id > 0 && fn ? store_conn_get() : NULL;
+  sqlite3_stmt *s = c ? stmt(c, ST_DEPENDENTS) : NULL;
+  if (!s || sqlite3_bind_int64(s, 1, id)) return rc;
+  /* Collected first: the observer reads each row back on this connection. */
+  int64_t *ids = NULL;
+  size_t n = 0, cap = 0;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    if (n == cap) {
+      int64_t *more = realloc(ids, (cap = cap ? 2 * cap : 16) * sizeof *ids);
+      if (!more) break; /* the page's next reload shows the rest */
+      ids = more;
+    }
+    ids[n++] = sqlite3_column_int64(s, 0);
+  }
+  sqlite3_reset(s);
+  for (size_t i = 0; i < n; i++) fn(ids[i]);
+  free(ids);
+  return rc;
 }
 
 
@@ -567,7 +601,8 @@ int store_cancel(int64_t id, cancel_outcome *outcome) {
   }
   sqlite3_reset(rd);
   ok = store_tx_end(c, ok);
-  return changed(ok, *outcome == CANCEL_DONE || *outcome == CANCEL_REQUESTED ? id : 0);
+  if (*outcome == CANCEL_DONE) return ended(ok, id);
+  return changed(ok, *outcome == CANCEL_REQUESTED ? id : 0);
 }
 
 /* The job fair share starts next (*id 0: none) and its owner's slots. */
@@ -680,7 +715,7 @@ static int finish_with_result(stmt_id which, int64_t id, const char *result_dir,
             sqlite3_bind_int64(s, 5, x ? x->result_bytes : 0);
   int rc = bad ? store_bind_failed(c, s) : store_step_done(c, s);
   if (rc == 0 && sqlite3_changes(c->db) == 1) rc = insert_extras(c, id, x);
-  return changed(store_tx_end(c, rc), id);
+  return ended(store_tx_end(c, rc), id);
 }
 
 int store_finish_succeeded(int64_t id, const char *result_dir,
@@ -709,7 +744,7 @@ int store_finish_failed(int64_t id, const cr_error *err) {
             sqlite3_bind_text(s, 4, err->message[0] ? err->message : cr_code_name(err->code),
                               -1, SQLITE_STATIC) ||
             bind_text_or_null(s, 5, err->field[0] ? err->field : NULL);
-  return changed(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), id);
+  return ended(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), id);
 }
 
 static int simple_update(stmt_id which, int64_t id) {
@@ -718,7 +753,7 @@ static int simple_update(stmt_id which, int64_t id) {
   sqlite3_stmt *s = stmt(c, which);
   if (!s || store_tx_begin(c) < 0) return -1;
   int bad = sqlite3_bind_int64(s, 1, id) || sqlite3_bind_int64(s, 2, time_now_ms());
-  return changed(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), id);
+  return ended(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), id);
 }
 
 int store_finish_cancelled(int64_t id) { return simple_update(ST_CANCELLED, id); }
@@ -755,7 +790,7 @@ int store_recover_running(int max_attempts, store_clean_fn clean, void *user) {
     int bad = sqlite3_bind_int64(s, 1, list[i]) ||
               sqlite3_bind_int64(s, 2, time_now_ms()) ||
               sqlite3_bind_int(s, 3, max_attempts);
-    if (changed(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), list[i]) < 0) { recovered = -1; break; }
+    if (ended(store_tx_end(c, bad ? store_bind_failed(c, s) : store_step_done(c, s)), list[i]) < 0) { recovered = -1; break; }
     recovered++;
   }
   free(list);

@@ -188,6 +188,25 @@ def test_order_and_resume(d, bob):
     s.close()
 
 
+def test_dependents(d):
+    """A job that waits on another ("after") is failed by the store's
+    trigger when that one is cancelled: its event comes too, and so does the
+    one of a job waiting on it in turn."""
+    d.wait_until("earlier streams closed", lambda: stream_count(d) == 0, timeout=20)
+    s = Stream(d.port, d.token)
+    parent = d.submit({"duration_s": 30})
+    child = d.submit({"duration_s": 0}, after=[parent["id"]])
+    grandchild = d.submit({"duration_s": 0}, after=[child["id"]])
+    status, _, _ = d.delete("/v1/jobs/%d" % parent["id"])
+    check(status == 200, "cancel the parent -> %d" % status)
+    for job in (child, grandchild):
+        got = s.wait_for("job %d failed with its dependency" % job["id"],
+                         lambda ev, i=job["id"]: [e for e in job_events(ev, i)
+                                                  if e[1]["state"] == "failed"])
+        check(got[-1][1]["error"]["code"] == "dependency_failed", "event %r" % (got[-1],))
+    s.close()
+
+
 def test_slow_client(d):
     """A client that reads nothing (a tiny receive buffer) while jobs report
     progress: the one HTTP thread answers others, a reading stream gets
@@ -279,6 +298,7 @@ def run(binary, *_):
         bob = d.add_user("bob")
         test_auth(d)
         test_order_and_resume(d, bob)
+        test_dependents(d)
         test_slow_client(d)
         test_limits_and_closed(d, bob)
         test_revoked(d)
