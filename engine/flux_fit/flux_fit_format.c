@@ -15,17 +15,21 @@ static int in_array(const json_t *a, const char *s) {
 }
 
 /* One fitted parameter: "value ± sigma UNIT", "value UNIT (fixed)", or
-** "± ?" when the data cannot constrain it (sigma null); unit from the fit's
+** "± ? (why)" when sigma is null (its sigma_reason; results from before it:
+** "not identifiable"); unit from the fit's
 ** param_units, none for a dimensionless one ("1"). */
 static void fit_parameter(FILE *out, const json_t *fit, const char *name, const char *unit) {
-  char buf[128], u[32] = "";
+  char buf[512], u[32] = "";
   const json_t *v = json_object_get(json_object_get(fit, "params"), name);
   const json_t *sigma = json_object_get(json_object_get(fit, "sigma"), name);
   if (unit && strcmp(unit, "1") != 0) snprintf(u, sizeof u, " %s", unit);
   if (!json_is_number(v)) snprintf(buf, sizeof buf, "-");
   else if (in_array(json_object_get(fit, "fixed"), name)) snprintf(buf, sizeof buf, "%.6g%s (fixed)", json_number_value(v), u);
   else if (json_is_number(sigma)) snprintf(buf, sizeof buf, "%.6g ± %.3g%s", json_number_value(v), json_number_value(sigma), u);
-  else snprintf(buf, sizeof buf, "%.6g%s ± ? (not identifiable)", json_number_value(v), u);
+  else {
+    const char *why = json_string_value(json_object_get(json_object_get(fit, "sigma_reason"), name));
+    snprintf(buf, sizeof buf, "%.6g%s ± ? (%s)", json_number_value(v), u, why ? why : "not identifiable");
+  }
   cr_format_row(out, name, buf);
 }
 

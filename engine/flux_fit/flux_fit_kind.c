@@ -17,6 +17,7 @@
 #include "json_build.h"
 #include "json_util.h"
 #include "landscape_params.h"
+#include "result_format.h"
 
 #ifndef CREEPD_VERSION
 #define CREEPD_VERSION "unknown"
@@ -91,6 +92,40 @@ static int make_collapse(fit_run *r) {
   return 0;
 }
 
+/* Why parameter a's sigma is missing (NaN), or NULL when it has one.  The
+** same words go into the JSON, the HDF5 file and the SQL row. */
+static const char *sigma_reason(const cr_fit_result *f, size_t a) {
+  if (isfinite(f->sigma[a])) return NULL;
+  if (f->fixed[a]) return "held fixed by the spec, not fitted: it has no uncertainty";
+  if (!f->identifiable)
+    return "not identifiable: the data do not constrain every free parameter (singular "
+           "J^T J), so the fit gives no linearized uncertainty; interval_1sigma may still "
+           "bound it";
+  return "the covariance gives it no finite variance";
+}
+
+/* {name: reason} for every parameter whose entry in vals is null (a
+** sigma, or the interval of a fixed one). */
+static json_t *null_reasons(const cr_fit_result *f, const json_t *vals, int *ok) {
+  json_t *o = json_object();
+  if (!o) *ok = 0;
+  for (size_t a = 0; o && a < f->n_params; a++) {
+    const char *why = sigma_reason(f, a);
+    if (why && json_is_null(json_object_get(vals, f->names[a])))
+      cr_json_set(o, f->names[a], json_string(why), ok);
+  }
+  return o;
+}
+
+/* "KEY_reason" beside the fit's other nulls. */
+static void fit_reasons(json_t *j, const cr_fit_result *f, int *ok) {
+  cr_result_reason_if_null(j, "reduced_chi2", "no degrees of freedom: the fit has as many free "
+                           "parameters as points", ok);
+  cr_result_reason_if_null(j, "max_abs_correlation", f->identifiable
+                           ? "the covariance gives a free parameter no finite variance"
+                           : "not identifiable (singular J^T J): no covariance", ok);
+}
+
 static json_t *fit_json(const cr_fit_result *f, int l) {
   json_t *j = json_pack("{s:b, s:s}", "ok", f->ok, "message", f->message);
   if (!j || !f->ok) return j;
@@ -113,7 +148,10 @@ static json_t *fit_json(const cr_fit_result *f, int l) {
   }
   cr_json_set(j, "params", vals, &ok);
   cr_json_set(j, "sigma", sig, &ok);
+  /* beside the maps of numbers, not in them: sigma.NAME stays a number or null */
+  cr_json_set(j, "sigma_reason", null_reasons(f, sig, &ok), &ok);
   cr_json_set(j, "interval_1sigma", iv, &ok);
+  cr_json_set(j, "interval_1sigma_reason", null_reasons(f, iv, &ok), &ok);
   cr_json_set(j, "param_names", names, &ok);
   cr_json_set(j, "param_units", units, &ok); /* "1": dimensionless */
   cr_json_set(j, "fixed", fixed, &ok);
@@ -137,6 +175,7 @@ static json_t *fit_json(const cr_fit_result *f, int l) {
   cr_json_set(j, "converged", json_boolean(f->converged), &ok);
   cr_json_set(j, "identifiable", json_boolean(f->identifiable), &ok);
   cr_json_set(j, "flux_law", cr_flux_law_to_json(&f->law), &ok);
+  if (ok) fit_reasons(j, f, &ok);
   return cr_json_done(j, ok);
 }
 
@@ -169,12 +208,33 @@ static json_t *result_json(const fit_run *r, double wall_s) {
     json_decref(coll);
     return NULL;
   }
-  return json_pack("{s:s, s:I, s:s, s:s, s:o, s:o, s:o, s:o}", "kind",
-                   "flux_fit", "n_points", (json_int_t)p->n, "uncertainty",
-                   p->from_errors ? "from_errors" : "from_residuals",
-                   "creep_form", cr_creep_form_name(p->creep_form), "fits",
-                   fits, "collapse", coll, "curves", curves, "wall_time_s",
-                   cr_jnum(wall_s));
+  json_t *res = json_pack("{s:s, s:I, s:s, s:s, s:o, s:o, s:o, s:o}", "kind",
+                          "flux_fit", "n_points", (json_int_t)p->n, "uncertainty",
+                          p->from_errors ? "from_errors" : "from_residuals",
+                          "creep_form", cr_creep_form_name(p->creep_form), "fits",
+                          fits, "collapse", coll, "curves", curves, "wall_time_s",
+                          cr_jnum(wall_s));
+  ok = res != NULL;
+  cr_result_reason_if_null(res, "collapse", !p->want[0]
+                           ? "the collapse is scaled by the glassy fit, and params.laws "
+                             "does not ask for it"
+                           : "the collapse is scaled by the glassy fit, which failed", &ok);
+  return cr_json_done(res, ok);
+}
+
+/* Attribute NAME_reason of dataset sigma beside each NaN in it. */
+static int h5_sigma_reasons(hid_t g, const cr_fit_result *f) {
+  hid_t d = H5Dopen2(g, "sigma", H5P_DEFAULT);
+  if (d < 0) return -1;
+  int rc = 0;
+  for (size_t a = 0; rc == 0 && a < f->n_params; a++) {
+    char name[64];
+    const char *why = sigma_reason(f, a);
+    snprintf(name, sizeof name, "%s_reason", f->names[a]);
+    if (why) rc = cr_h5_attr_string(d, name, why);
+  }
+  if (H5Dclose(d) < 0) rc = -1;
+  return rc;
 }
 
 static int h5_fit(hid_t parent, int l, const cr_fit_result *f) {
@@ -208,7 +268,8 @@ static int h5_fit(hid_t parent, int l, const cr_fit_result *f) {
                                 "parameter covariance") < 0 ||
          cr_h5_attr_double(g, "chi2", f->chi2) < 0 ||
          cr_h5_attr_int(g, "dof", f->dof) < 0 ||
-         cr_h5_attr_double(g, "rms_log_residual", f->rms_log_residual) < 0;
+         cr_h5_attr_double(g, "rms_log_residual", f->rms_log_residual) < 0 ||
+         h5_sigma_reasons(g, f) < 0;
   }
   H5Gclose(g);
   return rc ? -1 : 0;

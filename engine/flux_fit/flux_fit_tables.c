@@ -34,6 +34,15 @@ static const cr_kind_migration flux_fit_migrations[] = {
      "  nonlinear_rms_log_residual REAL\n"
      ");\n",
      2},
+    /* Why an uncertainty is NULL: the result's sigma_reason beside it. */
+    {2, "flux_fit: the reasons beside NULL uncertainties",
+     "ALTER TABLE flux_fit_summaries ADD COLUMN S_c_err_reason TEXT;\n"
+     "ALTER TABLE flux_fit_summaries ADD COLUMN q_sc_err_reason TEXT;\n"
+     "ALTER TABLE flux_fit_summaries ADD COLUMN A_err_reason TEXT;\n"
+     "ALTER TABLE flux_fit_summaries ADD COLUMN beta_err_reason TEXT;\n"
+     "ALTER TABLE flux_fit_summaries ADD COLUMN nonlinear_K_err_reason TEXT;\n"
+     "ALTER TABLE flux_fit_summaries ADD COLUMN nonlinear_S_c_err_reason TEXT;\n",
+     0},
 };
 
 static const cr_kind_column flux_fit_cols[] = {
@@ -57,6 +66,12 @@ static const cr_kind_column flux_fit_cols[] = {
     {"nonlinear_S_c", CR_COL_RESULT, "fits.nonlinear.params.S_c"},
     {"nonlinear_S_c_err", CR_COL_RESULT, "fits.nonlinear.sigma.S_c"},
     {"nonlinear_rms_log_residual", CR_COL_RESULT, "fits.nonlinear.rms_log_residual"},
+    {"S_c_err_reason", CR_COL_RESULT, "fits.glassy.sigma_reason.S_c"},
+    {"q_sc_err_reason", CR_COL_RESULT, "fits.glassy.sigma_reason.q_sc"},
+    {"A_err_reason", CR_COL_RESULT, "fits.glassy.sigma_reason.A"},
+    {"beta_err_reason", CR_COL_RESULT, "fits.glassy.sigma_reason.beta"},
+    {"nonlinear_K_err_reason", CR_COL_RESULT, "fits.nonlinear.sigma_reason.K"},
+    {"nonlinear_S_c_err_reason", CR_COL_RESULT, "fits.nonlinear.sigma_reason.S_c"},
 };
 
 const cr_kind_tables cr_flux_fit_tables = {

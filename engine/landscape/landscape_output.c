@@ -249,6 +249,7 @@ static json_t *exact_json(const cr_land_out *o, const cr_steady_exact *se) {
   int ok = j != NULL;
   cr_json_set(j, "uplift_m_per_yr", json_real(se->U_m_per_yr), &ok);
   cr_json_set(j, "x_c_m", cr_jnum(se->x_c_m), &ok);
+  cr_result_reason_if_null(j, "x_c_m", se->x_c_reason, &ok);
   return cr_json_done(j, ok);
 }
 
@@ -308,6 +309,7 @@ static json_t *result_json(cr_land_out *o, const cr_stepper *st,
   cr_json_set(res, "steady_state_exact_reason",
               se->exists ? json_null() : json_string(se->reason), &ok);
   cr_json_set(res, "final_vs_exact", final_vs_exact(o->hs, st, se), &ok);
+  cr_result_reason_if_null(res, "final_vs_exact", se->reason, &ok);
   cr_json_set(res, "relief_m", cr_jnum(s->sh.relief_m), &ok);
   cr_json_set(res, "max_gradient", cr_jnum(s->sh.max_gradient), &ok);
   cr_json_set(res, "x_c_m", cr_jnum(s->sh.x_c_m), &ok);

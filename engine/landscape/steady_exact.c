@@ -27,12 +27,23 @@ static void no_inverse(const cr_hillslope *hs, double U, double q, double x,
            q_min, q, x, q_min / (hs->density_ratio * U));
 }
 
-/* Where the exact profile reaches S_c: x = q(S_c) / ((rho_r/rho_s) U). */
-static double exact_x_c(const cr_hillslope *hs, double U) {
+/* Where the exact profile reaches S_c: x = q(S_c) / ((rho_r/rho_s) U);
+** NAN, with why in out->x_c_reason, where it does not. */
+static double exact_x_c(const cr_hillslope *hs, double U, cr_steady_exact *out) {
   double S_c = cr_flux_S_c(&hs->law);
-  if (hs->law.type != CR_LAW_GLASSY || U <= 0.0) return NAN;
+  if (hs->law.type != CR_LAW_GLASSY || U <= 0.0) {
+    snprintf(out->x_c_reason, sizeof out->x_c_reason, "%s",
+             U <= 0.0 ? "no uplift: the exact profile is flat"
+                      : "only the glassy law's exact profile reaches S_c (the nonlinear "
+                        "law's approaches it, the linear law has none)");
+    return NAN;
+  }
   double x = cr_flux_q(&hs->law, S_c) / (hs->density_ratio * U);
-  return x <= hs->length_m ? x : NAN;
+  if (x <= hs->length_m) return x;
+  snprintf(out->x_c_reason, sizeof out->x_c_reason,
+           "the exact profile stays below S_c on the whole hillslope: it would reach it at "
+           "x = q(S_c) / ((rho_r/rho_s) U) = %.6g m, beyond length_m %.6g m", x, hs->length_m);
+  return NAN;
 }
 
 int cr_steady_exact_compute(const cr_hillslope *hs, double U,
@@ -58,6 +69,6 @@ int cr_steady_exact_compute(const cr_hillslope *hs, double U,
   for (size_t i = N - 1; i-- > 0;)
     out->z_m[i] = out->z_m[i + 1] + out->S[i + 1] * hs->dx_m;
   out->exists = 1;
-  out->x_c_m = exact_x_c(hs, U);
+  out->x_c_m = exact_x_c(hs, U, out);
   return 0;
 }

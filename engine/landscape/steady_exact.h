@@ -21,6 +21,7 @@ typedef struct cr_steady_exact {
   double *S;   /* N+1 */
   double *q;   /* N+1, m^2/yr */
   double x_c_m; /* where the exact profile reaches S_c; NAN if nowhere */
+  char x_c_reason[256]; /* why x_c_m is NAN */
 } cr_steady_exact;
 
 /* 0 (exists or not), or -1 with no memory. */

@@ -98,6 +98,7 @@ int cr_sweep_collapse_compute(const cr_sweep_spec *s, double A,
     chain_whole = chain_whole && res[k] != NULL;
     chain_done += chain_whole;
     if (!res[k]) continue;
+    c->n_finished++;
     theta[n_flag] = th;
     flowing[n_flag++] = res[k]->flowing;
     if (add_run(c, res[k], th, (int)k)) mu_c[c->runs_used++] = res[k]->transition.mu_c;
@@ -137,14 +138,68 @@ static json_t *numbers(const double *v, size_t n) {
   return cr_json_done(arr, ok);
 }
 
+/* Why the creep branch has no fit (cr_dem_fit_creep_branch's rule: 2
+** points with mu/mu_c < 1 and u_x > 0, not all at one mu/mu_c). */
+static void creep_reason(const cr_sweep_collapse *c, char *out, size_t n) {
+  size_t usable = 0;
+  for (size_t i = 0; i < c->n; i++) usable += c->x[i] < 1 && c->y[i] > 0;
+  if (c->runs_used == 0)
+    snprintf(out, n, "none of the %zu angle%s run showed a creep-flow transition (z_c), so "
+             "the collapse has no creep points", c->n_runs, c->n_runs == 1 ? "" : "s");
+  else
+    snprintf(out, n, "the creep branch (mu/mu_c below 1, u_x > 0) holds %zu collapse "
+             "point%s from the %zu angle%s with a transition; the fit of k needs 2 at "
+             "different mu/mu_c", usable, usable == 1 ? "" : "s", c->runs_used,
+             c->runs_used == 1 ? "" : "s");
+}
+
+void cr_sweep_collapse_repose_reason(const cr_sweep_collapse *c, char *out, size_t n) {
+  if (c->n_finished == 0)
+    snprintf(out, n, "no angle finished, so no angle could show a surface flow layer");
+  else
+    snprintf(out, n, "none of the %zu finished angle%s has a surface flow layer (inertial "
+             "number >= analysis.flow_inertial_min over analysis.flow_min_thickness_d "
+             "mean diameters): the repose angle lies above the largest angle run",
+             c->n_finished, c->n_finished == 1 ? "" : "s");
+}
+
+/* Why repose.below_deg is missing while theta_deg is known. */
+#define REPOSE_NO_BELOW                                                        \
+  "every finished angle below the repose angle flows too (or there is none): " \
+  "the repose angle is only bounded above by the smallest flowing angle"
+
+/* "KEY_reason" beside the nulls of the creep and flow fits and the repose
+** angle's bracket. */
+static void add_fit_reasons(json_t *o, const cr_sweep_collapse *c, const char *flow, int *ok) {
+  char creep[256], repose[320];
+  creep_reason(c, creep, sizeof creep);
+  cr_sweep_collapse_repose_reason(c, repose, sizeof repose);
+  json_t *cf = json_object_get(o, "creep_fit"), *ff = json_object_get(o, "flow_fit");
+  json_t *rp = json_object_get(o, "repose");
+  cr_result_reason_if_null(cf, "k", creep, ok);
+  cr_result_reason_if_null(cf, "k_err", creep, ok);
+  static const char *const flow_keys[] = {"beta", "beta_err", "log_A"};
+  for (size_t i = 0; i < sizeof flow_keys / sizeof flow_keys[0]; i++)
+    cr_result_reason_if_null(ff, flow_keys[i], flow, ok);
+  cr_result_reason_if_null(ff, "beta_err_runs", c->flow_ok ? CR_SWEEP_NO_JACKKNIFE : flow, ok);
+  cr_result_reason_if_null(rp, "theta_deg", repose, ok);
+  cr_result_reason_if_null(rp, "estimate_deg", repose, ok);
+  cr_result_reason_if_null(rp, "below_deg", isnan(c->repose.theta_deg) ? repose
+                           : REPOSE_NO_BELOW, ok);
+}
+
+void cr_sweep_collapse_mu_c_reason(const cr_sweep_collapse *c, char *out, size_t n) {
+  if (c->runs_used == 0)
+    snprintf(out, n, "none of the %zu angle%s run showed a creep-flow transition (z_c)",
+             (size_t)c->n_runs, c->n_runs == 1 ? "" : "s");
+  else
+    snprintf(out, n, "one angle with a transition gives mu_c but no spread");
+}
+
 /* "KEY_reason" beside each null of the collapse's results. */
 static void add_reasons(json_t *o, const cr_sweep_collapse *c, int *ok) {
   char flow[256], mu[160];
-  if (c->runs_used == 0)
-    snprintf(mu, sizeof mu, "none of the %zu angle%s run showed a creep-flow transition (z_c)",
-             (size_t)c->n_runs, c->n_runs == 1 ? "" : "s");
-  else
-    snprintf(mu, sizeof mu, "one angle with a transition gives mu_c but no spread");
+  cr_sweep_collapse_mu_c_reason(c, mu, sizeof mu);
   if (c->runs_used == 0)
     snprintf(flow, sizeof flow, "%s, so the collapse has no points", mu);
   else
@@ -157,6 +212,7 @@ static void add_reasons(json_t *o, const cr_sweep_collapse *c, int *ok) {
   cr_result_reason_if_null(o, "mu_c", mu, ok);
   cr_result_reason_if_null(o, "mu_c_err", c->runs_used == 0 ? mu
                            : "the spread of mu_c needs at least 2 angles with a transition", ok);
+  if (*ok) add_fit_reasons(o, c, flow, ok);
 }
 
 json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c) {
@@ -212,19 +268,13 @@ void cr_sweep_collapse_flow_reason(const cr_sweep_collapse *c, char *out, size_t
   else snprintf(out, n, "flow branch not fitted: the fit failed on %zu points", usable);
 }
 
-/* Why the creep branch has no fit (cr_dem_fit_creep_branch's rule). */
-static void creep_reason(const cr_sweep_collapse *c, char *out, size_t n) {
-  size_t usable = 0;
-  for (size_t i = 0; i < c->n; i++) usable += c->x[i] < 1 && c->y[i] > 0;
-  snprintf(out, n, "creep branch not fitted: %zu usable points (mu/mu_c < 1, u_x > 0), "
-           "2 needed", usable);
-}
-
 int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
   double nan = NAN;
-  char flow_why[160], creep_why[160];
+  char flow_why[160], creep_why[256], repose_why[320], mu_why[160];
+  cr_sweep_collapse_mu_c_reason(c, mu_why, sizeof mu_why);
   cr_sweep_collapse_flow_reason(c, flow_why, sizeof flow_why);
   creep_reason(c, creep_why, sizeof creep_why);
+  cr_sweep_collapse_repose_reason(c, repose_why, sizeof repose_why);
   int rc = cr_h5_attr_double(g, "perturbation_m", c->perturbation_m) |
            cr_h5_attr_double_why(g, "beta", c->flow_ok ? c->flow.beta : nan, flow_why) |
            cr_h5_attr_double_why(g, "beta_err", beta_err(c), flow_why) |
@@ -236,14 +286,16 @@ int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
            cr_h5_attr_double_why(g, "creep_k", c->creep_ok ? c->creep.k : nan, creep_why) |
            cr_h5_attr_double_why(g, "creep_k_err", c->creep_ok ? c->creep.k_err : nan,
                                  creep_why) |
-           cr_h5_attr_double(g, "mu_c", c->mu_c) |
+           cr_h5_attr_double_why(g, "mu_c", c->mu_c, mu_why) |
            cr_h5_attr_double_why(g, "mu_c_err", c->mu_c_err,
                                  c->runs_used < 2 ? "fewer than 2 angles with a kink: no "
                                                     "spread over angles" : NULL) |
            cr_h5_attr_int(g, "angles_used", (long long)c->runs_used) |
-           cr_h5_attr_double(g, "repose_angle_deg", c->repose.theta_deg) |
-           cr_h5_attr_double(g, "repose_below_deg", c->repose.below_deg) |
-           cr_h5_attr_double(g, "repose_estimate_deg", c->repose.estimate_deg) |
+           cr_h5_attr_double_why(g, "repose_angle_deg", c->repose.theta_deg, repose_why) |
+           cr_h5_attr_double_why(g, "repose_below_deg", c->repose.below_deg,
+                                 isnan(c->repose.theta_deg) ? repose_why : REPOSE_NO_BELOW) |
+           cr_h5_attr_double_why(g, "repose_estimate_deg", c->repose.estimate_deg,
+                                 repose_why) |
            cr_h5_attr_string(g, "velocity_window",
                              cr_dem_velocity_window_names[c->velocity_window]);
   rc |= cr_h5_write_doubles(g, "mu_over_mu_c", c->x, c->n, "1",

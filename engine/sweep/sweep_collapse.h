@@ -38,6 +38,7 @@
 typedef struct cr_sweep_collapse {
   double perturbation_m;
   size_t n_runs;                   /* angles at this amplitude */
+  size_t n_finished;               /* ... that finished (have a result) */
   size_t runs_used;                /* ... with a kink (mu_c > 0) */
   size_t n;                        /* collapse points */
   double *x, *y;                   /* mu/mu_c, u_x/u_x(z_c) */
@@ -66,6 +67,13 @@ json_t *cr_sweep_collapse_to_json(const cr_sweep_collapse *c);
 /* What the flow-branch fit used, or why it was not fitted (beta is NaN):
 ** written beside the NaNs of the HDF5 file. */
 void cr_sweep_collapse_flow_reason(const cr_sweep_collapse *c, char *out, size_t n);
+/* Why mu_c (or its spread) is missing: no angle, or one, with a transition. */
+void cr_sweep_collapse_mu_c_reason(const cr_sweep_collapse *c, char *out, size_t n);
+/* Why the repose angle is missing (NaN): no finished angle flows. */
+void cr_sweep_collapse_repose_reason(const cr_sweep_collapse *c, char *out, size_t n);
+/* Why flow_fit.beta_err_runs is missing beside a flow fit. */
+#define CR_SWEEP_NO_JACKKNIFE                                                  \
+  "the leave-one-angle-out error needs 3 or more angles in the flow fit"
 /* Datasets and attributes in an open group (caller holds cr_h5_lock). */
 int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c);
 

@@ -1,8 +1,8 @@
 /*
 ** sweep_format: creepctl's readable summary of a dem_sweep result
 ** (cr_kind.format_result; tests/client/test_format.c): the angle table,
-** the collapse, the angle of repose and, for a tilt chain, theta_start or
-** theta_stop.
+** the collapse and its creep fit, the angle of repose and, for a tilt
+** chain, theta_start or theta_stop; beside each missing value, why.
 */
 #include <string.h>
 
@@ -18,6 +18,21 @@ static void value_with_error(char *buf, size_t n, const json_t *obj, const char 
   if (!json_is_number(v)) snprintf(buf, n, "-");
   else if (json_is_number(err)) snprintf(buf, n, "%.6g ± %.3g", json_number_value(v), json_number_value(err));
   else snprintf(buf, n, "%.6g", json_number_value(v));
+}
+
+/* An angle in degrees, or why it is missing: its KEY_reason, else
+** fallback (a result from before the reasons). */
+static void angle_or_reason(FILE *out, const char *row, const json_t *obj, const char *key,
+                            const char *fallback) {
+  char buf[400];
+  const json_t *v = json_object_get(obj, key);
+  snprintf(buf, sizeof buf, "%s_reason", key);
+  const char *why = json_string_value(json_object_get(obj, buf));
+  if (json_is_number(v)) cr_format_row_number(out, row, v, "deg");
+  else if (why) {
+    snprintf(buf, sizeof buf, "not reached: %s", why);
+    cr_format_row(out, row, buf);
+  } else cr_format_row(out, row, fallback);
 }
 
 static void sweep_table(FILE *out, const json_t *angles) {
@@ -37,7 +52,9 @@ static void sweep_table(FILE *out, const json_t *angles) {
     const char *why = json_string_value(json_object_get(a, "z_c_m_reason"));
     const char *surface = json_string_value(json_object_get(a, "surface_u_x_m_s_reason"));
     double th = json_number_value(json_object_get(a, "theta_deg"));
+    const char *mu = json_string_value(json_object_get(a, "mu_c_reason"));
     if (why) fprintf(out, "  theta %g: z_c, u_x(z_c), mu_c -: %s\n", th, why);
+    else if (mu) fprintf(out, "  theta %g: mu_c -: %s\n", th, mu);
     if (surface) fprintf(out, "  theta %g: surface u_x -: %s\n", th, surface);
   }
 }
@@ -57,6 +74,13 @@ void cr_sweep_format_result(const json_t *r, FILE *out) {
     fprintf(out, "collapse (u_x/u_x(z_c) vs mu/mu_c)\n");
     cr_format_row(out, "flow exponent beta", beta);
     cr_format_row(out, "mu_c", mu_c);
+    const json_t *creep = json_object_get(collapse, "creep_fit");
+    if (json_is_object(creep)) {
+      char k[320];
+      value_with_error(k, sizeof k, creep, "k");
+      if (!json_is_number(json_object_get(creep, "k"))) cr_format_measured(k, sizeof k, creep, "k");
+      cr_format_row(out, "creep exponent k", k);
+    }
     const json_t *pts = json_object_get(collapse, "points");
     if (json_is_array(pts)) {
       char n[32];
@@ -67,14 +91,11 @@ void cr_sweep_format_result(const json_t *r, FILE *out) {
   const json_t *hyst = json_object_get(collapse, "hysteresis");
   if (json_is_object(hyst)) { /* tilt.chain: theta_start or theta_stop */
     int up = json_object_get(hyst, "theta_start_deg") != NULL;
-    const json_t *v = json_object_get(hyst, up ? "theta_start_deg" : "theta_stop_deg");
+    const char *key = up ? "theta_start_deg" : "theta_stop_deg";
     const char *row = up ? "theta_start (up chain)" : "theta_stop (down chain)";
-    if (json_is_number(v)) cr_format_row_number(out, row, v, "deg");
-    else cr_format_row(out, row, up ? "not reached (no angle flows)" : "not reached (every angle flows)");
+    angle_or_reason(out, row, hyst, key,
+                    up ? "not reached (no angle flows)" : "not reached (every angle flows)");
   }
-  const json_t *repose = json_object_get(r, "repose_angle_deg");
-  if (json_object_get(r, "repose_angle_deg")) {
-    if (json_is_number(repose)) cr_format_row_number(out, "repose angle", repose, "deg");
-    else cr_format_row(out, "repose angle", "not reached (no angle flows)");
-  }
+  if (json_object_get(r, "repose_angle_deg"))
+    angle_or_reason(out, "repose angle", r, "repose_angle_deg", "not reached (no angle flows)");
 }

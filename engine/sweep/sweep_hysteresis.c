@@ -5,10 +5,12 @@
 #include "sweep_hysteresis.h"
 
 #include <math.h>
+#include <stdio.h>
 
 #include "dem_result.h"
 #include "h5util.h"
 #include "json_build.h"
+#include "result_format.h"
 
 #define CRITERION                                                               \
   "the angle's flowing flag: a surface flow layer with inertial number >= "    \
@@ -35,6 +37,23 @@ void cr_sweep_hysteresis_of(cr_sweep_chain chain, const double *theta_deg,
                           : out->theta_deg;
 }
 
+void cr_sweep_hysteresis_reasons(const cr_sweep_hysteresis *h, char *theta, char *bracket,
+                                 size_t n) {
+  int up = h->chain == CR_SWEEP_CHAIN_UP;
+  if (h->angles_done == 0)
+    snprintf(theta, n, "no angle of the chain finished from its start");
+  else if (up)
+    snprintf(theta, n, "none of the %zu finished angle%s of the up chain flows: theta_start "
+             "lies above the last of them", h->angles_done, h->angles_done == 1 ? "" : "s");
+  else
+    snprintf(theta, n, "all %zu finished angle%s of the down chain flow: theta_stop lies "
+             "below the last of them", h->angles_done, h->angles_done == 1 ? "" : "s");
+  if (isnan(h->theta_deg)) snprintf(bracket, n, "%s", theta);
+  else
+    snprintf(bracket, n, "the chain's first angle %s: %s is only bounded by it",
+             up ? "already flows" : "is already static", up ? "theta_start" : "theta_stop");
+}
+
 json_t *cr_sweep_hysteresis_to_json(const cr_sweep_hysteresis *h) {
   int up = h->chain == CR_SWEEP_CHAIN_UP, ok = 1;
   json_t *o = json_object();
@@ -47,17 +66,24 @@ json_t *cr_sweep_hysteresis_to_json(const cr_sweep_hysteresis *h) {
   cr_json_set(o, "estimate_deg", cr_dem_json_number(h->estimate_deg), &ok);
   cr_json_set(o, "angles_done", json_integer((json_int_t)h->angles_done), &ok);
   cr_json_set(o, "criterion", json_string(CRITERION), &ok);
+  char theta[256], bracket[256];
+  cr_sweep_hysteresis_reasons(h, theta, bracket, sizeof theta);
+  cr_result_reason_if_null(o, up ? "theta_start_deg" : "theta_stop_deg", theta, &ok);
+  cr_result_reason_if_null(o, up ? "static_below_deg" : "flowing_above_deg", bracket, &ok);
+  cr_result_reason_if_null(o, "estimate_deg", theta, &ok);
   return cr_json_done(o, ok);
 }
 
 int cr_sweep_hysteresis_write_h5(hid_t g, const cr_sweep_hysteresis *h) {
   int up = h->chain == CR_SWEEP_CHAIN_UP;
+  char theta[256], bracket[256];
+  cr_sweep_hysteresis_reasons(h, theta, bracket, sizeof theta);
   int rc = cr_h5_attr_string(g, "hysteresis_chain", up ? "up" : "down") |
-           cr_h5_attr_double(g, up ? "theta_start_deg" : "theta_stop_deg",
-                             h->theta_deg) |
-           cr_h5_attr_double(g, up ? "static_below_deg" : "flowing_above_deg",
-                             h->bracket_deg) |
-           cr_h5_attr_double(g, "hysteresis_estimate_deg", h->estimate_deg) |
+           cr_h5_attr_double_why(g, up ? "theta_start_deg" : "theta_stop_deg",
+                                 h->theta_deg, theta) |
+           cr_h5_attr_double_why(g, up ? "static_below_deg" : "flowing_above_deg",
+                                 h->bracket_deg, bracket) |
+           cr_h5_attr_double_why(g, "hysteresis_estimate_deg", h->estimate_deg, theta) |
            cr_h5_attr_int(g, "hysteresis_angles_done", (long long)h->angles_done) |
            cr_h5_attr_string(g, "hysteresis_criterion", CRITERION);
   return rc ? -1 : 0;

@@ -38,6 +38,11 @@ void cr_sweep_hysteresis_of(cr_sweep_chain chain, const double *theta_deg,
                             const int *flowing, size_t n,
                             cr_sweep_hysteresis *out);
 
+/* Why theta_deg (into theta) and bracket_deg (into bracket), each of n
+** bytes, are NaN: the chain never changed state, or changed at once. */
+void cr_sweep_hysteresis_reasons(const cr_sweep_hysteresis *h, char *theta, char *bracket,
+                                 size_t n);
+
 /* {"chain", "theta_start_deg" | "theta_stop_deg", "static_below_deg" |
 ** "flowing_above_deg", "estimate_deg", "angles_done", "criterion"}; NULL on
 ** out of memory. */

@@ -14,6 +14,7 @@
 #include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
+#include "result_format.h"
 
 static const char *const engine_names[] = {"native", "lammps"};
 
@@ -100,10 +101,12 @@ static int write_root(hid_t f, const cr_sweep_outcome *o) {
            cr_h5_attr_double(f, "wall_s", o->wall_s);
   free(params);
   if (c) {
-    char why[160];
+    char why[160], repose_why[320], mu_why[160];
     cr_sweep_collapse_flow_reason(c, why, sizeof why);
-    rc |= cr_h5_attr_double(f, "repose_angle_deg", c->repose.theta_deg) |
-          cr_h5_attr_double(f, "mu_c", c->mu_c) |
+    cr_sweep_collapse_repose_reason(c, repose_why, sizeof repose_why);
+    cr_sweep_collapse_mu_c_reason(c, mu_why, sizeof mu_why);
+    rc |= cr_h5_attr_double_why(f, "repose_angle_deg", c->repose.theta_deg, repose_why) |
+          cr_h5_attr_double_why(f, "mu_c", c->mu_c, mu_why) |
           cr_h5_attr_double_why(f, "beta", c->flow_ok ? c->flow.beta : NAN, why);
   }
   rc |= cr_h5_write_doubles(f, "theta_deg", s->theta_deg, s->n_theta, "deg",
@@ -242,6 +245,11 @@ json_t *cr_sweep_result_json(const cr_sweep_outcome *o) {
   cr_json_set(res, "collapse", c0 ? cr_sweep_collapse_to_json(c0) : json_null(), &ok);
   cr_json_set(res, "repose_angle_deg",
               c0 ? cr_dem_json_number(c0->repose.theta_deg) : json_null(), &ok);
+  if (c0 && ok) {
+    char why[320];
+    cr_sweep_collapse_repose_reason(c0, why, sizeof why);
+    cr_result_reason_if_null(res, "repose_angle_deg", why, &ok);
+  }
   json_t *by = json_array();
   int by_ok = by != NULL;
   for (size_t i = 0; by_ok && i < o->n_collapses; i++)

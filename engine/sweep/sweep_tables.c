@@ -111,6 +111,15 @@ static const cr_kind_migration migrations[] = {
      "ALTER TABLE dem_sweep_summaries ADD COLUMN frozen_grains INTEGER;\n"
      "ALTER TABLE dem_sweep_summaries ADD COLUMN requested_d_mean_m REAL;\n",
      0},
+    {5, "dem_sweep: the reasons beside the fits', errors' and repose angle's NULLs",
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN beta_err_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN mu_c_err_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN creep_k_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN repose_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_summaries ADD COLUMN repose_below_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_angles ADD COLUMN z_c_err_reason TEXT;\n"
+     "ALTER TABLE dem_sweep_angles ADD COLUMN mu_c_reason TEXT;\n",
+     0},
 };
 
 static const cr_kind_column summary_cols[] = {
@@ -128,6 +137,11 @@ static const cr_kind_column summary_cols[] = {
     {"beta_err", CR_COL_RESULT, "collapse.beta_err"},
     {"beta_reason", CR_COL_RESULT, "collapse.beta_reason"},
     {"mu_c_reason", CR_COL_RESULT, "collapse.mu_c_reason"},
+    {"beta_err_reason", CR_COL_RESULT, "collapse.beta_err_reason"},
+    {"mu_c_err_reason", CR_COL_RESULT, "collapse.mu_c_err_reason"},
+    {"creep_k_reason", CR_COL_RESULT, "collapse.creep_fit.k_reason"},
+    {"repose_reason", CR_COL_RESULT, "repose_angle_deg_reason"},
+    {"repose_below_reason", CR_COL_RESULT, "collapse.repose.below_deg_reason"},
     {"creep_k", CR_COL_RESULT, "collapse.creep_fit.k"},
     {"creep_k_err", CR_COL_RESULT, "collapse.creep_fit.k_err"},
     {"packing_source", CR_COL_RESULT, "packing.source"},
@@ -174,6 +188,8 @@ static const cr_kind_column angle_cols[] = {
     {"error", CR_COL_ITEM, "error"},
     {"z_c_reason", CR_COL_ITEM, "z_c_m_reason"},
     {"surface_u_x_reason", CR_COL_ITEM, "surface_u_x_m_s_reason"},
+    {"z_c_err_reason", CR_COL_ITEM, "z_c_err_m_reason"},
+    {"mu_c_reason", CR_COL_ITEM, "mu_c_reason"},
 };
 
 /* The angle's (theta, amplitude), the bin's index, then the profile

@@ -275,6 +275,42 @@ static void test_dem_sweep_reasons(void) {
   json_decref(o);
 }
 
+/* The creep fit, the repose angle, theta_start and a sigma: each missing
+** value is printed with the reason the result gives for it. */
+static void test_more_reasons(void) {
+  json_t *r = json_pack(
+      "{s:s, s:[], s:n, s:s, s:{s:n, s:s, s:n, s:s, s:{s:n, s:s}, s:{s:s, s:n, s:s}}}",
+      "kind", "dem_sweep", "angles", "repose_angle_deg", "repose_angle_deg_reason",
+      "none of the 1 finished angle has a surface flow layer", "collapse", "beta",
+      "beta_reason", "b", "mu_c", "mu_c_reason", "m", "creep_fit", "k", "k_reason",
+      "the creep branch holds 1 collapse point", "hysteresis", "chain", "up",
+      "theta_start_deg", "theta_start_deg_reason", "none of the 2 finished angles flows");
+  char *s = format_text("dem_sweep", r);
+  CHECK_HAS(s, "  creep exponent k     - (the creep branch holds 1 collapse point)\n");
+  CHECK_HAS(s, "  theta_start (up chain) not reached: none of the 2 finished angles flows\n");
+  CHECK_HAS(s, "  repose angle         not reached: none of the 1 finished angle has a surface "
+               "flow layer\n");
+  free(s);
+  r = json_pack("{s:s, s:[{s:f, s:n, s:s, s:n, s:n, s:n, s:s}], s:{s:n, s:n, s:{s:f, s:f}}}",
+                "kind", "dem_sweep", "angles", "theta_deg", 20.0, "mu_c", "mu_c_reason",
+                "no stress ratio mu at z_c", "z_c_m", "u_x_c_m_s", "surface_u_x_m_s",
+                "surface_u_x_m_s_reason", "too few grains", "collapse", "beta", "mu_c",
+                "creep_fit", "k", 3.5, "k_err", 0.25);
+  s = format_text("dem_sweep", r);
+  CHECK_HAS(s, "  creep exponent k     3.5 ± 0.25\n");
+  CHECK_HAS(s, "  theta 20: mu_c -: no stress ratio mu at z_c\n");
+  CHECK_HAS(s, "  theta 20: surface u_x -: too few grains\n");
+  free(s);
+  r = json_pack("{s:s, s:{s:{s:b, s:b, s:[s], s:[s], s:{s:f}, s:{s:n}, s:{s:s}}}}", "kind",
+                "flux_fit", "fits", "nonlinear", "ok", 1, "converged", 1, "param_names", "K",
+                "param_units", "m^2/yr", "params", "K", 0.002, "sigma", "K", "sigma_reason",
+                "K", "not identifiable: the data do not constrain every free parameter");
+  s = format_text("flux_fit", r);
+  CHECK_HAS(s, "  K                    0.002 m^2/yr ± ? (not identifiable: the data do not "
+               "constrain every free parameter)\n");
+  free(s);
+}
+
 static void test_unknown_kind(void) {
   char *s = format_text("mystery", json_pack("{s:s,s:{s:f}}", "kind", "mystery", "x", "y", 0.5));
   CHECK_STR(s, "{\n  \"kind\": \"mystery\",\n  \"x\": {\n    \"y\": 0.5\n  }\n}\n");
@@ -301,6 +337,7 @@ int main(int argc, char **argv) {
   test_flux_fit();
   test_dem_sweep();
   test_dem_sweep_reasons();
+  test_more_reasons();
   test_landscape_field();
   test_unknown_kind();
   test_registered_kind();

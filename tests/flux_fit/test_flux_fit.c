@@ -15,6 +15,8 @@
 ** Table S1 preset) stay fixed.
 */
 #include "flux_fit.h"
+#include "h5util.h"
+#include "null_reasons.h"
 #include "test_common.h"
 
 /* xorshift64* and Box-Muller: reproducible on every platform. */
@@ -117,6 +119,59 @@ static void report(const char *name, tally t, int check_linear) {
             sqrt(t.worst_lr), t.worst_seed);
 }
 
+/* fit.MAP.NAME as a string, "" when absent. */
+static const char *reason_of(const json_t *fit, const char *map, const char *name) {
+  const char *s = json_string_value(json_object_get(json_object_get(fit, map), name));
+  return s ? s : "";
+}
+
+/* Attribute NAME_reason of fit/LAW/sigma in the run's file, "" if absent. */
+static void h5_sigma_reason(const char *law, const char *name, char *out, size_t n) {
+  char path[256], attr[64];
+  snprintf(path, sizeof path, "%s/run.h5", t_scratch());
+  snprintf(attr, sizeof attr, "%s_reason", name);
+  out[0] = '\0';
+  hid_t f = cr_h5_open_read(path);
+  if (f < 0) return;
+  char ds[64];
+  snprintf(ds, sizeof ds, "fit/%s/sigma", law);
+  hid_t d = H5Dopen2(f, ds, H5P_DEFAULT);
+  if (d >= 0) {
+    if (cr_h5_read_attr_string(d, attr, out, n) != 0) out[0] = '\0';
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+}
+
+/* Every S the same: the nonlinear law's K and S_c trade off exactly, so
+** the data cannot constrain them; each null sigma says so, in the JSON and
+** beside the NaNs of the HDF5 file, and no glassy fit means no collapse. */
+static void check_unidentifiable(void) {
+  cr_error err;
+  json_t *r = t_run(&cr_kind_flux_fit,
+                    "{\"S\": [0.3, 0.3, 0.3, 0.3, 0.3, 0.3],"
+                    " \"q\": [0.001, 0.0011, 0.0009, 0.00105, 0.00095, 0.001],"
+                    " \"laws\": [\"nonlinear\"]}", NULL, &err);
+  CHECK_MSG(r, "fit failed: %s", err.message);
+  if (!r) return;
+  const json_t *nl = json_object_get(json_object_get(r, "fits"), "nonlinear");
+  CHECK(json_is_false(json_object_get(nl, "identifiable")));
+  CHECK(json_is_null(json_object_get(json_object_get(nl, "sigma"), "K")));
+  CHECK_HAS(reason_of(nl, "sigma_reason", "K"), "not identifiable");
+  CHECK_HAS(reason_of(nl, "sigma_reason", "S_c"), "not identifiable");
+  CHECK(json_object_size(json_object_get(nl, "interval_1sigma_reason")) == 0);
+  CHECK(json_is_null(json_object_get(nl, "max_abs_correlation")));
+  CHECK_HAS(json_string_value(json_object_get(nl, "max_abs_correlation_reason")), "singular");
+  CHECK(json_is_null(json_object_get(r, "collapse")));
+  CHECK_HAS(json_string_value(json_object_get(r, "collapse_reason")), "params.laws");
+  char why[512], missing[1024] = "";
+  CHECK_MSG(null_reasons_missing(r, "", NULL, missing, sizeof missing) == 0,
+            "nulls without a reason: %s", missing);
+  h5_sigma_reason("nonlinear", "S_c", why, sizeof why);
+  CHECK_STR(why, reason_of(nl, "sigma_reason", "S_c"));
+  json_decref(r);
+}
+
 static void check_fixed_preset(void) {
   cr_error err;
   truth tr = {.law = {.type = CR_LAW_GLASSY, .S_c = 0.513, .q_sc = 1.11e-4, .A = 9010,
@@ -137,6 +192,9 @@ static void check_fixed_preset(void) {
   CHECK_MSG(t_num(v, "S_c") == 0.513 && t_num(v, "q_sc") == 1.11e-4,
             "Table S1 values must stay fixed");
   CHECK_MSG(json_is_null(json_object_get(sg, "S_c")), "a fixed parameter has no sigma");
+  CHECK_HAS(reason_of(g, "sigma_reason", "S_c"), "held fixed");
+  CHECK_HAS(reason_of(g, "interval_1sigma_reason", "q_sc"), "held fixed");
+  CHECK(json_object_get(json_object_get(g, "sigma_reason"), "beta") == NULL);
   CHECK_MSG(fabs(t_num(v, "beta") - 1.5) < 3 * t_num(sg, "beta"), "beta %g +- %g",
             t_num(v, "beta"), t_num(sg, "beta"));
   const json_t *coll = json_object_get(r, "collapse");
@@ -169,5 +227,6 @@ int main(void) {
   report("nonlinear, errors from scatter",
          run_seeds(&nonlinear, 1, 0, 30, 0.05, 0.8, 0), 1);
   check_fixed_preset();
+  check_unidentifiable();
   return check_report("test_flux_fit");
 }

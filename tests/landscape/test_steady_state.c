@@ -3,9 +3,17 @@
 ** state, S = q^-1((rho_r/rho_s) U x), at every face to 1e-4 relative (we
 ** see ~1e-12), on two grids; the explicit scheme too on a short hillslope;
 ** the paper creep form reports that no exact steady state exists; every run
-** closes its mass balance to 1e-9.
+** closes its mass balance to 1e-9; every null of every result has its
+** reason beside it (issue 18).
 */
+#include "null_reasons.h"
 #include "test_common.h"
+
+static void check_reasons(const char *name, const json_t *r) {
+  char missing[1024] = "";
+  CHECK_MSG(null_reasons_missing(r, "", NULL, missing, sizeof missing) == 0,
+            "%s: nulls without a reason: %s", name, missing);
+}
 
 /* Runs params and compares final face gradients with the exact ones. */
 static void steady_case(const char *name, const char *params) {
@@ -13,6 +21,7 @@ static void steady_case(const char *name, const char *params) {
   json_t *r = t_run(&cr_kind_landscape, params, NULL, &err);
   CHECK_MSG(r, "%s: run failed: %s", name, err.message);
   if (!r) return;
+  check_reasons(name, r);
   const json_t *fin = json_object_get(r, "final");
   const json_t *ex = json_object_get(r, "steady_state_exact");
   CHECK_MSG(json_is_object(ex), "%s: no exact steady state", name);
@@ -83,6 +92,7 @@ int main(void) {
                        "no inverse"),
             "paper form must report no exact steady state");
   CHECK_MSG(r && fabs(t_num(r, "mass_balance_error")) < 1e-9, "paper mass balance");
+  if (r) check_reasons("paper creep form", r);
   json_decref(r);
   return check_report("test_steady_state");
 }

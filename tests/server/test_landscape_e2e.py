@@ -58,6 +58,17 @@ def test(binary, *_unused):
         status, fres, _ = d.get("/v1/jobs/%d/result" % fit["id"])
         (n_points, S_c), = d.sql("SELECT n_points, S_c FROM flux_fit_summaries WHERE job_id = ?", (fit["id"],))
         check(n_points == 8 and S_c == fres["fits"]["glassy"]["params"]["S_c"], "flux_fit summary row")
+        # Every S the same: K and S_c of the nonlinear law are not identifiable, and the
+        # row says why their errors are NULL.
+        flat = d.submit({"S": [0.3] * 6, "q": [0.001, 0.0011, 0.0009, 0.00105, 0.00095, 0.001],
+                         "laws": ["nonlinear"]}, kind="flux_fit")
+        d.wait_state(flat["id"], "succeeded", timeout=120)
+        status, flat_res, _ = d.get("/v1/jobs/%d/result" % flat["id"])
+        why = flat_res["fits"]["nonlinear"]["sigma_reason"]
+        row = d.sql("SELECT nonlinear_K_err_m2_per_yr, nonlinear_K_err_reason, nonlinear_S_c_err_reason "
+                    "FROM flux_fit_summaries WHERE job_id = ?", (flat["id"],))
+        check(row == [(None, why["K"], why["S_c"])] and "not identifiable" in why["K"],
+              "unidentifiable flux_fit row %r, result %r" % (row, why))
         # The reference must name a succeeded job of the same kind, and nothing beside it.
         status, body, _ = d.post_json({"kind": "landscape", "preset": "ocr-fig5",
                                        "params": {"initial": {"type": "job", "job_id": fit["id"]}}})

@@ -575,15 +575,20 @@ static void old_database(int upto) {
   CHECK_INT(raw_count("SELECT count(*) FROM jobs WHERE spec_hash = 'h-old'"), 1);
   if (landscape) {
     CHECK_INT(kind_version("landscape"), 2); /* 2: the field comparison's RMSEs */
-    CHECK_INT(kind_version("flux_fit"), 1);
+    CHECK_INT(kind_version("flux_fit"), 2); /* 2: the reasons beside NULL uncertainties */
+    CHECK(has_column("flux_fit_summaries", "S_c_err_reason") &&
+          has_column("flux_fit_summaries", "nonlinear_K_err_reason"));
     CHECK(has_column("landscape_summaries", "rmse_z_m") && has_column("landscape_summaries", "rmse_S"));
     CHECK_INT(raw_count("SELECT count(*) FROM landscape_summaries WHERE relief_m = 4.25"),
               upto >= 2);
   }
   if (sweep) {
-    CHECK_INT(kind_version("dem_sweep"), 4); /* 3: u_x_since_tilt_m_s, 4: the reasons */
+    CHECK_INT(kind_version("dem_sweep"), 5); /* 3: u_x_since_tilt_m_s, 4, 5: the reasons */
     CHECK(has_column("dem_sweep_summaries", "beta_reason") &&
           has_column("dem_sweep_angles", "z_c_reason"));
+    CHECK(has_column("dem_sweep_summaries", "creep_k_reason") &&
+          has_column("dem_sweep_summaries", "repose_reason") &&
+          has_column("dem_sweep_angles", "mu_c_reason"));
     CHECK(has_column("dem_sweep_bins", "mu_grain") && has_column("dem_sweep_bins", "mu_grain_err"));
     CHECK(has_column("dem_sweep_bins", "u_x_since_tilt_m_s") &&
           has_column("dem_sweep_bins", "u_x_since_tilt_m_s_err"));

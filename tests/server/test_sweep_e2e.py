@@ -7,7 +7,8 @@ the end, and checked where users find it:
 * the result JSON: the shape issue 5 names, packing_id of the prepared
   packing;
 * SQL (sqlite3 shell): dem_sweep_angles and dem_sweep_bins hold exactly the
-  result's numbers, SELECT theta_deg, mu_c works, and the summary row;
+  result's numbers, SELECT theta_deg, mu_c works, and the summary row
+  (its reason columns: the result's KEY_reason beside each null);
 * HDF5 (GET result.h5, h5py): every angle's profile equals the JSON's;
 * the prepared packing: registered (source sweep), downloadable, and a
   second sweep from it by id reproduces the first sweep's angles exactly;
@@ -92,6 +93,19 @@ def check_sql(d, job_id, res):
     check(len(summary) == 1 and summary[0]["engine"] == "native" and summary[0]["collapse_angles"] == 2
           and summary[0]["failed_angles"] == 0 and summary[0]["packing_source"] == "prepared"
           and summary[0]["grains"] == 200, "summary row %r" % summary)
+    # Each reason column holds the result's KEY_reason (NULL where the value is there).
+    c = res["collapse"]
+    reasons = {"beta_reason": c.get("beta_reason"), "beta_err_reason": c.get("beta_err_reason"),
+               "mu_c_reason": c.get("mu_c_reason"), "mu_c_err_reason": c.get("mu_c_err_reason"),
+               "creep_k_reason": c["creep_fit"].get("k_reason"),
+               "repose_reason": res.get("repose_angle_deg_reason"),
+               "repose_below_reason": c["repose"].get("below_deg_reason")}
+    row = d.sql("SELECT %s FROM dem_sweep_summaries WHERE job_id = ?" % ", ".join(reasons), (job_id,))
+    check(row == [tuple(reasons.values())], "reason columns %r, the result's %r" % (row, reasons))
+    angle_reasons = d.sql("SELECT z_c_reason, z_c_err_reason, mu_c_reason FROM dem_sweep_angles "
+                          "WHERE job_id = ? ORDER BY theta_deg", (job_id,))
+    want = [(a.get("z_c_m_reason"), a.get("z_c_err_m_reason"), a.get("mu_c_reason")) for a in res["angles"]]
+    check(angle_reasons == want, "angle reason columns %r, the result's %r" % (angle_reasons, want))
 
 
 def check_hdf5(d, job_id, res):

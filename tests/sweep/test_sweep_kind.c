@@ -9,13 +9,16 @@
 ** faster than the gentle one; the packing is kept next to the result and
 ** the work directory is cleared; a rerun from the kept packing by id on two
 ** workers gives, angle for angle, the same bits as the first; progress reports reach 1 with a per-angle message; bad inputs are
-** refused by validate with their field.
+** refused by validate with their field; a sweep whose only angle does not
+** flow says why each missing value is missing (every null has its reason,
+** in the JSON and beside the NaNs of the HDF5 file).
 */
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 
 #include "check.h"
+#include "null_reasons.h"
 #include "sweep_fixture.h"
 #include "sweep_limits.h"
 #include "sweep_progress.h"
@@ -134,6 +137,53 @@ static double surface_u(const json_t *res, int i) {
                                            "surface_u_x_m_s"));
 }
 
+/* Root attribute NAME of the result file, "" when absent. */
+static void root_attr(const char *h5, const char *name, char *out, size_t n) {
+  out[0] = '\0';
+  cr_h5_lock();
+  hid_t f = cr_h5_open_read(h5);
+  if (f >= 0) {
+    if (cr_h5_read_attr_string(f, name, out, n) != 0) out[0] = '\0';
+    H5Fclose(f);
+  }
+  cr_h5_unlock();
+}
+
+/* 3. A gentle angle (1 deg) alone, from the kept packing: it does not flow, so
+** the sweep has no repose angle, and every null of its result says why. */
+static void check_gentle_only(const json_t *byid, const char *out1) {
+  json_t *p = json_deep_copy(byid);
+  json_object_set_new(p, "theta_deg", json_pack("[f]", 1.0));
+  char out[600], h5[700], why[512], missing[2048] = "";
+  snprintf(out, sizeof out, "%s/gentle", out1);
+  json_t *r;
+  cr_error err;
+  cr_progress_detail_fn detail = fixture_detail;
+  fixture_detail = NULL; /* on_detail expects the two angles */
+  int rc = fixture_run(p, out, 1, NULL, NULL, NULL, &r, &err);
+  fixture_detail = detail;
+  CHECK_MSG(rc == 0, "gentle run: %s", err.message);
+  json_decref(p);
+  if (rc) return;
+  const json_t *a = json_array_get(json_object_get(r, "angles"), 0);
+  CHECK_MSG(json_is_false(json_object_get(a, "flowing")), "theta 1 flows: the premise fails");
+  CHECK(json_is_null(json_object_get(r, "repose_angle_deg")));
+  const char *repose = json_string_value(json_object_get(r, "repose_angle_deg_reason"));
+  CHECK_HAS(repose, "none of the 1 finished angle has a surface flow layer");
+  const json_t *c = json_object_get(r, "collapse");
+  CHECK_STR(json_string_value(json_object_get(json_object_get(c, "repose"), "below_deg_reason")),
+            repose);
+  CHECK(json_is_null(json_object_get(c, "mu_c_err")));
+  CHECK_HAS(json_string_value(json_object_get(c, "mu_c_err_reason")), "angle");
+  int n = null_reasons_missing(r, "", NULL, missing, sizeof missing);
+  CHECK_MSG(n == 0, "nulls without a reason: %s", missing);
+  snprintf(h5, sizeof h5, "%s/result.h5", out);
+  root_attr(h5, "repose_angle_deg_reason", why, sizeof why);
+  CHECK_STR(why, repose);
+  fprintf(stderr, "gentle only: repose: %s\n", repose);
+  json_decref(r);
+}
+
 int main(void) {
   cr_h5_quiet();
   tmp = fixture_tmpdir("test_sweep_kind");
@@ -187,6 +237,8 @@ int main(void) {
     json_decref(a);
     json_decref(b);
   }
+  check_gentle_only(byid, out1);
+
   /* An unknown id is a validation error naming the field. */
   json_object_set_new(json_object_get(byid, "packing"), "id", json_string("nope"));
   cr_spec_opts opts = {.allow_paths = 0, .host = &host};

@@ -182,6 +182,37 @@ static void check_h(cr_sweep_chain chain, const double *th, const int *fl, size_
   CHECK(h.angles_done == n && h.chain == chain);
 }
 
+/* The JSON of a chain whose answer is missing says why, beside each null. */
+static void check_reasons(cr_sweep_chain chain, const double *th, const int *fl, size_t n,
+                          const char *key, const char *bracket_key, const char *why,
+                          const char *bracket_why) {
+  cr_sweep_hysteresis h;
+  cr_sweep_hysteresis_of(chain, th, fl, n, &h);
+  json_t *j = cr_sweep_hysteresis_to_json(&h);
+  char name[64];
+  snprintf(name, sizeof name, "%s_reason", key);
+  if (why) CHECK_HAS(json_string_value(json_object_get(j, name)), why);
+  else CHECK(json_object_get(j, name) == NULL);
+  snprintf(name, sizeof name, "%s_reason", bracket_key);
+  CHECK_HAS(json_string_value(json_object_get(j, name)), bracket_why);
+  json_decref(j);
+}
+
+static void test_reducer_reasons(const double *up, const double *down) {
+  const int none_fl[] = {0, 0, 0}, all_fl[] = {1, 1, 1};
+  check_reasons(CR_SWEEP_CHAIN_UP, up, none_fl, 3, "theta_start_deg", "static_below_deg",
+                "none of the 3 finished angles of the up chain flows",
+                "none of the 3 finished angles");
+  check_reasons(CR_SWEEP_CHAIN_UP, up, all_fl, 3, "theta_start_deg", "static_below_deg", NULL,
+                "the chain's first angle already flows: theta_start is only bounded by it");
+  check_reasons(CR_SWEEP_CHAIN_UP, up, all_fl, 0, "theta_start_deg", "static_below_deg",
+                "no angle of the chain finished", "no angle of the chain finished");
+  check_reasons(CR_SWEEP_CHAIN_DOWN, down, all_fl, 3, "theta_stop_deg", "flowing_above_deg",
+                "all 3 finished angles of the down chain flow", "all 3 finished angles");
+  check_reasons(CR_SWEEP_CHAIN_DOWN, down, none_fl, 1, "theta_stop_deg", "flowing_above_deg",
+                NULL, "the chain's first angle is already static");
+}
+
 static void test_reducer(void) {
   const double up[] = {20, 22, 24, 26, 28};
   const int up_fl[] = {0, 0, 1, 0, 1}; /* a later relapse does not matter */
@@ -209,7 +240,10 @@ static void test_reducer(void) {
   j = cr_sweep_hysteresis_to_json(&h);
   CHECK(j && json_number_value(json_object_get(j, "theta_stop_deg")) == 23);
   CHECK(j && json_number_value(json_object_get(j, "flowing_above_deg")) == 25);
+  CHECK(j && json_object_get(j, "theta_stop_deg_reason") == NULL &&
+        json_object_get(j, "flowing_above_deg_reason") == NULL);
   json_decref(j);
+  test_reducer_reasons(up, down);
 }
 
 /* ------------------------------------------------------------- engine */

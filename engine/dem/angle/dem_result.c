@@ -275,6 +275,16 @@ static void add_reasons(json_t *o, const cr_dem_angle_result *res, int *ok) {
   cr_result_reason_if_null(o, "surface_u_x_m_s",
                            "the surface band (measure.surface_depth_d grains deep) holds fewer "
                            "grains than measure.min_grains", ok);
+  /* the two-branch fit's own numbers exist only where it found the kink */
+  static const char *const fit_keys[] = {"creep_length_m", "flow_slope_1_m", "sse", "sse_one_line"};
+  json_t *tr = json_object_get(o, "transition");
+  for (size_t i = 0; tr && i < sizeof fit_keys / sizeof fit_keys[0]; i++)
+    cr_result_reason_if_null(tr, fit_keys[i], !t->found ? no_kink
+                             : "the two-branch fit gives no finite value for it", ok);
+  json_t *kicks = json_object_get(json_object_get(o, "run"), "perturbation");
+  if (kicks)
+    cr_result_reason_if_null(kicks, "interval_s", "no perturbation_interval_s: the kicks are "
+                             "spaced in steps (every_steps), not in seconds", ok);
 }
 
 json_t *cr_dem_result_to_json(const cr_dem_angle_spec *spec,
