@@ -130,16 +130,65 @@ void ctl_live_end(ctl_live *live) {
   fflush(live->out);
 }
 
-void ctl_plain_update(ctl_plain *p, long long id, const char *state, const ctl_bar *bar) {
-  int percent = (int)floor(100.0 * clamp01(bar->fraction) + 1e-9);
-  if (!strcmp(state, p->last_state) && percent == p->last_percent) return;
+static int whole_percent(double fraction) {
+  return (int)floor(100.0 * clamp01(fraction) + 1e-9);
+}
+
+/* Appends to buf (of n bytes, holding len) what fits of s. */
+static size_t append(char *buf, size_t n, size_t len, const char *s) {
+  int w = snprintf(buf + len, n - len, "%s", s);
+  return w < 0 ? len : len + (size_t)w < n ? len + (size_t)w : n - 1;
+}
+
+size_t ctl_progress_angle_segments(const json_t *angles, char *text, size_t n, char *states,
+                                   size_t m) {
+  size_t i, len = 0, slen = 0, shown = 0, done = 0;
+  const json_t *a;
+  text[0] = states[0] = '\0';
+  json_array_foreach(angles, i, a) {
+    const char *state = json_string_value(json_object_get(a, "state"));
+    if (!state) state = "running"; /* as its bar: a fraction and no state */
+    done += !strcmp(state, "done");
+    slen = append(states, m, slen, state);
+    slen = append(states, m, slen, ",");
+    if (shown == CTL_PLAIN_ANGLES) continue;
+    char label[48], seg[96];
+    angle_label(label, sizeof label, a);
+    const char *l = label;
+    while (*l == ' ') l++;
+    if (!strcmp(state, "running"))
+      snprintf(seg, sizeof seg, "%s%s %d%%", shown ? ", " : "", l,
+               whole_percent(number_or(json_object_get(a, "fraction"), 0)));
+    else
+      snprintf(seg, sizeof seg, "%s%s %s", shown ? ", " : "", l, state);
+    len = append(text, n, len, seg);
+    shown++;
+  }
+  size_t count = json_array_size(angles);
+  if (count > shown) {
+    char more[64];
+    snprintf(more, sizeof more, ", %zu more (%zu done in all)", count - shown, done);
+    append(text, n, len, more);
+  }
+  return count;
+}
+
+void ctl_plain_update(ctl_plain *p, long long id, const char *state, const ctl_bar *bar,
+                      const json_t *angles) {
+  int percent = whole_percent(bar->fraction);
+  char segments[640], states[sizeof p->last_angles];
+  ctl_progress_angle_segments(angles, segments, sizeof segments, states, sizeof states);
+  if (!strcmp(state, p->last_state) && percent == p->last_percent &&
+      !strcmp(states, p->last_angles))
+    return;
   snprintf(p->last_state, sizeof p->last_state, "%s", state);
+  snprintf(p->last_angles, sizeof p->last_angles, "%s", states);
   p->last_percent = percent;
   char eta[24];
   ctl_format_duration(eta, sizeof eta, bar->eta_s);
   if (!strcmp(state, "running"))
-    fprintf(p->out, "job %lld: running %d%% eta %s%s%s\n", id, percent, eta,
-            bar->message[0] ? " " : "", bar->message);
+    fprintf(p->out, "job %lld: running %d%% eta %s%s%s%s%s\n", id, percent, eta,
+            bar->message[0] ? " " : "", bar->message, segments[0] ? " | " : "", segments);
   else
     fprintf(p->out, "job %lld: %s\n", id, state);
   fflush(p->out);

@@ -3,7 +3,8 @@
 **
 ** On a terminal a block of bars is redrawn in place (one for the job, one per
 ** sub-task such as a DEM sweep's angles); elsewhere (logs, pipes, CI) a plain
-** line is printed each time the state or the whole percent changes.  Line
+** line, with the angles' states after the job's, is printed each time the
+** state, the whole percent or an angle's state changes.  Line
 ** rendering is pure and bounded by the terminal width so that a redraw never
 ** wraps.
 */
@@ -53,13 +54,27 @@ void ctl_live_draw(ctl_live *live, const ctl_bar *bars, size_t n);
 /* Leaves the last frame on screen and moves below it. */
 void ctl_live_end(ctl_live *live);
 
-/* Plain lines: printed when the state or the integer percent changes. */
+/* A sweep's angles (progress.angles[]) in one plain line, the same angles
+** and numbers as the terminal's bars: "theta 10.00 done, theta 35.00 45%"
+** (a running angle's whole percent, else its state), the first
+** CTL_PLAIN_ANGLES of them and then how many more; into states (m bytes)
+** the angles' states alone ("done,running,"), which change less often.
+** Returns the number of angles (0: "" in both). */
+#define CTL_PLAIN_ANGLES 12
+size_t ctl_progress_angle_segments(const json_t *angles, char *text, size_t n, char *states,
+                                   size_t m);
+
+/* Plain lines: printed when the state, the integer percent or an angle's
+** state changes; a running sweep's line ends with its angles:
+**   "job 4: running 42% eta 3m20s MESSAGE | theta 10.00 done, theta 35.00 45%" */
 typedef struct ctl_plain {
   FILE *out;
   char last_state[96]; /* the state as shown ("queued, position 2 in the queue") */
+  char last_angles[512]; /* the angles' states at the last line */
   int last_percent;
 } ctl_plain;
-void ctl_plain_update(ctl_plain *p, long long id, const char *state, const ctl_bar *bar);
+void ctl_plain_update(ctl_plain *p, long long id, const char *state, const ctl_bar *bar,
+                      const json_t *angles);
 
 /* The terminal's width in columns (80 if unknown). */
 int ctl_terminal_width(FILE *f);

@@ -82,7 +82,7 @@ static int show(watcher *w, const json_t *job, long long id) {
       snprintf(bars[0].message, sizeof bars[0].message, "%s", shown);
     ctl_live_draw(&w->live, bars, 1 + n);
   } else if (!final) {
-    ctl_plain_update(&w->plain, id, shown, &bars[0]);
+    ctl_plain_update(&w->plain, id, shown, &bars[0], json_object_get(p, "angles"));
   }
   return changed;
 }

@@ -4,7 +4,9 @@
 # numbers checked against the result JSON), fetch (h5dump -H of the file, its
 # SHA-256 against the server's), a live progress bar on a pseudo-terminal,
 # cancel of a queued and of a running job, and the exit statuses scripts rely
-# on: 0 succeeded, 1 failed, 3 cancelled, 4 usage, 5 unreachable, 6 HTTP error.
+# on: 0 succeeded, 1 failed, 3 cancelled, 4 usage, 5 unreachable, 6 HTTP error;
+# a one-angle sweep that does not flow: its plain wait lines and the reasons
+# its summary prints.
 set -u
 ctl=$1 creepd=$2 src=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -197,6 +199,30 @@ run "unreachable" 5 --server "http://127.0.0.1:$(free_port)" list
 jq '. + {reuse: true}' "$spec" >"$tmp/reuse.json"
 run "submit with reuse" 0 submit "$tmp/reuse.json" &&
   has "answered from job 1" "$tmp/out" "answered from job 1 (identical spec)"
+
+# --- a real sweep whose only angle does not flow: the summary says why -----------
+cat >"$tmp/gentle.json" <<'EOF'
+{"kind": "dem_sweep", "params": {"grains": {"count": 200, "diameter_m": [0.0026, 0.0042]},
+ "box": {"L_x_d": 8, "L_y_d": 4}, "contact": {"E_Pa": 5e6, "damping": "tsuji"},
+ "prepare": {"settle_s": 0.12}, "timestep_s": 6e-6, "skin_m": 0.001, "theta_deg": [1],
+ "run_steps": 3000, "average_last_steps": 1500, "samples": 20, "blocks": 5, "bins": 10, "seed": 3}}
+EOF
+run "a one-angle sweep, plain wait lines" 0 submit --wait "$tmp/gentle.json" && {
+  sweep=$(sed -n 's/^submitted job \([0-9]*\) .*/\1/p' "$tmp/out")
+  # a running line lists the angle once the sweep reports it (the sweep is
+  # short: there may be no such line), as "theta  1.00 PERCENT%" or its state
+  bad=$(grep ' | ' "$tmp/out" | grep -Ev ': running [0-9]+% eta .* \| theta  1\.00 ([0-9]+%|[a-z]+)$')
+  [ -z "$bad" ] && pass "the running lines list the angle" || fail "a sweep's plain line: $bad"
+  [ "$(grep -c 'succeeded' "$tmp/out")" = 1 ] && pass "the sweep's final state once" ||
+    fail "the sweep's final state: $(cat "$tmp/out")"
+  run "the sweep's summary" 0 result "$sweep" && {
+    has "the repose angle's reason" "$tmp/out" \
+      "  repose angle         not reached: none of the 1 finished angle has a surface flow layer"
+    reason=$("$ctl" --json result "$sweep" | jq -r '.collapse.mu_c_err_reason')
+    [ -n "$reason" ] && [ "$reason" != null ] && pass "mu_c_err has its reason" ||
+      fail "mu_c_err without a reason"
+  }
+}
 
 stop_creepd && pass "creepd stops cleanly on SIGTERM" || fail "creepd exit status on SIGTERM"
 echo "$passes passed, $fails failed"

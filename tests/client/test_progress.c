@@ -123,15 +123,15 @@ static void test_plain(void) {
   FILE *f = open_memstream(&buf, &len);
   ctl_plain p = {.out = f, .last_percent = -1};
   ctl_bar b = bar("job 3", 0, -1, "");
-  ctl_plain_update(&p, 3, "queued", &b);
-  ctl_plain_update(&p, 3, "queued", &b); /* no change: nothing */
+  ctl_plain_update(&p, 3, "queued", &b, NULL);
+  ctl_plain_update(&p, 3, "queued", &b, NULL); /* no change: nothing */
   b = bar("job 3", 0.421, 200, "t = 1e6 yr");
-  ctl_plain_update(&p, 3, "running", &b);
+  ctl_plain_update(&p, 3, "running", &b, NULL);
   b.fraction = 0.425; /* same whole percent: nothing */
-  ctl_plain_update(&p, 3, "running", &b);
+  ctl_plain_update(&p, 3, "running", &b, NULL);
   b.fraction = 0.43;
-  ctl_plain_update(&p, 3, "running", &b);
-  ctl_plain_update(&p, 3, "succeeded", &b);
+  ctl_plain_update(&p, 3, "running", &b, NULL);
+  ctl_plain_update(&p, 3, "succeeded", &b, NULL);
   fflush(f);
   CHECK_STR(buf, "job 3: queued\n"
                  "job 3: running 42% eta 3m20s t = 1e6 yr\n"
@@ -139,6 +139,49 @@ static void test_plain(void) {
                  "job 3: succeeded\n");
   fclose(f);
   free(buf);
+}
+
+/* A running sweep's plain line lists its angles as the bars do; a new
+** line comes when an angle's state changes, not for its percent alone. */
+static void test_plain_sweep(const char *data_dir) {
+  char path[1024], *buf = NULL;
+  size_t len = 0;
+  json_error_t jerr;
+  snprintf(path, sizeof path, "%s/job_sweep_running.json", data_dir);
+  json_t *job = json_load_file(path, 0, &jerr);
+  CHECK(job != NULL);
+  if (!job) return;
+  json_t *angles = json_object_get(json_object_get(job, "progress"), "angles");
+  FILE *f = open_memstream(&buf, &len);
+  ctl_plain p = {.out = f, .last_percent = -1};
+  ctl_bar b;
+  ctl_progress_job_bar(job, -1, &b);
+  ctl_plain_update(&p, 21, "running", &b, angles);
+  json_object_set_new(json_array_get(angles, 1), "fraction", json_real(0.5));
+  ctl_plain_update(&p, 21, "running", &b, angles); /* the angle's percent alone: nothing */
+  json_object_set_new(json_array_get(angles, 1), "state", json_string("done"));
+  ctl_plain_update(&p, 21, "running", &b, angles);
+  fflush(f);
+  CHECK_STR(buf, "job 21: running 50% eta 2h01m 2 of 4 angles | theta 20.00 succeeded, "
+                 "theta 26.00 pert 1e-05 25%\n"
+                 "job 21: running 50% eta 2h01m 2 of 4 angles | theta 20.00 succeeded, "
+                 "theta 26.00 pert 1e-05 done\n");
+  fclose(f);
+  free(buf);
+  /* many angles: the first CTL_PLAIN_ANGLES, then a count */
+  json_t *many = json_array();
+  for (int i = 0; i < CTL_PLAIN_ANGLES + 3; i++)
+    json_array_append_new(many, json_pack("{s:f, s:s}", "theta_deg", 10.0 + i, "state",
+                                          i < 14 ? "done" : "queued"));
+  char text[1024], states[512];
+  CHECK_INT(ctl_progress_angle_segments(many, text, sizeof text, states, sizeof states),
+            CTL_PLAIN_ANGLES + 3);
+  CHECK_HAS(text, "theta 21.00 done, 3 more (14 done in all)");
+  CHECK(strncmp(text, "theta 10.00 done, theta 11.00 done", 34) == 0);
+  json_decref(many);
+  CHECK_INT(ctl_progress_angle_segments(NULL, text, sizeof text, states, sizeof states), 0);
+  CHECK_STR(text, "");
+  json_decref(job);
 }
 
 static void test_eta_and_backoff(void) {
@@ -170,6 +213,7 @@ int main(int argc, char **argv) {
   test_sub_bars(argc > 1 ? argv[1] : "data");
   test_live();
   test_plain();
+  test_plain_sweep(argc > 1 ? argv[1] : "data");
   test_eta_and_backoff();
   return check_report("test_progress");
 }
