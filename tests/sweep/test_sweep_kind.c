@@ -137,16 +137,34 @@ static double surface_u(const json_t *res, int i) {
                                            "surface_u_x_m_s"));
 }
 
-/* Root attribute NAME of the result file, "" when absent. */
-static void root_attr(const char *h5, const char *name, char *out, size_t n) {
+/* String attribute NAME of group GROUP of the result file, "" when absent. */
+static void h5_attr(const char *h5, const char *group, const char *name, char *out, size_t n) {
   out[0] = '\0';
   cr_h5_lock();
   hid_t f = cr_h5_open_read(h5);
-  if (f >= 0) {
-    if (cr_h5_read_attr_string(f, name, out, n) != 0) out[0] = '\0';
-    H5Fclose(f);
+  hid_t g = f >= 0 ? H5Gopen2(f, group, H5P_DEFAULT) : -1;
+  if (g >= 0) {
+    if (cr_h5_read_attr_string(g, name, out, n) != 0) out[0] = '\0';
+    H5Gclose(g);
   }
+  if (f >= 0) H5Fclose(f);
   cr_h5_unlock();
+}
+
+/* Each null measured value of the angle has, in its HDF5 transition group,
+** the NaN's NAME_reason in the JSON's words. */
+static void check_angle_h5_reasons(const char *h5, const json_t *a) {
+  static const char *const keys[] = {"z_c_m", "z_c_err_m", "u_x_c_m_s", "u_x_c_err_m_s",
+                                     "mu_c", "mu_c_err", "surface_u_x_m_s"};
+  char group[128], name[64], why[512];
+  snprintf(group, sizeof group, "theta_deg=%.10g/perturbation_m=0/transition",
+           json_number_value(json_object_get(a, "theta_deg")));
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    if (!json_is_null(json_object_get(a, keys[i]))) continue;
+    snprintf(name, sizeof name, "%s_reason", keys[i]);
+    h5_attr(h5, group, name, why, sizeof why);
+    CHECK_STR(why, json_string_value(json_object_get(a, name)));
+  }
 }
 
 /* 3. A gentle angle (1 deg) alone, from the kept packing: it does not flow, so
@@ -178,8 +196,9 @@ static void check_gentle_only(const json_t *byid, const char *out1) {
   int n = null_reasons_missing(r, "", NULL, missing, sizeof missing);
   CHECK_MSG(n == 0, "nulls without a reason: %s", missing);
   snprintf(h5, sizeof h5, "%s/result.h5", out);
-  root_attr(h5, "repose_angle_deg_reason", why, sizeof why);
+  h5_attr(h5, "/", "repose_angle_deg_reason", why, sizeof why);
   CHECK_STR(why, repose);
+  check_angle_h5_reasons(h5, a);
   fprintf(stderr, "gentle only: repose: %s\n", repose);
   json_decref(r);
 }

@@ -27,6 +27,28 @@ static json_t *json_numbers(const double *v, size_t n) {
   return a;
 }
 
+#define NO_KINK                                                                \
+  "no creep-flow transition: the velocity profile has too few usable depth "  \
+  "bins for the two-branch fit (the layer did not flow, or is too thin)"
+#define NO_SURFACE                                                             \
+  "the surface band (measure.surface_depth_d grains deep) holds fewer grains " \
+  "than measure.min_grains"
+
+/* Why a value at z_c (z_c_m, u_x_c_m_s, mu_c and their _err) is missing;
+** the same words in the JSON and the HDF5 file. */
+static const char *at_zc_reason(const cr_dem_angle_result *res, const char *key) {
+  if (!res->transition.found) return NO_KINK;
+  if (strstr(key, "_err"))
+    return "its error needs the transition found again with each time block left out, "
+           "and with fewer than 2 blocks, or a block without it, there is none";
+  return "no stress ratio mu at z_c (the profile has no mu there)";
+}
+
+/* Why a number of the two-branch fit itself (creep_length_m, sse, ...) is missing. */
+static const char *fit_reason(const cr_dem_angle_result *res) {
+  return res->transition.found ? "the two-branch fit gives no finite value for it" : NO_KINK;
+}
+
 /* The normalized curve (mu/mu_c, u/u_c) of the profile; *n points. */
 static int normalized(const cr_dem_angle_result *res, double **x, double **y,
                       size_t *n) {
@@ -87,19 +109,20 @@ static int write_transition(hid_t loc, const cr_dem_angle_result *res) {
   hid_t g = cr_h5_group(loc, "transition");
   if (g < 0) return -1;
   int rc = cr_h5_attr_int(g, "found", t->found) |
-           cr_h5_attr_double(g, "z_c_m", t->z_c_m) |
-           cr_h5_attr_double(g, "z_c_err_m", res->z_c_err_m) |
-           cr_h5_attr_double(g, "u_x_c_m_s", t->u_x_c_m_s) |
-           cr_h5_attr_double(g, "u_x_c_err_m_s", res->u_x_c_err_m_s) |
-           cr_h5_attr_double(g, "mu_c", t->mu_c) |
-           cr_h5_attr_double(g, "mu_c_err", res->mu_c_err) |
-           cr_h5_attr_double(g, "creep_length_m", t->creep_length_m) |
-           cr_h5_attr_double(g, "flow_slope_1_m", t->flow_slope_1_m) |
+           cr_h5_attr_double_why(g, "z_c_m", t->z_c_m, at_zc_reason(res, "z_c_m")) |
+           cr_h5_attr_double_why(g, "z_c_err_m", res->z_c_err_m, at_zc_reason(res, "_err")) |
+           cr_h5_attr_double_why(g, "u_x_c_m_s", t->u_x_c_m_s, at_zc_reason(res, "u_x_c_m_s")) |
+           cr_h5_attr_double_why(g, "u_x_c_err_m_s", res->u_x_c_err_m_s,
+                                 at_zc_reason(res, "_err")) |
+           cr_h5_attr_double_why(g, "mu_c", t->mu_c, at_zc_reason(res, "mu_c")) |
+           cr_h5_attr_double_why(g, "mu_c_err", res->mu_c_err, at_zc_reason(res, "_err")) |
+           cr_h5_attr_double_why(g, "creep_length_m", t->creep_length_m, fit_reason(res)) |
+           cr_h5_attr_double_why(g, "flow_slope_1_m", t->flow_slope_1_m, fit_reason(res)) |
            cr_h5_attr_string(g, "flow_model", cr_dem_flow_branch_names[t->flow_model]) |
-           cr_h5_attr_double(g, "sse", t->sse) |
-           cr_h5_attr_double(g, "sse_one_line", t->sse_one_line) |
+           cr_h5_attr_double_why(g, "sse", t->sse, fit_reason(res)) |
+           cr_h5_attr_double_why(g, "sse_one_line", t->sse_one_line, fit_reason(res)) |
            cr_h5_attr_int(g, "bins_used", (long long)t->n_used) |
-           cr_h5_attr_double(g, "surface_u_x_m_s", res->surface_u_x_m_s) |
+           cr_h5_attr_double_why(g, "surface_u_x_m_s", res->surface_u_x_m_s, NO_SURFACE) |
            cr_h5_attr_double(g, "surface_flow_thickness_m",
                              res->surface_flow_thickness_m) |
            cr_h5_attr_int(g, "flowing", res->flowing) |
@@ -258,29 +281,16 @@ static json_t *normalized_json(const cr_dem_angle_result *res) {
 
 /* "KEY_reason" beside each null of the measured fields: why it is missing. */
 static void add_reasons(json_t *o, const cr_dem_angle_result *res, int *ok) {
-  const cr_dem_transition *t = &res->transition;
   static const char *const at_zc[] = {"z_c_m", "z_c_err_m", "u_x_c_m_s", "u_x_c_err_m_s", "mu_c",
                                       "mu_c_err"};
-  const char *no_kink = "no creep-flow transition: the velocity profile has too few usable "
-                        "depth bins for the two-branch fit (the layer did not flow, or is too thin)";
-  const char *no_blocks = "its error needs the transition found again with each time block "
-                          "left out, and with fewer than 2 blocks, or a block without it, there is none";
-  for (size_t i = 0; i < sizeof at_zc / sizeof at_zc[0]; i++) {
-    int is_err = strstr(at_zc[i], "_err") != NULL;
-    const char *why = !t->found ? no_kink
-                      : is_err ? no_blocks
-                               : "no stress ratio mu at z_c (the profile has no mu there)";
-    cr_result_reason_if_null(o, at_zc[i], why, ok);
-  }
-  cr_result_reason_if_null(o, "surface_u_x_m_s",
-                           "the surface band (measure.surface_depth_d grains deep) holds fewer "
-                           "grains than measure.min_grains", ok);
+  for (size_t i = 0; i < sizeof at_zc / sizeof at_zc[0]; i++)
+    cr_result_reason_if_null(o, at_zc[i], at_zc_reason(res, at_zc[i]), ok);
+  cr_result_reason_if_null(o, "surface_u_x_m_s", NO_SURFACE, ok);
   /* the two-branch fit's own numbers exist only where it found the kink */
   static const char *const fit_keys[] = {"creep_length_m", "flow_slope_1_m", "sse", "sse_one_line"};
   json_t *tr = json_object_get(o, "transition");
   for (size_t i = 0; tr && i < sizeof fit_keys / sizeof fit_keys[0]; i++)
-    cr_result_reason_if_null(tr, fit_keys[i], !t->found ? no_kink
-                             : "the two-branch fit gives no finite value for it", ok);
+    cr_result_reason_if_null(tr, fit_keys[i], fit_reason(res), ok);
   json_t *kicks = json_object_get(json_object_get(o, "run"), "perturbation");
   if (kicks)
     cr_result_reason_if_null(kicks, "interval_s", "no perturbation_interval_s: the kicks are "
