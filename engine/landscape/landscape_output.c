@@ -170,6 +170,12 @@ static shape profile_shape(const cr_hillslope *hs, const double *z,
   return s;
 }
 
+/* Why the final profile has no x_c: the same words in JSON and HDF5. */
+static const char *x_c_reason(const cr_landscape_params *p) {
+  return p->law.type == CR_LAW_LINEAR ? "the linear law has no critical gradient S_c"
+                                      : "S stays below S_c everywhere";
+}
+
 static int h5_exact(cr_land_out *o, const cr_steady_exact *se) {
   hid_t g = cr_h5_group(o->file, "steady_state_exact");
   if (g < 0) return -1;
@@ -178,8 +184,9 @@ static int h5_exact(cr_land_out *o, const cr_steady_exact *se) {
                    cr_h5_attr_double(g, "uplift_m_per_yr", se->U_m_per_yr) < 0
                ? -1 : 0;
   if (rc == 0 && se->exists) rc = h5_profile(g, o->hs->N, se->z_m, se->S, se->q);
-  if (rc == 0 && se->exists && isfinite(se->x_c_m))
-    rc = cr_h5_attr_double(g, "x_c_m", se->x_c_m);
+  if (rc == 0 && se->exists)
+    rc = isfinite(se->x_c_m) ? cr_h5_attr_double(g, "x_c_m", se->x_c_m)
+                             : cr_h5_attr_string(g, "x_c_m_reason", se->x_c_reason);
   H5Gclose(g);
   return rc;
 }
@@ -232,7 +239,9 @@ static int h5_root_scalars(cr_land_out *o, const scalars *s) {
       cr_h5_attr_double(f, "volume_change_m2", r->volume_change_m2) < 0 ||
       cr_h5_attr_double(f, "wall_time_s", r->wall_time_s) < 0)
     return -1;
-  if (isfinite(s->sh.x_c_m) && cr_h5_attr_double(f, "x_c_m", s->sh.x_c_m) < 0)
+  /* x_c_m absent where undefined (as before), its reason beside the gap */
+  if (isfinite(s->sh.x_c_m) ? cr_h5_attr_double(f, "x_c_m", s->sh.x_c_m) < 0
+                            : cr_h5_attr_string(f, "x_c_m_reason", x_c_reason(o->p)) < 0)
     return -1;
   hid_t g = H5Gopen2(f, "snapshots", H5P_DEFAULT);
   if (g < 0) return -1;
@@ -323,9 +332,7 @@ static json_t *result_json(cr_land_out *o, const cr_stepper *st,
   cr_json_set(res, "wall_time_s", cr_jnum(r->wall_time_s), &ok);
   if (p->observed.n > 0)
     cr_json_set(res, "field_comparison", field_json(&p->observed, ff), &ok);
-  cr_result_reason_if_null(res, "x_c_m", p->law.type == CR_LAW_LINEAR
-                                             ? "the linear law has no critical gradient S_c"
-                                             : "S stays below S_c everywhere", &ok);
+  cr_result_reason_if_null(res, "x_c_m", x_c_reason(p), &ok);
   return cr_json_done(res, ok);
 }
 

@@ -6,13 +6,36 @@
 ** closes its mass balance to 1e-9; every null of every result has its
 ** reason beside it (issue 18).
 */
+#include "h5util.h"
 #include "null_reasons.h"
 #include "test_common.h"
 
+/* String attribute NAME of GROUP in the last run's file; "" when absent. */
+static void h5_reason(const char *group, const char *name, char *out, size_t n) {
+  char path[256];
+  snprintf(path, sizeof path, "%s/run.h5", t_scratch());
+  out[0] = '\0';
+  hid_t f = cr_h5_open_read(path);
+  hid_t g = f >= 0 ? H5Gopen2(f, group, H5P_DEFAULT) : -1;
+  if (g >= 0 && cr_h5_read_attr_string(g, name, out, n) != 0) out[0] = '\0';
+  if (g >= 0) H5Gclose(g);
+  if (f >= 0) H5Fclose(f);
+}
+
+/* Every null has its reason; an undefined x_c has it in the HDF5 file too. */
 static void check_reasons(const char *name, const json_t *r) {
-  char missing[1024] = "";
+  char missing[1024] = "", why[512];
   CHECK_MSG(null_reasons_missing(r, "", NULL, missing, sizeof missing) == 0,
             "%s: nulls without a reason: %s", name, missing);
+  if (json_is_null(json_object_get(r, "x_c_m"))) {
+    h5_reason("/", "x_c_m_reason", why, sizeof why);
+    CHECK_STR(why, json_string_value(json_object_get(r, "x_c_m_reason")));
+  }
+  const json_t *ex = json_object_get(r, "steady_state_exact");
+  if (json_is_null(json_object_get(ex, "x_c_m"))) {
+    h5_reason("steady_state_exact", "x_c_m_reason", why, sizeof why);
+    CHECK_STR(why, json_string_value(json_object_get(ex, "x_c_m_reason")));
+  }
 }
 
 /* Runs params and compares final face gradients with the exact ones. */
