@@ -46,6 +46,8 @@ void config_defaults(creepd_config *c) {
   c->body_timeout_s = 300;
   c->max_header_bytes = 16u << 10;
   c->max_concurrent_uploads = 4;
+  c->packing_read_max_bytes = 1024u << 20;
+  c->packing_read_timeout_s = 30;
   c->min_free_bytes = 256u << 20;
   c->umask = 027;
   /* The same defaults as the kind's own (engine/sweep/sweep_limits.c). */
@@ -154,6 +156,8 @@ static const key_def keys[] = {
     {"body_timeout_s", T_INT, OFF(body_timeout_s), 1, 86400},
     {"max_header_bytes", T_SIZE, OFF(max_header_bytes), 1024, 1048576},
     {"max_concurrent_uploads", T_INT, OFF(max_concurrent_uploads), 1, 1024},
+    {"packing_read_max_bytes", T_SIZE, OFF(packing_read_max_bytes), 67108864.0, 1099511627776.0},
+    {"packing_read_timeout_s", T_DOUBLE, OFF(packing_read_timeout_s), 0.1, 3600},
     {"allowed_origins", T_STR0, OFF(allowed_origins), 0, sizeof(((creepd_config *)0)->allowed_origins)},
     {"landscape_max_cell_steps", T_DOUBLE, OFF(landscape_max_cell_steps), 1, 1e18},
     {"landscape_max_result_json_bytes", T_DOUBLE, OFF(landscape_max_result_json_bytes), 1024, 1e12},

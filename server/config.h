@@ -68,6 +68,10 @@ typedef struct creepd_config {
   int body_timeout_s;            /* a request body within this of its head: 408 */
   size_t max_header_bytes;       /* a larger request head: 431 */
   int max_concurrent_uploads;    /* more packing uploads at once: 503 */
+  /* An HDF5 upload is read by a child with this much memory and time
+  ** (packing_sandbox.h): 422 beyond. */
+  size_t packing_read_max_bytes;
+  double packing_read_timeout_s;
   char allowed_origins[1024];    /* Origins allowed to change state, comma-separated */
   /* landscape limits (engine/landscape/landscape_limits.h): estimated
   ** cost and result sizes above these: 422 */

@@ -29,6 +29,7 @@
 #include "kinds.h"
 #include "log.h"
 #include "gc.h"
+#include "packing_sandbox.h"
 #include "packings.h"
 #include "path_scrub.h"
 #include "outcomes.h"
@@ -112,6 +113,14 @@ static int serve_loop(const creepd_config *cfg, int lock_fd) {
 
   if (packings_init(cfg->data_dir, cfg->sweep_max_grains) < 0)
     log_warn(0, "cannot prepare %s/packings: %s", cfg->data_dir, strerror(errno));
+  /* This binary reads HDF5 uploads in children of itself, never here. */
+  packing_sandbox_limits plim = {cfg->packing_read_max_bytes, cfg->packing_read_timeout_s,
+                                 cfg->sweep_max_grains};
+  if (packing_sandbox_enable("/proc/self/exe", &plim) < 0) {
+    log_error(0, "packings: out of memory");
+    store_close();
+    return 1;
+  }
   if (configure_kinds(cfg) < 0) {
     store_close();
     return 1;
@@ -371,6 +380,9 @@ int main(int argc, char **argv) {
   if (strcmp(argv[1], "run") == 0) return cmd_run(argc - 1, argv + 1);
   if (strcmp(argv[1], "user") == 0) return user_admin_main(argc - 1, argv + 1);
   if (strcmp(argv[1], "gc") == 0) return gc_main(argc - 1, argv + 1);
+  /* Hidden: the daemon's reader of HDF5 uploads (packing_sandbox.h). */
+  if (strcmp(argv[1], "packing-convert") == 0)
+    return packing_sandbox_child_main(argc - 1, argv + 1);
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0) {
     config_usage();
     return 0;

@@ -22,6 +22,7 @@
 #include "h5util.h"
 #include "log.h"
 #include "job_runner.h"
+#include "packing_sandbox.h"
 #include "sha256.h"
 #include "timeutil.h"
 
@@ -39,9 +40,13 @@ static char data_dir_g[1024];
 static long long max_grains_g = 5000000;
 static atomic_uint upload_seq;
 
+void packings_set_max_grains(long long max_grains) {
+  if (max_grains > 0) max_grains_g = max_grains;
+}
+
 int packings_init(const char *data_dir, long long max_grains) {
   snprintf(data_dir_g, sizeof data_dir_g, "%s", data_dir);
-  if (max_grains > 0) max_grains_g = max_grains;
+  packings_set_max_grains(max_grains);
   char dir[1200];
   snprintf(dir, sizeof dir, "%s/packings", data_dir);
   if (cr_mkdir_p(dir) < 0) return -1;
@@ -289,30 +294,63 @@ static int place_upload(void *user, int64_t id, store_packing *p) {
   return 0;
 }
 
-int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
-                    store_packing *out, cr_error *err) {
-  memset(out, 0, sizeof *out);
-  out->owner_id = owner_id;
+int packings_convert(const char *in, packing_format fmt, const char *out,
+                     store_packing *p, cr_error *err) {
   struct stat st;
-  if (stat(path, &st) < 0)
+  if (stat(in, &st) < 0)
     return cr_error_set(err, CR_EIO, NULL, "upload vanished: %s", strerror(errno)), -1;
   if (st.st_size == 0) return refuse(err, "the body is empty");
   dem_state s;
   memset(&s, 0, sizeof s);
   dem_walls_kind walls;
   dem_packing_rules rules;
-  if (read_packing(path, fmt, (long long)st.st_size, &s, &walls, &rules, err) < 0) return -1;
-  int rc = check_state(&s, &rules, out, err);
-  char canon[1200], tmp[1400];
-  snprintf(canon, sizeof canon, "%s/packings/new.h5", data_dir_g);
-  if (rc == 0 && cr_tmp_path_for(canon, tmp, sizeof tmp) < 0)
-    rc = cr_error_set(err, CR_EIO, NULL, "data directory path too long");
+  if (read_packing(in, fmt, (long long)st.st_size, &s, &walls, &rules, err) < 0) return -1;
+  int rc = check_state(&s, &rules, p, err);
   /* Rewritten, not kept as sent: the stored file is exactly a packing
   ** (nothing else an HDF5 upload may carry), whatever came in, and the
   ** side walls it was built for, which decide the sweeps it may start
   ** (a walled one uploaded as periodic would be refused under its walls). */
-  if (rc == 0 && dem_packing_write_h5_walls(tmp, &s, walls, err) != 0) rc = -1;
+  if (rc == 0 && dem_packing_write_h5_walls(out, &s, walls, err) != 0) rc = -1;
   dem_state_free(&s);
+  return rc;
+}
+
+/* The figures of a packing creepd wrote (a canonical file): read back and
+** checked as every use checks it. */
+static int describe_file(const char *path, const char *what, store_packing *p,
+                         cr_error *err) {
+  dem_state s;
+  cr_error mine;
+  cr_error_clear(&mine);
+  if (dem_packing_read_h5(path, &s, &mine) != 0)
+    return cr_error_set(err, CR_EIO, NULL, "cannot read %s: %s", what, mine.message), -1;
+  dem_packing_rules rules;
+  dem_packing_rules_default(&rules);
+  int rc = check_state(&s, &rules, p, err);
+  dem_state_free(&s);
+  return rc;
+}
+
+/* The upload as a canonical packing at tmp, with its figures in *p: an
+** HDF5 body is read by a child under limits when the daemon runs
+** (packing_sandbox.h), and tmp, creepd's own file, read back here. */
+static int convert_upload(const char *path, packing_format fmt, const char *tmp,
+                          store_packing *p, cr_error *err) {
+  if (fmt != PACKING_HDF5 || !packing_sandbox_enabled())
+    return packings_convert(path, fmt, tmp, p, err);
+  if (packing_sandbox_convert(path, tmp, err) < 0) return -1;
+  return describe_file(tmp, "the converted upload", p, err);
+}
+
+int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
+                    store_packing *out, cr_error *err) {
+  memset(out, 0, sizeof *out);
+  out->owner_id = owner_id;
+  char canon[1200], tmp[1400];
+  snprintf(canon, sizeof canon, "%s/packings/new.h5", data_dir_g);
+  if (cr_tmp_path_for(canon, tmp, sizeof tmp) < 0)
+    return cr_error_set(err, CR_EIO, NULL, "data directory path too long"), -1;
+  int rc = convert_upload(path, fmt, tmp, out, err);
   if (rc == 0) rc = file_facts(tmp, out, err);
   if (rc == 0) {
     snprintf(out->source, sizeof out->source, "upload");
@@ -331,15 +369,7 @@ int packings_describe(const char *rel_path, store_packing *out, cr_error *err) {
   snprintf(out->path, sizeof out->path, "%s", rel_path);
   char abs[1400];
   packings_abs_path(out, abs, sizeof abs);
-  dem_state s;
-  cr_error mine;
-  cr_error_clear(&mine);
-  if (dem_packing_read_h5(abs, &s, &mine) != 0)
-    return cr_error_set(err, CR_EIO, NULL, "cannot read %s: %s", rel_path, mine.message), -1;
-  dem_packing_rules rules;
-  dem_packing_rules_default(&rules);
-  int rc = check_state(&s, &rules, out, err);
-  dem_state_free(&s);
+  int rc = describe_file(abs, rel_path, out, err);
   if (rc == 0) rc = file_facts(abs, out, err);
   snprintf(out->source, sizeof out->source, "sweep");
   snprintf(out->format, sizeof out->format, "hdf5");

@@ -9,8 +9,9 @@
 **
 ** An upload is streamed by http.c to a temporary file under packings/ and
 ** only then read here, with the DEM core's own readers (a LAMMPS data file,
-** atom_style sphere, or an HDF5 packing): what they cannot read is refused
-** and nothing is stored.  Ids are "pk-" and a number (store.h); a request
+** atom_style sphere, or an HDF5 packing; an HDF5 body in a child process
+** under memory and time limits, packing_sandbox.h): what they cannot read
+** is refused and nothing is stored.  Ids are "pk-" and a number (store.h); a request
 ** names a packing only by id, never by path, and only the resolver turns an
 ** id into a file.
 */
@@ -30,6 +31,10 @@ typedef enum { PACKING_FORMAT_NONE = -1, PACKING_LAMMPS = 0, PACKING_HDF5 = 1 } 
 ** upload left there; max_grains bounds what an upload may declare. */
 int packings_init(const char *data_dir, long long max_grains);
 
+/* What an upload may declare (sweep_max_grains); packings_init sets it,
+** and the HDF5 reading child (packing_sandbox.h) without a data directory. */
+void packings_set_max_grains(long long max_grains);
+
 /* The format a Content-Type names: text/plain or application/x-lammps-data
 ** -> LAMMPS data, application/x-hdf5 -> HDF5 (parameters allowed). */
 packing_format packings_content_format(const char *content_type);
@@ -44,6 +49,14 @@ int packings_upload_open(char *path, size_t n);
 ** field "body"). */
 int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
                     store_packing *out, cr_error *err);
+
+/* Reads the upload at in as fmt, checks it and writes it as a canonical
+** creepd packing to out (the figures of the row in *p, rest untouched);
+** 0, or -1 with *err (CR_EINVAL on "body": not a usable packing).  Reads
+** hostile input with the HDF5 library: the daemon runs it only in a child
+** (packing_sandbox.h). */
+int packings_convert(const char *in, packing_format fmt, const char *out,
+                     store_packing *p, cr_error *err);
 
 /* Registers DATA_DIR/<rel_path> (a job's prepared packing) as *out: reads
 ** it, fills grains, box, sizes and checksum.  0, or -1 with *err. */

@@ -64,6 +64,14 @@ endforeach()
 # Hostile packings (issue 15): physically absurd or size-lying uploads
 # refused before anything is allocated or stored.
 server_py_test(packings_hostile "sanitize;fault" 300 $<TARGET_FILE:creepd>)
+# HDF5 uploads read in a child under memory and time limits (issue 15): the
+# files that break the HDF5 library itself (hdf5-hostile/, the fuzzers'
+# regressions) refused, the daemon flat and answering, no child left.  The
+# child's HDF5 leak on corrupt object headers is the library's (the fuzzers'
+# suppressions).
+server_py_test(packings_sandbox "sanitize;fault" 300 $<TARGET_FILE:creepd>)
+set_tests_properties(server.packings_sandbox PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan-hdf5.supp")
 # Landscape cost limits from the config file (issue 15).
 server_py_test(landscape_limits "sanitize;fault" 120 $<TARGET_FILE:creepd>)
 foreach(t sweep_kill9 sweep_cancel)
