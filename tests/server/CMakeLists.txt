@@ -23,6 +23,12 @@ foreach(t test_sha256 test_canon test_router test_store test_api test_config
 endforeach()
 target_compile_definitions(test_config PRIVATE
   CREEPD_CONF_EXAMPLE="${PROJECT_SOURCE_DIR}/deploy/creepd.conf.example")
+# The HDF5 upload reader's child, with the real creepd as the child.
+add_executable(test_packing_sandbox test_packing_sandbox.c)
+target_link_libraries(test_packing_sandbox PRIVATE creepd_core)
+target_include_directories(test_packing_sandbox PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+add_test(NAME server.test_packing_sandbox COMMAND test_packing_sandbox $<TARGET_FILE:creepd>)
+set_tests_properties(server.test_packing_sandbox PROPERTIES LABELS "sanitize" TIMEOUT 120)
 
 # Integration tests: /usr/bin/python3 (Debian's, with h5py and numpy).
 # server_py_test(NAME LABELS TIMEOUT ARG...): server.NAME runs test_NAME.py

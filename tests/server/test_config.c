@@ -96,6 +96,17 @@ int main(void) {
   CHECK_STR(c.log_file, "/tmp/l.log");
   CHECK_INT(c.min_free_bytes, 0);
 
+  /* The HDF5 upload reader's limits (packing_sandbox.h). */
+  config_defaults(&c);
+  CHECK_INT(c.packing_read_max_bytes, 1u << 30);
+  CHECK(c.packing_read_timeout_s == 30);
+  CHECK(config_set(&c, "packing_read_max_bytes", "268435456", err, sizeof err) == 0);
+  CHECK_INT(c.packing_read_max_bytes, 256 << 20);
+  CHECK(config_set(&c, "packing_read_max_bytes", "1048576", err, sizeof err) < 0);
+  CHECK(config_set(&c, "packing_read_timeout_s", "0", err, sizeof err) < 0);
+  CHECK(config_set(&c, "packing_read_timeout_s", "2.5", err, sizeof err) == 0);
+  CHECK(c.packing_read_timeout_s == 2.5);
+
   char *bad[] = {"serve", "--colour", "red"};
   CHECK(config_from_args(&c, 3, bad, err, sizeof err) < 0);
   CHECK(strstr(err, "--colour") != NULL);
