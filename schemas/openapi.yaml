@@ -672,6 +672,12 @@ paths:
         value), and no more grains declared than the body's bytes can hold
         (14 a grain for a data file, 16 for HDF5), checked before anything
         is allocated; the 422 names the grain or the dataset.
+        An HDF5 body is read by a child process of the daemon with at most
+        `packing_read_max_bytes` of memory (default 1 GiB) and
+        `packing_read_timeout_s` of time (default 30 s); one it cannot read
+        within them is answered 422 on `body` naming the limit, e.g.
+        `body: the HDF5 body could not be read within 1024 MiB of memory
+        (packing_read_max_bytes)`.
       requestBody:
         required: true
         content:

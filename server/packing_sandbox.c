@@ -5,6 +5,7 @@
 */
 #include "packing_sandbox.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <jansson.h>
@@ -165,6 +166,25 @@ static stop_cause watch_child(cr_proc *p, int fd, char *buf, size_t *len) {
   return cause;
 }
 
+/* A child killed while writing leaves its atomic writer's temporary file,
+** out.tmp.CHILD.N (cr_tmp_path_for), beside out. */
+static void remove_child_tmp(const char *out, pid_t child) {
+  char prefix[1200], dir[1200];
+  const char *slash = strrchr(out, '/');
+  snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - out) : 1, slash ? out : ".");
+  int n = snprintf(prefix, sizeof prefix, "%s.tmp.%ld.", slash ? slash + 1 : out, (long)child);
+  DIR *d = opendir(dir);
+  if (!d || n < 0 || (size_t)n >= sizeof prefix) {
+    if (d) closedir(d);
+    return;
+  }
+  struct dirent *e;
+  while ((e = readdir(d)))
+    if (strncmp(e->d_name, prefix, (size_t)n) == 0 && unlinkat(dirfd(d), e->d_name, 0) < 0)
+      log_warn(0, "packings: cannot remove %s/%s: %s", dir, e->d_name, strerror(errno));
+  closedir(d);
+}
+
 static int limit_refusal(stop_cause cause, cr_error *err) {
   double mib = (double)lim_g.max_bytes / (1 << 20);
   if (cause == STOP_TIME)
@@ -221,8 +241,10 @@ int packing_sandbox_convert(const char *in, const char *out, cr_error *err) {
   }
   char buf[VERDICT_MAX];
   size_t len = 0;
+  pid_t child = p.pid;
   stop_cause cause = watch_child(&p, fds[0], buf, &len);
   close(fds[0]);
+  if (cause != STOP_NONE || p.signaled) remove_child_tmp(out, child);
   if (cause != STOP_NONE) {
     log_warn(0, "packings: an HDF5 upload's reader was stopped at its %s limit",
              cause == STOP_TIME ? "time" : "memory");
@@ -247,8 +269,7 @@ static int set_limit(int resource, rlim_t soft, rlim_t hard) {
 
 static int apply_limits(size_t max_bytes, double timeout_s) {
   rlim_t cpu = (rlim_t)ceil(timeout_s);
-  int rc = set_limit(RLIMIT_CPU, cpu, cpu + 1) | set_limit(RLIMIT_CORE, 0, 0) |
-           set_limit(RLIMIT_FSIZE, max_bytes, max_bytes);
+  int rc = set_limit(RLIMIT_CPU, cpu, cpu + 1) | set_limit(RLIMIT_CORE, 0, 0);
 #ifndef SANDBOX_ASAN
   rc |= set_limit(RLIMIT_AS, max_bytes, max_bytes);
 #endif
