@@ -105,15 +105,16 @@ static int spawn_child(const char *in, const char *out, int out_fd, pid_t *pid) 
                   "--max-grains", grains, "--parent", parent, (char *)in, (char *)out, NULL};
   posix_spawn_file_actions_t fa;
   posix_spawnattr_t at;
-  if (posix_spawn_file_actions_init(&fa) != 0) return errno;
-  if (posix_spawnattr_init(&at) != 0) {
+  int rc = posix_spawn_file_actions_init(&fa); /* these return the error number */
+  if (rc) return rc;
+  if ((rc = posix_spawnattr_init(&at))) {
     posix_spawn_file_actions_destroy(&fa);
-    return errno;
+    return rc;
   }
   sigset_t none, all;
   sigemptyset(&none);
   sigfillset(&all);
-  int rc = posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  rc = posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   if (!rc) rc = posix_spawn_file_actions_adddup2(&fa, out_fd, 1);
   if (!rc) rc = posix_spawn_file_actions_addclosefrom_np(&fa, 3);
   /* The daemon blocks its stop signals (signals.c) and ignores SIGPIPE; the
@@ -253,8 +254,9 @@ int packing_sandbox_convert(const char *in, const char *out, cr_error *err) {
   int rc = child_verdict(buf, len, err);
   if (rc == 0 && !p.signaled && p.exit_code == 0) return 0;
   if (rc < 0) return -1;
-  log_warn(0, "packings: an HDF5 upload's reader ended with %s %d and no verdict",
-           p.signaled ? "signal" : "status", p.signaled ? p.exit_code - 128 : p.exit_code);
+  log_warn(0, "packings: an HDF5 upload's reader ended with %s %d%s",
+           p.signaled ? "signal" : "status", p.signaled ? p.exit_code - 128 : p.exit_code,
+           rc == 1 ? " and no verdict" : " after its verdict");
   if (!p.signaled && (p.exit_code == 127 || p.exit_code == 2))
     return cr_error_set(err, CR_EIO, NULL, "the packing reader could not run"), -1;
   return limit_refusal(cause_of_exit(&p), err);
