@@ -274,6 +274,8 @@ static int apply_limits(size_t max_bytes, double timeout_s) {
   int rc = set_limit(RLIMIT_CPU, cpu, cpu + 1) | set_limit(RLIMIT_CORE, 0, 0);
 #ifndef SANDBOX_ASAN
   rc |= set_limit(RLIMIT_AS, max_bytes, max_bytes);
+#else
+  (void)max_bytes; /* the parent watches the child's resident memory */
 #endif
   return rc;
 }
