@@ -55,6 +55,7 @@ static int child_environment(void) {
   static char asan_options_g[2048];
   size_t n = 0;
   while (environ && environ[n]) n++;
+  free(env_g); /* enabled again (the unit test) */
   env_g = calloc(n + 2, sizeof *env_g);
   if (!env_g) return -1;
   size_t k = 0;
@@ -211,12 +212,13 @@ static int child_verdict(const char *buf, size_t len, cr_error *err) {
   } else if (json_is_string(json_object_get(v, "message"))) {
     const char *m = json_string_value(json_object_get(v, "message"));
     if (strncmp(m, FIELD ": ", strlen(FIELD) + 2) == 0) m += strlen(FIELD) + 2; /* set again */
+    rc = -1; /* cr_error_set returns the code */
     if (json_is_true(json_object_get(v, "out_of_memory")))
-      rc = limit_refusal(STOP_MEMORY, err);
+      limit_refusal(STOP_MEMORY, err);
     else if (json_integer_value(json_object_get(v, "code")) == CR_EINVAL)
-      rc = cr_error_set(err, CR_EINVAL, FIELD, "%s", m);
+      cr_error_set(err, CR_EINVAL, FIELD, "%s", m);
     else
-      rc = cr_error_set(err, CR_EIO, NULL, "reading the upload: %s", m);
+      cr_error_set(err, CR_EIO, NULL, "reading the upload: %s", m);
   }
   json_decref(v);
   return rc;
