@@ -23,6 +23,12 @@ foreach(t test_sha256 test_canon test_router test_store test_api test_config
 endforeach()
 target_compile_definitions(test_config PRIVATE
   CREEPD_CONF_EXAMPLE="${PROJECT_SOURCE_DIR}/deploy/creepd.conf.example")
+# The HDF5 upload reader's child, with the real creepd as the child.
+add_executable(test_packing_sandbox test_packing_sandbox.c)
+target_link_libraries(test_packing_sandbox PRIVATE creepd_core)
+target_include_directories(test_packing_sandbox PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+add_test(NAME server.test_packing_sandbox COMMAND test_packing_sandbox $<TARGET_FILE:creepd>)
+set_tests_properties(server.test_packing_sandbox PROPERTIES LABELS "sanitize" TIMEOUT 120)
 
 # Integration tests: /usr/bin/python3 (Debian's, with h5py and numpy).
 # server_py_test(NAME LABELS TIMEOUT ARG...): server.NAME runs test_NAME.py
@@ -64,6 +70,14 @@ endforeach()
 # Hostile packings (issue 15): physically absurd or size-lying uploads
 # refused before anything is allocated or stored.
 server_py_test(packings_hostile "sanitize;fault" 300 $<TARGET_FILE:creepd>)
+# HDF5 uploads read in a child under memory and time limits (issue 15): the
+# files that break the HDF5 library itself (hdf5-hostile/, the fuzzers'
+# regressions) refused, the daemon flat and answering, no child left.  The
+# child's HDF5 leak on corrupt object headers is the library's (the fuzzers'
+# suppressions).
+server_py_test(packings_sandbox "sanitize;fault" 300 $<TARGET_FILE:creepd>)
+set_tests_properties(server.packings_sandbox PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan-hdf5.supp")
 # Landscape cost limits from the config file (issue 15).
 server_py_test(landscape_limits "sanitize;fault" 120 $<TARGET_FILE:creepd>)
 foreach(t sweep_kill9 sweep_cancel)
