@@ -11,6 +11,12 @@
 # CREEPD_FUZZ_SECONDS (default 30) from the seeds, new inputs going to the
 # build tree's corpus, never to the repository's.
 set(CREEPD_FUZZ_SECONDS 30 CACHE STRING "seconds of each bounded libFuzzer run in ctest")
+# A fixed seed makes the suite's runs the same sequence of inputs on every
+# machine (a slower one runs a prefix of it), so CI does not fail at random
+# on what another run would have found.  Exploring is a run with another
+# seed (-DCREEPD_FUZZ_SEED=0: libFuzzer picks one), by hand or scheduled;
+# what it finds becomes a regression, replayed by every build.
+set(CREEPD_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the bounded runs in ctest (0: random)")
 
 set(FUZZ_LIBS_spec cr_landscape cr_flux_fit cr_sweep)
 set(FUZZ_LIBS_lammps_data cr_lammps cr_dem)
@@ -53,7 +59,7 @@ foreach(name spec lammps_data packing_h5 http)
       set(malloc_mb ${FUZZ_MALLOC_MB_${name}})
     endif()
     add_test(NAME fuzz.${name}
-             COMMAND fuzz_${name} -max_total_time=${CREEPD_FUZZ_SECONDS} -timeout=10
+             COMMAND fuzz_${name} -max_total_time=${CREEPD_FUZZ_SECONDS} -seed=${CREEPD_FUZZ_SEED} -timeout=10
                      -rss_limit_mb=2048 -malloc_limit_mb=${malloc_mb} -print_final_stats=1
                      ${work} ${seeds} ${regressions})
     math(EXPR limit "${CREEPD_FUZZ_SECONDS} * 3 + 60")
