@@ -19,6 +19,7 @@ Before the child existed the daemon itself grew by 4 GB in the first 20 s
 of the unbounded upload; the test fails as soon as the daemon has grown by
 256 MiB, and no upload is waited for beyond the limit plus 60 s."""
 import glob
+import base64
 import json
 import os
 import threading
@@ -31,7 +32,7 @@ from rawhttp import with_daemon
 from test_packings_hostile import HDF5, h5_bytes, upload
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-UNBOUNDED = os.path.join(HERE, "hdf5-hostile", "local-heap-unbounded.h5")
+UNBOUNDED = os.path.join(HERE, "hdf5-hostile", "local-heap-unbounded.h5.b64")
 REGRESSIONS = os.path.join(HERE, "..", "fuzz", "regressions", "packing_h5")
 MAX_BYTES = 256 << 20
 TIMEOUT_S = 20
@@ -63,8 +64,10 @@ def children(pid):
 
 
 def body_of(path):
+    """The bytes of a hostile file, kept in the repository as base64 text
+    (NAME.h5.b64) so that no binary HDF5 file is tracked."""
     with open(path, "rb") as f:
-        return f.read()
+        return base64.b64decode(f.read())
 
 
 def refused(d, what, body, words=()):
@@ -118,7 +121,7 @@ def memory_cases(d):
     check(statuses and all(s == 200 for s in statuses), "health meanwhile: %r" % statuses)
     for _ in range(2):
         refused(d, "unbounded", body, ["could not be read within 256 MiB", "packing_read_max_bytes"])
-    names = sorted(n for n in os.listdir(REGRESSIONS) if n.endswith(".h5"))
+    names = sorted(n for n in os.listdir(REGRESSIONS) if n.endswith(".h5.b64"))
     check(len(names) >= 4, "the fuzzers' HDF5 regressions: %r" % names)
     for name in names:
         print("%s: %s" % (name, refused(d, name, body_of(os.path.join(REGRESSIONS, name)))))
