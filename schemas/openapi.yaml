@@ -532,8 +532,8 @@ paths:
         The kind's readable summary of the result (landscape: relief,
         gradient, x_c, steady state; flux_fit: each law's parameters;
         dem_sweep: the angle table, the collapse and the repose angle), as
-        plain text.  The same answers as `/result` when there is none (409,
-        410).
+        plain text, streamed from the file written when the job ended.
+        The same answers as `/result` when there is none (409, 410).
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '200':

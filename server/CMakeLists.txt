@@ -11,7 +11,7 @@ add_library(creepd_core STATIC
   summaries.c timeutil.c worker.c auth.c token.c users.c user_admin.c audit.c request_id.c quota.c store_quota.c
   store_purge.c purge.c retention.c gc.c api_users.c
   peer_auth.c tls.c
-  events.c job_events.c api_events.c http_events.c web.c api_summary.c)
+  events.c job_events.c api_events.c http_events.c web.c api_summary.c result_summary.c)
 target_include_directories(creepd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(creepd_core PUBLIC CREEPD_VERSION="${PROJECT_VERSION}")
 # GET /v1/openapi.yaml: the API document, embedded at build time.

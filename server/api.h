@@ -137,5 +137,8 @@ const api_config *api_cfg(void);
 ** rs answered 404/409/410 (api_jobs.c). */
 int api_job_with_result(const user_info *caller, int64_t id, job_row *row,
                         api_response *rs);
+/* The path of file name in row's result directory (row->result_dir under
+** the data directory). */
+void api_job_result_path(const job_row *row, const char *name, char *out, size_t n);
 
 #endif

@@ -659,7 +659,7 @@ int api_job_with_result(const user_info *caller, int64_t id, job_row *row,
   return 0;
 }
 
-static void result_path(const job_row *row, const char *name, char *out, size_t n) {
+void api_job_result_path(const job_row *row, const char *name, char *out, size_t n) {
   snprintf(out, n, "%s/%s/%s", api_cfg()->data_dir, row->result_dir, name);
 }
 
@@ -713,7 +713,7 @@ void api_job_result(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
   if (api_job_with_result(rq->caller, id, &row, rs) < 0) return;
   char path[2048];
-  result_path(&row, RESULT_JSON_NAME, path, sizeof path);
+  api_job_result_path(&row, RESULT_JSON_NAME, path, sizeof path);
   int64_t computed_by = row.reused_from > 0 ? row.reused_from : id;
   job_row_free(&row);
   struct stat st;
@@ -745,7 +745,7 @@ json_t *api_job_result_json(const api_request *rq, int64_t id, int64_t max_bytes
   job_row row;
   if (api_job_with_result(rq->caller, id, &row, rs) < 0) return NULL;
   char path[2048];
-  result_path(&row, RESULT_JSON_NAME, path, sizeof path);
+  api_job_result_path(&row, RESULT_JSON_NAME, path, sizeof path);
   job_row_free(&row);
   struct stat st;
   int fd = open_result(id, path, "result", rs, &st);
@@ -775,7 +775,7 @@ void api_job_result_h5(const api_request *rq, int64_t id, api_response *rs) {
   job_row row;
   if (api_job_with_result(rq->caller, id, &row, rs) < 0) return;
   char path[2048], sha[65], name[48], what[48];
-  result_path(&row, RESULT_H5_NAME, path, sizeof path);
+  api_job_result_path(&row, RESULT_H5_NAME, path, sizeof path);
   snprintf(sha, sizeof sha, "%s", row.result_sha256);
   job_row_free(&row);
   snprintf(name, sizeof name, "job-%lld.h5", (long long)id);

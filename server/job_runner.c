@@ -14,6 +14,7 @@
 #include "atomic_file.h"
 #include "canon.h"
 #include "result_stamp.h"
+#include "result_summary.h"
 #include "sha256.h"
 
 static int join(char *out, size_t n, const char *dir, const char *name) {
@@ -48,11 +49,30 @@ typedef struct provenance {
   int64_t job_id;
 } provenance;
 
-/* Stamps and commits the kind's file, then the JSON; returns CR_OK or the
-** failure's code. */
+/* The summary is made from result.json as read back, the form every client
+** sees (canonical JSON writes 2e7 as 20000000, which reads back as an
+** integer and prints as one), so that it is the text `creepctl result`
+** prints; reading it back also proves the file whole. */
+static int write_summary(const cr_kind *kind, const char *json_path,
+                         const char *summary_path, cr_error *err) {
+  json_error_t jerr;
+  json_t *seen = json_load_file(json_path, 0, &jerr);
+  if (!seen)
+    return cr_error_set(err, CR_EIO, NULL, "cannot read back %s: %s", json_path, jerr.text);
+  int rc = result_summary_write(kind, seen, summary_path);
+  int saved = errno;
+  json_decref(seen);
+  if (rc < 0)
+    return cr_error_set(err, CR_EIO, NULL, "cannot write %s: %s", summary_path,
+                        strerror(saved));
+  return CR_OK;
+}
+
+/* Stamps and commits the kind's file, then the JSON and its summary;
+** returns CR_OK or the failure's code. */
 static int commit(const provenance *pv, const char *tmp, const char *h5,
-                  const char *json_path, const json_t *res, char sha256[65],
-                  cr_error *err) {
+                  const char *json_path, const char *summary_path, const json_t *res,
+                  char sha256[65], cr_error *err) {
   if (result_stamp_h5(tmp, pv->kind->name, pv->params, pv->job_id, err) != CR_OK)
     return (int)err->code;
   if (cr_file_commit(tmp, h5) < 0)
@@ -61,7 +81,7 @@ static int commit(const provenance *pv, const char *tmp, const char *h5,
     return cr_error_set(err, CR_EIO, NULL, "cannot read back %s: %s", h5, strerror(errno));
   if (write_json_atomic(json_path, res) < 0)
     return cr_error_set(err, CR_EIO, NULL, "cannot write %s: %s", json_path, strerror(errno));
-  return CR_OK;
+  return write_summary(pv->kind, json_path, summary_path, err);
 }
 
 /* A cancelled kind left a partial result worth keeping. */
@@ -76,11 +96,12 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
                             const cr_run_ctx *ctx, const char *dir, int64_t job_id,
                             const atomic_int *discard_partial, json_t **result,
                             char sha256[65], cr_error *err) {
-  char h5[4096], json_path[4096], tmp[4200];
+  char h5[4096], json_path[4096], summary_path[4096], tmp[4200];
   const provenance pv = {kind, params, job_id};
   *result = NULL;
   if (join(h5, sizeof h5, dir, RESULT_H5_NAME) < 0 ||
       join(json_path, sizeof json_path, dir, RESULT_JSON_NAME) < 0 ||
+      join(summary_path, sizeof summary_path, dir, RESULT_SUMMARY_NAME) < 0 ||
       cr_tmp_path_for(h5, tmp, sizeof tmp) < 0)
     return cr_error_set(err, CR_EIO, NULL, "result directory path too long: %s", dir);
   if (cr_mkdir_p(dir) < 0)
@@ -91,7 +112,7 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
   if (keeps_partial(rc, res, tmp, discard_partial)) {
     cr_error cerr;
     cr_error_clear(&cerr);
-    if (commit(&pv, tmp, h5, json_path, res, sha256, &cerr) == CR_OK) {
+    if (commit(&pv, tmp, h5, json_path, summary_path, res, sha256, &cerr) == CR_OK) {
       *result = res;
       return CR_ECANCELLED;
     }
@@ -101,7 +122,7 @@ int result_run_into_partial(const cr_kind *kind, const json_t *params,
                       kind->name);
   if (rc == CR_OK && access(tmp, F_OK) != 0)
     rc = cr_error_set(err, CR_EINTERNAL, NULL, "kind \"%s\" wrote no HDF5 file", kind->name);
-  if (rc == CR_OK) rc = commit(&pv, tmp, h5, json_path, res, sha256, err);
+  if (rc == CR_OK) rc = commit(&pv, tmp, h5, json_path, summary_path, res, sha256, err);
   if (rc != CR_OK) {
     if (err->code == CR_OK)
       cr_error_set(err, rc ? (cr_code)rc : CR_EINTERNAL, NULL, "run failed");

@@ -4,7 +4,8 @@
 **   1. kind->run writes DIR/result.h5.tmp.<pid>.<n>, and the runner adds
 **      the provenance attributes (result_stamp.h; job_id 0: none);
 **   2. that file is fsynced and renamed to DIR/result.h5 (directory fsynced);
-**   3. DIR/result.json is written the same way (temporary name, rename);
+**   3. DIR/result.json is written the same way (temporary name, rename),
+**      then DIR/summary.txt, its text summary (result_summary.h);
 **   4. only then does the caller commit the job row with path and checksum.
 ** A job whose row is not committed is re-run after a restart, and its files
 ** are simply overwritten.  Stray "*.tmp.*" files are removed at start-up.

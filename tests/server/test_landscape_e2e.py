@@ -4,11 +4,35 @@ summary row equal to the result), a run started from that job's final
 profile ("initial": {"type": "job"}), a flux fit, reuse, and no test kinds
 in the production binary."""
 import io
+import os
 
 import h5py
 import numpy
 
 from harness import Daemon, check, main
+
+
+def summary_text(d, job_id):
+    status, headers, data = d.request("GET", "/v1/jobs/%d/summary" % job_id)
+    check(status == 200 and headers.get("content-type", "").startswith("text/plain"),
+          "summary of job %d -> %d %r" % (job_id, status, headers.get("content-type")))
+    return data.decode()
+
+
+def check_summary(d, job_id, reused_id):
+    """GET /summary streams DIR/summary.txt, written when the job ended; a
+    directory without one (a job from before summaries) gets it made once."""
+    (result_dir,), = d.sql("SELECT result_dir FROM jobs WHERE id = ?", (job_id,))
+    stored = os.path.join(d.data_dir, result_dir, "summary.txt")
+    with open(stored) as f:
+        written = f.read()
+    check("relief" in written and written == summary_text(d, job_id), "the stored summary is served")
+    check(summary_text(d, reused_id) == written, "a reusing job serves the same summary")
+    os.unlink(stored)
+    check(summary_text(d, job_id) == written and os.path.exists(stored),
+          "a missing summary is made from the result, the same text, and stored")
+    status, body, _ = d.get("/v1/jobs/999999/summary")
+    check(status == 404, "summary of no job -> %d" % status)
 
 
 def test(binary, *_unused):
@@ -121,6 +145,7 @@ def test(binary, *_unused):
 
         again = d.submit({}, kind="landscape", preset="ocr-fig5", reuse=True)
         check(again["state"] == "succeeded" and again["reused_from"] == job["id"], "reuse of ocr-fig5")
+        check_summary(d, job["id"], again["id"])
         rc = d.stop()
         check(rc == 0, "exit status %d" % rc)
     finally:
