@@ -37,7 +37,7 @@ static int make_packing(const char *path) {
   cr_dem_prepare_report rep;
   cr_error err;
   cr_error_clear(&err);
-  if (cr_dem_prepare_insert(&s, &st, &rep, &err) != 0 ||
+  if (cr_dem_prepare_insert(&s, NULL, &st, &rep, &err) != 0 ||
       cr_dem_prepare_write(&st, path, NULL, &err) != 0) {
     fprintf(stderr, "make-packing: %s\n", err.message);
     return -1;

@@ -136,15 +136,33 @@ static int check_spec(const cr_dem_prepare_spec *s, cr_error *err) {
   return 0;
 }
 
+/* Tries between two looks at the cancel flag: an overlap test costs about
+** a microsecond, so a cancel lands within milliseconds however many tries
+** a crowded column needs. */
+#define TRIES_PER_POLL 4096
+
+/* The insertion's cancel poll: the run's context and the tries so far. */
+typedef struct insert_poll {
+  const cr_run_ctx *ctx;
+  unsigned long tries;
+} insert_poll;
+
+static int insert_cancelled(insert_poll *poll) {
+  return ++poll->tries % TRIES_PER_POLL == 0 && cr_run_cancelled(poll->ctx);
+}
+
 /* Places grain i (radius r) at a random free spot; raises *H on failure.
 ** Between side walls the centre stays in [r, L_y - r]: no grain starts
-** inside a wall (periodic y draws the same numbers as before walls). */
+** inside a wall (periodic y draws the same numbers as before walls).
+** 0 placed, -1 no room below zcap, -2 cancelled. */
 static int place(const cr_dem_prepare_spec *s, dem_state *st, grid *g,
-                 size_t i, double r, double *H, double zcap, uint64_t *rng) {
+                 size_t i, double r, double *H, double zcap, uint64_t *rng,
+                 insert_poll *poll) {
   double z0 = st->lo[2];
   int walls = s->sim.side_walls.type != DEM_SIDE_WALLS_NONE;
   for (;;) {
     for (size_t a = 0; a < s->max_attempts; a++) {
+      if (insert_cancelled(poll)) return -2;
       double x = next_uniform(rng) * s->L_x_m;
       double y = walls ? r + next_uniform(rng) * (s->L_y_m - 2 * r)
                        : next_uniform(rng) * s->L_y_m;
@@ -163,8 +181,8 @@ static int place(const cr_dem_prepare_spec *s, dem_state *st, grid *g,
   }
 }
 
-int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, dem_state *st,
-                          cr_dem_prepare_report *rep, cr_error *err) {
+int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
+                          dem_state *st, cr_dem_prepare_report *rep, cr_error *err) {
   memset(rep, 0, sizeof *rep);
   if (check_spec(s, err) || dem_state_alloc(st, s->grains, err)) return -1;
   uint64_t rng = s->seed;
@@ -185,10 +203,12 @@ int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, dem_state *st,
   double zcap = 4 * H;
   grid g = {0};
   int nomem = grid_init(&g, s, zcap, s->grains) != 0, rc = nomem ? -1 : 0;
-  for (size_t i = 0; rc == 0 && i < s->grains; i++) {
+  insert_poll poll = {ctx, 0};
+  size_t placed = 0;
+  for (size_t i = 0; rc == 0 && i < s->grains; i++, placed += rc == 0) {
     st->radius[i] = d[i] / 2;
     st->mass[i] = dem_sphere_mass(st->radius[i], s->density_kg_m3);
-    rc = place(s, st, &g, i, st->radius[i], &H, zcap, &rng);
+    rc = place(s, st, &g, i, st->radius[i], &H, zcap, &rng, &poll);
   }
   for (size_t i = 0; rc == 0 && i < s->grains; i++) st->z[i] += st->lo[2];
   free(g.head);
@@ -197,6 +217,9 @@ int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, dem_state *st,
   if (rc) {
     dem_state_free(st);
     if (nomem) return cr_error_set(err, CR_ENOMEM, "", "out of memory"), -1;
+    if (rc == -2)
+      return cr_error_set(err, CR_ECANCELLED, "", "cancelled while inserting grain %zu of %zu",
+                          placed + 1, s->grains), -1;
     return cr_error_set(err, CR_EINVAL, "grains",
                         "%zu grains do not fit in the box even at 4x the "
                         "insertion height", s->grains), -1;
@@ -353,7 +376,7 @@ int cr_dem_prepare(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
                    dem_state *out, cr_dem_prepare_report *rep, cr_error *err) {
   memset(out, 0, sizeof *out);
   dem_state st;
-  if (cr_dem_prepare_insert(s, &st, rep, err)) return err->code;
+  if (cr_dem_prepare_insert(s, ctx, &st, rep, err)) return err->code;
   dem_params p = s->sim;
   p.theta_deg = 0;
   p.perturbation_m = 0;

@@ -87,9 +87,11 @@ size_t cr_dem_prepare_grains_for_depth(double depth_d, double d_min_m,
                                        double d_max_m, double L_x_m,
                                        double L_y_m, double phi);
 
-/* Steps 1-3 separately, for tests: random insertion into *out. */
-int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, dem_state *out,
-                          cr_dem_prepare_report *rep, cr_error *err);
+/* Steps 1-3 separately, for tests: random insertion into *out.  The cancel
+** flag of ctx (may be NULL) is polled every few thousand tries:
+** CR_ECANCELLED. */
+int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
+                          dem_state *out, cr_dem_prepare_report *rep, cr_error *err);
 
 int cr_dem_prepare(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
                    dem_state *out, cr_dem_prepare_report *rep, cr_error *err);

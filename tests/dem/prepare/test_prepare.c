@@ -10,7 +10,7 @@
 ** checkpoint left by another preparation (other seed) is not continued.
 ** Side walls: insertion keeps every centre in [R, L_y - R] with no overlap
 ** (y not wrapped) and grains reach both walls; rough walls without the
-** planes are refused.
+** planes are refused.  Cancel: the insertion stops at its next poll.
 */
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -29,10 +29,10 @@ static void insertion(void) {
   dem_state a, b, c;
   cr_dem_prepare_report ra, rb, rc;
   cr_error err = {0};
-  CHECK(cr_dem_prepare_insert(&s, &a, &ra, &err) == 0);
-  CHECK(cr_dem_prepare_insert(&s, &b, &rb, &err) == 0);
+  CHECK(cr_dem_prepare_insert(&s, NULL, &a, &ra, &err) == 0);
+  CHECK(cr_dem_prepare_insert(&s, NULL, &b, &rb, &err) == 0);
   s.seed = 2;
-  CHECK(cr_dem_prepare_insert(&s, &c, &rc, &err) == 0);
+  CHECK(cr_dem_prepare_insert(&s, NULL, &c, &rc, &err) == 0);
   if (err.code) { fprintf(stderr, "%s\n", err.message); check_failures++; return; }
   double vol = 0, H = ra.insert_height_m;
   int overlaps = 0, outside = 0, mass_ok = 1;
@@ -69,7 +69,7 @@ static void insertion(void) {
   double v = M_PI / 6 * (pow(0.0042, 4) - pow(0.0026, 4)) / (4 * 0.0016);
   CHECK(n == (size_t)ceil(15 * 0.0034 * 0.1 * 0.02 * 0.6 / v));
   s.L_y_m = 0.005; /* narrower than 2 d_max */
-  CHECK(cr_dem_prepare_insert(&s, &a, &ra, &err) != 0 && err.code == CR_EINVAL);
+  CHECK(cr_dem_prepare_insert(&s, NULL, &a, &ra, &err) != 0 && err.code == CR_EINVAL);
 }
 
 static void walled_insertion(void) {
@@ -82,7 +82,7 @@ static void walled_insertion(void) {
   dem_state a;
   cr_dem_prepare_report ra;
   cr_error err = {0};
-  if (cr_dem_prepare_insert(&s, &a, &ra, &err) != 0) {
+  if (cr_dem_prepare_insert(&s, NULL, &a, &ra, &err) != 0) {
     CHECK_MSG(0, "%s", err.message);
     return;
   }
@@ -105,7 +105,7 @@ static void walled_insertion(void) {
   dem_state_free(&a);
   s.sim.side_walls.type = DEM_SIDE_WALLS_NONE;
   s.rough_wall_d = 1;
-  CHECK(cr_dem_prepare_insert(&s, &a, &ra, &err) != 0 &&
+  CHECK(cr_dem_prepare_insert(&s, NULL, &a, &ra, &err) != 0 &&
         strcmp(err.field, "rough_wall_d") == 0);
 }
 
@@ -220,8 +220,37 @@ static void checkpoint_resume(void) {
   dem_state_free(&other);
 }
 
+/* The insertion polls the cancel flag between tries: a cancelled run stops
+** within a few thousand tries (however many a crowded column would need),
+** and the same spec runs to the end once the flag is clear. */
+static void cancelled_insertion(void) {
+  cr_dem_prepare_spec s;
+  cr_dem_prepare_spec_default(&s);
+  s.grains = 200000;
+  s.L_x_m = 12 * 0.0034;
+  s.L_y_m = 6 * 0.0034;
+  atomic_int cancel = 1;
+  cr_run_ctx ctx = {.cancel = &cancel};
+  dem_state a;
+  cr_dem_prepare_report ra;
+  cr_error err = {0};
+  CHECK(cr_dem_prepare_insert(&s, &ctx, &a, &ra, &err) != 0 && err.code == CR_ECANCELLED);
+  CHECK_MSG(strstr(err.message, "cancelled while inserting grain") != NULL, "%s", err.message);
+  /* at the first poll: the first try of every grain counts, so at most
+  ** TRIES_PER_POLL (4096) grains were placed */
+  size_t at = 0;
+  CHECK(sscanf(err.message, "cancelled while inserting grain %zu", &at) == 1 && at >= 1 &&
+        at <= 4097);
+  cancel = 0;
+  s.grains = 800;
+  cr_error_clear(&err);
+  CHECK(cr_dem_prepare_insert(&s, &ctx, &a, &ra, &err) == 0 && a.n == 800);
+  dem_state_free(&a);
+}
+
 int main(void) {
   insertion();
+  cancelled_insertion();
   walled_insertion();
   settle_small();
   checkpoint_resume();
