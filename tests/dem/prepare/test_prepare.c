@@ -20,12 +20,17 @@
 #include "check.h"
 #include "prepare.h"
 
+/* The default spec with n grains in a 12 x 6 d_mean box. */
+static void box_spec(cr_dem_prepare_spec *s, size_t n) {
+  cr_dem_prepare_spec_default(s);
+  s->grains = n;
+  s->L_x_m = 12 * 0.0034;
+  s->L_y_m = 6 * 0.0034;
+}
+
 static void insertion(void) {
   cr_dem_prepare_spec s;
-  cr_dem_prepare_spec_default(&s);
-  s.grains = 800;
-  s.L_x_m = 12 * 0.0034;
-  s.L_y_m = 6 * 0.0034;
+  box_spec(&s, 800);
   dem_state a, b, c;
   cr_dem_prepare_report ra, rb, rc;
   cr_error err = {0};
@@ -225,10 +230,7 @@ static void checkpoint_resume(void) {
 ** and the same spec runs to the end once the flag is clear. */
 static void cancelled_insertion(void) {
   cr_dem_prepare_spec s;
-  cr_dem_prepare_spec_default(&s);
-  s.grains = 200000;
-  s.L_x_m = 12 * 0.0034;
-  s.L_y_m = 6 * 0.0034;
+  box_spec(&s, 200000);
   atomic_int cancel = 1;
   cr_run_ctx ctx = {.cancel = &cancel};
   dem_state a;
