@@ -454,7 +454,9 @@ paths:
         `<angle>/final_state`), as a LAMMPS data file (atom_style sphere,
         with Velocities) that `read_data` and OVITO read.  The same bytes
         each time, so HEAD, one Range and X-Content-SHA256 work as for
-        result.h5.  Angles run on the lammps engine keep no final state (409).
+        result.h5.  Angles of both engines keep a final state (the lammps
+        engine's is its last segment's write_data); an angle of a job from
+        before final states has none (409, saying so).
       parameters:
         - $ref: '#/components/parameters/Range'
       responses:

@@ -87,8 +87,8 @@ static int read_final_state(const char *h5, double theta, double amp, dem_state 
   }
   if (!has_state) {
     api_error(rs, 409, "conflict", "theta_deg",
-              "angle theta_deg=%g, perturbation_m=%g has no final state: it failed, ran on "
-              "the lammps engine, or its job predates final states", theta, amp);
+              "angle theta_deg=%g, perturbation_m=%g has no final state: it failed, or its "
+              "job predates final states (a job run again keeps one)", theta, amp);
     return -1;
   }
   return 0;

@@ -98,9 +98,11 @@ static void write_schedule(FILE *f, const cr_lammps_deck *d) {
   }
   /* Refresh the per-atom copy of the contact history before saving it. */
   fprintf(f, "run             0 post no\n"
-             "write_restart   %s\n"
-             "print           \"CREEPD_STEP $(step)\"\n",
-          d->restart_out);
+             "write_restart   %s\n", d->restart_out);
+  /* nocoeff, nofix: the grains alone, what read_data and creepd's reader
+  ** take (the contact law is the spec's, not the file's) */
+  if (d->final_data) fprintf(f, "write_data      %s nocoeff nofix\n", d->final_data);
+  fprintf(f, "print           \"CREEPD_STEP $(step)\"\n");
 }
 
 int cr_lammps_deck_write(const char *path, const cr_lammps_deck *d,

@@ -26,6 +26,9 @@
 ** step.  The segment ends with `run 0` (29 Sep 2021's write_restart would
 ** otherwise store granular contact history as of the last neighbour
 ** rebuild), `write_restart` and a line "CREEPD_STEP N" in the log.
+** The angle's last segment also writes its grains with `write_data`
+** (final_data): the angle's final state, which creepd reads back with its
+** own data-file reader (dem_lammps_data_read).
 */
 #ifndef CR_LAMMPS_DECK_H
 #define CR_LAMMPS_DECK_H
@@ -40,6 +43,7 @@ typedef struct cr_lammps_deck {
   const char *restart_in;         /* NULL: a fresh start from data_file */
   const char *restart_out;        /* written at the end of the segment */
   const char *dump_prefix;        /* frames go to PREFIX.<step>.txt */
+  const char *final_data;         /* NULL, or write_data here at the end */
   /* contact law (damping is tsuji: the only restitution model here) */
   double E_Pa, poisson, friction, restitution, tangential_damping;
   int limit_damping;

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "dem.h"
 #include "dem_angle_measure.h"
 #include "h5_atomic.h"
 #include "h5util.h"
@@ -29,6 +30,8 @@
 /* Step-rate guess before the first segment has been timed: LAMMPS
 ** `pair_style granular` does ~5e6 particle-steps/s per core (issue 4). */
 #define GUESS_GRAIN_STEPS_PER_S 2e6
+/* The last segment's write_data, in the LAMMPS directory. */
+#define FINAL_DATA "final.data"
 
 typedef struct angle_run {
   const cr_sweep_angle_job *job;
@@ -356,6 +359,7 @@ static void fill_deck(const angle_run *ar, long long end, cr_lammps_deck *dk,
   }
   dk->restart_out = "restart.new.bin";
   dk->dump_prefix = "frame";
+  dk->final_data = end == ar->a->steps ? FINAL_DATA : NULL;
   dk->E_Pa = p->contact.E_Pa;
   dk->poisson = p->contact.poisson;
   dk->friction = p->contact.friction;
@@ -492,6 +496,28 @@ static int run_segment(angle_run *ar, long long end, cr_error *err) {
 
 /* ------------------------------------------------------------- the angle */
 
+/* The last segment's grains (its write_data, read by creepd's own reader)
+** as the angle's CR_SWEEP_END_STATE, where the native engine leaves its
+** own: the sweep's result keeps it as <angle>/final_state for both
+** engines.  Written before the checkpoint that records the last step, so
+** an angle whose checkpoint says it is done always has it. */
+static int keep_end_state(const angle_run *ar, cr_error *err) {
+  char data[CR_SWEEP_PATH_MAX + 32], h5[CR_SWEEP_PATH_MAX + 32];
+  snprintf(data, sizeof data, "%s/" FINAL_DATA, ar->lmp_dir);
+  snprintf(h5, sizeof h5, "%s/" CR_SWEEP_END_STATE, ar->job->dir);
+  dem_state s;
+  cr_error mine;
+  cr_error_clear(&mine);
+  if (dem_lammps_data_read(data, &s, &mine) != 0)
+    return cr_error_set(err, CR_EIO, "", "LAMMPS's final state of theta %.6g deg "
+                        "cannot be read: %s", ar->a->sim.theta_deg, mine.message);
+  int rc = dem_packing_write_h5(h5, &s, err);
+  dem_state_free(&s);
+  if (rc != 0) return err->code ? err->code : CR_EIO;
+  unlink(data);
+  return 0;
+}
+
 static void fill_record(const angle_run *ar, cr_sweep_angle_record *rec) {
   memset(rec, 0, sizeof *rec);
   snprintf(rec->engine, sizeof rec->engine, "lammps");
@@ -552,6 +578,7 @@ int cr_lammps_angle_run(const cr_sweep_angle_job *job,
     if (rc) break;
     ar.step = end;
     ar.segments++;
+    if (end == ar.a->steps && (rc = keep_end_state(&ar, err)) != 0) break;
     if (checkpoint_write(&ar, ar.wall_s, err) < 0) {
       rc = err->code;
       break;

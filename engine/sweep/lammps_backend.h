@@ -14,6 +14,8 @@
 ** the native engine, then deleted.  Cancel kills the process group.  A
 ** LAMMPS failure (missing binary, bad deck, crash, lost atoms) fails the
 ** angle with LAMMPS's first ERROR line and last log lines in the message.
+** The last segment also writes the grains (write_data), read back into
+** DIR/end_state.h5: the angle's final state, as the native engine keeps it.
 **
 ** Unlike the native engine, a resumed LAMMPS angle is not bit-identical to
 ** an uninterrupted one: each segment starts with LAMMPS's setup (forces from

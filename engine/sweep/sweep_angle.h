@@ -76,9 +76,10 @@ typedef struct cr_sweep_angle_job {
 ** (positions, velocities, angular velocities, forces, contact and wall
 ** histories), written atomically before the angle's result.h5. */
 #define CR_SWEEP_FINAL_STATE "final.h5"
-/* Every native angle's state at its end, as an HDF5 packing (group
-** /packing, dem_packing_write_h5), written before its result.h5: the
-** sweep's result file keeps it as <angle>/final_state. */
+/* Every angle's state at its end, as an HDF5 packing (group /packing,
+** dem_packing_write_h5), written before its result.h5 (the native engine
+** from its state, the LAMMPS backend from its last segment's write_data):
+** the sweep's result file keeps it as <angle>/final_state. */
 #define CR_SWEEP_END_STATE "end_state.h5"
 
 /* What a finished angle keeps besides its closed window. */

@@ -5,10 +5,14 @@ group written as a LAMMPS data file and a one-frame dump, and read back by
 the project's own readers (tests/lammps/lammps_cat) to the same values,
 bit for bit; HEAD, a Range and X-Content-SHA256 as for the stored files;
 creepctl fetch --format lammps-data|dump; bad input: another kind (409), an
-angle the sweep lacks (404), a missing or unknown parameter (422).  With
---lammps, LAMMPS itself reads the data file and then the dump (read_data,
-read_dump) and writes back the same numbers (positions unwrapped: LAMMPS
-wraps a grain that just crossed a periodic side), the format OVITO reads.
+angle the sweep lacks (404), a missing or unknown parameter (422), an angle
+of a job from before final states (409, saying so).  With --lammps, LAMMPS
+itself reads the data file and then the dump (read_data, read_dump) and
+writes back the same numbers (positions unwrapped: LAMMPS wraps a grain
+that just crossed a periodic side), the format OVITO reads; and the same
+sweep run by the LAMMPS engine (engine "lammps", one rank: its last
+segment's write_data read back by creepd) serves its angles' final states
+through the same endpoints, checked the same way.
 
 Usage: test_final_state.py CREEPD_BINARY CREEPCTL LAMMPS_CAT [--lammps]
 """
@@ -82,10 +86,10 @@ def lammps_reads(tmp, data_path, dump_path, step):
         return rows(f.read())
 
 
-def exports(d, creepctl, lammps_cat, with_lammps):
-    job = d.submit(**sweep_spec("final-state"))
+def exports(d, creepctl, lammps_cat, with_lammps, engine):
+    job = d.submit(**sweep_spec("final-state-" + engine, engine=engine))
     done = d.wait_state(job["id"], ("succeeded", "failed"), timeout=120)
-    check(done["state"] == "succeeded", "sweep: %r" % done)
+    check(done["state"] == "succeeded", "%s sweep: %r" % (engine, done))
     jid = job["id"]
     status, body, _ = d.get("/v1/jobs/%d/result.h5" % jid)
     tmp = tempfile.mkdtemp(prefix="creepd-final-")
@@ -94,6 +98,7 @@ def exports(d, creepctl, lammps_cat, with_lammps):
         f.write(body)
     status, res, _ = d.get("/v1/jobs/%d/result" % jid)
     for angle in res["angles"]:
+        check(angle["engine"] == engine, "angle engine %r, want %s" % (angle["engine"], engine))
         q = "theta_deg=%g&perturbation_m=%g" % (angle["theta_deg"], angle["perturbation_m"])
         group = "theta_deg=%g/perturbation_m=%g" % (angle["theta_deg"], angle["perturbation_m"])
         want = from_h5(h5, group)
@@ -131,6 +136,11 @@ def exports(d, creepctl, lammps_cat, with_lammps):
             check(p.returncode == 0 and "sha256 checked" in p.stdout, "creepctl --format %s: %r" % (fmt, p.stderr))
             with open(out, "rb") as f, open(files["data" if fmt == "lammps-data" else "dump"], "rb") as g:
                 check(f.read() == g.read(), "creepctl's %s is the API's" % fmt)
+    subprocess.run(["rm", "-rf", tmp], check=False)
+    return jid, res
+
+
+def bad_input(d, jid, res):
 
     def error(path, want_status, want_field, words):
         status, body, _ = d.get(path)
@@ -151,11 +161,24 @@ def exports(d, creepctl, lammps_cat, with_lammps):
     check(d.get("/v1/jobs/%d/final.data?theta_deg=10" % jid, token=other)[0] == 404, "another user's: 404")
     left = [os.path.join(r, f) for r, _, fs in os.walk(d.data_dir) for f in fs if "export.tmp" in f]
     check(not left, "export temporaries left: %r" % left)
-    subprocess.run(["rm", "-rf", tmp], check=False)
+    # a job from before final states: its angles' groups have none
+    angle = res["angles"][0]
+    group = "theta_deg=%g/perturbation_m=%g" % (angle["theta_deg"], angle["perturbation_m"])
+    rel = d.sql("SELECT result_dir FROM jobs WHERE id = ?", (jid,))[0][0]
+    with h5py.File(os.path.join(d.data_dir, rel, "result.h5"), "r+") as f:
+        del f[group + "/final_state"]
+    error("/v1/jobs/%d/final.dump?theta_deg=%g" % (jid, angle["theta_deg"]), 409, "theta_deg",
+          ["has no final state", "predates final states"])
 
 
 def test(binary, creepctl, lammps_cat, *flags):
-    with_daemon(binary, lambda d: exports(d, creepctl, lammps_cat, "--lammps" in flags))
+    """Both engines' angles keep a final state; the LAMMPS engine's only
+    with --lammps (it runs lmp)."""
+    def run(d):
+        engines = ("native", "lammps") if "--lammps" in flags else ("native",)
+        first = [exports(d, creepctl, lammps_cat, "--lammps" in flags, e) for e in engines][0]
+        bad_input(d, *first)
+    with_daemon(binary, run)
 
 
 if __name__ == "__main__":
