@@ -4,7 +4,9 @@
 ** Layout of a packing group (every dataset has units and description):
 **   id (n), type (n), radius (n), mass (n), position (n x 3),
 **   image (n x 3), velocity (n x 3), omega (n x 3); attributes box_lo[3]
-**   and box_hi[3] as box_lo_x ... box_hi_z, n_grains.
+**   and box_hi[3] as box_lo_x ... box_hi_z, n_grains.  id is the grains'
+**   dimension scale and axis (the strings "x", "y", "z") the vectors'
+**   second one (engine/io/h5_scales.h).
 ** The checkpoint writes the same group plus forces and torques.  A packing
 ** file's group also carries the summary (dem.h) as attributes summary_n,
 ** summary_n_mobile, summary_r_min_m, summary_r_max_m,
@@ -22,6 +24,7 @@
 #include "dem.h"
 #include "dem_h5.h"
 #include "h5_atomic.h"
+#include "h5_scales.h"
 #include "h5util.h"
 
 int dem_h5_write_ll_2d(hid_t loc, const char *name, const long long *v,
@@ -83,7 +86,7 @@ int dem_h5_read_vec3(hid_t loc, const char *name, double *a, double *b,
   return rc;
 }
 
-static const char *axis[3] = {"x", "y", "z"};
+static const char *const axis[3] = {"x", "y", "z"};
 
 /* The box attributes box_lo_x ... box_hi_z; non-zero when one is missing. */
 static int read_box(hid_t loc, double lo[3], double hi[3]) {
@@ -96,6 +99,19 @@ static int read_box(hid_t loc, double lo[3], double hi[3]) {
     if (!rc) rc = cr_h5_read_attr_double(loc, name, &hi[d]);
   }
   return rc;
+}
+
+/* Dimension scales: grains along id (their LAMMPS ids), vectors along
+** axis ("x", "y", "z"), so xarray names the dims of a packing group. */
+static int scale_packing(hid_t loc) {
+  static const char *const per_grain[] = {"type", "radius", "mass", "position", "image",
+                                          "velocity", "omega", NULL};
+  static const char *const vectors[] = {"position", "image", "velocity", "omega", NULL};
+  return cr_h5_write_strings(loc, "axis", axis, 3, "1", "vector component") ||
+         cr_h5_scale_along(loc, "id", 0, per_grain) ||
+         cr_h5_scale_along(loc, "axis", 1, vectors)
+             ? -1
+             : 0;
 }
 
 int dem_packing_write_h5_loc(hid_t loc, const dem_state *s, cr_error *err) {
@@ -137,6 +153,7 @@ int dem_packing_write_h5_loc(hid_t loc, const dem_state *s, cr_error *err) {
   if (!rc)
     rc = dem_h5_write_vec3(loc, "omega", s->wx, s->wy, s->wz, n, "rad/s",
                            "angular velocity");
+  if (!rc) rc = scale_packing(loc);
   free(buf);
   if (rc) return cr_error_set(err, CR_EIO, "", "HDF5: cannot write packing");
   return 0;

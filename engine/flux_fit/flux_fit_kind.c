@@ -237,6 +237,23 @@ static int h5_sigma_reasons(hid_t g, const cr_fit_result *f) {
   return rc;
 }
 
+/* The parameter vectors along param (the names), the covariance's rows
+** along param and its columns along param_col (the same names: a
+** dimension appears once per array in netCDF and xarray). */
+static int h5_fit_scales(hid_t g, const cr_fit_result *f) {
+  static const char *const vectors[] = {"values", "sigma", "interval_lo", "interval_hi",
+                                        "covariance", NULL};
+  static const char *const columns[] = {"covariance", NULL};
+  return cr_h5_write_strings(g, "param", f->names, f->n_params, "1",
+                             "parameter name (param_names)") ||
+         cr_h5_write_strings(g, "param_col", f->names, f->n_params, "1",
+                             "parameter name, the covariance's columns") ||
+         cr_h5_scale_along(g, "param", 0, vectors) ||
+         cr_h5_scale_along(g, "param_col", 1, columns)
+             ? -1
+             : 0;
+}
+
 static int h5_fit(hid_t parent, int l, const cr_fit_result *f) {
   hid_t g = cr_h5_group(parent, LAW_NAMES[l]);
   if (g < 0) return -1;
@@ -269,7 +286,7 @@ static int h5_fit(hid_t parent, int l, const cr_fit_result *f) {
          cr_h5_attr_double(g, "chi2", f->chi2) < 0 ||
          cr_h5_attr_int(g, "dof", f->dof) < 0 ||
          cr_h5_attr_double(g, "rms_log_residual", f->rms_log_residual) < 0 ||
-         h5_sigma_reasons(g, f) < 0;
+         h5_sigma_reasons(g, f) < 0 || h5_fit_scales(g, f) < 0;
   }
   H5Gclose(g);
   return rc ? -1 : 0;

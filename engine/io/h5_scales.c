@@ -28,6 +28,16 @@ int cr_h5_attach_scale(hid_t loc, const char *name, unsigned dim, hid_t scale_lo
   return rc;
 }
 
+int cr_h5_scale_along(hid_t g, const char *scale, unsigned dim, const char *const *names) {
+  if (cr_h5_make_scale(g, scale) < 0) return -1;
+  for (; *names; names++) {
+    htri_t here = H5Lexists(g, *names, H5P_DEFAULT);
+    if (here < 0 || (here > 0 && cr_h5_attach_scale(g, *names, dim, g, scale) < 0))
+      return -1;
+  }
+  return 0;
+}
+
 typedef struct along {
   hid_t scale;
   hsize_t len;

@@ -18,5 +18,10 @@ int cr_h5_attach_scale(hid_t loc, const char *name, unsigned dim, hid_t scale_lo
 /* Makes g/scale a scale and attaches it to every other 1D dataset of g with
 ** its length: the arrays of one profile along its coordinate. */
 int cr_h5_scale_group(hid_t g, const char *scale);
+/* Makes g/scale a scale and attaches it to dimension dim of each dataset
+** of g named in names (NULL terminated) that exists: arrays of one group
+** along different coordinates of the same length (a collapse's points and
+** its inertial-number points). */
+int cr_h5_scale_along(hid_t g, const char *scale, unsigned dim, const char *const *names);
 
 #endif

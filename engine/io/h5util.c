@@ -72,29 +72,47 @@ int cr_h5_attr_int(hid_t loc, const char *name, long long value) {
   return attr_scalar(loc, name, H5T_NATIVE_LLONG, &value);
 }
 
-static int write_dataset(hid_t loc, const char *name, hid_t type, int rank,
-                         const hsize_t *dims, const void *v, const char *units,
-                         const char *description) {
+/* Creates loc/name of file type ftype and writes v (memory type mtype). */
+static int write_typed(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                       const hsize_t *dims, const void *v, const char *units,
+                       const char *description) {
   hid_t space = H5Screate_simple(rank, dims, NULL);
   if (space < 0) return -1;
-  hid_t ds = H5Dcreate2(loc, name, type == H5T_NATIVE_DOUBLE ? H5T_IEEE_F64LE
-                                                              : H5T_STD_I64LE,
-                        space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t ds = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = -1;
   if (ds >= 0) {
     int empty = 0;
     for (int i = 0; i < rank; i++) empty = empty || dims[i] == 0;
     rc = 0;
-    if (!empty && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
+    if (!empty && H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
       rc = -1;
     if (rc == 0 && units) rc = cr_h5_attr_string(ds, "units", units);
     /* long_name is the CF name of the same text: xarray and ncview show it */
     if (rc == 0 && description)
       rc = cr_h5_attr_string(ds, "description", description) |
            cr_h5_attr_string(ds, "long_name", description);
-    H5Dclose(ds);
+    if (H5Dclose(ds) < 0) rc = -1;
   }
   H5Sclose(space);
+  return rc;
+}
+
+static int write_dataset(hid_t loc, const char *name, hid_t type, int rank,
+                         const hsize_t *dims, const void *v, const char *units,
+                         const char *description) {
+  return write_typed(loc, name, type == H5T_NATIVE_DOUBLE ? H5T_IEEE_F64LE : H5T_STD_I64LE,
+                     type, rank, dims, v, units, description);
+}
+
+int cr_h5_write_strings(hid_t loc, const char *name, const char *const *v, size_t n,
+                        const char *units, const char *description) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  if (type < 0) return -1;
+  hsize_t dims[1] = {n};
+  int rc = H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_cset(type, H5T_CSET_UTF8) < 0
+               ? -1
+               : write_typed(loc, name, type, type, 1, dims, v, units, description);
+  H5Tclose(type);
   return rc;
 }
 

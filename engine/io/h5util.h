@@ -31,6 +31,9 @@ int cr_h5_write_doubles_2d(hid_t loc, const char *name, const double *v,
                            const char *description);
 int cr_h5_write_ints(hid_t loc, const char *name, const long long *v, size_t n,
                      const char *units, const char *description);
+/* n variable-length UTF-8 strings (labels: a coordinate of names). */
+int cr_h5_write_strings(hid_t loc, const char *name, const char *const *v, size_t n,
+                        const char *units, const char *description);
 /* A scalar variable-length UTF-8 string. */
 int cr_h5_attr_string(hid_t loc, const char *name, const char *value);
 int cr_h5_attr_double(hid_t loc, const char *name, double value);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "dem_result.h"
+#include "h5_scales.h"
 #include "h5util.h"
 #include "json_build.h"
 #include "profiles.h"
@@ -310,6 +311,13 @@ int cr_sweep_collapse_write_h5(hid_t g, const cr_sweep_collapse *c) {
                             "1", "mu / mu_c of the same bins");
   rc |= cr_h5_write_doubles(g, "inertial_theta_deg", c->inertial_theta_deg,
                             c->n_inertial, "deg", "inclination of each bin's angle");
+  /* the collapse's points along mu/mu_c, the mu(I) points along I (two
+  ** sets of points, of lengths that may or may not agree) */
+  static const char *const along_mu[] = {"u_over_u_c", "point_theta_deg", NULL};
+  static const char *const along_i[] = {"inertial_mu_over_mu_c", "inertial_theta_deg", NULL};
+  if (rc == 0)
+    rc = cr_h5_scale_along(g, "mu_over_mu_c", 0, along_mu) |
+         cr_h5_scale_along(g, "inertial_number", 0, along_i);
   if (c->hysteresis.chain != CR_SWEEP_CHAIN_NONE)
     rc |= cr_sweep_hysteresis_write_h5(g, &c->hysteresis);
   return rc ? -1 : 0;

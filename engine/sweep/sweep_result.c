@@ -26,22 +26,32 @@ static hid_t open_or_create(hid_t loc, const char *name) {
 }
 
 /* The angle's end state (CR_SWEEP_END_STATE) as group final_state of g;
-** an angle without one (the LAMMPS engine, a result from before) has none. */
+** an angle without one (a result from before final states) has none.  Read
+** and written again rather than copied (H5Ocopy): the packing writer puts
+** the dimension scales in, and a copied scale's references would point
+** into the work file. */
 static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r) {
   char path[CR_SWEEP_PATH_MAX + 32];
   if (!r->dir) return 0;
   snprintf(path, sizeof path, "%s/" CR_SWEEP_END_STATE, r->dir);
   if (access(path, F_OK) != 0) return 0;
   hid_t src = cr_h5_open_read(path);
-  if (src < 0) return -1;
-  int rc = H5Ocopy(src, "packing", g, "final_state", H5P_DEFAULT, H5P_DEFAULT) < 0 ? -1 : 0;
-  hid_t fs = rc == 0 ? H5Gopen2(g, "final_state", H5P_DEFAULT) : -1;
-  if (fs >= 0) {
-    rc = cr_h5_attr_string(fs, "description", "the grains at the end of the angle's run "
-                           "(GET /v1/jobs/{id}/final.data and final.dump)");
-    H5Gclose(fs);
-  }
-  H5Fclose(src);
+  hid_t p = src < 0 ? -1 : H5Gopen2(src, "packing", H5P_DEFAULT);
+  dem_state s;
+  cr_error err;
+  cr_error_clear(&err);
+  int rc = p < 0 || dem_packing_read_h5_loc(p, &s, &err) ? -1 : 0;
+  if (p >= 0) H5Gclose(p);
+  if (src >= 0) H5Fclose(src);
+  if (rc) return -1;
+  hid_t fs = cr_h5_group(g, "final_state");
+  rc = fs < 0 || dem_packing_write_h5_loc(fs, &s, &err) ||
+               cr_h5_attr_string(fs, "description", "the grains at the end of the angle's "
+                                 "run (GET /v1/jobs/{id}/final.data and final.dump)")
+           ? -1
+           : 0;
+  if (fs >= 0) H5Gclose(fs);
+  dem_state_free(&s);
   return rc;
 }
 

@@ -138,6 +138,8 @@ static int write_transition(hid_t loc, const cr_dem_angle_result *res) {
   if (rc == 0)
     rc = cr_h5_write_doubles(g, "mu_over_mu_c", x, n, "1", "mu / mu_c per usable bin") |
          cr_h5_write_doubles(g, "u_over_u_c", y, n, "1", "u_x / u_x(z_c) per usable bin");
+  /* the curve u/u_c against mu/mu_c */
+  if (rc == 0) rc = cr_h5_scale_group(g, "mu_over_mu_c");
   if (g >= 0) H5Gclose(g);
   free(x);
   free(y);
