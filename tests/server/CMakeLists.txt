@@ -99,6 +99,10 @@ server_py_test(exports "sanitize" 300 $<TARGET_FILE:creepd> ${PROJECT_SOURCE_DIR
                ${PROJECT_SOURCE_DIR}/schemas/examples)
 # creepctl fetch: X-Content-SHA256 checked, Range resumes, CSV exports.
 server_py_test(fetch_resume "sanitize" 300 $<TARGET_FILE:creepd> ${CREEPCTL})
+# creepctl fetch cut by a real kill -9 of the daemon mid-stream (a relay
+# holds the stream), then resumed against the restarted daemon.
+server_py_test(fetch_kill "sanitize;fault" 300 $<TARGET_FILE:creepd> ${CREEPCTL}
+               ${PROJECT_SOURCE_DIR}/schemas/examples)
 # A sweep angle's final state as LAMMPS data and dump files over the API,
 # read back by the project's readers; with LAMMPS (label lammps) by
 # read_data and read_dump too.

@@ -9,7 +9,8 @@ Range (README, "creepctl"):
   - with the daemon killed (kill -9), a fetch fails (exit 5) keeping the
     FILE.part an interrupted download left, and the same command against
     the restarted daemon finishes it with the right hash (a kill in the
-    middle of a stream: the Python client's tests, client/python);
+    middle of a stream: test_fetch_kill.py, and the Python client's tests,
+    client/python);
   - a stored file changed behind the daemon's back is a mismatch (exit 2);
   - --format csv --table angles writes the CSV export; bad --format or
     --table values are usage errors (4), an unknown table the server's 404
