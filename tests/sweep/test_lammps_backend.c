@@ -9,7 +9,7 @@
 ** 12 deg and the overburden; and u_x must be tiny.  Machinery checks: the
 ** run goes through several segments (checkpoints), progress reaches the
 ** last step, a cancelled angle resumes from its checkpoint to the same
-** profiles, 2 MPI ranks give the same statics, and failures (no binary, a
+** profiles, every finished angle keeps its final state (end_state.h5), 2 MPI ranks give the same statics, and failures (no binary, a
 ** bad packing file) come back with LAMMPS's own words.
 */
 #include <jansson.h>
@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "dem.h"
 #include "lammps_backend.h"
 #include "lammps_fixture.h"
 
@@ -71,6 +72,31 @@ static void *watch(void *arg) {
   return NULL;
 }
 
+/* A finished angle's final state: the last segment's write_data read back
+** into DIR/end_state.h5 (every grain, the packing's types, inside the box
+** in x and y), the LAMMPS file itself removed. */
+static void check_end_state(const char *dir) {
+  char path[700];
+  snprintf(path, sizeof path, "%s/" CR_SWEEP_END_STATE, dir);
+  dem_state fin;
+  cr_error err;
+  cr_error_clear(&err);
+  CHECK_MSG(dem_packing_read_h5(path, &fin, &err) == 0, "%s: %s", path, err.message);
+  if (err.code) return;
+  CHECK_INT((long long)fin.n, geo.n_grains);
+  long long mobile = 0, outside = 0;
+  for (size_t i = 0; i < fin.n; i++) {
+    mobile += fin.type[i] != DEM_TYPE_FROZEN;
+    outside += !(fin.x[i] >= fin.lo[0] && fin.x[i] <= fin.hi[0] && fin.y[i] >= fin.lo[1] &&
+                 fin.y[i] <= fin.hi[1] && isfinite(fin.z[i]));
+  }
+  CHECK_INT(mobile, geo.n_mobile);
+  CHECK_INT(outside, 0);
+  dem_state_free(&fin);
+  snprintf(path, sizeof path, "%s/lammps/final.data", dir);
+  CHECK_MSG(access(path, F_OK) != 0, "%s left behind", path);
+}
+
 /* Runs run 0 of s; on success *res holds its analysis (free it) and the
 ** window went through save + load on the way (the finished-angle path). */
 static int run_angle(const cr_sweep_spec *s, const cr_sweep_limits *lim,
@@ -108,6 +134,7 @@ static int run_angle(const cr_sweep_spec *s, const cr_sweep_limits *lim,
   CHECK_INT(rec.steps, s->d.run_steps);
   CHECK_INT(rec.n_grains, geo.n_grains);
   CHECK_INT(rec.n_mobile, geo.n_mobile);
+  check_end_state(job.dir);
   /* The finished-angle record: saved, loaded, analysed again: bit for bit. */
   cr_dem_angle_result direct;
   rc = cr_sweep_angle_result(&job.angle, &rec, win, &direct, err);
