@@ -299,6 +299,18 @@ static int run_args(int argc, char **argv, const char **spec, const char **out,
   return 0;
 }
 
+/* dir made absolute (against the working directory; dir need not exist)
+** into out; 0, or -1 with errno. */
+static int absolute_dir(const char *dir, char *out, size_t n) {
+  char cwd[PATH_MAX];
+  int w;
+  if (dir[0] == '/') w = snprintf(out, n, "%s", dir);
+  else if (!getcwd(cwd, sizeof cwd)) return -1;
+  else w = snprintf(out, n, "%s/%s", cwd, dir);
+  if (w < 0 || (size_t)w >= n) return errno = ENAMETOOLONG, -1;
+  return 0;
+}
+
 static int cmd_run(int argc, char **argv) {
   const char *spec_path, *out;
   int threads;
@@ -307,6 +319,14 @@ static int cmd_run(int argc, char **argv) {
     fprintf(stderr, "creepd run: %s\n", err_text);
     return run_usage();
   }
+  /* Absolute, because engines that run another program in a directory of
+  ** their own (the LAMMPS backend, in each angle's) hand it paths under out. */
+  char out_abs[PATH_MAX];
+  if (absolute_dir(out, out_abs, sizeof out_abs) < 0) {
+    fprintf(stderr, "creepd run: --out %s: %s\n", out, strerror(errno));
+    return 1;
+  }
+  out = out_abs;
   json_error_t jerr;
   json_t *spec = json_load_file(spec_path, JSON_REJECT_DUPLICATES, &jerr);
   if (!spec) {

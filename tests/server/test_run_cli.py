@@ -62,6 +62,14 @@ def test(binary, *_unused):
         with open(os.path.join(cli_out, "result.json")) as f:
             check(json.load(f)["sum"] == 10, "CLI-only kind result")
 
+        # A relative --out is taken against the working directory, and the
+        # kind is handed it absolute (the LAMMPS backend runs lmp elsewhere).
+        p = subprocess.run([binary, "run", os.path.join(sub, "cli.json"), "--out", "rel/out"],
+                           capture_output=True, text=True, timeout=60, cwd=work)
+        check(p.returncode == 0 and os.path.exists(os.path.join(work, "rel", "out", "result.json"))
+              and "wrote %s/rel/out/result.h5" % os.path.realpath(work) in p.stderr,
+              "relative --out exit %d: %s" % (p.returncode, p.stderr))
+
         p = subprocess.run([binary, "run", "--out", out], capture_output=True, text=True, timeout=30)
         check(p.returncode == 2 and "usage" in p.stderr, "usage exit %d" % p.returncode)
         # Each refusal names the flag and the rule, or the nearest flag.
