@@ -10,7 +10,7 @@
 #include <strings.h>
 
 /* RFC 9110 tchar. */
-static int is_tchar(unsigned char c) {
+int http_head_tchar(unsigned char c) {
   return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
          (c && strchr("!#$%&'*+-.^_`|~", c));
 }
@@ -38,7 +38,7 @@ static int refuse(checker *k, int status, const char *what, size_t wlen, const c
 /* "METHOD SP target SP HTTP/1.x" */
 static int check_request_line(checker *k, const char *p, size_t n) {
   size_t m = 0;
-  while (m < n && is_tchar((unsigned char)p[m])) m++;
+  while (m < n && http_head_tchar((unsigned char)p[m])) m++;
   if (m == 0 || m >= sizeof k->h->method || m >= n || p[m] != ' ')
     return refuse(k, 400, p, n, "the request line must be METHOD SP TARGET SP HTTP-VERSION");
   memcpy(k->h->method, p, m);
@@ -84,7 +84,7 @@ static int check_field(checker *k, const char *p, size_t n) {
   if (p[0] == ' ' || p[0] == '\t')
     return refuse(k, 400, p, n, "obsolete line folding is not accepted");
   size_t m = 0;
-  while (m < n && is_tchar((unsigned char)p[m])) m++;
+  while (m < n && http_head_tchar((unsigned char)p[m])) m++;
   if (m == 0 || m >= n || p[m] != ':')
     return refuse(k, 400, p, n, "a header name must be a token directly followed by ':'");
   const char *v = p + m + 1;

@@ -22,6 +22,9 @@ typedef struct http_head {
   int chunked;             /* Transfer-Encoding: chunked */
 } http_head;
 
+/* 1 if c may be in a token (RFC 9110 tchar): a field or method name. */
+int http_head_tchar(unsigned char c);
+
 /* Where the head of buf ends (just past "\r\n\r\n"); 0: not complete yet. */
 size_t http_head_end(const char *buf, size_t n);
 
