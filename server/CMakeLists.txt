@@ -3,7 +3,7 @@
 # its own kinds through CREEPD_EXTRA_KINDS).
 add_library(creepd_core STATIC
   api.c api_export.c api_files.c api_final_state.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
-  http.c http_gate.c http_head.c http_chunked.c job_json.c http_errors.c log.c metrics.c packings.c
+  http.c http_gate.c http_head.c http_chunked.c http_relay.c job_json.c http_errors.c log.c metrics.c packings.c
   packing_sandbox.c
   disk_health.c outcomes.c path_scrub.c
   job_runner.c result_stamp.c router.c signals.c text_buf.c spec_resolve.c store.c store_jobs.c

@@ -692,11 +692,31 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
   return answer(c, r, url, method);
 }
 
+/* MHD's lines that a relayed chunked request (http_relay.h) makes, on the
+** socketpair that MHD takes for the client's TCP socket, and that a client
+** leaving in the middle of its request makes (the gate closes the pair so
+** when it refuses a body): a flood of them would otherwise write a warning
+** per connection.  Logged at debug. */
+static int mhd_routine(const char *text) {
+  static const char *const routine[] = {
+      "Setting TCP_NODELAY option to ON state failed: Operation not supported",
+      "Setting TCP_NODELAY option to OFF state failed: Operation not supported",
+      "Setting TCP_CORK option to ON state failed: Operation not supported",
+      "Setting TCP_CORK option to OFF state failed: Operation not supported",
+      "Failed to push the data from buffers to the network.",
+      "Connection socket is closed when reading request due to the error: detected "
+      "connection closure"};
+  for (size_t i = 0; i < sizeof routine / sizeof *routine; i++)
+    if (strncmp(text, routine[i], strlen(routine[i])) == 0) return 1;
+  return 0;
+}
+
 static void mhd_log(void *cls, const char *fmt, va_list ap) {
   (void)cls;
   char text[512];
   vsnprintf(text, sizeof text, fmt, ap);
-  log_warn(0, "http: %s", text);
+  if (mhd_routine(text)) log_debug(0, "http: %s", text);
+  else log_warn(0, "http: %s", text);
 }
 
 static void mhd_panic(void *cls, const char *file, unsigned line, const char *reason) {
@@ -843,7 +863,8 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   }
   gate_limits lim = {cfg->headers_timeout_s, cfg->connection_limit,
                      cfg->per_ip_connection_limit, cfg->max_header_bytes,
-                     cfg->max_body_bytes, cfg->max_upload_bytes};
+                     cfg->max_body_bytes, cfg->max_upload_bytes,
+                     cfg->body_timeout_s, cfg->connection_timeout_s};
   if (gate_start(&lim, gl, n) < 0) { /* closes the listeners */
     http_stop();
     return -1;

@@ -25,6 +25,7 @@
 #include "canon.h"
 #include "http_errors.h"
 #include "http_head.h"
+#include "http_relay.h"
 #include "log.h"
 #include "request_id.h"
 #include "timeutil.h"
@@ -44,6 +45,7 @@ typedef struct addr_key {
 } addr_key;
 
 typedef struct held {
+  int tag;                   /* 0: not a relay_end (RELAY_TAG) */
   int fd, listener;
   struct sockaddr_storage sa;
   socklen_t salen;
@@ -67,6 +69,9 @@ static struct {
   atomic_int stop;
   held **held;
   size_t n, cap, lingering;
+  relay **relays;            /* chunked requests relayed (http_relay.h) */
+  size_t nrelays, relay_cap;
+  int relays_closed;         /* some are to be freed after this batch */
   char *peek;                /* max_header_bytes + 1 */
   pthread_mutex_t mu;        /* guards the four below */
   mhd_conn *mhd_list;
@@ -253,14 +258,16 @@ static int make_room(const addr_key *k) {
     shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
     total--;
   }
+  /* A relay holds two descriptors more than a connection: it counts twice
+  ** against the open-files limit. */
   int cap = fd_cap();
-  int by_files = cap < g.lim.connection_limit;
-  int limit = by_files ? cap : g.lim.connection_limit;
-  if (total >= (size_t)limit) {
+  int by_limit = total >= (size_t)g.lim.connection_limit;
+  int by_files = !by_limit && total + g.nrelays >= (size_t)cap;
+  if (by_limit || by_files) {
     held *v = newest_idle(NULL);
     if (!v) return 0;
     shed(v, by_files ? "connection_limit (lowered to fit the open-files limit)" : "connection_limit",
-         limit);
+         by_files ? cap : g.lim.connection_limit);
   }
   return 1;
 }
@@ -268,6 +275,95 @@ static int make_room(const addr_key *k) {
 static void hand_over(int fd, int listener, const struct sockaddr *sa, socklen_t salen) {
   if (MHD_add_connection(g.ls[listener].mhd, fd, sa, salen) != MHD_YES)
     log_warn(0, "http: MHD did not take a connection: %s", strerror(errno)); /* closed it */
+}
+
+static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen_t salen,
+                const addr_key *k);
+
+/* Answers rs on fd and closes it: a connection the gate holds no more. */
+static void answer_and_close(int fd, api_response *rs) {
+  send_answer(fd, rs);
+  api_response_free(rs);
+  close(fd);
+}
+
+/* A chunked request: MHD gets a socketpair, the gate relays (http_relay.h). */
+static void start_relay(int fd, int listener, const struct sockaddr_storage *sa, socklen_t salen,
+                        size_t head_len, int upload, size_t limit) {
+  relay_limits rl = {limit, upload, g.lim.body_timeout_s, g.lim.idle_timeout_s,
+                     g.lim.max_header_bytes, sa->ss_family == AF_UNIX};
+  int mhd_fd = -1;
+  relay *r = NULL;
+  if (g.nrelays == g.relay_cap) {
+    size_t cap = g.relay_cap ? 2 * g.relay_cap : 16;
+    relay **p = realloc(g.relays, cap * sizeof *p);
+    if (p) {
+      g.relays = p;
+      g.relay_cap = cap;
+    }
+  }
+  if (g.nrelays < g.relay_cap) r = relay_open(g.ep, fd, head_len, &rl, &mhd_fd);
+  if (!r) {
+    log_warn(0, "http: cannot relay a chunked request: %s", strerror(errno));
+    api_response rs;
+    api_response_init(&rs);
+    api_error(&rs, 503, "unavailable", NULL, "the chunked request could not be taken; try again");
+    answer_and_close(fd, &rs);
+    return;
+  }
+  g.relays[g.nrelays++] = r;
+  hand_over(mhd_fd, listener, (const struct sockaddr *)sa, salen);
+}
+
+/* Puts fd, answered (or whose answer is all sent), into the lingering set:
+** its client's remaining bytes are read and dropped for LINGER_S. */
+static void linger_fd(int fd) {
+  struct sockaddr_storage none = {.ss_family = AF_UNIX};
+  addr_key k = {AF_UNIX, {0}};
+  shutdown(fd, SHUT_WR);
+  if (g.lingering >= LINGER_MAX || hold(fd, -1, &none, sizeof none.ss_family, &k) < 0) {
+    close(fd);
+    return;
+  }
+  held *h = g.held[g.n - 1];
+  h->lingering = 1;
+  g.lingering++;
+  h->deadline_s = time_mono_s() + LINGER_S;
+}
+
+/* Acts on what a relay has come to. */
+static void settle(relay *r, relay_state st, api_response *rs) {
+  if (st == RELAY_GOING) {
+    api_response_free(rs);
+    return;
+  }
+  int fd = relay_close(r);
+  g.relays_closed = 1;
+  if (st == RELAY_REFUSED) {
+    log_debug(0, "http: refused a chunked request with %d: %s", rs->status,
+              json_string_value(json_object_get(json_object_get(rs->json, "error"), "message")));
+    send_answer(fd, rs);
+  }
+  api_response_free(rs);
+  if (st == RELAY_GONE) close(fd);
+  else linger_fd(fd);
+}
+
+static void on_relay_event(relay_end *e, uint32_t events) {
+  api_response rs;
+  api_response_init(&rs);
+  settle(e->relay, relay_on_event(e, events, &rs), &rs);
+}
+
+/* Frees the relays closed in the last batch of events. */
+static void free_closed_relays(void) {
+  if (!g.relays_closed) return;
+  g.relays_closed = 0;
+  for (size_t i = g.nrelays; i-- > 0;)
+    if (relay_closed(g.relays[i])) {
+      relay_free(g.relays[i]);
+      g.relays[i] = g.relays[--g.nrelays];
+    }
 }
 
 /* The head so far; checks it once it is complete. */
@@ -308,7 +404,8 @@ static void on_head_data(held *h) {
   struct sockaddr_storage sa = h->sa;
   socklen_t salen = h->salen;
   forget(h);
-  hand_over(fd, listener, (struct sockaddr *)&sa, salen);
+  if (head.chunked) start_relay(fd, listener, &sa, salen, head.len, upload, limit);
+  else hand_over(fd, listener, (struct sockaddr *)&sa, salen);
 }
 
 static void on_linger_data(held *h) {
@@ -333,7 +430,7 @@ static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen
   }
   held *h = calloc(1, sizeof *h);
   if (!h) return -1;
-  *h = (held){fd, listener, *sa, salen, *k, time_mono_s(), 0, 0, g.n};
+  *h = (held){0, fd, listener, *sa, salen, *k, time_mono_s(), 0, 0, g.n};
   h->deadline_s = h->accepted_s + g.lim.headers_timeout_s;
   struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = h};
   if (epoll_ctl(g.ep, EPOLL_CTL_ADD, fd, &ev) < 0) {
@@ -424,18 +521,7 @@ static void adopt_given(void) {
   memcpy(fds, g.given, n * sizeof *fds);
   g.ngiven = 0;
   pthread_mutex_unlock(&g.mu);
-  struct sockaddr_storage none = {.ss_family = AF_UNIX};
-  addr_key k = {AF_UNIX, {0}};
-  for (size_t i = 0; i < n; i++) {
-    if (g.lingering >= LINGER_MAX || hold(fds[i], -1, &none, sizeof none.ss_family, &k) < 0) {
-      close(fds[i]);
-      continue;
-    }
-    held *h = g.held[g.n - 1];
-    h->lingering = 1;
-    g.lingering++;
-    h->deadline_s = time_mono_s() + LINGER_S;
-  }
+  for (size_t i = 0; i < n; i++) linger_fd(fds[i]); /* shut down already: again is harmless */
 }
 
 static void on_tick(void) {
@@ -450,6 +536,12 @@ static void on_tick(void) {
     if (g.held[i]->lingering) drop(g.held[i]);
     else refuse_with(g.held[i], 408, "request_timeout", message);
   }
+  for (size_t i = 0; i < g.nrelays; i++) {
+    api_response rs;
+    api_response_init(&rs);
+    settle(g.relays[i], relay_on_tick(g.relays[i], now, &rs), &rs);
+  }
+  free_closed_relays();
 }
 
 static void *gate_main(void *arg) {
@@ -465,9 +557,11 @@ static void *gate_main(void *arg) {
         continue;
       }
       if (p == &g.ls[0] || p == &g.ls[1]) on_accept(p == &g.ls[0] ? 0 : 1);
+      else if (*(int *)p == RELAY_TAG) on_relay_event(p, evs[i].events);
       else if (((held *)p)->lingering) on_linger_data(p);
       else on_head_data(p);
     }
+    free_closed_relays();
     double now = time_mono_s();
     if (now >= next_tick) {
       on_tick();
@@ -530,6 +624,13 @@ void gate_stop(void) {
     pthread_mutex_unlock(&g.mu);
   }
   while (g.n > 0) drop(g.held[g.n - 1]);
+  for (size_t i = 0; i < g.nrelays; i++) {
+    if (!relay_closed(g.relays[i])) close(relay_close(g.relays[i]));
+    relay_free(g.relays[i]);
+  }
+  free(g.relays);
+  g.relays = NULL;
+  g.nrelays = g.relay_cap = 0;
   for (int i = 0; i < g.nls; i++) close(g.ls[i].fd);
   g.nls = 0;
   if (g.ep >= 0) close(g.ep);

@@ -11,6 +11,9 @@
 **     clients cannot lock out others, /v1/health included;
 **   - the strict head check of http_head.c, a bounded head size, and the
 **     body limits of a declared Content-Length;
+**   - for a chunked body, its syntax, its limit and its deadline: such a
+**     request is relayed through a socketpair (http_relay.h), so that MHD
+**     reads only chunks the gate wrote;
 ** and answers each refusal with the JSON error object (MHD's own error
 ** pages are HTML), then drains what the client still sends for a moment
 ** before closing, so that it reads the answer instead of a reset.
@@ -33,6 +36,8 @@ typedef struct gate_limits {
   int per_ip_connection_limit;   /* of one address (Unix-socket peers: none) */
   size_t max_header_bytes;
   size_t max_body_bytes, max_upload_bytes;
+  int body_timeout_s;            /* a relayed chunked body's (http_relay.h) */
+  int idle_timeout_s;            /* a relay on which nothing moves is closed */
 } gate_limits;
 
 typedef struct gate_listener {

@@ -12,6 +12,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include "http_relay.h"
 #include "log.h"
 
 static int auto_users_g;
@@ -46,6 +47,13 @@ auth_result peer_auth_resolve(int fd, user_info *out) {
   if (getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) < 0) {
     log_warn(0, "http: SO_PEERCRED: %s", strerror(errno));
     return AUTH_ERROR;
+  }
+  /* A socketpair of this process: a relayed chunked request's
+  ** (http_relay.h), whose peer is the daemon itself; the caller is the
+  ** client the relay read SO_PEERCRED of, never the daemon's own user. */
+  if (cred.pid == getpid() && relay_client_cred(fd, &cred) < 0) {
+    log_warn(0, "http: a local-socket request from this process itself, not relayed: refused");
+    return AUTH_BAD;
   }
   if (unix_name(cred.uid, name, sizeof name) < 0 || !users_name_valid(name)) return AUTH_BAD;
   int found = find_or_make(name, out);

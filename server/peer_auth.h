@@ -3,7 +3,9 @@
 ** docs/daemon.md, "Local socket"): the Unix user the kernel reports for
 ** the connection (SO_PEERCRED), mapped to the creepd user of the same
 ** name, made on first use when socket_auto_users = 1.  Identity comes from
-** the kernel: an Authorization header on the socket is not read.
+** the kernel: an Authorization header on the socket is not read.  A chunked
+** request reaches libmicrohttpd through the gate's socketpair: its caller
+** is the client whose credentials the relay kept.
 */
 #ifndef CREEPD_PEER_AUTH_H
 #define CREEPD_PEER_AUTH_H

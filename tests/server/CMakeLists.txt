@@ -89,6 +89,9 @@ endforeach()
 # loopback addresses; big results downloaded concurrently, the daemon's RSS
 # read from /proc.  Each is bounded in time and count.
 server_py_test(http_strict "sanitize" 300 ${SELFTEST})
+# Chunked bodies read by the gate's relay: broken syntax, limits, deadline,
+# good uploads, the Unix socket's caller.
+server_py_test(http_strict_chunked "sanitize;fault" 300 ${SELFTEST})
 server_py_test(http_slow_clients "sanitize;fault" 300 ${SELFTEST})
 server_py_test(http_result_stream "fault" 300 ${SELFTEST})
 # Result files that xarray (python3-xarray, python3-h5netcdf) opens with

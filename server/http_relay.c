@@ -1,0 +1,347 @@
+/*
+** http_relay: the chunked-body relay between a client and libmicrohttpd
+** (see http_relay.h).  Level-triggered epoll: each socket is watched for
+** what its buffer can take next (read when the buffer is empty, write
+** while it holds bytes), so a slow reader on either side stops the other
+** side's reads instead of growing a buffer.
+*/
+#include "http_relay.h"
+
+#include <errno.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/epoll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "http_chunked.h"
+#include "http_errors.h"
+#include "timeutil.h"
+
+#define IN_BYTES 8192     /* the client's bytes, before they are parsed */
+#define UP_BYTES 8192     /* re-framed chunks for MHD (after the head) */
+#define DOWN_BYTES 16384  /* MHD's answer for the client */
+#define FRAME_BYTES 24    /* "%zx\r\n" and "\r\n" around one piece of data */
+
+/* What MHD 0.9.75 writes before it reads a body the client holds back. */
+static const char continue_line[] = "HTTP/1.1 100 Continue\r\n\r\n";
+#define CONTINUE_LEN (sizeof continue_line - 1)
+
+struct relay {
+  relay_end client_end, mhd_end;
+  int ep, client_fd, mhd_fd;
+  uint32_t client_events, mhd_events;  /* watched now */
+  relay_limits lim;
+  http_chunked body;
+  uint64_t received;                   /* body bytes, de-chunked */
+  int request_done;                    /* nothing more goes up */
+  int closed;                          /* relay_close'd, to be freed */
+  int mhd_gone;                        /* MHD closed its end, all read */
+  int mhd_hup, mhd_unwatched;          /* it closed: out of the epoll set */
+  int answer_started;                  /* MHD's final answer began */
+  size_t continue_seen;                /* bytes of its "100 Continue" */
+  double last_s;                       /* when a byte last moved */
+  double body_deadline_s;              /* monotonic */
+  char in[IN_BYTES];
+  size_t in_at, in_len;
+  char *up;                            /* the head, then chunks */
+  size_t up_cap, up_at, up_len;
+  char down[DOWN_BYTES];
+  size_t down_at, down_len;
+  /* The Unix-socket client's credentials (relay_client_cred). */
+  int has_cred;
+  struct ucred cred;
+  ino_t mhd_ino;
+  relay *next_cred;
+};
+
+static pthread_mutex_t cred_mu = PTHREAD_MUTEX_INITIALIZER;
+static relay *cred_list;
+
+int relay_client_cred(int fd, struct ucred *out) {
+  struct stat st;
+  if (fstat(fd, &st) < 0) return -1;
+  int found = -1;
+  pthread_mutex_lock(&cred_mu);
+  for (relay *r = cred_list; r; r = r->next_cred)
+    if (r->mhd_ino == st.st_ino) {
+      *out = r->cred;
+      found = 0;
+      break;
+    }
+  pthread_mutex_unlock(&cred_mu);
+  return found;
+}
+
+static void cred_forget(relay *r) {
+  pthread_mutex_lock(&cred_mu);
+  for (relay **p = &cred_list; *p; p = &(*p)->next_cred)
+    if (*p == r) {
+      *p = r->next_cred;
+      break;
+    }
+  pthread_mutex_unlock(&cred_mu);
+}
+
+/* Reads the client's credentials and lists them under the inode of the
+** socket MHD gets; 0, or -1 with errno. */
+static int cred_keep(relay *r, int mhd_fd) {
+  socklen_t len = sizeof r->cred;
+  struct stat st;
+  if (getsockopt(r->client_fd, SOL_SOCKET, SO_PEERCRED, &r->cred, &len) < 0 ||
+      fstat(mhd_fd, &st) < 0)
+    return -1;
+  r->mhd_ino = st.st_ino;
+  r->has_cred = 1;
+  pthread_mutex_lock(&cred_mu);
+  r->next_cred = cred_list;
+  cred_list = r;
+  pthread_mutex_unlock(&cred_mu);
+  return 0;
+}
+
+/* Consumes the head, which the gate has only peeked at, into the up buffer. */
+static int take_head(relay *r, size_t head_len) {
+  while (r->up_len < head_len) {
+    ssize_t n = recv(r->client_fd, r->up + r->up_len, head_len - r->up_len, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return -1;
+    r->up_len += (size_t)n;
+  }
+  return 0;
+}
+
+relay *relay_open(int ep, int client_fd, size_t head_len, const relay_limits *lim, int *mhd_fd) {
+  relay *r = calloc(1, sizeof *r);
+  int pair[2] = {-1, -1};
+  if (!r || !(r->up = malloc(head_len + UP_BYTES)) ||
+      socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, pair) < 0)
+    goto fail;
+  r->client_end = (relay_end){RELAY_TAG, r};
+  r->mhd_end = (relay_end){RELAY_TAG, r};
+  r->ep = ep;
+  r->client_fd = client_fd;
+  r->mhd_fd = pair[0];
+  r->up_cap = head_len + UP_BYTES;
+  r->lim = *lim;
+  r->last_s = time_mono_s();
+  r->body_deadline_s = r->last_s + lim->body_timeout_s;
+  http_chunked_init(&r->body, lim->max_trailer_bytes);
+  if (take_head(r, head_len) < 0 || (lim->unix_peer && cred_keep(r, pair[1]) < 0)) goto fail;
+  /* Both watched for writing first: the head goes up at once. */
+  r->client_events = EPOLLIN;
+  r->mhd_events = EPOLLIN | EPOLLOUT;
+  struct epoll_event ce = {.events = r->client_events, .data.ptr = &r->client_end};
+  struct epoll_event me = {.events = r->mhd_events, .data.ptr = &r->mhd_end};
+  if (epoll_ctl(ep, EPOLL_CTL_ADD, client_fd, &ce) < 0) goto fail;
+  if (epoll_ctl(ep, EPOLL_CTL_ADD, r->mhd_fd, &me) < 0) {
+    epoll_ctl(ep, EPOLL_CTL_DEL, client_fd, NULL);
+    goto fail;
+  }
+  *mhd_fd = pair[1];
+  return r;
+fail: {
+    int saved = errno;
+    if (r && r->has_cred) cred_forget(r);
+    if (pair[0] >= 0) close(pair[0]);
+    if (pair[1] >= 0) close(pair[1]);
+    if (r) free(r->up);
+    free(r);
+    errno = saved;
+    return NULL;
+  }
+}
+
+int relay_close(relay *r) {
+  if (r->has_cred) cred_forget(r);
+  r->has_cred = 0;
+  r->closed = 1;
+  epoll_ctl(r->ep, EPOLL_CTL_DEL, r->client_fd, NULL);
+  if (!r->mhd_unwatched) epoll_ctl(r->ep, EPOLL_CTL_DEL, r->mhd_fd, NULL);
+  close(r->mhd_fd);
+  free(r->up);
+  r->up = NULL;
+  return r->client_fd;
+}
+
+int relay_closed(const relay *r) { return r->closed; }
+
+void relay_free(relay *r) { free(r); }
+
+/* The gate may still answer itself: the client has seen nothing of MHD's
+** but perhaps its whole "100 Continue". */
+static int gate_may_answer(const relay *r) {
+  return !r->answer_started && (r->continue_seen == 0 || r->continue_seen == CONTINUE_LEN) &&
+         r->down_at == r->down_len;
+}
+
+/* A refusal of the request: the gate's answer when it may still give one;
+** else MHD's answer stands, and the body stops going up. */
+static relay_state refuse(relay *r, api_response *rs, int status, const char *code,
+                          const char *fmt, const char *what) {
+  r->request_done = 1;
+  if (!gate_may_answer(r)) return RELAY_GOING;
+  if (status == 413) api_error_too_large(rs, r->lim.upload, r->lim.max_body_bytes);
+  else api_error(rs, status, code, NULL, fmt, what);
+  return RELAY_REFUSED;
+}
+
+static relay_state refuse_syntax(relay *r, api_response *rs) {
+  return refuse(r, rs, 400, "malformed_request", "malformed chunked body: %s",
+                http_chunked_error(&r->body));
+}
+
+/* Parses what the client sent into chunks for MHD while the up buffer has
+** room; RELAY_REFUSED with the refusal in rs. */
+static relay_state parse_up(relay *r, api_response *rs) {
+  while (!r->request_done && r->in_at < r->in_len && r->up_cap - r->up_len > FRAME_BYTES) {
+    const char *data;
+    size_t len;
+    size_t room = r->up_cap - r->up_len - FRAME_BYTES;
+    r->in_at += http_chunked_next(&r->body, r->in + r->in_at, r->in_len - r->in_at, room,
+                                  &data, &len);
+    if (http_chunked_error(&r->body)) return refuse_syntax(r, rs);
+    if (r->received + len + http_chunked_announced(&r->body) > r->lim.max_body_bytes)
+      return refuse(r, rs, 413, NULL, NULL, NULL);
+    if (len) {
+      r->up_len += (size_t)snprintf(r->up + r->up_len, FRAME_BYTES, "%zx\r\n", len);
+      memcpy(r->up + r->up_len, data, len);
+      memcpy(r->up + r->up_len + len, "\r\n", 2);
+      r->up_len += len + 2;
+      r->received += len;
+    }
+    if (http_chunked_done(&r->body)) {
+      memcpy(r->up + r->up_len, "0\r\n\r\n", 5);
+      r->up_len += 5;
+      r->request_done = 1;
+    }
+  }
+  if (r->in_at == r->in_len) r->in_at = r->in_len = 0;
+  return RELAY_GOING;
+}
+
+/* Moves bytes client -> MHD until a socket would block. */
+static relay_state pump_up(relay *r, api_response *rs) {
+  for (;;) {
+    if (r->up_at < r->up_len && !r->mhd_gone) {
+      ssize_t n = send(r->mhd_fd, r->up + r->up_at, r->up_len - r->up_at,
+                       MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && errno == EAGAIN) return RELAY_GOING;
+      if (n < 0) { /* MHD closed its end: its answer, if any, comes down */
+        r->request_done = 1;
+        r->up_at = r->up_len = 0;
+        return RELAY_GOING;
+      }
+      r->up_at += (size_t)n;
+      r->last_s = time_mono_s();
+      if (r->up_at == r->up_len) r->up_at = r->up_len = 0;
+      continue;
+    }
+    if (r->request_done || r->mhd_gone) return RELAY_GOING;
+    if (r->in_at < r->in_len) { /* the up buffer is empty: parse_up makes progress */
+      relay_state st = parse_up(r, rs);
+      if (st != RELAY_GOING) return st;
+      continue;
+    }
+    ssize_t n = recv(r->client_fd, r->in, sizeof r->in, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) return RELAY_GOING;
+    if (n <= 0) return RELAY_GONE; /* the client left in the middle of its request */
+    r->in_len = (size_t)n;
+    r->last_s = time_mono_s();
+  }
+}
+
+/* Notes MHD's bytes: a "100 Continue" may come before its answer. */
+static void watch_answer(relay *r, const char *p, size_t n) {
+  for (size_t i = 0; i < n && !r->answer_started; i++) {
+    if (r->continue_seen < CONTINUE_LEN && p[i] == continue_line[r->continue_seen])
+      r->continue_seen++;
+    else
+      r->answer_started = 1;
+  }
+}
+
+/* Moves bytes MHD -> client until a socket would block. */
+static relay_state pump_down(relay *r) {
+  for (;;) {
+    if (r->down_at < r->down_len) {
+      ssize_t n = send(r->client_fd, r->down + r->down_at, r->down_len - r->down_at,
+                       MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && errno == EAGAIN) return RELAY_GOING;
+      if (n < 0) return RELAY_GONE;
+      r->down_at += (size_t)n;
+      r->last_s = time_mono_s();
+      if (r->down_at == r->down_len) r->down_at = r->down_len = 0;
+      continue;
+    }
+    if (r->mhd_gone) return RELAY_FINISHED;
+    ssize_t n = recv(r->mhd_fd, r->down, sizeof r->down, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) return RELAY_GOING;
+    if (n <= 0) {
+      r->mhd_gone = 1;
+      r->request_done = 1;
+      continue;
+    }
+    watch_answer(r, r->down, (size_t)n);
+    r->down_len = (size_t)n;
+    r->last_s = time_mono_s();
+  }
+}
+
+/* A hung-up socket is reported by epoll whatever it is watched for: MHD's
+** end leaves the set, and what it still holds is read once the down buffer
+** is free (pump_down reads right after a flush). */
+static void watch(relay *r, int fd, uint32_t *now, uint32_t want, relay_end *e) {
+  if (*now == want) return;
+  struct epoll_event ev = {.events = want, .data.ptr = e};
+  if (epoll_ctl(r->ep, EPOLL_CTL_MOD, fd, &ev) == 0) *now = want;
+}
+
+/* Watches each socket for what its buffer can take next. */
+static void rewatch(relay *r) {
+  int up_pending = r->up_at < r->up_len && !r->mhd_gone;
+  int reading_client = !r->request_done && !up_pending;
+  uint32_t client = (reading_client ? EPOLLIN : 0) | (r->down_at < r->down_len ? EPOLLOUT : 0);
+  uint32_t mhd = (r->down_at == r->down_len && !r->mhd_gone ? EPOLLIN : 0) |
+                 (up_pending ? EPOLLOUT : 0);
+  watch(r, r->client_fd, &r->client_events, client, &r->client_end);
+  if (r->mhd_hup && !r->mhd_unwatched)
+    r->mhd_unwatched = epoll_ctl(r->ep, EPOLL_CTL_DEL, r->mhd_fd, NULL) == 0;
+  if (!r->mhd_hup) watch(r, r->mhd_fd, &r->mhd_events, mhd, &r->mhd_end);
+}
+
+static relay_state pump(relay *r, api_response *rs) {
+  relay_state st = pump_up(r, rs);
+  if (st == RELAY_GOING) st = pump_down(r);
+  if (st == RELAY_GOING) rewatch(r);
+  return st;
+}
+
+relay_state relay_on_event(relay_end *e, uint32_t events, api_response *refusal) {
+  relay *r = e->relay;
+  if (r->closed) return RELAY_GOING;
+  if (events & (EPOLLHUP | EPOLLERR)) {
+    if (e == &r->client_end) return RELAY_GONE; /* reset, or gone both ways */
+    r->mhd_hup = 1;
+  }
+  return pump(r, refusal);
+}
+
+relay_state relay_on_tick(relay *r, double now_s, api_response *refusal) {
+  if (r->closed) return RELAY_GOING;
+  if (now_s - r->last_s > r->lim.idle_timeout_s) return RELAY_GONE;
+  if (r->request_done || now_s <= r->body_deadline_s) return RELAY_GOING;
+  char secs[16];
+  snprintf(secs, sizeof secs, "%d", r->lim.body_timeout_s);
+  relay_state st = refuse(r, refusal, 408, "request_timeout",
+                          "the request body did not arrive within %s s of its head "
+                          "(body_timeout_s)", secs);
+  if (st == RELAY_GOING) rewatch(r);
+  return st;
+}
