@@ -1092,6 +1092,10 @@ components:
         with Transfer-Encoding, more than one Content-Length, a space before
         a header's colon, no Host, bare LF, line folding.  The connection is
         closed.
+        A chunked body that breaks the chunked coding (a size that is not
+        hexadecimal or passes 64 bits, no CRLF after a chunk's data, a bad
+        extension or trailer) gets the same code, the message starting
+        `malformed chunked body:` and naming the rule.
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
@@ -1123,7 +1127,7 @@ components:
           schema: {$ref: '#/components/schemas/Error'}
           example: {error: {code: conflict, message: "job 42 is succeeded; only queued or running jobs can be cancelled"}}
     TooLarge:
-      description: The body exceeds the limit (code `payload_too_large`).
+      description: The body exceeds the limit (code `payload_too_large`); a chunked body as soon as a chunk's size passes it.
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}

@@ -6,9 +6,10 @@
 ** socket of its own: http_gate.c accepts, checks each request head and hands
 ** the connection over (MHD_add_connection).  Each answer closes its
 ** connection, so that every request passes the gate.  Request bodies are
-** accumulated by us up to max_body_bytes (a larger declared Content-Length
-** is answered 413 by the gate, a larger chunked body 413 when it ends) within
-** body_timeout_s; state-changing requests from a foreign Origin get 403.
+** accumulated by us up to max_body_bytes (the gate answers 413 for a
+** larger declared Content-Length, and reads chunked bodies itself,
+** http_relay.h) within body_timeout_s; state-changing requests from a
+** foreign Origin get 403.
 ** Handlers only validate and enqueue, and file bodies are streamed from disk,
 ** so slow clients never hold a worker and the pool stays responsive.
 */

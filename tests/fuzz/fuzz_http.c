@@ -9,7 +9,11 @@
 ** Input: "METHOD TARGET\n", header lines "Name: value\n", a blank line,
 ** then the body.  TARGET's query ("?k=v&k2") becomes the arguments.  The
 ** header value "Bearer admin" stands for the admin's real token, so that
-** the fuzzer reaches the routes behind authentication.
+** the fuzzer reaches the routes behind authentication.  With the header
+** "Transfer-Encoding: chunked" the body is read first as the gate's relay
+** reads it (server/http_chunked.c), in pieces of 1 to 8 bytes as the body's
+** first byte says: a refusal is answered as the gate answers it, an
+** unfinished body not at all, a finished one decoded is the request's body.
 ** Every answer must carry a status; an error answer the JSON error object.
 */
 #include <jansson.h>
@@ -21,6 +25,8 @@
 #include <unistd.h>
 
 #include "api.h"
+#include "http_chunked.h"
+#include "http_errors.h"
 #include "kinds.h"
 #include "packings.h"
 #include "store.h"
@@ -63,6 +69,7 @@ static int setup(void) {
 
 typedef struct parsed {
   char *method, *path, *content_type, *authorization;
+  int chunked;
   api_query_arg args[MAX_ARGS];
   size_t nargs;
   const char *body;
@@ -111,6 +118,7 @@ static int parse(char *text, size_t len, parsed *p) {
       while (*v == ' ') v++;
       if (strcasecmp(line, "content-type") == 0) p->content_type = v;
       if (strcasecmp(line, "authorization") == 0) p->authorization = v;
+      if (strcasecmp(line, "transfer-encoding") == 0) p->chunked = strcasecmp(v, "chunked") == 0;
     }
     line = e + 1;
   }
@@ -129,6 +137,32 @@ static void check_answer(const api_response *rs) {
   }
 }
 
+/* Decodes p's chunked body in place, fed in pieces; 0 when it is whole,
+** 1 when it is unfinished, -1 refused (*rs the gate's answer). */
+static int dechunk(parsed *p, api_response *rs) {
+  http_chunked c;
+  http_chunked_init(&c, 256);
+  char *out = (char *)p->body; /* decoded bytes never overtake the input */
+  size_t at = 0, len = 0, piece = p->body_len ? 1 + (unsigned char)p->body[0] % 8 : 1;
+  while (at < p->body_len && !http_chunked_done(&c) && !http_chunked_error(&c)) {
+    size_t avail = p->body_len - at < piece ? p->body_len - at : piece;
+    const char *d;
+    size_t n;
+    size_t used = http_chunked_next(&c, p->body + at, avail, 3, &d, &n);
+    if (used > avail || n > used || (used == 0 && !http_chunked_error(&c))) abort();
+    if (n) memmove(out + len, d, n);
+    len += n;
+    at += used;
+  }
+  if (http_chunked_error(&c)) {
+    api_error(rs, 400, "malformed_request", NULL, "malformed chunked body: %s",
+              http_chunked_error(&c));
+    return -1;
+  }
+  p->body_len = len;
+  return http_chunked_done(&c) ? 0 : 1;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static int ready;
@@ -141,7 +175,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   memcpy(text, data, size);
   text[size] = '\0';
   parsed p;
-  if (parse(text, size, &p) == 0) {
+  int ok = parse(text, size, &p) == 0;
+  api_response refused;
+  api_response_init(&refused);
+  int chunks = ok && p.chunked ? dechunk(&p, &refused) : 0;
+  if (chunks < 0) check_answer(&refused);
+  api_response_free(&refused);
+  if (ok && chunks == 0) {
     const char *authz = p.authorization && strcmp(p.authorization, "Bearer admin") == 0
                             ? admin_bearer : p.authorization;
     user_info caller;
