@@ -11,7 +11,8 @@ heads:
   while the client still holds the rest of the body;
 * good chunked bodies (several chunks, extensions, trailers, "Expect:
   100-continue") submit a job that runs and upload a packing, answered as
-  the same body with a Content-Length is;
+  the same body with a Content-Length is; libmicrohttpd's early answers
+  (403 for a foreign Origin) come back through the relay;
 * a body whose chunk framing trickles is answered 408 at body_timeout_s;
 * on the Unix socket (--socket) a chunked request's caller is the Unix
   user of the client, never the daemon's own: run as root, the client is
@@ -105,8 +106,8 @@ def oversized(d, auth):
 def good(d, auth):
     # Several chunks, an extension, a trailer; then with "Expect: 100-continue".
     body = b"7;part=1\r\n" + SPEC[:7] + b"\r\n" + chunks_of(SPEC[7:], 5)[:-2] + b"X-Sum: 1\r\n\r\n"
-    got, _, answer, data = exchange(d.port, chunked_head(auth) + body)
-    check(got == 201, "a good chunked submission -> %d %r" % (got, data[:400]))
+    got, _, answer, data = exchange(d.port, chunked_head(auth) + body + HEALTH)
+    check(got == 201 and answers(data) == 1, "a good chunked submission (and a pipelined health check) -> %r" % data[:600])
     job = json.loads(answer)
     check(d.wait_state(job["id"], ("succeeded", "failed"))["state"] == "succeeded", "the chunked job ran")
     s = connect(d.port, timeout=15)
@@ -119,6 +120,11 @@ def good(d, auth):
     finally:
         s.close()
     check(parse(data)[0] == 201, "after 100 Continue -> %r" % data[:300])
+    # libmicrohttpd's own early answer (a foreign Origin) comes back whole.
+    got, headers, answer, data = exchange(d.port, chunked_head(auth, extra=b"Origin: http://evil.example\r\n") +
+                                          chunks_of(SPEC, 8))
+    err = error_of(got, headers, answer)
+    check(got == 403 and err and err["code"] == "forbidden_origin", "chunked from a foreign origin -> %r" % data[:300])
     # A body of 3 MiB, chunked and with a Content-Length: the same answer.
     big = b'{"kind": "selftest", "params": {"duration_s": 0}, "name": "' + b"n" * (3 << 20) + b'"}'
     plain = exchange(d.port, b"POST /v1/jobs HTTP/1.1\r\nHost: x\r\n" + auth +
