@@ -704,8 +704,7 @@ static int mhd_routine(const char *text) {
       "Setting TCP_CORK option to ON state failed: Operation not supported",
       "Setting TCP_CORK option to OFF state failed: Operation not supported",
       "Failed to push the data from buffers to the network.",
-      "Connection socket is closed when reading request due to the error: detected "
-      "connection closure"};
+      "Connection socket is closed when reading request due to the error"};
   for (size_t i = 0; i < sizeof routine / sizeof *routine; i++)
     if (strncmp(text, routine[i], strlen(routine[i])) == 0) return 1;
   return 0;
