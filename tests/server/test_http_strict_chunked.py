@@ -14,6 +14,7 @@ heads:
   the same body with a Content-Length is; libmicrohttpd's early answers
   (403 for a foreign Origin) come back through the relay;
 * a body whose chunk framing trickles is answered 408 at body_timeout_s;
+* relayed requests count toward per_ip_connection_limit;
 * on the Unix socket (--socket) a chunked request's caller is the Unix
   user of the client, never the daemon's own: run as root, the client is
   `nobody`."""
@@ -141,6 +142,29 @@ def good(d, auth):
           "a chunked packing upload -> %d %r" % (got, data[:400]))
 
 
+def counted(d, auth):
+    """Relayed requests count as the address's connections: with
+    per_ip_connection_limit = 4 and four chunked bodies under way from one
+    address (none can be shed: they are in their requests), a fifth
+    connection from it is refused 503; another address is still served."""
+    src = "127.0.0.7"
+    held = [connect(d.port, src) for _ in range(4)]
+    try:
+        for s in held:  # libmicrohttpd has it once it says "100 Continue"
+            s.sendall(chunked_head(auth, extra=b"Expect: 100-continue\r\n"))
+            check(s.recv(64).startswith(b"HTTP/1.1 100 "), "a relayed request under way")
+
+        def fifth():
+            got, headers, answer, _ = exchange(d.port, b"", source=src)
+            err = error_of(got, headers, answer)
+            return got == 503 and err and "per_ip_connection_limit 4" in err["message"]
+        d.wait_until("a fifth connection from %s to be refused" % src, fifth)
+        check(exchange(d.port, HEALTH)[0] == 200, "health from another address while %s is full" % src)
+    finally:
+        for s in held:
+            s.close()
+
+
 def late(d, auth):
     """body_timeout_s = 2: chunk framing (an extension) trickled a byte every
     0.3 s is answered 408, however long it goes on."""
@@ -205,7 +229,8 @@ def test(binary, *_unused):
         broken(d, auth)
         oversized(d, auth)
         good(d, auth)
-    with_daemon(binary, {}, body)
+        counted(d, auth)
+    with_daemon(binary, {"per_ip_connection_limit": 4}, body)
 
     tmp = tempfile.mkdtemp(prefix="creepd-chunked-")
     os.chmod(tmp, 0o755)  # nobody reaches the socket
