@@ -20,7 +20,7 @@
 ** Each answer closes its connection (http.c adds "Connection: close"), so
 ** every request passes here.  Over TLS the head cannot be read before MHD
 ** decrypts it: TLS connections get the limits at accept and are handed over
-** at once.
+** at once (their chunked bodies are MHD's to read, too).
 */
 #ifndef CREEPD_HTTP_GATE_H
 #define CREEPD_HTTP_GATE_H
