@@ -14,7 +14,7 @@ target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_r
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
 foreach(t test_sha256 test_canon test_router test_store test_api test_config
-    test_json_oom test_http_head test_events test_path_scrub)
+    test_json_oom test_http_head test_http_chunked test_events test_path_scrub)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
@@ -89,6 +89,9 @@ endforeach()
 # loopback addresses; big results downloaded concurrently, the daemon's RSS
 # read from /proc.  Each is bounded in time and count.
 server_py_test(http_strict "sanitize" 300 ${SELFTEST})
+# Chunked bodies read by the gate's relay: broken syntax, limits, deadline,
+# good uploads, the Unix socket's caller.
+server_py_test(http_strict_chunked "sanitize;fault" 300 ${SELFTEST})
 server_py_test(http_slow_clients "sanitize;fault" 300 ${SELFTEST})
 server_py_test(http_result_stream "fault" 300 ${SELFTEST})
 # Result files that xarray (python3-xarray, python3-h5netcdf) opens with
