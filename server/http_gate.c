@@ -52,7 +52,9 @@ typedef struct held {
   addr_key key;
   double accepted_s, deadline_s;
   int lingering;
+  int forgotten;             /* out of g.held; freed after the epoll batch */
   size_t index;              /* in g.held */
+  struct held *next_forgotten;
 } held;
 
 typedef struct mhd_conn {    /* one connection MHD holds */
@@ -72,6 +74,7 @@ static struct {
   relay **relays;            /* chunked requests relayed (http_relay.h) */
   size_t nrelays, relay_cap;
   int relays_closed;         /* some are to be freed after this batch */
+  held *forgotten;           /* likewise: connections forgotten this batch */
   char *peek;                /* max_header_bytes + 1 */
   pthread_mutex_t mu;        /* guards the four below */
   mhd_conn *mhd_list;
@@ -160,12 +163,26 @@ static held *newest_idle(const addr_key *k) {
   return best;
 }
 
+/* A connection is freed only after the epoll batch that forgot it: one
+** event can forget another connection (an accept sheds the newest idle
+** one, and drops it when the linger set is full or descriptors run out)
+** whose own event may come later in the same batch. */
 static void forget(held *h) {
   epoll_ctl(g.ep, EPOLL_CTL_DEL, h->fd, NULL);
   if (h->lingering) g.lingering--;
   g.held[h->index] = g.held[--g.n];
   g.held[h->index]->index = h->index;
-  free(h);
+  h->forgotten = 1;
+  h->next_forgotten = g.forgotten;
+  g.forgotten = h;
+}
+
+static void free_forgotten(void) {
+  while (g.forgotten) {
+    held *next = g.forgotten->next_forgotten;
+    free(g.forgotten);
+    g.forgotten = next;
+  }
 }
 
 static void drop(held *h) {
@@ -430,7 +447,8 @@ static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen
   }
   held *h = calloc(1, sizeof *h);
   if (!h) return -1;
-  *h = (held){0, fd, listener, *sa, salen, *k, time_mono_s(), 0, 0, g.n};
+  *h = (held){.fd = fd, .listener = listener, .sa = *sa, .salen = salen, .key = *k,
+              .accepted_s = time_mono_s(), .index = g.n};
   h->deadline_s = h->accepted_s + g.lim.headers_timeout_s;
   struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = h};
   if (epoll_ctl(g.ep, EPOLL_CTL_ADD, fd, &ev) < 0) {
@@ -558,15 +576,18 @@ static void *gate_main(void *arg) {
       }
       if (p == &g.ls[0] || p == &g.ls[1]) on_accept(p == &g.ls[0] ? 0 : 1);
       else if (*(int *)p == RELAY_TAG) on_relay_event(p, evs[i].events);
+      else if (((held *)p)->forgotten) continue;
       else if (((held *)p)->lingering) on_linger_data(p);
       else on_head_data(p);
     }
     free_closed_relays();
+    free_forgotten();
     double now = time_mono_s();
     if (now >= next_tick) {
       on_tick();
       next_tick = now + TICK_MS / 1000.0;
     }
+    free_forgotten();
   }
   return NULL;
 }
@@ -624,6 +645,7 @@ void gate_stop(void) {
     pthread_mutex_unlock(&g.mu);
   }
   while (g.n > 0) drop(g.held[g.n - 1]);
+  free_forgotten();
   for (size_t i = 0; i < g.nrelays; i++) {
     if (!relay_closed(g.relays[i])) close(relay_close(g.relays[i]));
     relay_free(g.relays[i]);
