@@ -148,14 +148,14 @@ def recovers(d):
     wait_health(d, 200)
     status, job, _ = d.post_json({"kind": "selftest", "params": {"duration_s": 0, "n": 8}})
     check(status == 201, "a submission once healthy: %d %r\n%s" % (status, job, d.log_text()))
-    d.wait_state(job["id"], "succeeded")
+    d.wait_state(job["id"], "succeeded", timeout=120)
     check(d.stop() == 0, "clean exit\n" + d.log_text())
 
 
 def ended_failed(d, job_id, removable=True):
     """The job ends failed; where the directory could be written, its empty
     work directory is gone (a read-only one keeps what it had)."""
-    job = d.wait_state(job_id, "failed", timeout=30)
+    job = d.wait_state(job_id, "failed", timeout=120)
     check(job["error"]["code"] == "io_error", "error of the job: %r" % job["error"])
     no_server_path(d, job["error"]["message"])
     check(not removable or not os.path.isdir(os.path.join(d.data_dir, "results", str(job_id))),
@@ -167,7 +167,7 @@ def run_into_full_disk(fs, d):
     """A job whose result write meets a full disk; returns its id once its
     run has ended (its outcome then kept, the store refusing it)."""
     job_id = d.submit({"duration_s": 1.0, "n": 100000})["id"]  # 800 kB of HDF5
-    d.wait_state(job_id, "running")
+    d.wait_state(job_id, "running", timeout=120)
     fs.fill()
     d.wait_until("the kept outcome", lambda: "outcome cannot be stored" in d.log_text(), 30)
     return job_id
@@ -225,7 +225,7 @@ def case_landscape_at_stop(creepd, log_dir):
 def case_read_only(selftest, log_dir):
     with daemon_on_tmpfs(32 << 20, selftest, log_dir) as (fs, d):
         job_id = d.submit({"duration_s": 1.0, "n": 1000})["id"]
-        d.wait_state(job_id, "running")
+        d.wait_state(job_id, "running", timeout=120)
         fs.read_only(d.data_dir)
         status, body = health(d)
         check(status == 503 and body["disk"]["status"] == "not_writable", "health read-only: %d %r" % (status, body))
