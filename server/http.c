@@ -644,6 +644,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
   if (!r && !(r = *con_cls = req_new())) return MHD_NO;
   if (!r->headers_seen) {
     r->headers_seen = 1;
+    gate_head_arrived(c);
     note_request(c, r, url, method);
     r->auth = cls == &socket_mark ? peer_auth(c, &r->caller)
                                   : auth_resolve(MHD_lookup_connection_value(

@@ -59,6 +59,10 @@ typedef struct held {
 
 typedef struct mhd_conn {    /* one connection MHD holds */
   addr_key key;
+  int fd;                    /* its socket (MHD's: only shut down, never closed) */
+  double accepted_s;         /* monotonic, when MHD took it */
+  int head_pending;          /* a TLS connection whose head is not in yet */
+  int shut;                  /* shut down here: closing, no longer counted */
   struct mhd_conn *prev, *next;
 } mhd_conn;
 
@@ -76,11 +80,13 @@ static struct {
   int relays_closed;         /* some are to be freed after this batch */
   held *forgotten;           /* likewise: connections forgotten this batch */
   char *peek;                /* max_header_bytes + 1 */
-  pthread_mutex_t mu;        /* guards the four below */
+  pthread_mutex_t mu;        /* guards the six below */
   mhd_conn *mhd_list;
   size_t mhd_n;
   int given[LINGER_MAX];     /* gate_refuse_fd's, to adopt */
   size_t ngiven;
+  int *unread;               /* handed to MHD unread (TLS), not started yet */
+  size_t nunread, unread_cap;
 } g = {.mu = PTHREAD_MUTEX_INITIALIZER, .ep = -1, .wake = -1};
 
 static addr_key key_of(const struct sockaddr *sa) {
@@ -100,6 +106,20 @@ static int same_key(const addr_key *a, const addr_key *b) {
 
 /* -- MHD's connections ------------------------------------------------ */
 
+/* Was fd handed over from a listener whose heads the gate cannot read
+** (TLS)?  Forgets it (g.mu held).  MHD may start a connection added from
+** outside in one of its own threads, later, and a connection's daemon is
+** then a pool worker, not the listener's: the gate notes the descriptors
+** it hands over unread instead. */
+static int take_unread(int fd) {
+  for (size_t i = 0; i < g.nunread; i++)
+    if (g.unread[i] == fd) {
+      g.unread[i] = g.unread[--g.nunread];
+      return 1;
+    }
+  return 0;
+}
+
 void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_context,
                             enum MHD_ConnectionNotificationCode code) {
   (void)cls;
@@ -108,8 +128,13 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
     mhd_conn *m = calloc(1, sizeof *m);
     const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+    const union MHD_ConnectionInfo *fi =
+        MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
     if (m) {
       m->key = key_of(ci ? ci->client_addr : NULL);
+      m->fd = fi ? fi->connect_fd : -1;
+      m->accepted_s = time_mono_s();
+      m->head_pending = m->fd >= 0 && take_unread(m->fd);
       m->next = g.mhd_list;
       if (g.mhd_list) g.mhd_list->prev = m;
       g.mhd_list = m;
@@ -128,6 +153,52 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
   pthread_mutex_unlock(&g.mu);
 }
 
+void gate_head_arrived(struct MHD_Connection *c) {
+  const union MHD_ConnectionInfo *ci =
+      MHD_get_connection_info(c, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+  pthread_mutex_lock(&g.mu);
+  mhd_conn *m = ci ? ci->socket_context : NULL;
+  if (m) m->head_pending = 0;
+  pthread_mutex_unlock(&g.mu);
+}
+
+/* Shuts m down (g.mu held): MHD sees the end, closes it and tells us.  The
+** socket is MHD's until that notice, which comes before MHD closes it, so
+** the descriptor cannot have been reused for another connection. */
+static void shut_mhd_conn(mhd_conn *m) {
+  shutdown(m->fd, SHUT_RDWR);
+  m->shut = 1;
+}
+
+/* Over TLS, heads the gate cannot read get their total deadline here: a
+** connection whose first head has not reached the request handler within
+** headers_timeout_s of its accept is shut down (no answer: the gate cannot
+** write TLS records). */
+static void expire_tls_heads(double now) {
+  pthread_mutex_lock(&g.mu);
+  for (mhd_conn *m = g.mhd_list; m; m = m->next)
+    if (m->head_pending && !m->shut && now > m->accepted_s + g.lim.headers_timeout_s) {
+      log_debug(0, "http: a TLS connection sent no request head within %d s "
+                   "(headers_timeout_s): closed", g.lim.headers_timeout_s);
+      shut_mhd_conn(m);
+    }
+  pthread_mutex_unlock(&g.mu);
+}
+
+/* Sheds the newest TLS connection still without its head (of address k,
+** or any when k is NULL); 1 if there was one. */
+static int shed_tls(const addr_key *k) {
+  pthread_mutex_lock(&g.mu);
+  mhd_conn *best = NULL;
+  for (mhd_conn *m = g.mhd_list; m; m = m->next)
+    if (m->head_pending && !m->shut && (!k || same_key(&m->key, k)) &&
+        (!best || m->accepted_s > best->accepted_s))
+      best = m;
+  if (best) shut_mhd_conn(best);
+  pthread_mutex_unlock(&g.mu);
+  return best != NULL;
+}
+
 /* -- the connections held here ---------------------------------------- */
 
 static size_t count_address(const addr_key *k, size_t *total) {
@@ -135,9 +206,12 @@ static size_t count_address(const addr_key *k, size_t *total) {
   for (size_t i = 0; i < g.n; i++)
     if (!g.held[i]->lingering && same_key(&g.held[i]->key, k)) n++;
   pthread_mutex_lock(&g.mu);
-  for (const mhd_conn *m = g.mhd_list; m; m = m->next)
-    if (same_key(&m->key, k)) n++;
-  *total = g.n - g.lingering + g.mhd_n;
+  size_t shut = 0;
+  for (const mhd_conn *m = g.mhd_list; m; m = m->next) {
+    shut += m->shut;
+    if (same_key(&m->key, k) && !m->shut) n++;
+  }
+  *total = g.n - g.lingering + g.mhd_n - shut;
   pthread_mutex_unlock(&g.mu);
   return n;
 }
@@ -271,8 +345,8 @@ static int make_room(const addr_key *k) {
   size_t mine = count_address(k, &total);
   if (k->family != AF_UNIX && mine >= (size_t)g.lim.per_ip_connection_limit) {
     held *v = newest_idle(k);
-    if (!v) return 0;
-    shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
+    if (v) shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
+    else if (!shed_tls(k)) return 0;
     total--;
   }
   /* A relay holds two descriptors more than a connection: it counts twice
@@ -282,9 +356,11 @@ static int make_room(const addr_key *k) {
   int by_files = !by_limit && total + g.nrelays >= (size_t)cap;
   if (by_limit || by_files) {
     held *v = newest_idle(NULL);
-    if (!v) return 0;
-    shed(v, by_files ? "connection_limit (lowered to fit the open-files limit)" : "connection_limit",
-         by_files ? cap : g.lim.connection_limit);
+    if (v)
+      shed(v, by_files ? "connection_limit (lowered to fit the open-files limit)" : "connection_limit",
+           by_files ? cap : g.lim.connection_limit);
+    else if (!shed_tls(NULL))
+      return 0;
   }
   return 1;
 }
@@ -292,6 +368,35 @@ static int make_room(const addr_key *k) {
 static void hand_over(int fd, int listener, const struct sockaddr *sa, socklen_t salen) {
   if (MHD_add_connection(g.ls[listener].mhd, fd, sa, salen) != MHD_YES)
     log_warn(0, "http: MHD did not take a connection: %s", strerror(errno)); /* closed it */
+}
+
+/* Notes fd as handed over unread (gate_notify_connection takes it); 0, or
+** -1 when out of memory (the connection then gets no head deadline). */
+static int note_unread(int fd) {
+  pthread_mutex_lock(&g.mu);
+  int ok = g.nunread < g.unread_cap;
+  if (!ok) {
+    size_t cap = g.unread_cap ? 2 * g.unread_cap : 64;
+    int *p = realloc(g.unread, cap * sizeof *p);
+    if ((ok = p != NULL)) {
+      g.unread = p;
+      g.unread_cap = cap;
+    }
+  }
+  if (ok) g.unread[g.nunread++] = fd;
+  pthread_mutex_unlock(&g.mu);
+  return ok ? 0 : -1;
+}
+
+/* A TLS connection: MHD reads its head; the gate keeps its deadline. */
+static void hand_over_unread(int fd, int listener, const struct sockaddr *sa,
+                             socklen_t salen) {
+  if (note_unread(fd) < 0) log_warn(0, "http: out of memory: a TLS connection without a head deadline");
+  if (MHD_add_connection(g.ls[listener].mhd, fd, sa, salen) == MHD_YES) return;
+  log_warn(0, "http: MHD did not take a connection: %s", strerror(errno)); /* closed it */
+  pthread_mutex_lock(&g.mu);
+  take_unread(fd);
+  pthread_mutex_unlock(&g.mu);
 }
 
 static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen_t salen,
@@ -509,7 +614,8 @@ static void on_accept(int listener) {
     }
     addr_key k = key_of((struct sockaddr *)&sa);
     if (!make_room(&k)) refuse_at_accept(fd);
-    else if (!g.ls[listener].check_heads) hand_over(fd, listener, (struct sockaddr *)&sa, salen);
+    else if (!g.ls[listener].check_heads)
+      hand_over_unread(fd, listener, (struct sockaddr *)&sa, salen);
     else if (hold(fd, listener, &sa, salen, &k) < 0) close(fd);
   }
 }
@@ -545,6 +651,7 @@ static void adopt_given(void) {
 static void on_tick(void) {
   double now = time_mono_s();
   resume_listeners(now);
+  expire_tls_heads(now);
   char message[160];
   snprintf(message, sizeof message,
            "the request head did not arrive within %d s (headers_timeout_s)",
@@ -646,6 +753,11 @@ void gate_stop(void) {
   }
   while (g.n > 0) drop(g.held[g.n - 1]);
   free_forgotten();
+  pthread_mutex_lock(&g.mu);
+  free(g.unread);
+  g.unread = NULL;
+  g.nunread = g.unread_cap = 0;
+  pthread_mutex_unlock(&g.mu);
   for (size_t i = 0; i < g.nrelays; i++) {
     if (!relay_closed(g.relays[i])) close(relay_close(g.relays[i]));
     relay_free(g.relays[i]);

@@ -20,7 +20,9 @@
 ** Each answer closes its connection (http.c adds "Connection: close"), so
 ** every request passes here.  Over TLS the head cannot be read before MHD
 ** decrypts it: TLS connections get the limits at accept and are handed over
-** at once (their chunked bodies are MHD's to read, too).
+** at once (their heads and chunked bodies are MHD's to read); the gate still
+** keeps their head deadline and sheds the newest of them without a head,
+** by shutting the socket down (gate_head_arrived tells it which have one).
 */
 #ifndef CREEPD_HTTP_GATE_H
 #define CREEPD_HTTP_GATE_H
@@ -56,6 +58,10 @@ void gate_stop(void);
 ** its own refusals: for an answer MHD 0.9.75 cannot queue (in the middle of
 ** a body).  Plain connections only; frees rs.  Any thread. */
 void gate_refuse_fd(int fd, api_response *rs);
+
+/* The request handler's first call for a request: its connection's head
+** is in (a TLS connection's head deadline no longer applies).  Any thread. */
+void gate_head_arrived(struct MHD_Connection *c);
 
 /* MHD_OPTION_NOTIFY_CONNECTION: counts the connections MHD holds, by address. */
 void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_context,

@@ -1,0 +1,124 @@
+"""test_tls_slow_clients: over TLS, where the gate cannot read request
+heads, slow clients still cannot hold the server (docs/daemon.md, "Limits
+of the HTTP layer").  A head trickled one byte at a time after the
+handshake, and a connection that never starts its handshake, are closed at
+headers_timeout_s (each byte well inside the idle timeout, which alone
+would keep them open); a client at per_ip_connection_limit with silent TLS
+connections still gets its next request served, the newest silent one
+being shed.  Bounded: a dozen sockets, about 15 s.
+
+Usage: test_tls_slow_clients.py CREEPD_SELFTEST_BINARY
+"""
+import os
+import shutil
+import socket
+import ssl
+import tempfile
+import time
+
+from harness import Daemon, check, check_clean_stop, main
+from rawhttp import connect
+from test_tls import make_cert
+
+HEADERS_S, PER_IP = 2, 4
+FLOODER = "127.0.0.2"
+
+
+def tls_connect(d, context, source="127.0.0.1"):
+    return context.wrap_socket(connect(d.port, source=source, timeout=15), server_hostname="127.0.0.1")
+
+
+def closed_by_server(s, wait_s):
+    """True if the server ends s within wait_s (EOF, reset or a TLS error)."""
+    s.settimeout(wait_s)
+    try:
+        return s.recv(1) == b""
+    except socket.timeout:
+        return False
+    except (OSError, ssl.SSLError):
+        return True
+
+
+def trickle(s, data, interval_s, until_s):
+    """rawhttp.trickle over TLS: a closed connection also shows as an SSL
+    error."""
+    sent = 0
+    while sent < len(data) and time.monotonic() < until_s:
+        try:
+            s.send(data[sent:sent + 1])
+        except (OSError, ssl.SSLError):
+            break
+        sent += 1
+        time.sleep(interval_s)
+    return sent
+
+
+def trickled_head(d, context):
+    s = tls_connect(d, context)
+    head = b"GET /v1/health HTTP/1.1\r\nHost: x\r\nX-Pad: " + b"a" * 60 + b"\r\n\r\n"
+    t0 = time.monotonic()
+    sent = trickle(s, head, 0.2, t0 + 12)
+    took = time.monotonic() - t0
+    check(sent < len(head) and took < 8, "a trickled TLS head was not cut: %d of %d bytes in %.1f s"
+          % (sent, len(head), took))
+    check(closed_by_server(s, 5), "the trickled TLS connection is still open")
+    s.close()
+    print("trickled TLS head cut after %d bytes, %.1f s" % (sent, took))
+
+
+def silent_handshake(d):
+    s = connect(d.port, timeout=15)
+    t0 = time.monotonic()
+    closed = closed_by_server(s, 10)
+    took = time.monotonic() - t0
+    check(closed and took < 8, "a connection without a handshake: closed %s after %.1f s" % (closed, took))
+    s.close()
+
+
+def shed_silent(d, context):
+    silent = [tls_connect(d, context, FLOODER) for _ in range(PER_IP)]
+    s = tls_connect(d, context, FLOODER)
+    s.sendall(b"GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\n")
+    s.settimeout(10)
+    answer = b""
+    try:
+        while True:
+            part = s.recv(65536)
+            if not part:
+                break
+            answer += part
+    except (OSError, ssl.SSLError):
+        pass
+    s.close()
+    check(answer.startswith(b"HTTP/1.1 200"), "a request at the address's limit -> %r" % answer[:80])
+    check(sum(closed_by_server(x, 1) for x in silent) >= 1, "no silent TLS connection was shed")
+    for x in silent:
+        x.close()
+
+
+def test(binary, *_unused):
+    tmp = tempfile.mkdtemp(prefix="creepd-tls-slow-")
+    try:
+        cert, key = make_cert(tmp)
+        context = ssl.create_default_context(cafile=cert)
+        conf = os.path.join(tmp, "creepd.conf")
+        with open(conf, "w") as f:
+            f.write("headers_timeout_s = %d\nper_ip_connection_limit = %d\n" % (HEADERS_S, PER_IP))
+        d = Daemon(binary, workers=1, extra=["--config", conf, "--tls-cert", cert, "--tls-key", key],
+                   ssl_context=context)
+        try:
+            d.start()
+            trickled_head(d, context)
+            silent_handshake(d)
+            shed_silent(d, context)
+            status, _, _ = d.get("/v1/health")
+            check(status == 200, "the daemon still answers health")
+            check_clean_stop(d)
+        finally:
+            d.cleanup()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main(test)
