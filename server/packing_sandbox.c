@@ -1,14 +1,14 @@
 /*
 ** packing_sandbox: HDF5 uploads read in a child under limits (see
-** packing_sandbox.h).  The child's verdict is one JSON object on its
-** stdout: {"ok": true}, or {"code": N, "message": "...", "out_of_memory": b}.
+** packing_sandbox.h).  The child's answer on its stdout is the grains it
+** read and checked, or its refusal, as a packing_wire stream
+** (engine/dem/packing_wire.h), which the parent reads within the same
+** limits of bytes and grains.
 */
 #include "packing_sandbox.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <jansson.h>
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
@@ -24,6 +24,7 @@
 #include "h5util.h"
 #include "lammps_proc.h"
 #include "log.h"
+#include "packing_wire.h"
 #include "packings.h"
 #include "timeutil.h"
 
@@ -36,9 +37,10 @@
 #endif
 
 #define FIELD "body"
-#define VERDICT_MAX 4096
 /* How often the parent looks at the child's memory and the clock. */
 #define WATCH_MS 20
+/* What one read of the child's pipe takes. */
+#define PIPE_CHUNK (1 << 16)
 
 extern char **environ;
 
@@ -96,14 +98,14 @@ static long long resident_bytes(pid_t pid) {
   return rss * sysconf(_SC_PAGESIZE);
 }
 
-static int spawn_child(const char *in, const char *out, int out_fd, pid_t *pid) {
+static int spawn_child(const char *in, int out_fd, pid_t *pid) {
   char bytes[32], secs[32], grains[32], parent[32];
   snprintf(bytes, sizeof bytes, "%zu", lim_g.max_bytes);
   snprintf(secs, sizeof secs, "%g", lim_g.timeout_s);
   snprintf(grains, sizeof grains, "%lld", lim_g.max_grains);
   snprintf(parent, sizeof parent, "%ld", (long)getpid());
   char *argv[] = {"creepd", "packing-convert", "--max-bytes", bytes, "--timeout-s", secs,
-                  "--max-grains", grains, "--parent", parent, (char *)in, (char *)out, NULL};
+                  "--max-grains", grains, "--parent", parent, (char *)in, NULL};
   posix_spawn_file_actions_t fa;
   posix_spawnattr_t at;
   int rc = posix_spawn_file_actions_init(&fa); /* these return the error number */
@@ -131,60 +133,52 @@ static int spawn_child(const char *in, const char *out, int out_fd, pid_t *pid) 
   return rc;
 }
 
-/* Reads the child's verdict (at most VERDICT_MAX bytes, the rest dropped)
-** until it exits, its deadline passes or its memory exceeds the limit;
-** then the child is reaped (killed first if need be). */
-static stop_cause watch_child(cr_proc *p, int fd, char *buf, size_t *len) {
-  double deadline = time_mono_s() + lim_g.timeout_s;
+/* What the pipe gave: the reader of the child's answer, and how its stream
+** went (0 open, 1 ended, -1 broken: the reader refused it, in *err). */
+typedef struct answer_pipe {
+  int fd;
+  int state;
+  unsigned char *chunk; /* PIPE_CHUNK bytes */
+  dem_wire_reader wire;
+  cr_error err;
+} answer_pipe;
+
+/* Feeds what the pipe holds now to the reader; 0 when it would block. */
+static void drain(answer_pipe *a) {
+  while (a->state == 0) {
+    ssize_t r = read(a->fd, a->chunk, PIPE_CHUNK);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0 && errno == EAGAIN) return;
+    if (r <= 0) {
+      a->state = 1;
+      return;
+    }
+    if (dem_wire_reader_feed(&a->wire, a->chunk, (size_t)r, &a->err) < 0) a->state = -1;
+  }
+}
+
+/* Reads the child's answer until it exits, its deadline passes, its
+** memory exceeds the limit or its stream breaks the reader's rules; then
+** the child is reaped (killed first if need be). */
+static stop_cause watch_child(cr_proc *p, answer_pipe *a) {
+  double deadline = time_mono_s() + lim_g.timeout_s, next_look = 0;
   stop_cause cause = STOP_NONE;
-  int open_fd = 1;
   while (!cr_proc_poll(p)) {
-    if (time_mono_s() >= deadline) cause = STOP_TIME;
-    else if (resident_bytes(p->pid) > (long long)lim_g.max_bytes) cause = STOP_MEMORY;
-    if (cause != STOP_NONE) {
+    double now = time_mono_s();
+    if (now >= deadline) cause = STOP_TIME;
+    else if (now >= next_look && resident_bytes(p->pid) > (long long)lim_g.max_bytes)
+      cause = STOP_MEMORY;
+    if (cause != STOP_NONE || a->state < 0) {
       cr_proc_kill(p, 0);
       break;
     }
-    struct pollfd pfd = {fd, POLLIN, 0};
-    if (!open_fd || poll(&pfd, 1, WATCH_MS) <= 0) {
-      if (!open_fd) usleep(WATCH_MS * 1000);
-      continue;
-    }
-    char chunk[512];
-    ssize_t r = read(fd, chunk, sizeof chunk);
-    if (r <= 0) {
-      if (r == 0 || errno != EINTR) open_fd = 0;
-      continue;
-    }
-    size_t take = (size_t)r < VERDICT_MAX - *len ? (size_t)r : VERDICT_MAX - *len;
-    memcpy(buf + *len, chunk, take);
-    *len += take;
+    if (now >= next_look) next_look = now + WATCH_MS / 1000.0;
+    struct pollfd pfd = {a->fd, POLLIN, 0};
+    if (a->state != 0) usleep(WATCH_MS * 1000);
+    else if (poll(&pfd, 1, WATCH_MS) > 0) drain(a);
   }
-  if (open_fd && cause == STOP_NONE) { /* what the child wrote before exiting */
-    ssize_t r;
-    while (*len < VERDICT_MAX && (r = read(fd, buf + *len, VERDICT_MAX - *len)) > 0)
-      *len += (size_t)r;
-  }
+  if (cause == STOP_NONE) drain(a); /* what the child wrote before exiting */
   return cause;
-}
-
-/* A child killed while writing leaves its atomic writer's temporary file,
-** out.tmp.CHILD.N (cr_tmp_path_for), beside out. */
-static void remove_child_tmp(const char *out, pid_t child) {
-  char prefix[1200], dir[1200];
-  const char *slash = strrchr(out, '/');
-  snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - out) : 1, slash ? out : ".");
-  int n = snprintf(prefix, sizeof prefix, "%s.tmp.%ld.", slash ? slash + 1 : out, (long)child);
-  DIR *d = opendir(dir);
-  if (!d || n < 0 || (size_t)n >= sizeof prefix) {
-    if (d) closedir(d);
-    return;
-  }
-  struct dirent *e;
-  while ((e = readdir(d)))
-    if (strncmp(e->d_name, prefix, (size_t)n) == 0 && unlinkat(dirfd(d), e->d_name, 0) < 0)
-      log_warn(0, "packings: cannot remove %s/%s: %s", dir, e->d_name, strerror(errno));
-  closedir(d);
 }
 
 static int limit_refusal(stop_cause cause, cr_error *err) {
@@ -203,25 +197,16 @@ static int limit_refusal(stop_cause cause, cr_error *err) {
                       lim_g.timeout_s), -1;
 }
 
-/* The child's own verdict; 1 if it gave none. */
-static int child_verdict(const char *buf, size_t len, cr_error *err) {
-  json_t *v = json_loadb(buf, len, 0, NULL);
-  int rc = 1;
-  if (json_is_true(json_object_get(v, "ok"))) {
-    rc = 0;
-  } else if (json_is_string(json_object_get(v, "message"))) {
-    const char *m = json_string_value(json_object_get(v, "message"));
-    if (strncmp(m, FIELD ": ", strlen(FIELD) + 2) == 0) m += strlen(FIELD) + 2; /* set again */
-    rc = -1; /* cr_error_set returns the code */
-    if (json_is_true(json_object_get(v, "out_of_memory")))
-      limit_refusal(STOP_MEMORY, err);
-    else if (json_integer_value(json_object_get(v, "code")) == CR_EINVAL)
-      cr_error_set(err, CR_EINVAL, FIELD, "%s", m);
-    else
-      cr_error_set(err, CR_EIO, NULL, "reading the upload: %s", m);
-  }
-  json_decref(v);
-  return rc;
+/* The child's refusal, in its words and on its field. */
+static int child_refusal(const dem_wire_answer *ans, cr_error *err) {
+  const cr_error *c = &ans->refusal;
+  const char *m = c->message;
+  size_t nf = strlen(c->field);
+  if (nf && strncmp(m, c->field, nf) == 0 && strncmp(m + nf, ": ", 2) == 0)
+    m += nf + 2; /* cr_error_set writes the field again */
+  if (ans->out_of_memory) return limit_refusal(STOP_MEMORY, err);
+  if (c->code == CR_EINVAL) return cr_error_set(err, CR_EINVAL, c->field, "%s", m), -1;
+  return cr_error_set(err, CR_EIO, NULL, "reading the upload: %s", m), -1;
 }
 
 static stop_cause cause_of_exit(const cr_proc *p) {
@@ -230,38 +215,80 @@ static stop_cause cause_of_exit(const cr_proc *p) {
   return STOP_NONE;
 }
 
-int packing_sandbox_convert(const char *in, const char *out, cr_error *err) {
+/* The answer of a child that ran to its end: its packing, its refusal, or
+** why there is neither. */
+static int child_answer(const cr_proc *p, answer_pipe *a, dem_state *s,
+                        dem_walls_kind *walls, dem_packing_rules *rules, cr_error *err) {
+  dem_wire_answer ans;
+  int whole = a->state > 0 && dem_wire_reader_finish(&a->wire, &ans, &a->err) == 0;
+  int clean = !p->signaled && p->exit_code == 0;
+  if (whole && ans.kind == DEM_WIRE_PACKING && clean) {
+    *s = ans.state;
+    *walls = ans.walls;
+    *rules = ans.rules;
+    return 0;
+  }
+  if (whole && ans.kind == DEM_WIRE_REFUSAL) {
+    child_refusal(&ans, err);
+    dem_wire_answer_free(&ans);
+    return -1;
+  }
+  if (whole) dem_wire_answer_free(&ans);
+  int said = a->wire.got > 0;
+  log_warn(0, "packings: an HDF5 upload's reader ended with %s %d%s%s",
+           p->signaled ? "signal" : "status", p->signaled ? p->exit_code - 128 : p->exit_code,
+           whole ? " after its answer" : said ? ", its answer refused: " : " and no answer",
+           whole || !said ? "" : a->err.message);
+  if (!p->signaled && (p->exit_code == 127 || p->exit_code == 2))
+    return cr_error_set(err, CR_EIO, NULL, "the packing reader could not run"), -1;
+  if (said && !whole && clean)
+    return cr_error_set(err, CR_EINVAL, FIELD,
+                        "the HDF5 body's reader gave no usable answer (%s)",
+                        a->err.message), -1;
+  return limit_refusal(cause_of_exit(p), err);
+}
+
+int packing_sandbox_read(const char *in, dem_state *s, dem_walls_kind *walls,
+                         dem_packing_rules *rules, cr_error *err) {
+  memset(s, 0, sizeof *s);
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) < 0)
     return cr_error_set(err, CR_EIO, NULL, "pipe: %s", strerror(errno)), -1;
   cr_proc p = {0};
-  int e = spawn_child(in, out, fds[1], &p.pid);
+  int e = spawn_child(in, fds[1], &p.pid);
   close(fds[1]);
   if (e != 0) {
     close(fds[0]);
     return cr_error_set(err, CR_EIO, NULL, "cannot start %s packing-convert: %s", exe_g,
                         strerror(e)), -1;
   }
-  char buf[VERDICT_MAX];
-  size_t len = 0;
-  pid_t child = p.pid;
-  stop_cause cause = watch_child(&p, fds[0], buf, &len);
-  close(fds[0]);
-  if (cause != STOP_NONE || p.signaled) remove_child_tmp(out, child);
-  if (cause != STOP_NONE) {
-    log_warn(0, "packings: an HDF5 upload's reader was stopped at its %s limit",
-             cause == STOP_TIME ? "time" : "memory");
-    return limit_refusal(cause, err);
+  answer_pipe a = {.fd = fds[0], .chunk = malloc(PIPE_CHUNK)};
+  cr_error_clear(&a.err);
+  dem_wire_reader_init(&a.wire, lim_g.max_bytes, lim_g.max_grains);
+  int rc = -1;
+  if (!a.chunk || fcntl(a.fd, F_SETFL, O_NONBLOCK) < 0) {
+    cr_proc_kill(&p, 0);
+    cr_error_set(err, CR_EIO, NULL, "reading the packing reader's answer: %s",
+                 a.chunk ? strerror(errno) : "out of memory");
+  } else {
+    stop_cause cause = watch_child(&p, &a);
+    if (cause != STOP_NONE) {
+      log_warn(0, "packings: an HDF5 upload's reader was stopped at its %s limit",
+               cause == STOP_TIME ? "time" : "memory");
+      limit_refusal(cause, err);
+    } else if (a.state < 0) {
+      log_warn(0, "packings: an HDF5 upload's reader was stopped: its answer: %s",
+               a.err.message);
+      cr_error_set(err, CR_EINVAL, FIELD, "the HDF5 body's reader gave no usable answer (%s)",
+                   a.err.message);
+    } else {
+      rc = child_answer(&p, &a, s, walls, rules, err);
+    }
   }
-  int rc = child_verdict(buf, len, err);
-  if (rc == 0 && !p.signaled && p.exit_code == 0) return 0;
-  if (rc < 0) return -1;
-  log_warn(0, "packings: an HDF5 upload's reader ended with %s %d%s",
-           p.signaled ? "signal" : "status", p.signaled ? p.exit_code - 128 : p.exit_code,
-           rc == 1 ? " and no verdict" : " after its verdict");
-  if (!p.signaled && (p.exit_code == 127 || p.exit_code == 2))
-    return cr_error_set(err, CR_EIO, NULL, "the packing reader could not run"), -1;
-  return limit_refusal(cause_of_exit(&p), err);
+  close(a.fd);
+  free(a.chunk);
+  dem_wire_reader_free(&a.wire);
+  return rc;
 }
 
 /* ---- the child ------------------------------------------------------ */
@@ -282,17 +309,8 @@ static int apply_limits(size_t max_bytes, double timeout_s) {
   return rc;
 }
 
-static int print_verdict(int rc, const cr_error *err, int out_of_memory) {
-  json_t *v = rc == 0 ? json_pack("{s:b}", "ok", 1)
-                      : json_pack("{s:i, s:s, s:b}", "code", (int)err->code, "message",
-                                  err->message, "out_of_memory", out_of_memory);
-  int ok = v && json_dumpf(v, stdout, JSON_COMPACT) == 0 && fflush(stdout) == 0;
-  json_decref(v);
-  return ok ? 0 : -1;
-}
-
 int packing_sandbox_child_main(int argc, char **argv) {
-  if (argc != 11 || strcmp(argv[1], "--max-bytes") || strcmp(argv[3], "--timeout-s") ||
+  if (argc != 10 || strcmp(argv[1], "--max-bytes") || strcmp(argv[3], "--timeout-s") ||
       strcmp(argv[5], "--max-grains") || strcmp(argv[7], "--parent")) {
     fprintf(stderr, "creepd packing-convert: for the daemon's own use\n");
     return 2;
@@ -310,15 +328,19 @@ int packing_sandbox_child_main(int argc, char **argv) {
   cr_h5_lock();
   cr_h5_quiet();
   cr_h5_unlock();
-  store_packing figures;
+  dem_state s;
+  dem_walls_kind walls;
+  dem_packing_rules rules;
   cr_error err;
   cr_error_clear(&err);
   errno = 0;
-  int rc = packings_convert(argv[9], PACKING_HDF5, argv[10], &figures, &err);
+  int rc = packings_read_upload(argv[9], PACKING_HDF5, &s, &walls, &rules, &err);
   /* An allocation refused under the limit leaves ENOMEM behind, whatever
   ** message the library then gave. */
   int out_of_memory = rc != 0 && errno == ENOMEM;
-  if (rc != 0) unlink(argv[10]);
-  if (print_verdict(rc, &err, out_of_memory) < 0) return 2;
+  int put = rc == 0 ? dem_wire_write_packing(stdout, &s, walls, &rules)
+                    : dem_wire_write_refusal(stdout, &err, out_of_memory);
+  if (rc == 0) dem_state_free(&s);
+  if (put < 0) return 2;
   return rc == 0 ? 0 : 1;
 }

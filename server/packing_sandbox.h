@@ -7,12 +7,16 @@
 ** hold its thread, the process-wide HDF5 lock and the daemon's memory.  So
 ** the daemon spawns its own binary (/proc/self/exe, posix_spawn: the daemon
 ** is threaded) as `creepd packing-convert`, which sets its own rlimits,
-** reads the upload with the usual readers and checks (packings_convert) and
-** writes a canonical creepd packing, or writes the refusal to its stdout.
-** The parent waits with a deadline and a watch on the child's resident
-** memory, kills and reaps it past either, and then reads only the file
-** creepd's writer made.  Uploads are checked at most max_concurrent_uploads
-** at a time (http.c), so that many children at most.
+** reads the upload with the usual readers and checks (packings_read_upload)
+** and writes the grains, or its refusal, to its stdout as a flat binary
+** stream (engine/dem/packing_wire.h).  The parent reads that stream with a
+** deadline and a watch on the child's resident memory, kills and reaps the
+** child past either or when the stream breaks its rules (its sizes against
+** the limits, its length exact), and the caller checks the grains again
+** (packings_write_canonical) and writes the canonical file itself: the
+** HDF5 library in the daemon never reads a byte that a client or the
+** child wrote.  Uploads are checked at most max_concurrent_uploads at a
+** time (http.c), so that many children at most.
 **
 ** Only the daemon's main enables this (packing_sandbox_enable); without it
 ** (unit tests and fuzz harnesses that link creepd_core and have no daemon
@@ -24,6 +28,7 @@
 #include <stddef.h>
 
 #include "cr_error.h"
+#include "dem.h"
 
 typedef struct packing_sandbox_limits {
   size_t max_bytes;      /* packing_read_max_bytes: the child's memory */
@@ -36,14 +41,17 @@ typedef struct packing_sandbox_limits {
 int packing_sandbox_enable(const char *exe, const packing_sandbox_limits *lim);
 int packing_sandbox_enabled(void);
 
-/* The upload at in converted by a child to a canonical packing at out.
-** 0; or -1 with *err: CR_EINVAL on "body" for what the readers refuse and
-** for a child stopped at its limits ("could not be read within ..."),
-** CR_EIO when no child could run. */
-int packing_sandbox_convert(const char *in, const char *out, cr_error *err);
+/* The upload at in read and checked by a child: 0 with its grains in *s
+** (the caller frees them), *walls and the *rules they passed; or -1 with
+** *err: the child's refusal in its words and on its field (CR_EINVAL on
+** "body" for what the readers refuse), CR_EINVAL on "body" for a child
+** stopped at its limits ("could not be read within ...") or whose answer
+** broke the stream's rules, CR_EIO when no child could run. */
+int packing_sandbox_read(const char *in, dem_state *s, dem_walls_kind *walls,
+                         dem_packing_rules *rules, cr_error *err);
 
 /* `creepd packing-convert --max-bytes B --timeout-s S --max-grains N
-** --parent PID IN OUT`, the child's side; its exit status. */
+** --parent PID IN`, the child's side; its exit status. */
 int packing_sandbox_child_main(int argc, char **argv);
 
 #endif

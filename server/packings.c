@@ -294,23 +294,38 @@ static int place_upload(void *user, int64_t id, store_packing *p) {
   return 0;
 }
 
-int packings_convert(const char *in, packing_format fmt, const char *out,
-                     store_packing *p, cr_error *err) {
+int packings_read_upload(const char *in, packing_format fmt, dem_state *s,
+                         dem_walls_kind *walls, dem_packing_rules *rules, cr_error *err) {
+  memset(s, 0, sizeof *s);
   struct stat st;
   if (stat(in, &st) < 0)
     return cr_error_set(err, CR_EIO, NULL, "upload vanished: %s", strerror(errno)), -1;
   if (st.st_size == 0) return refuse(err, "the body is empty");
-  dem_state s;
-  memset(&s, 0, sizeof s);
-  dem_walls_kind walls;
-  dem_packing_rules rules;
-  if (read_packing(in, fmt, (long long)st.st_size, &s, &walls, &rules, err) < 0) return -1;
-  int rc = check_state(&s, &rules, p, err);
+  if (read_packing(in, fmt, (long long)st.st_size, s, walls, rules, err) < 0) return -1;
+  store_packing figures;
+  if (check_state(s, rules, &figures, err) == 0) return 0;
+  dem_state_free(s);
+  return -1;
+}
+
+int packings_write_canonical(const dem_state *s, dem_walls_kind walls,
+                             const dem_packing_rules *rules, const char *out,
+                             store_packing *p, cr_error *err) {
+  if (check_state(s, rules, p, err) < 0) return -1;
   /* Rewritten, not kept as sent: the stored file is exactly a packing
   ** (nothing else an HDF5 upload may carry), whatever came in, and the
   ** side walls it was built for, which decide the sweeps it may start
   ** (a walled one uploaded as periodic would be refused under its walls). */
-  if (rc == 0 && dem_packing_write_h5_walls(out, &s, walls, err) != 0) rc = -1;
+  return dem_packing_write_h5_walls(out, s, walls, err) != 0 ? -1 : 0;
+}
+
+int packings_convert(const char *in, packing_format fmt, const char *out,
+                     store_packing *p, cr_error *err) {
+  dem_state s;
+  dem_walls_kind walls;
+  dem_packing_rules rules;
+  if (packings_read_upload(in, fmt, &s, &walls, &rules, err) < 0) return -1;
+  int rc = packings_write_canonical(&s, walls, &rules, out, p, err);
   dem_state_free(&s);
   return rc;
 }
@@ -331,15 +346,21 @@ static int describe_file(const char *path, const char *what, store_packing *p,
   return rc;
 }
 
-/* The upload as a canonical packing at tmp, with its figures in *p: an
+/* The upload as a canonical packing at tmp, with its figures in *p.  An
 ** HDF5 body is read by a child under limits when the daemon runs
-** (packing_sandbox.h), and tmp, creepd's own file, read back here. */
+** (packing_sandbox.h), whose answer is grains on a pipe, never a file to
+** parse: the daemon checks them and writes tmp itself. */
 static int convert_upload(const char *path, packing_format fmt, const char *tmp,
                           store_packing *p, cr_error *err) {
   if (fmt != PACKING_HDF5 || !packing_sandbox_enabled())
     return packings_convert(path, fmt, tmp, p, err);
-  if (packing_sandbox_convert(path, tmp, err) < 0) return -1;
-  return describe_file(tmp, "the converted upload", p, err);
+  dem_state s;
+  dem_walls_kind walls;
+  dem_packing_rules rules;
+  if (packing_sandbox_read(path, &s, &walls, &rules, err) < 0) return -1;
+  int rc = packings_write_canonical(&s, walls, &rules, tmp, p, err);
+  dem_state_free(&s);
+  return rc;
 }
 
 int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,

@@ -23,6 +23,7 @@
 #include <stdint.h>
 
 #include "cr_error.h"
+#include "dem.h"
 #include "store.h"
 
 typedef enum { PACKING_FORMAT_NONE = -1, PACKING_LAMMPS = 0, PACKING_HDF5 = 1 } packing_format;
@@ -50,11 +51,24 @@ int packings_upload_open(char *path, size_t n);
 int packings_ingest(const char *path, packing_format fmt, int64_t owner_id,
                     store_packing *out, cr_error *err);
 
-/* Reads the upload at in as fmt, checks it and writes it as a canonical
-** creepd packing to out (the figures of the row in *p, rest untouched);
-** 0, or -1 with *err (CR_EINVAL on "body": not a usable packing).  Reads
-** hostile input with the HDF5 library: the daemon runs it only in a child
+/* Reads the upload at in as fmt and checks it (dem_packing_check with the
+** radius range an HDF5 packing declares; at least one mobile grain): 0 with
+** the grains in *s (the caller frees them), what it was built for in y in
+** *walls and the rules it was checked by in *rules; or -1 with *err
+** (CR_EINVAL on "body": not a usable packing).  Reads hostile input with
+** the HDF5 library: the daemon runs it on an HDF5 body only in a child
 ** (packing_sandbox.h). */
+int packings_read_upload(const char *in, packing_format fmt, dem_state *s,
+                         dem_walls_kind *walls, dem_packing_rules *rules, cr_error *err);
+
+/* Checks grains read by packings_read_upload (here or in the child) by the
+** same rules and writes them as a canonical creepd packing to out, the
+** figures of their row in *p (rest untouched).  0, or -1 with *err. */
+int packings_write_canonical(const dem_state *s, dem_walls_kind walls,
+                             const dem_packing_rules *rules, const char *out,
+                             store_packing *p, cr_error *err);
+
+/* Both in this process: the upload at in as a canonical packing at out. */
 int packings_convert(const char *in, packing_format fmt, const char *out,
                      store_packing *p, cr_error *err);
 

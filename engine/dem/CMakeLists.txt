@@ -7,7 +7,7 @@
 add_library(cr_dem STATIC
   state.c params.c contact/contact.c contact/hertz_mindlin.c
   contact/hertz_mindlin_loop.c contact/hertz_mindlin_params.c contact/restitution.c rng.c
-  perturb.c thread_pool.c neighbor.c screen.c sim.c packing_h5.c packing_check.c checkpoint.c)
+  perturb.c thread_pool.c neighbor.c screen.c sim.c packing_h5.c packing_check.c packing_wire.c checkpoint.c)
 target_include_directories(cr_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/contact)
 target_link_libraries(cr_dem PUBLIC cr_common cr_io Threads::Threads m)

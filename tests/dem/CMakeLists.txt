@@ -11,7 +11,7 @@ add_executable(dem_tool dem_tool.c)
 target_link_libraries(dem_tool PRIVATE dem_test_support)
 
 foreach(t test_dem_energy test_dem_neighbor test_dem_checkpoint test_dem_io
-    test_dem_perturb test_dem_perturb_sparse test_dem_walls)
+    test_dem_perturb test_dem_perturb_sparse test_dem_walls test_packing_wire)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE dem_test_support)
   add_test(NAME ${t} COMMAND ${t})
