@@ -1,6 +1,7 @@
 # tests/fuzz: libFuzzer harnesses of what reads hostile input (issue 15):
 # the spec validators of the three kinds, the LAMMPS data reader, the HDF5
-# packing reader and the HTTP request path below libmicrohttpd.  Each has
+# packing reader, the reader of the HDF5 upload child's answer
+# (packing_wire) and the HTTP request path below libmicrohttpd.  Each has
 # a seed corpus (corpus/NAME) and the inputs that once crashed it
 # (regressions/NAME).
 #
@@ -21,6 +22,7 @@ set(CREEPD_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the bounded runs in ctes
 set(FUZZ_LIBS_spec cr_landscape cr_flux_fit cr_sweep)
 set(FUZZ_LIBS_lammps_data cr_lammps cr_dem)
 set(FUZZ_LIBS_packing_h5 cr_dem)
+set(FUZZ_LIBS_packing_wire cr_dem)
 set(FUZZ_LIBS_http creepd_core)
 # HDF5's own leak on corrupt object headers (lsan-hdf5.supp says which);
 # suppressions match whole allocation stacks, and libhdf5 has no frame
@@ -59,7 +61,7 @@ function(fuzz_inputs src dst)
   endforeach()
 endfunction()
 
-foreach(name spec lammps_data packing_h5 http)
+foreach(name spec lammps_data packing_h5 http packing_wire)
   set(seeds ${CMAKE_CURRENT_BINARY_DIR}/inputs/corpus/${name})
   set(regressions ${CMAKE_CURRENT_BINARY_DIR}/inputs/regressions/${name})
   fuzz_inputs(${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${seeds})
