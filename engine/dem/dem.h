@@ -361,11 +361,26 @@ typedef enum {
 } dem_walls_kind;
 const char *dem_walls_kind_name(dem_walls_kind k);
 
+/* The fastest grains of a packing: what the time step's rule needs
+** (dem_packing_check_step below). */
+typedef struct dem_packing_motion {
+  double r_min_m;            /* the smallest radius */
+  double speed_max_m_s;      /* the largest speed |v| */
+  long long speed_max_id;    /* of this grain (0: every grain at rest) */
+  double spin_speed_max_m_s; /* the largest surface speed of a spin, |w| r */
+  long long spin_speed_max_id;
+} dem_packing_motion;
+
 typedef struct dem_packing_summary {
   long long n, n_mobile;
   double r_min_m, r_max_m, mobile_d_mean_m, density_r_min_kg_m3;
   double lo[3], hi[3];
   dem_walls_kind side_walls;  /* from the file; summarize: none */
+  /* the fastest grains (summary_speed_max_m_s, summary_speed_max_id,
+  ** summary_spin_speed_max_m_s, summary_spin_speed_max_id); has_motion 0
+  ** for a file written before they were kept */
+  dem_packing_motion motion;
+  int has_motion;
 } dem_packing_summary;
 /* CR_EINVAL (field "params.packing") for a grain without positive radius
 ** and mass; n_mobile may be 0 (callers decide). */
@@ -391,11 +406,14 @@ int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
 ** speed of its spin) at most speed_max_m_s.  CR_EINVAL on field naming
 ** the grain.
 ** DEM_PACKING_SPEED_MAX_M_S bounds what any packing may carry: no
-** gravity-driven flow of grains reaches it (free fall through 50 km); an
-** engine start tightens it to r_min / dt (dem_packing_speed_max_for_step),
-** the speed at which the smallest grain moves its own radius in one step,
-** so that no contact is jumped over (with the default time step that is
-** about 7 times the grains' shear wave speed). */
+** gravity-driven flow of grains reaches it (free fall through 50 km).  A
+** time step tightens it to r_min / dt (dem_packing_speed_limit_m_s), the
+** speed at which the smallest grain moves its own radius in one step, so
+** that no contact is jumped over (with the default time step that is
+** about 7 times the grains' shear wave speed): dem_packing_check_step, on
+** the packing's fastest grains (dem_packing_motion, which a packing file's
+** summary keeps), the one checker that a sweep's validation and the
+** engine's start both run. */
 #define DEM_PACKING_SPEED_MAX_M_S 1000.0
 #define DEM_IMAGE_MAX (1 << 24)
 typedef struct dem_packing_rules {
@@ -405,7 +423,11 @@ typedef struct dem_packing_rules {
 void dem_packing_rules_default(dem_packing_rules *r);
 int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
                       const char *field, cr_error *err);
-double dem_packing_speed_max_for_step(const dem_state *s, double dt_s);
+void dem_packing_motion_of(const dem_state *s, dem_packing_motion *m);
+double dem_packing_speed_limit_m_s(double r_min_m, double dt_s);
+/* CR_EINVAL on field, naming the grain, its speed, dt and the limit. */
+int dem_packing_check_step(const dem_packing_motion *m, double dt_s, const char *field,
+                           cr_error *err);
 
 /* Checkpoints: full state (forces included), params, contact and wall
 ** (floor, side walls) history, neighbour list, step counter, time and RNG state, written

@@ -66,11 +66,18 @@ static int check_position(const dem_state *s, size_t i, const char *field,
   return 0;
 }
 
+static double grain_speed(const dem_state *s, size_t i) {
+  return sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i] + s->vz[i] * s->vz[i]);
+}
+
+static double grain_spin(const dem_state *s, size_t i) {
+  return sqrt(s->wx[i] * s->wx[i] + s->wy[i] * s->wy[i] + s->wz[i] * s->wz[i]);
+}
+
 /* Speed and the surface speed of the spin, both at most speed_max. */
 static int check_motion(const dem_state *s, size_t i, double speed_max,
                         const char *field, cr_error *err) {
-  double v = sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i] + s->vz[i] * s->vz[i]);
-  double w = sqrt(s->wx[i] * s->wx[i] + s->wy[i] * s->wy[i] + s->wz[i] * s->wz[i]);
+  double v = grain_speed(s, i), w = grain_spin(s, i);
   if (!isfinite(v) || v > speed_max)
     return cr_error_set(err, CR_EINVAL, field,
                         "grain %lld: speed %g m/s is above %g m/s", s->id[i], v,
@@ -125,10 +132,47 @@ int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
   return 0;
 }
 
-double dem_packing_speed_max_for_step(const dem_state *s, double dt_s) {
-  double r_min = INFINITY;
-  for (size_t i = 0; i < s->n; i++)
-    if (s->radius[i] < r_min) r_min = s->radius[i];
-  double v = r_min / dt_s;
+void dem_packing_motion_of(const dem_state *s, dem_packing_motion *m) {
+  memset(m, 0, sizeof *m);
+  m->r_min_m = INFINITY;
+  for (size_t i = 0; i < s->n; i++) {
+    double v = grain_speed(s, i), w = grain_spin(s, i) * s->radius[i];
+    if (s->radius[i] < m->r_min_m) m->r_min_m = s->radius[i];
+    if (!(v <= m->speed_max_m_s)) { /* NaN included: the check refuses it */
+      m->speed_max_m_s = v;
+      m->speed_max_id = s->id[i];
+    }
+    if (!(w <= m->spin_speed_max_m_s)) {
+      m->spin_speed_max_m_s = w;
+      m->spin_speed_max_id = s->id[i];
+    }
+  }
+  if (s->n == 0) m->r_min_m = 0;
+}
+
+double dem_packing_speed_limit_m_s(double r_min_m, double dt_s) {
+  double v = r_min_m / dt_s;
   return isfinite(v) && v < DEM_PACKING_SPEED_MAX_M_S ? v : DEM_PACKING_SPEED_MAX_M_S;
+}
+
+int dem_packing_check_step(const dem_packing_motion *m, double dt_s, const char *field,
+                           cr_error *err) {
+  double limit = dem_packing_speed_limit_m_s(m->r_min_m, dt_s);
+  const char *what = "speed";
+  double v = m->speed_max_m_s;
+  long long id = m->speed_max_id;
+  if (!(m->speed_max_m_s <= limit) || !(m->spin_speed_max_m_s <= limit)) {
+    if (m->speed_max_m_s <= limit) {
+      what = "surface speed of its spin";
+      v = m->spin_speed_max_m_s;
+      id = m->spin_speed_max_id;
+    }
+    return cr_error_set(err, CR_EINVAL, field,
+                        "grain %lld of the packing has a %s of %g m/s; a time step of "
+                        "%g s allows at most %g m/s (the smallest grain's radius %g m "
+                        "per step, r_min / dt, so that no contact is stepped over, and "
+                        "at most %g m/s)", id, what, v, dt_s, limit, m->r_min_m,
+                        DEM_PACKING_SPEED_MAX_M_S);
+  }
+  return 0;
 }

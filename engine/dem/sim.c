@@ -151,13 +151,18 @@ static int size_buffers(dem_sim *sim, cr_error *err) {
   return 0;
 }
 
-/* The packing's physical rules (dem_packing_check, the upload's), first
-** with the fixed speed bound, then, once the time step is known, with the
-** speed at which the smallest grain crosses its radius in one step. */
+/* The packing's physical rules (dem_packing_check, the upload's) with the
+** fixed speed bound, then, once the time step is known, the time step's
+** (dem_packing_check_step, which a sweep's validation runs on the same
+** packing first: here it is a safety net). */
 static int check_grains(const dem_sim *sim, double dt_s, cr_error *err) {
+  if (dt_s > 0) {
+    dem_packing_motion m;
+    dem_packing_motion_of(&sim->s, &m);
+    return dem_packing_check_step(&m, dt_s, "params.packing", err) ? -1 : 0;
+  }
   dem_packing_rules r;
   dem_packing_rules_default(&r);
-  if (dt_s > 0) r.speed_max_m_s = dem_packing_speed_max_for_step(&sim->s, dt_s);
   return dem_packing_check(&sim->s, &r, "params.packing", err) ? -1 : 0;
 }
 

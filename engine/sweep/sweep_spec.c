@@ -850,6 +850,19 @@ static int check_side_walls(const cr_sweep_spec *s, const cr_sweep_geometry *g,
   return 0;
 }
 
+/* A loaded packing's grains at the time step (the engine start's rule,
+** dem_packing_check_step): refused here, so that an accepted sweep never
+** fails on it.  Named on the time step when the spec gives one, else on
+** the packing. */
+static int check_packing_motion(const cr_sweep_spec *s, const cr_sweep_geometry *g,
+                                double dt_s, cr_error *err) {
+  if (!g->has_motion) return 0;
+  const char *field = !s->timestep_auto ? "params.timestep_s"
+                      : s->packing == CR_SWEEP_PACKING_ID ? "params.packing.id"
+                                                         : "params.packing.file";
+  return dem_packing_check_step(&g->motion, dt_s, field, err) ? -1 : 0;
+}
+
 /* The server's limits on grains, cost and MPI ranks, after the rules of
 ** the spec itself.  The cost comes before the ranks: a sweep this server
 ** cannot afford (the paper-fig2 preset on a small machine) is refused for
@@ -897,6 +910,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
                 "%.6g s is above the Rayleigh time %.6g s of the smallest grain "
                 "(use \"auto\" or at most ~0.1 of it)", d->timestep_s,
                 d->rayleigh_time_s);
+  if (check_packing_motion(s, geo, d->timestep_s, err) < 0) return -1;
   d->skin_m = s->skin_in_m ? s->skin : s->skin * geo->d_mean_m;
   if (check_box(s, geo, d->skin_m, err) < 0) return -1;
   if (check_side_walls(s, geo, err) < 0) return -1;

@@ -133,8 +133,35 @@ static void checker_rules(void) {
   s.z[0] = s.hi[2] + 1; /* far above the box's top */
   cr_error_clear(&err);
   CHECK(dem_packing_check(&s, &r, "body", &err) == CR_EINVAL);
-  /* r_min / dt: a grain moving its radius in a step */
-  CHECK_NEAR(dem_packing_speed_max_for_step(&s, 1e-5), 0.0013 / 1e-5, 0, 0.3);
+  s.z[0] = s.lo[2] + 0.003;
+  /* r_min / dt: a grain moving its radius in a step, at most the bound */
+  CHECK_NEAR(dem_packing_speed_limit_m_s(0.0013, 1e-5), 130, 0, 1e-12);
+  CHECK_NEAR(dem_packing_speed_limit_m_s(0.0013, 1e-9), DEM_PACKING_SPEED_MAX_M_S, 0, 0);
+  dem_packing_motion m;
+  s.vx[1] = 3, s.vy[1] = 4;          /* 5 m/s */
+  s.wz[2] = 2000 / s.radius[2];       /* surface speed 2000 m/s */
+  dem_packing_motion_of(&s, &m);
+  CHECK_NEAR(m.speed_max_m_s, 5, 0, 1e-12);
+  CHECK_INT(m.speed_max_id, s.id[1]);
+  CHECK_NEAR(m.spin_speed_max_m_s, 2000, 0, 1e-12);
+  CHECK_INT(m.spin_speed_max_id, s.id[2]);
+  cr_error_clear(&err);
+  CHECK(dem_packing_check_step(&m, 1e-3, "params.timestep_s", &err) == CR_EINVAL);
+  CHECK_STR(err.field, "params.timestep_s");
+  char want[160];
+  snprintf(want, sizeof want, "grain %lld of the packing has a speed of 5 m/s; a time step "
+           "of 0.001 s allows at most %g m/s", s.id[1], m.r_min_m / 1e-3);
+  CHECK_HAS(err.message, want);
+  cr_error_clear(&err);
+  CHECK(dem_packing_check_step(&m, 1e-7, "params.packing.id", &err) == CR_EINVAL);
+  snprintf(want, sizeof want, "grain %lld of the packing has a surface speed of its spin "
+           "of 2000 m/s; a time step of 1e-07 s allows at most 1000 m/s", s.id[2]);
+  CHECK_HAS(err.message, want);
+  m.spin_speed_max_m_s = 1;
+  cr_error_clear(&err);
+  CHECK_INT(dem_packing_check_step(&m, 1e-7, "params.packing.id", &err), 0);
+  m.speed_max_m_s = NAN; /* never passes */
+  CHECK(dem_packing_check_step(&m, 1e-7, "params.packing.id", &err) == CR_EINVAL);
   dem_state_free(&s);
 }
 

@@ -9,7 +9,9 @@ velocity, duplicate ids, a radius outside the declared summary range, a
 dataset larger than n_grains (once a 633 TB malloc), datasets never written
 (fill values: a 5.5 KB file once stored as 640 MB) and a compressed file
 declaring more grains than its bytes can hold.  The sound packing of each
-format is accepted, so the checks refuse what they should and only that."""
+format is accepted, so the checks refuse what they should and only that.
+Then grains a packing may carry but a sweep's time step may not: refused
+when the sweep is submitted (422), never when it runs."""
 import json
 import os
 import tempfile
@@ -19,6 +21,7 @@ import numpy
 
 from harness import Daemon, check, main
 from sweep_util import lattice_lammps_data
+from test_packings import by_id
 
 LAMMPS = {"Content-Type": "application/x-lammps-data"}
 HDF5 = {"Content-Type": "application/x-hdf5"}
@@ -180,6 +183,62 @@ def hdf5_cases(d):
             ["declares 200000 grains", "in a body this size"])
 
 
+def sweep_on(pid, timestep_s):
+    spec = by_id(pid, timestep_s=timestep_s)
+    spec["params"]["theta_deg"] = [10]
+    return spec
+
+
+def refused_sweep(d, what, spec, field, words):
+    status, answer, _h = d.post_json(spec)
+    err = (answer or {}).get("error", {})
+    check(status == 422 and err.get("field") == field, "%s: %d %r" % (what, status, answer))
+    for w in words:
+        check(w in err.get("message", ""), "%s: %r not in %r" % (what, w, err.get("message")))
+
+
+def fast_grain_cases(d):
+    """Grains within the upload's bound (1000 m/s) but faster than a sweep's
+    time step allows (r_min / dt: 250 m/s at 6e-6 s for these 1.5 mm
+    radii) are accepted as packings and refused when a sweep names them
+    (issue 15: once a 201 and then a failed job), on the time step it
+    gives, else on the packing; the summary keeps the fastest grains, and
+    a stored file without them is read whole."""
+    text, _grains = lattice_lammps_data()
+    status, fast = upload(d, edit_line(text, "Velocities", 27, 1, "500").encode(), LAMMPS)
+    check(status == 201, "a grain at 500 m/s is a packing: %d %r" % (status, fast))
+    a, _lo, _hi = lattice_arrays()
+    omega = a["omega"].copy()
+    omega[4, 1] = 300 / 0.0015
+    status, spin = upload(d, h5_bytes(None, omega=omega), HDF5)
+    check(status == 201, "a spin of 300 m/s is a packing: %d %r" % (status, spin))
+    if not fast or not spin:
+        return
+    rule = "a time step of 6e-06 s allows at most 250 m/s"
+    refused_sweep(d, "500 m/s at 6e-6 s", sweep_on(fast["id"], 6e-6), "params.timestep_s",
+                  ["grain 27 of the packing has a speed of 500 m/s", rule, "r_min / dt"])
+    refused_sweep(d, "spin at 6e-6 s", sweep_on(spin["id"], 6e-6), "params.timestep_s",
+                  ["grain 5 of the packing has a surface speed of its spin of 300 m/s", rule])
+    refused_sweep(d, "500 m/s, auto", sweep_on(fast["id"], "auto"), "params.packing.id",
+                  ["grain 27 of the packing has a speed of 500 m/s", "allows at most"])
+    path = os.path.join(d.data_dir, "packings", fast["id"] + ".h5")
+    with h5py.File(path, "r") as f:
+        kept = {k: f["packing"].attrs[k] for k in f["packing"].attrs if "speed_max" in k}
+    check(abs(kept.get("summary_speed_max_m_s", 0) - 500) < 1e-3
+          and kept.get("summary_speed_max_id") == 27,
+          "the summary's fastest grain: %r" % kept)
+    with h5py.File(path, "r+") as f:  # as a packing stored before issue 15
+        for k in kept:
+            del f["packing"].attrs[k]
+    refused_sweep(d, "500 m/s, no summary of it", sweep_on(fast["id"], 6e-6),
+                  "params.timestep_s", ["grain 27 of the packing has a speed of 500 m/s"])
+    status, job, _h = d.post_json(sweep_on(fast["id"], 1e-6))
+    check(status == 201, "at 1e-6 s it may run: %d %r" % (status, job))
+    if status == 201:
+        d.request("DELETE", "/v1/jobs/%d" % job["id"])
+        d.wait_state(job["id"], ("cancelled", "succeeded", "failed"), timeout=120)
+
+
 def test(binary, *_unused):
     d = Daemon(binary, workers=1).start()
     try:
@@ -189,6 +248,7 @@ def test(binary, *_unused):
         check(sorted(r[0] for r in rows) == [1, 2], "only the sound packings stored: %r" % rows)
         files = sorted(os.listdir(os.path.join(d.data_dir, "packings")))
         check(files == ["pk-0001.h5", "pk-0002.h5"], "packings/ holds %r" % files)
+        fast_grain_cases(d)
         check(d.stop() == 0, "clean exit\n" + d.log_text())
     finally:
         d.cleanup()

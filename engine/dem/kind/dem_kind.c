@@ -50,6 +50,19 @@ static int check_box(const dem_params *p, const dem_state *st, cr_error *err) {
   return dem_params_check_box(p, sum.lo, sum.hi, sum.r_max_m, err);
 }
 
+/* The packing's grains at the time step (the engine start's rule). */
+static int check_step(const cr_dem_kind_spec *s, const dem_state *st, double dt_s,
+                      cr_error *err) {
+  dem_packing_motion m;
+  dem_packing_motion_of(st, &m);
+  return dem_packing_check_step(&m, dt_s,
+                                s->angle.sim.timestep_s > 0 ? "params.timestep_s"
+                                : s->packing_format == CR_DEM_PACKING_HDF5
+                                    ? "params.packing.hdf5"
+                                    : "params.packing.lammps_data",
+                                err);
+}
+
 static json_t *dem_validate(const json_t *params, const char *preset,
                             const cr_spec_opts *opts, cr_error *err) {
   if (preset) {
@@ -70,6 +83,7 @@ static json_t *dem_validate(const json_t *params, const char *preset,
     char abs[PATH_MAX];
     if (check_box(&s->angle.sim, &st, err) == 0 &&
         dem_timestep_resolve(&s->angle.sim, &st, &dt, err) == 0 &&
+        check_step(s, &st, dt, err) == 0 &&
         dem_perturbation_every_steps(&s->angle.sim, dt, &kick_every, err) == 0) {
       if (realpath(s->packing_path, abs))
         snprintf(s->packing_path, sizeof s->packing_path, "%s", abs);
