@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -24,6 +25,7 @@
 #include "job_runner.h"
 #include "packing_sandbox.h"
 #include "sha256.h"
+#include "text_number.h"
 #include "timeutil.h"
 
 #define FIELD "body"
@@ -96,6 +98,13 @@ static int has_hdf5_signature(const char *path) {
   return got == sizeof buf && memcmp(buf, sig, sizeof sig) == 0;
 }
 
+/* Whether p, after spaces, is word followed by nothing or a space. */
+static int is_word(const char *p, const char *word) {
+  while (*p == ' ' || *p == '\t') p++;
+  size_t n = strlen(word);
+  return strncmp(p, word, n) == 0 && (p[n] == '\0' || isspace((unsigned char)p[n]));
+}
+
 /* The "N atoms" of a LAMMPS data header and the largest atom id of its
 ** Atoms section, found before the reader allocates: it sizes its tables by
 ** both, so a file that declares 10^9 atoms, or names one atom 10^9, must
@@ -112,16 +121,17 @@ static void lammps_precheck(const char *path, long long *natoms, long long *max_
     char *t = line;
     while (*t == ' ' || *t == '\t') t++;
     long long v;
-    char word[16];
     if (lineno > 1 && isalpha((unsigned char)*t)) { /* a section title */
       in_header = 0;
       in_atoms = strncmp(t, "Atoms", 5) == 0;
       continue;
     }
-    if (in_header && lineno > 1 && isdigit((unsigned char)*t) && sscanf(t, "%lld %15s", &v, word) == 2 &&
-        strcmp(word, "atoms") == 0)
+    /* a number beyond 64 bits is skipped: the reader names its line */
+    const char *p = t;
+    if (in_header && lineno > 1 && isdigit((unsigned char)*t) &&
+        cr_text_ll(&p, 0, LLONG_MAX, &v) == CR_TEXT_OK && is_word(p, "atoms"))
       *natoms = v;
-    else if (in_atoms && sscanf(t, "%lld", &v) == 1 && v > *max_id)
+    else if (in_atoms && cr_text_ll(&p, LLONG_MIN, LLONG_MAX, &v) == CR_TEXT_OK && v > *max_id)
       *max_id = v;
     if (!strchr(line, '\n')) { /* a line longer than the buffer: skip its rest */
       int c;

@@ -8,6 +8,7 @@
 */
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 
 #include "atomic_file.h"
 #include "dem.h"
+#include "text_number.h"
 
 #define LINE_MAX_LEN 4096
 
@@ -59,6 +61,43 @@ static int fail(reader *r, cr_error *err, const char *what) {
                       "%s line %ld: %s", r->path, r->lineno, what);
 }
 
+/* Field `name` of the line at *p, an integer in [lo, hi] (checked with
+** strtoll: sscanf's %d is undefined behaviour on a number that does not
+** fit, and an uploaded file may hold one). */
+static int field_ll(reader *r, const char **p, const char *name, long long lo,
+                    long long hi, long long *out, cr_error *err) {
+  const char *start = *p;
+  cr_text_status st = cr_text_ll(p, lo, hi, out);
+  if (st == CR_TEXT_OK) return 0;
+  while (*start == ' ' || *start == '\t') start++;
+  int len = (int)strcspn(start, " \t");
+  if (st == CR_TEXT_RANGE)
+    return cr_error_set(err, CR_EINVAL, "params.packing.lammps_data",
+                        "%s line %ld: %s %.*s is outside [%lld, %lld]", r->path, r->lineno,
+                        name, len > 40 ? 40 : len, start, lo, hi);
+  return cr_error_set(err, CR_EINVAL, "params.packing.lammps_data",
+                      "%s line %ld: %s is %s", r->path, r->lineno, name,
+                      st == CR_TEXT_NONE ? "missing" : "not an integer");
+}
+
+static int field_double(reader *r, const char **p, const char *name, double *out,
+                        cr_error *err) {
+  cr_text_status st = cr_text_double(p, out);
+  if (st == CR_TEXT_OK) return 0;
+  return cr_error_set(err, CR_EINVAL, "params.packing.lammps_data",
+                      "%s line %ld: %s is %s", r->path, r->lineno, name,
+                      st == CR_TEXT_NONE ? "missing" : "not a number");
+}
+
+/* "lo hi xlo xhi" (axis "x"): the box of one axis. */
+static int box_line(const char *t, const char *words, double *lo, double *hi) {
+  const char *p = t;
+  if (cr_text_double(&p, lo) != CR_TEXT_OK || cr_text_double(&p, hi) != CR_TEXT_OK)
+    return 0;
+  while (*p == ' ' || *p == '\t') p++;
+  return strncmp(p, words, strlen(words)) == 0;
+}
+
 static int parse_header(reader *r, dem_state *s, long long *natoms,
                         char *section, size_t nsection, cr_error *err) {
   int have_x = 0, have_y = 0, have_z = 0;
@@ -69,22 +108,21 @@ static int parse_header(reader *r, dem_state *s, long long *natoms,
     if (blank(r->line)) continue;
     char *t = trim(r->line);
     double a, b;
-    long long v;
-    char word[64];
-    if (sscanf(t, "%lf %lf %63s", &a, &b, word) == 3 &&
-        strstr(t, "xlo xhi")) {
+    if (box_line(t, "xlo xhi", &a, &b)) {
       s->lo[0] = a, s->hi[0] = b, have_x = 1;
-    } else if (sscanf(t, "%lf %lf %63s", &a, &b, word) == 3 &&
-               strstr(t, "ylo yhi")) {
+    } else if (box_line(t, "ylo yhi", &a, &b)) {
       s->lo[1] = a, s->hi[1] = b, have_y = 1;
-    } else if (sscanf(t, "%lf %lf %63s", &a, &b, word) == 3 &&
-               strstr(t, "zlo zhi")) {
+    } else if (box_line(t, "zlo zhi", &a, &b)) {
       s->lo[2] = a, s->hi[2] = b, have_z = 1;
     } else if (strstr(t, "xy xz yz")) {
       return fail(r, err, "triclinic boxes are not supported");
-    } else if (sscanf(t, "%lld %63s", &v, word) == 2 && isdigit((unsigned char)t[0])) {
-      if (strcmp(word, "atoms") == 0) *natoms = v;
-      /* "N atom types" and other counts need nothing from us */
+    } else if (isdigit((unsigned char)t[0])) {
+      /* "N atoms"; "N atom types" and other counts need nothing from us */
+      const char *p = t;
+      long long v;
+      if (field_ll(r, &p, "the count", 0, LLONG_MAX, &v, err)) return -1;
+      while (*p == ' ' || *p == '\t') p++;
+      if (strcmp(p, "atoms") == 0) *natoms = v;
     } else {
       snprintf(section, nsection, "%s", t);
       if (strcmp(t, "Atoms") == 0 && comment[0]) {
@@ -129,27 +167,40 @@ static long id_map_find(const id_map *map, long long id) {
   return (lo < map->n && map->pairs[lo].id == id) ? map->pairs[lo].slot : -1;
 }
 
+/* "id type diameter density x y z [ix iy iz]" into grain k. */
+static int atom_line(reader *r, dem_state *s, size_t k, cr_error *err) {
+  static const char *const xyz[3] = {"x", "y", "z"}, *const image[3] = {"ix", "iy", "iz"};
+  const char *p = r->line;
+  long long id, type, img[3] = {0, 0, 0};
+  double dia, rho, pos[3];
+  if (field_ll(r, &p, "atom id", 1, LLONG_MAX, &id, err) ||
+      field_ll(r, &p, "type", INT_MIN, INT_MAX, &type, err) ||
+      field_double(r, &p, "diameter", &dia, err) || field_double(r, &p, "density", &rho, err))
+    return -1;
+  for (int d = 0; d < 3; d++)
+    if (field_double(r, &p, xyz[d], &pos[d], err)) return -1;
+  int has_images = !cr_text_end(p); /* all three, or none */
+  for (int d = 0; d < 3 && has_images; d++)
+    if (field_ll(r, &p, image[d], INT_MIN, INT_MAX, &img[d], err)) return -1;
+  if (!cr_text_end(p))
+    return fail(r, err, "expected: id type diameter density x y z [ix iy iz]");
+  if (!(dia > 0) || !(rho > 0))
+    return fail(r, err, "diameter and density must be > 0");
+  s->id[k] = id;
+  s->type[k] = (int)type;
+  s->radius[k] = 0.5 * dia;
+  s->mass[k] = dem_sphere_mass(s->radius[k], rho);
+  s->x[k] = pos[0], s->y[k] = pos[1], s->z[k] = pos[2];
+  s->ix[k] = (int)img[0], s->iy[k] = (int)img[1], s->iz[k] = (int)img[2];
+  return 0;
+}
+
 static int read_atoms(reader *r, dem_state *s, id_map *map, cr_error *err) {
   size_t n = s->n;
   for (size_t k = 0; k < n;) {
     if (!next_line(r, NULL, 0)) return fail(r, err, "Atoms section ends early");
     if (blank(r->line)) continue;
-    long long id;
-    int type, ix = 0, iy = 0, iz = 0;
-    double dia, rho, x, y, z;
-    int got = sscanf(r->line, "%lld %d %lf %lf %lf %lf %lf %d %d %d", &id,
-                     &type, &dia, &rho, &x, &y, &z, &ix, &iy, &iz);
-    if (got != 7 && got != 10)
-      return fail(r, err, "expected: id type diameter density x y z [ix iy iz]");
-    if (id < 1) return fail(r, err, "atom id must be >= 1");
-    if (!(dia > 0) || !(rho > 0))
-      return fail(r, err, "diameter and density must be > 0");
-    s->id[k] = id;
-    s->type[k] = type;
-    s->radius[k] = 0.5 * dia;
-    s->mass[k] = dem_sphere_mass(s->radius[k], rho);
-    s->x[k] = x, s->y[k] = y, s->z[k] = z;
-    s->ix[k] = ix, s->iy[k] = iy, s->iz[k] = iz;
+    if (atom_line(r, s, k, err)) return -1;
     k++;
   }
   map->pairs = malloc((n ? n : 1) * sizeof *map->pairs);
@@ -171,11 +222,14 @@ static int read_velocities(reader *r, dem_state *s, const id_map *map,
     if (!next_line(r, NULL, 0))
       return fail(r, err, "Velocities section ends early");
     if (blank(r->line)) continue;
+    static const char *const names[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+    const char *p = r->line;
     long long id;
     double v[6];
-    if (sscanf(r->line, "%lld %lf %lf %lf %lf %lf %lf", &id, &v[0], &v[1],
-               &v[2], &v[3], &v[4], &v[5]) != 7)
-      return fail(r, err, "expected: id vx vy vz wx wy wz");
+    if (field_ll(r, &p, "atom id", 1, LLONG_MAX, &id, err)) return -1;
+    for (int c = 0; c < 6; c++)
+      if (field_double(r, &p, names[c], &v[c], err)) return -1;
+    if (!cr_text_end(p)) return fail(r, err, "expected: id vx vy vz wx wy wz");
     long i = id_map_find(map, id);
     if (i < 0) return fail(r, err, "velocity for an unknown atom id");
     s->vx[i] = v[0], s->vy[i] = v[1], s->vz[i] = v[2];

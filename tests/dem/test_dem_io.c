@@ -62,6 +62,53 @@ static int write_text(const char *path, const char *text) {
   return fclose(f);
 }
 
+/* Integers that do not fit (once sscanf %d, undefined behaviour) and
+** fields that are not numbers: refused naming the line and the field. */
+static void overflowing_fields(const char *path) {
+  static const char head[] = "title\n\n1 atoms\n\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n"
+                             "Atoms # sphere\n\n";
+  static const struct {
+    const char *atoms, *velocities, *says;
+  } cases[] = {
+      {"1 1 0.003 2500 0.5 0.5 0.5 99999999999 0 0", NULL,
+       "line 11: ix 99999999999 is outside [-2147483648, 2147483647]"},
+      {"1 1 0.003 2500 0.5 0.5 0.5 0 0 -2147483649", NULL,
+       "line 11: iz -2147483649 is outside [-2147483648, 2147483647]"},
+      {"1 4294967297 0.003 2500 0.5 0.5 0.5", NULL,
+       "line 11: type 4294967297 is outside [-2147483648, 2147483647]"},
+      {"99999999999999999999 1 0.003 2500 0.5 0.5 0.5", NULL,
+       "line 11: atom id 99999999999999999999 is outside [1, 9223372036854775807]"},
+      {"0 1 0.003 2500 0.5 0.5 0.5", NULL, "line 11: atom id 0 is outside [1, "},
+      {"1 1.5 0.003 2500 0.5 0.5 0.5", NULL, "line 11: type is not an integer"},
+      {"1 1 0.003 2500 0.5 0.5 0.5 0 0", NULL, "line 11: iz is missing"},
+      {"1 1 0.003 2500 0.5 0.5 0.5 0 0 0 7", NULL, "line 11: expected: id type"},
+      {"1 1 0.003 2500 0.5 0.5 0.5x", NULL, "line 11: z is not a number"},
+      {"1 1 0.003 2500 0.5 0.5 0.5", "18446744073709551616 0 0 0 0 0 0",
+       "line 15: atom id 18446744073709551616 is outside"},
+      {"1 1 0.003 2500 0.5 0.5 0.5", "1 0 0 0 0 0", "line 15: wz is missing"},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    char text[512];
+    snprintf(text, sizeof text, "%s%s\n%s%s\n", head, cases[k].atoms,
+             cases[k].velocities ? "\nVelocities\n\n" : "",
+             cases[k].velocities ? cases[k].velocities : "");
+    write_text(path, text);
+    dem_state b;
+    cr_error err;
+    cr_error_clear(&err);
+    CHECK_MSG(dem_lammps_data_read(path, &b, &err) == CR_EINVAL &&
+                  strstr(err.message, cases[k].says) != NULL,
+              "case %zu: [%s] lacks [%s]", k, err.message, cases[k].says);
+  }
+  write_text(path, "title\n\n99999999999999999999 atoms\n\n0 1 xlo xhi\n");
+  dem_state b;
+  cr_error err;
+  cr_error_clear(&err);
+  CHECK_MSG(dem_lammps_data_read(path, &b, &err) == CR_EINVAL &&
+                strstr(err.message, "line 3: the count 99999999999999999999 is outside") != NULL,
+            "an atom count beyond 64 bits: %s", err.message);
+}
+
 int main(void) {
   cr_h5_quiet();
   cr_error err = {0};
@@ -160,6 +207,7 @@ int main(void) {
   CHECK_MSG(dem_lammps_data_read(path, &b, &err) != 0 &&
             strstr(err.message, "does not fit") != NULL,
         "inflated atom count refused: %s", err.message);
+  overflowing_fields(path);
 
   snprintf(path, sizeof path, "%s/a.dump", dir);
   REQUIRE_OK(dem_lammps_dump_append(path, &a, 0, 1, &err), err);
