@@ -361,26 +361,32 @@ typedef enum {
 } dem_walls_kind;
 const char *dem_walls_kind_name(dem_walls_kind k);
 
-/* The fastest grains of a packing: what the time step's rule needs
-** (dem_packing_check_step below). */
-typedef struct dem_packing_motion {
+/* What the rules of a time step need of a packing, without its arrays:
+** the smallest radius and the fastest grains (dem_packing_check_step
+** below), and the grain of the shortest Rayleigh time (the mobile grain,
+** or any grain when none is mobile, of the smallest r sqrt(rho), rho its
+** mass over its volume: dem_timestep_resolve's and a sweep validator's
+** T_R, dem_packing_rayleigh_time_s). */
+typedef struct dem_packing_step_figures {
   double r_min_m;            /* the smallest radius */
   double speed_max_m_s;      /* the largest speed |v| */
   long long speed_max_id;    /* of this grain (0: every grain at rest) */
   double spin_speed_max_m_s; /* the largest surface speed of a spin, |w| r */
   long long spin_speed_max_id;
-} dem_packing_motion;
+  double rayleigh_r_m, rayleigh_density_kg_m3;
+} dem_packing_step_figures;
 
 typedef struct dem_packing_summary {
   long long n, n_mobile;
   double r_min_m, r_max_m, mobile_d_mean_m, density_r_min_kg_m3;
   double lo[3], hi[3];
   dem_walls_kind side_walls;  /* from the file; summarize: none */
-  /* the fastest grains (summary_speed_max_m_s, summary_speed_max_id,
-  ** summary_spin_speed_max_m_s, summary_spin_speed_max_id); has_motion 0
-  ** for a file written before they were kept */
-  dem_packing_motion motion;
-  int has_motion;
+  /* summary_speed_max_m_s, summary_speed_max_id, summary_spin_speed_max_m_s,
+  ** summary_spin_speed_max_id, summary_rayleigh_r_m,
+  ** summary_rayleigh_density_kg_m3; has_step_figures 0 for a file written
+  ** before they were kept */
+  dem_packing_step_figures step;
+  int has_step_figures;
 } dem_packing_summary;
 /* CR_EINVAL (field "params.packing") for a grain without positive radius
 ** and mass; n_mobile may be 0 (callers decide). */
@@ -411,7 +417,7 @@ int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
 ** speed at which the smallest grain moves its own radius in one step, so
 ** that no contact is jumped over (with the default time step that is
 ** about 7 times the grains' shear wave speed): dem_packing_check_step, on
-** the packing's fastest grains (dem_packing_motion, which a packing file's
+** the packing's fastest grains (dem_packing_step_figures, which a packing file's
 ** summary keeps), the one checker that a sweep's validation and the
 ** engine's start both run. */
 #define DEM_PACKING_SPEED_MAX_M_S 1000.0
@@ -423,10 +429,12 @@ typedef struct dem_packing_rules {
 void dem_packing_rules_default(dem_packing_rules *r);
 int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
                       const char *field, cr_error *err);
-void dem_packing_motion_of(const dem_state *s, dem_packing_motion *m);
+void dem_packing_step_figures_of(const dem_state *s, dem_packing_step_figures *m);
 double dem_packing_speed_limit_m_s(double r_min_m, double dt_s);
+double dem_packing_rayleigh_time_s(const dem_packing_step_figures *m, double E_Pa,
+                                   double poisson);
 /* CR_EINVAL on field, naming the grain, its speed, dt and the limit. */
-int dem_packing_check_step(const dem_packing_motion *m, double dt_s, const char *field,
+int dem_packing_check_step(const dem_packing_step_figures *m, double dt_s, const char *field,
                            cr_error *err);
 
 /* Checkpoints: full state (forces included), params, contact and wall

@@ -132,8 +132,31 @@ int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
   return 0;
 }
 
-void dem_packing_motion_of(const dem_state *s, dem_packing_motion *m) {
+/* The grain of the shortest Rayleigh time, which is proportional to
+** r sqrt(rho) for every modulus: mobile grains first, all if none is. */
+static void rayleigh_grain(const dem_state *s, dem_packing_step_figures *m) {
+  double best = INFINITY;
+  for (int pass = 0; pass < 2 && !isfinite(best); pass++)
+    for (size_t i = 0; i < s->n; i++) {
+      if (pass == 0 && s->type[i] == DEM_TYPE_FROZEN) continue;
+      double r = s->radius[i], rho = s->mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
+      double key = r * sqrt(rho);
+      if (key < best) {
+        best = key;
+        m->rayleigh_r_m = r;
+        m->rayleigh_density_kg_m3 = rho;
+      }
+    }
+}
+
+double dem_packing_rayleigh_time_s(const dem_packing_step_figures *m, double E_Pa,
+                                   double poisson) {
+  return dem_rayleigh_time_s(m->rayleigh_r_m, m->rayleigh_density_kg_m3, E_Pa, poisson);
+}
+
+void dem_packing_step_figures_of(const dem_state *s, dem_packing_step_figures *m) {
   memset(m, 0, sizeof *m);
+  rayleigh_grain(s, m);
   m->r_min_m = INFINITY;
   for (size_t i = 0; i < s->n; i++) {
     double v = grain_speed(s, i), w = grain_spin(s, i) * s->radius[i];
@@ -155,7 +178,7 @@ double dem_packing_speed_limit_m_s(double r_min_m, double dt_s) {
   return isfinite(v) && v < DEM_PACKING_SPEED_MAX_M_S ? v : DEM_PACKING_SPEED_MAX_M_S;
 }
 
-int dem_packing_check_step(const dem_packing_motion *m, double dt_s, const char *field,
+int dem_packing_check_step(const dem_packing_step_figures *m, double dt_s, const char *field,
                            cr_error *err) {
   double limit = dem_packing_speed_limit_m_s(m->r_min_m, dt_s);
   const char *what = "speed";

@@ -10,7 +10,9 @@
 ** summary_n_mobile, summary_r_min_m, summary_r_max_m,
 ** summary_mobile_d_mean_m, summary_density_r_min_kg_m3, the fastest
 ** grains (summary_speed_max_m_s and _id, summary_spin_speed_max_m_s and
-** _id: the surface speed of a spin), and what it was built for in y: side_walls ("none", "flat", "rough") and lammps_boundary
+** _id: the surface speed of a spin), the grain of the shortest Rayleigh
+** time (summary_rayleigh_r_m, summary_rayleigh_density_kg_m3), and what it
+** was built for in y: side_walls ("none", "flat", "rough") and lammps_boundary
 ** ("p p fm" or "p f fm"), the boundary text saying the same in words.
 */
 #include <limits.h>
@@ -251,19 +253,21 @@ int dem_packing_summarize(const dem_state *s, dem_packing_summary *out,
   out->r_min_m = s->n ? r_min : 0;
   out->r_max_m = r_max;
   out->mobile_d_mean_m = out->n_mobile ? sum_d / (double)out->n_mobile : 0;
-  dem_packing_motion_of(s, &out->motion);
-  out->has_motion = 1;
+  dem_packing_step_figures_of(s, &out->step);
+  out->has_step_figures = 1;
   memcpy(out->lo, s->lo, sizeof out->lo);
   memcpy(out->hi, s->hi, sizeof out->hi);
   return 0;
 }
 
 static int write_summary(hid_t g, const dem_packing_summary *m) {
-  const dem_packing_motion *v = &m->motion;
+  const dem_packing_step_figures *v = &m->step;
   return cr_h5_attr_double(g, "summary_speed_max_m_s", v->speed_max_m_s) |
          cr_h5_attr_int(g, "summary_speed_max_id", v->speed_max_id) |
          cr_h5_attr_double(g, "summary_spin_speed_max_m_s", v->spin_speed_max_m_s) |
          cr_h5_attr_int(g, "summary_spin_speed_max_id", v->spin_speed_max_id) |
+         cr_h5_attr_double(g, "summary_rayleigh_r_m", v->rayleigh_r_m) |
+         cr_h5_attr_double(g, "summary_rayleigh_density_kg_m3", v->rayleigh_density_kg_m3) |
          cr_h5_attr_int(g, "summary_n", m->n) |
          cr_h5_attr_int(g, "summary_n_mobile", m->n_mobile) |
          cr_h5_attr_double(g, "summary_r_min_m", m->r_min_m) |
@@ -273,18 +277,21 @@ static int write_summary(hid_t g, const dem_packing_summary *m) {
 }
 
 /* The fastest grains, kept since issue 15; a file without them has
-** has_motion 0 (its reader looks at the grains). */
-static int read_motion(hid_t g, dem_packing_summary *m) {
+** has_step_figures 0 (its reader looks at the grains). */
+static int read_step_figures(hid_t g, dem_packing_summary *m) {
   htri_t has = H5Aexists(g, "summary_speed_max_m_s");
   if (has <= 0) return has < 0 ? -1 : 0;
-  dem_packing_motion *v = &m->motion;
+  dem_packing_step_figures *v = &m->step;
   int rc = cr_h5_read_attr_double(g, "summary_speed_max_m_s", &v->speed_max_m_s) |
            cr_h5_read_attr_int(g, "summary_speed_max_id", &v->speed_max_id) |
            cr_h5_read_attr_double(g, "summary_spin_speed_max_m_s", &v->spin_speed_max_m_s) |
-           cr_h5_read_attr_int(g, "summary_spin_speed_max_id", &v->spin_speed_max_id);
+           cr_h5_read_attr_int(g, "summary_spin_speed_max_id", &v->spin_speed_max_id) |
+           cr_h5_read_attr_double(g, "summary_rayleigh_r_m", &v->rayleigh_r_m) |
+           cr_h5_read_attr_double(g, "summary_rayleigh_density_kg_m3",
+                                  &v->rayleigh_density_kg_m3);
   if (rc) return -1;
   v->r_min_m = m->r_min_m;
-  m->has_motion = 1;
+  m->has_step_figures = 1;
   return 0;
 }
 
@@ -298,7 +305,7 @@ static int read_summary(hid_t g, dem_packing_summary *m) {
                                   &m->density_r_min_kg_m3);
   if (!rc) rc = read_box(g, m->lo, m->hi);
   if (rc) return -1;
-  return read_motion(g, m);
+  return read_step_figures(g, m);
 }
 
 static const char *const walls_names[] = {"none", "flat", "rough"};

@@ -160,20 +160,14 @@ double dem_rayleigh_time_s(double radius_m, double density_kg_m3, double E_Pa,
          (0.1631 * poisson + 0.8766);
 }
 
-/* Smallest Rayleigh time over the mobile grains (all grains if none). */
+/* Shortest Rayleigh time of the packing's grains (mobile ones; all if
+** none is): the grain dem_packing_step_figures_of picks, as a sweep's
+** validator picks it from a packing's summary. */
 static double min_rayleigh(const dem_params *p, const dem_state *s) {
-  double tmin = INFINITY;
-  for (int pass = 0; pass < 2 && !isfinite(tmin); pass++) {
-    for (size_t i = 0; i < s->n; i++) {
-      if (pass == 0 && s->type[i] == DEM_TYPE_FROZEN) continue;
-      double r = s->radius[i];
-      double rho = s->mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
-      double t = dem_rayleigh_time_s(r, rho, p->contact.E_Pa,
-                                     p->contact.poisson);
-      if (t < tmin) tmin = t;
-    }
-  }
-  return tmin;
+  if (s->n == 0) return INFINITY;
+  dem_packing_step_figures m;
+  dem_packing_step_figures_of(s, &m);
+  return dem_packing_rayleigh_time_s(&m, p->contact.E_Pa, p->contact.poisson);
 }
 
 int dem_timestep_resolve(const dem_params *p, const dem_state *s,

@@ -157,8 +157,8 @@ static int size_buffers(dem_sim *sim, cr_error *err) {
 ** packing first: here it is a safety net). */
 static int check_grains(const dem_sim *sim, double dt_s, cr_error *err) {
   if (dt_s > 0) {
-    dem_packing_motion m;
-    dem_packing_motion_of(&sim->s, &m);
+    dem_packing_step_figures m;
+    dem_packing_step_figures_of(&sim->s, &m);
     return dem_packing_check_step(&m, dt_s, "params.packing", err) ? -1 : 0;
   }
   dem_packing_rules r;

@@ -59,8 +59,8 @@ static int geometry_of_summary(const dem_packing_summary *m,
   g->L_x_m = m->hi[0] - m->lo[0];
   g->L_y_m = m->hi[1] - m->lo[1];
   g->side_walls = m->side_walls;
-  g->motion = m->motion;
-  g->has_motion = m->has_motion;
+  g->step = m->step;
+  g->has_step_figures = m->has_step_figures;
   return 0;
 }
 
@@ -79,7 +79,7 @@ int cr_sweep_packing_geometry_of_file(const char *path, const char *field,
   /* a stored packing written before its summary kept the fastest grains
   ** is read whole (once per validation, within sweep_max_grains) */
   if (trust_summary && is_hdf5(path) == 1 &&
-      dem_packing_read_summary_h5(path, &m, &ignored) == 0 && m.has_motion)
+      dem_packing_read_summary_h5(path, &m, &ignored) == 0 && m.has_step_figures)
     return geometry_of_summary(&m, g, err);
   dem_state st;
   int rc = cr_sweep_packing_load(path, field, &st, err);

@@ -14,6 +14,7 @@
 #include "json_build.h"
 #include "prepare.h"
 #include "spec_reader.h"
+#include "sweep_angle.h"
 
 /* Defaults (Table S2 of the paper where it has a value). */
 #define DEFAULT_DENSITY 2500.0
@@ -740,8 +741,7 @@ void cr_sweep_spec_free(cr_sweep_spec *s) {
 
 double cr_sweep_rayleigh_time_s(double radius_m, double density_kg_m3,
                                  double E_Pa, double poisson) {
-  double G = E_Pa / (2.0 * (1.0 + poisson));
-  return M_PI * radius_m * sqrt(density_kg_m3 / G) / (0.1631 * poisson + 0.8766);
+  return dem_rayleigh_time_s(radius_m, density_kg_m3, E_Pa, poisson);
 }
 
 double cr_sweep_mean_grain_volume_m3(double d_min_m, double d_max_m) {
@@ -850,17 +850,38 @@ static int check_side_walls(const cr_sweep_spec *s, const cr_sweep_geometry *g,
   return 0;
 }
 
-/* A loaded packing's grains at the time step (the engine start's rule,
-** dem_packing_check_step): refused here, so that an accepted sweep never
-** fails on it.  Named on the time step when the spec gives one, else on
-** the packing. */
-static int check_packing_motion(const cr_sweep_spec *s, const cr_sweep_geometry *g,
-                                double dt_s, cr_error *err) {
-  if (!g->has_motion) return 0;
+/* A loaded packing at the time step, by the engine start's rules on the
+** same grains: the speeds (dem_packing_check_step) and the Rayleigh time
+** of the grain dem_timestep_resolve takes (a mobile grain lighter than the
+** smallest one may have a shorter one).  Refused here, so that an accepted
+** sweep never fails on them; named on the time step when the spec gives
+** one, else on the packing. */
+static int check_packing_step(const cr_sweep_spec *s, const cr_sweep_geometry *g,
+                              double dt_s, cr_error *err) {
+  if (!g->has_step_figures) return 0;
   const char *field = !s->timestep_auto ? "params.timestep_s"
                       : s->packing == CR_SWEEP_PACKING_ID ? "params.packing.id"
                                                          : "params.packing.file";
-  return dem_packing_check_step(&g->motion, dt_s, field, err) ? -1 : 0;
+  double tr = dem_packing_rayleigh_time_s(&g->step, s->contact.E_Pa, s->contact.poisson);
+  if (dt_s > tr)
+    return fail(err, field,
+                "a time step of %.6g s is above the Rayleigh time %.6g s of the "
+                "packing's grain of radius %.6g m and density %.6g kg/m^3 (the "
+                "shortest of its mobile grains)", dt_s, tr, g->step.rayleigh_r_m,
+                g->step.rayleigh_density_kg_m3);
+  return dem_packing_check_step(&g->step, dt_s, field, err) ? -1 : 0;
+}
+
+/* The engine's own checker (dem_params_check, which every engine start
+** runs) on the parameters each run will be given: whatever it refuses is
+** refused here, not when a worker starts the run. */
+static int check_engine_params(const cr_sweep_spec *s, cr_error *err) {
+  for (size_t k = 0; k < cr_sweep_spec_runs(s); k++) {
+    cr_dem_angle_spec a;
+    cr_sweep_angle_spec_of(s, k, &a);
+    if (dem_params_check(&a.sim, err)) return -1;
+  }
+  return 0;
 }
 
 /* The server's limits on grains, cost and MPI ranks, after the rules of
@@ -910,7 +931,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
                 "%.6g s is above the Rayleigh time %.6g s of the smallest grain "
                 "(use \"auto\" or at most ~0.1 of it)", d->timestep_s,
                 d->rayleigh_time_s);
-  if (check_packing_motion(s, geo, d->timestep_s, err) < 0) return -1;
+  if (check_packing_step(s, geo, d->timestep_s, err) < 0) return -1;
   d->skin_m = s->skin_in_m ? s->skin : s->skin * geo->d_mean_m;
   if (check_box(s, geo, d->skin_m, err) < 0) return -1;
   if (check_side_walls(s, geo, err) < 0) return -1;
@@ -959,6 +980,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
   }
   if (check_fit(s, geo, err) < 0) return -1;
   if (check_ramps(s, err) < 0) return -1;
+  if (check_engine_params(s, err) < 0) return -1;
   return check_cost(s, d, lim, err);
 }
 

@@ -55,8 +55,8 @@ typedef struct cr_sweep_geometry {
   double density_kg_m3;            /* of the smallest grain, for T_R */
   double L_x_m, L_y_m;
   dem_walls_kind side_walls;       /* what the packing was built for in y */
-  dem_packing_motion motion;       /* a loaded packing's fastest grains */
-  int has_motion;                  /* 0: a packing this sweep prepares */
+  dem_packing_step_figures step;       /* a loaded packing's fastest grains */
+  int has_step_figures;                  /* 0: a packing this sweep prepares */
 } cr_sweep_geometry;
 
 /* Numbers resolved from the spec and the geometry. */

@@ -137,10 +137,10 @@ static void checker_rules(void) {
   /* r_min / dt: a grain moving its radius in a step, at most the bound */
   CHECK_NEAR(dem_packing_speed_limit_m_s(0.0013, 1e-5), 130, 0, 1e-12);
   CHECK_NEAR(dem_packing_speed_limit_m_s(0.0013, 1e-9), DEM_PACKING_SPEED_MAX_M_S, 0, 0);
-  dem_packing_motion m;
+  dem_packing_step_figures m;
   s.vx[1] = 3, s.vy[1] = 4;          /* 5 m/s */
   s.wz[2] = 2000 / s.radius[2];       /* surface speed 2000 m/s */
-  dem_packing_motion_of(&s, &m);
+  dem_packing_step_figures_of(&s, &m);
   CHECK_NEAR(m.speed_max_m_s, 5, 0, 1e-12);
   CHECK_INT(m.speed_max_id, s.id[1]);
   CHECK_NEAR(m.spin_speed_max_m_s, 2000, 0, 1e-12);

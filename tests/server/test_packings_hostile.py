@@ -203,7 +203,9 @@ def fast_grain_cases(d):
     radii) are accepted as packings and refused when a sweep names them
     (issue 15: once a 201 and then a failed job), on the time step it
     gives, else on the packing; the summary keeps the fastest grains, and
-    a stored file without them is read whole."""
+    a stored file without them is read whole.  Likewise a time step above
+    the Rayleigh time of a light grain (the engine's, not the smallest
+    grain's)."""
     text, _grains = lattice_lammps_data()
     status, fast = upload(d, edit_line(text, "Velocities", 27, 1, "500").encode(), LAMMPS)
     check(status == 201, "a grain at 500 m/s is a packing: %d %r" % (status, fast))
@@ -232,6 +234,15 @@ def fast_grain_cases(d):
             del f["packing"].attrs[k]
     refused_sweep(d, "500 m/s, no summary of it", sweep_on(fast["id"], 6e-6),
                   "params.timestep_s", ["grain 27 of the packing has a speed of 500 m/s"])
+    # a mobile grain 100 times lighter than the rest has a Rayleigh time ten
+    # times shorter than the smallest (first) grain's: the engine's T_R
+    status, light = upload(d, edit_line(text, "Atoms # sphere", 27, 3, "25").encode(), LAMMPS)
+    check(status == 201, "a light grain is a packing: %d %r" % (status, light))
+    if light:
+        refused_sweep(d, "5e-5 s, a light grain", sweep_on(light["id"], 5e-5),
+                      "params.timestep_s",
+                      ["a time step of 5e-05 s is above the Rayleigh time 1.8",
+                       "radius 0.0015 m and density 25 kg/m^3"])
     status, job, _h = d.post_json(sweep_on(fast["id"], 1e-6))
     check(status == 201, "at 1e-6 s it may run: %d %r" % (status, job))
     if status == 201:

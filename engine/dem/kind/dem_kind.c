@@ -53,8 +53,8 @@ static int check_box(const dem_params *p, const dem_state *st, cr_error *err) {
 /* The packing's grains at the time step (the engine start's rule). */
 static int check_step(const cr_dem_kind_spec *s, const dem_state *st, double dt_s,
                       cr_error *err) {
-  dem_packing_motion m;
-  dem_packing_motion_of(st, &m);
+  dem_packing_step_figures m;
+  dem_packing_step_figures_of(st, &m);
   return dem_packing_check_step(&m, dt_s,
                                 s->angle.sim.timestep_s > 0 ? "params.timestep_s"
                                 : s->packing_format == CR_DEM_PACKING_HDF5
