@@ -51,25 +51,34 @@ static char **env_g; /* the child's environment under ASan; else environ */
 /* Under ASan an address-space limit cannot work (the shadow memory alone
 ** reserves terabytes): the child is bounded by the parent's watch on its
 ** resident memory instead, and, like glibc under RLIMIT_AS, gets NULL for
-** a single allocation beyond the limit rather than an ASan abort. */
+** a single allocation beyond the limit rather than an ASan abort.  And
+** CREEPD_SANDBOX_LSAN_OPTIONS, when set, becomes the child's LSAN_OPTIONS
+** (only the child's): the tests suppress HDF5's own leak on corrupt object
+** headers there (tests/fuzz/lsan-hdf5.supp) and nowhere in the daemon,
+** which reads no uploaded HDF5 byte. */
 static int child_environment(void) {
 #ifdef SANDBOX_ASAN
-  static char asan_options_g[2048];
+  static char asan_options_g[2048], lsan_options_g[2048];
+  const char *lsan = getenv("CREEPD_SANDBOX_LSAN_OPTIONS");
   size_t n = 0;
   while (environ && environ[n]) n++;
   free(env_g); /* enabled again (the unit test) */
-  env_g = calloc(n + 2, sizeof *env_g);
+  env_g = calloc(n + 3, sizeof *env_g);
   if (!env_g) return -1;
   size_t k = 0;
   const char *asan = "";
   for (size_t i = 0; i < n; i++) {
     if (strncmp(environ[i], "ASAN_OPTIONS=", 13) == 0) asan = environ[i] + 13;
-    else env_g[k++] = environ[i];
+    else if (!(lsan && strncmp(environ[i], "LSAN_OPTIONS=", 13) == 0)) env_g[k++] = environ[i];
   }
   snprintf(asan_options_g, sizeof asan_options_g,
            "ASAN_OPTIONS=%s%sallocator_may_return_null=1:max_allocation_size_mb=%zu", asan,
            asan[0] ? ":" : "", lim_g.max_bytes >> 20);
   env_g[k++] = asan_options_g;
+  if (lsan) {
+    snprintf(lsan_options_g, sizeof lsan_options_g, "LSAN_OPTIONS=%s", lsan);
+    env_g[k++] = lsan_options_g;
+  }
   env_g[k] = NULL;
 #endif
   return 0;

@@ -74,10 +74,11 @@ server_py_test(packings_hostile "sanitize;fault" 300 $<TARGET_FILE:creepd>)
 # files that break the HDF5 library itself (hdf5-hostile/, the fuzzers'
 # regressions) refused, the daemon flat and answering, no child left.  The
 # child's HDF5 leak on corrupt object headers is the library's (the fuzzers'
-# suppressions).
+# suppressions), suppressed in the children only: the daemon itself reads
+# no uploaded HDF5 byte and runs with every leak reported.
 server_py_test(packings_sandbox "sanitize;fault" 300 $<TARGET_FILE:creepd>)
 set_tests_properties(server.packings_sandbox PROPERTIES ENVIRONMENT
-  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan-hdf5.supp")
+  "CREEPD_SANDBOX_LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan-hdf5.supp")
 # Landscape cost limits from the config file (issue 15).
 server_py_test(landscape_limits "sanitize;fault" 120 $<TARGET_FILE:creepd>)
 foreach(t sweep_kill9 sweep_cancel)
