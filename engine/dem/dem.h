@@ -199,6 +199,13 @@ int dem_params_check(const dem_params *p, cr_error *err);
 ** only a dem_packing_summary call it with its fields. */
 int dem_params_check_box(const dem_params *p, const double lo[3],
                          const double hi[3], double r_max_m, cr_error *err);
+/* The neighbour search's cells: its cutoff 2 r_max + skin, and how many
+** cells a width holds, floor(width / cutoff) (at most INT_MAX).  A
+** periodic direction needs 2 (else a pair would meet twice), one between
+** side walls 1: the engine's rule at its first neighbour build, which a
+** sweep's validator applies to the packing's figures first. */
+double dem_neighbour_cutoff_m(double r_max_m, double skin_m);
+int dem_cells_across(double width_m, double cutoff_m);
 /* The slope of step `step` (the ramp's value there, else theta_deg). */
 double dem_params_theta_at(const dem_params *p, long long step);
 /* The side walls' sliding friction (side_walls.friction or, when NaN, the

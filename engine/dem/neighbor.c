@@ -116,8 +116,8 @@ static int setup_cells(dem_sim *sim, cr_error *err) {
   dem_nlist *nl = &sim->nl;
   double cut = sim->cutoff_max;
   double lx = s->hi[0] - s->lo[0], ly = s->hi[1] - s->lo[1];
-  nl->ncx = (int)floor(lx / cut);
-  nl->ncy = (int)floor(ly / cut);
+  nl->ncx = dem_cells_across(lx, cut);
+  nl->ncy = dem_cells_across(ly, cut);
   /* a periodic direction needs two cells, or a pair would meet twice;
   ** a bounded y (side walls) one */
   int ncy_min = sim->periodic_y ? 2 : 1;

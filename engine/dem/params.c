@@ -2,6 +2,7 @@
 ** params: defaults and checks of dem_params, the Rayleigh time and the
 ** time-step rule (dem.h; docs/dem-engine.md "Time step").
 */
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -79,6 +80,14 @@ int dem_params_check_box(const dem_params *p, const double lo[3],
                         "3 d_max = %g m: side walls need at least that",
                         width, need);
   return 0;
+}
+
+double dem_neighbour_cutoff_m(double r_max_m, double skin_m) { return 2 * r_max_m + skin_m; }
+
+int dem_cells_across(double width_m, double cutoff_m) {
+  double n = floor(width_m / cutoff_m);
+  if (!(n >= 0)) return 0;
+  return n < INT_MAX ? (int)n : INT_MAX;
 }
 
 static int check_sparse_perturbation(const dem_params *p, cr_error *err) {

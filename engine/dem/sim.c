@@ -224,7 +224,7 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
     if (sim->s.radius[i] > rmax) rmax = sim->s.radius[i];
     sim->frozen[i] = sim->s.type[i] == DEM_TYPE_FROZEN;
   }
-  sim->cutoff_max = 2 * rmax + p->skin_m;
+  sim->cutoff_max = dem_neighbour_cutoff_m(rmax, p->skin_m);
   if (dem_params_check_box(p, sim->s.lo, sim->s.hi, rmax, err)) return -1;
   if (dem_timestep_resolve(p, &sim->s, &sim->dt, err)) return -1;
   if (check_grains(sim, sim->dt, err)) return -1;

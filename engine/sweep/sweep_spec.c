@@ -801,20 +801,24 @@ static int check_fit(const cr_sweep_spec *s, const cr_sweep_geometry *g,
   return 0;
 }
 
+/* The neighbour search's cells (the engine's rule, dem_cells_across):
+** two across x and a periodic y, every periodic image pair distinct; one
+** between side walls. */
 static int check_box(const cr_sweep_spec *s, const cr_sweep_geometry *g,
                      double skin_m, cr_error *err) {
-  /* The neighbour search needs every periodic image pair to be distinct. */
-  double need = 2.0 * (g->d_max_m + skin_m);
+  double cut = dem_neighbour_cutoff_m(0.5 * g->d_max_m, skin_m);
+  int y_cells = s->side_walls.type == DEM_WALLS_NONE ? 2 : 1;
   const char *fx = s->packing == CR_SWEEP_PACKING_PREPARE ? "params.box.L_x_d"
                                                           : "params.packing";
   const char *fy = s->packing == CR_SWEEP_PACKING_PREPARE ? "params.box.L_y_d"
                                                           : "params.packing";
-  if (g->L_x_m < need)
+  if (dem_cells_across(g->L_x_m, cut) < 2)
     return fail(err, fx, "the box is %.6g m long in x; it must be at least "
-                "2 (d_max + skin) = %.6g m", g->L_x_m, need);
-  if (g->L_y_m < need)
+                "2 (d_max + skin) = %.6g m", g->L_x_m, 2 * cut);
+  if (dem_cells_across(g->L_y_m, cut) < y_cells)
     return fail(err, fy, "the box is %.6g m wide in y; it must be at least "
-                "2 (d_max + skin) = %.6g m", g->L_y_m, need);
+                "%s = %.6g m", g->L_y_m, y_cells == 2 ? "2 (d_max + skin)" : "d_max + skin",
+                y_cells * cut);
   return 0;
 }
 
