@@ -18,6 +18,7 @@
 #include <string.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -257,6 +258,18 @@ static int child_answer(const cr_proc *p, answer_pipe *a, dem_state *s,
   return limit_refusal(cause_of_exit(p), err);
 }
 
+/* The most grains an answer may hold: sweep_max_grains, and no more than
+** the upload's bytes can declare (the readers' rule, MIN_H5_GRAIN_BYTES in
+** packings.c), so that a child lying about its count cannot make the
+** daemon reserve more than the upload's worth. */
+static long long answer_max_grains(const char *in) {
+  struct stat st;
+  long long most = lim_g.max_grains;
+  if (stat(in, &st) == 0 && st.st_size / DEM_PACKING_H5_MIN_GRAIN_BYTES < most)
+    most = (long long)(st.st_size / DEM_PACKING_H5_MIN_GRAIN_BYTES);
+  return most;
+}
+
 int packing_sandbox_read(const char *in, dem_state *s, dem_walls_kind *walls,
                          dem_packing_rules *rules, cr_error *err) {
   memset(s, 0, sizeof *s);
@@ -273,7 +286,7 @@ int packing_sandbox_read(const char *in, dem_state *s, dem_walls_kind *walls,
   }
   answer_pipe a = {.fd = fds[0], .chunk = malloc(PIPE_CHUNK)};
   cr_error_clear(&a.err);
-  dem_wire_reader_init(&a.wire, lim_g.max_bytes, lim_g.max_grains);
+  dem_wire_reader_init(&a.wire, lim_g.max_bytes, answer_max_grains(in));
   int rc = -1;
   if (!a.chunk || fcntl(a.fd, F_SETFL, O_NONBLOCK) < 0) {
     cr_proc_kill(&p, 0);

@@ -185,9 +185,17 @@ static void subverted_child(void) {
   refused_answer(answer, h5, n, "not a creepd packing stream (no magic)");
   memcpy(more, b.data, b.len);
   put64(more + 24, 1000000); /* within no limit: refused from the head */
-  refused_answer(answer, more, b.len, "1000000 grains declared; at most 1000");
-  put64(more + 24, 900); /* 900 grains make 115,296 bytes: within the limits, then cut */
-  refused_answer(answer, more, b.len, "short of 115296");
+  /* the upload (sound.h5, some KB) can declare no more than its bytes / 16 */
+  struct stat st;
+  CHECK_INT(stat(sound, &st), 0);
+  long long most = (long long)st.st_size / DEM_PACKING_H5_MIN_GRAIN_BYTES;
+  CHECK(most > 3 && most < 1000);
+  char want[96];
+  snprintf(want, sizeof want, "1000000 grains declared; at most %lld", most);
+  refused_answer(answer, more, b.len, want);
+  put64(more + 24, (uint64_t)most); /* within the limits, then cut */
+  snprintf(want, sizeof want, "short of %zu", dem_wire_packing_bytes(most));
+  refused_answer(answer, more, b.len, want);
   memcpy(more, b.data, b.len);
   put64(more + 96 + 8 * 3 * 4 + 8, UINT64_C(0x7ff8000000000000)); /* x of grain 1: NaN */
   refused_answer(answer, more, b.len, "grain 1: x is not finite");
