@@ -219,6 +219,13 @@ static int child_refusal(const dem_wire_answer *ans, cr_error *err) {
   return cr_error_set(err, CR_EIO, NULL, "reading the upload: %s", m), -1;
 }
 
+/* An answer that broke the stream's rules: the upload subverted its
+** reader, or the reader is broken; either way the body is refused. */
+static int malformed_answer(const answer_pipe *a, cr_error *err) {
+  return cr_error_set(err, CR_EINVAL, FIELD, "the HDF5 body's reader gave no usable answer (%s)",
+                      a->err.message), -1;
+}
+
 static stop_cause cause_of_exit(const cr_proc *p) {
   int sig = p->signaled ? p->exit_code - 128 : 0;
   if (sig == SIGXCPU || sig == SIGKILL) return STOP_TIME; /* RLIMIT_CPU soft, hard */
@@ -251,10 +258,7 @@ static int child_answer(const cr_proc *p, answer_pipe *a, dem_state *s,
            whole || !said ? "" : a->err.message);
   if (!p->signaled && (p->exit_code == 127 || p->exit_code == 2))
     return cr_error_set(err, CR_EIO, NULL, "the packing reader could not run"), -1;
-  if (said && !whole && clean)
-    return cr_error_set(err, CR_EINVAL, FIELD,
-                        "the HDF5 body's reader gave no usable answer (%s)",
-                        a->err.message), -1;
+  if (said && !whole && clean) return malformed_answer(a, err);
   return limit_refusal(cause_of_exit(p), err);
 }
 
@@ -301,8 +305,7 @@ int packing_sandbox_read(const char *in, dem_state *s, dem_walls_kind *walls,
     } else if (a.state < 0) {
       log_warn(0, "packings: an HDF5 upload's reader was stopped: its answer: %s",
                a.err.message);
-      cr_error_set(err, CR_EINVAL, FIELD, "the HDF5 body's reader gave no usable answer (%s)",
-                   a.err.message);
+      malformed_answer(&a, err);
     } else {
       rc = child_answer(&p, &a, s, walls, rules, err);
     }
