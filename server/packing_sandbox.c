@@ -72,9 +72,12 @@ static int child_environment(void) {
     if (strncmp(environ[i], "ASAN_OPTIONS=", 13) == 0) asan = environ[i] + 13;
     else if (!(lsan && strncmp(environ[i], "LSAN_OPTIONS=", 13) == 0)) env_g[k++] = environ[i];
   }
+  /* a suppression matches the allocation's stack, and libhdf5 has no frame
+  ** pointers: with one, the slow unwinder, 8 frames deep (deeper makes
+  ** the library's unbounded allocations too slow to reach the limit) */
   snprintf(asan_options_g, sizeof asan_options_g,
-           "ASAN_OPTIONS=%s%sallocator_may_return_null=1:max_allocation_size_mb=%zu", asan,
-           asan[0] ? ":" : "", lim_g.max_bytes >> 20);
+           "ASAN_OPTIONS=%s%sallocator_may_return_null=1:max_allocation_size_mb=%zu%s", asan,
+           asan[0] ? ":" : "", lim_g.max_bytes >> 20, lsan ? ":fast_unwind_on_malloc=0:malloc_context_size=8" : "");
   env_g[k++] = asan_options_g;
   if (lsan) {
     snprintf(lsan_options_g, sizeof lsan_options_g, "LSAN_OPTIONS=%s", lsan);

@@ -13,7 +13,10 @@ input").  Through the real daemon:
 * with a short packing_read_timeout_s the same file is refused naming the
   time limit instead;
 * a sound HDF5 packing is still accepted, and stored as creepd's
-  canonical file.
+  canonical file;
+* in the ASan build no leak is reported by a reader (HDF5's own leak on a
+  corrupt object header is suppressed in the children only, through
+  CREEPD_SANDBOX_LSAN_OPTIONS; the daemon runs unsuppressed).
 
 Before the child existed the daemon itself grew by 4 GB in the first 20 s
 of the unbounded upload; the test fails as soon as the daemon has grown by
@@ -139,6 +142,9 @@ def memory_cases(d):
     check(children(pid) == [], "reader processes left: %r" % children(pid))
     rows = d.sql("SELECT id FROM packings")
     check(len(rows) == 2, "only the sound packings stored: %r" % rows)
+    # The readers' stderr is the daemon's log: in the ASan build a leak
+    # beyond HDF5's own (suppressed in the children only) shows there.
+    check("LeakSanitizer" not in d.log_text(), "a leak reported:\n" + d.log_text()[-4000:])
 
 
 def time_case(d):
