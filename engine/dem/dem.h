@@ -199,6 +199,13 @@ int dem_params_check(const dem_params *p, cr_error *err);
 ** only a dem_packing_summary call it with its fields. */
 int dem_params_check_box(const dem_params *p, const double lo[3],
                          const double hi[3], double r_max_m, cr_error *err);
+/* The neighbour search's cells: its cutoff 2 r_max + skin, and how many
+** cells a width holds, floor(width / cutoff) (at most INT_MAX).  A
+** periodic direction needs 2 (else a pair would meet twice), one between
+** side walls 1: the engine's rule at its first neighbour build, which a
+** sweep's validator applies to the packing's figures first. */
+double dem_neighbour_cutoff_m(double r_max_m, double skin_m);
+int dem_cells_across(double width_m, double cutoff_m);
 /* The slope of step `step` (the ramp's value there, else theta_deg). */
 double dem_params_theta_at(const dem_params *p, long long step);
 /* The side walls' sliding friction (side_walls.friction or, when NaN, the
@@ -361,11 +368,32 @@ typedef enum {
 } dem_walls_kind;
 const char *dem_walls_kind_name(dem_walls_kind k);
 
+/* What the rules of a time step need of a packing, without its arrays:
+** the smallest radius and the fastest grains (dem_packing_check_step
+** below), and the grain of the shortest Rayleigh time (the mobile grain,
+** or any grain when none is mobile, of the smallest r sqrt(rho), rho its
+** mass over its volume: dem_timestep_resolve's and a sweep validator's
+** T_R, dem_packing_rayleigh_time_s). */
+typedef struct dem_packing_step_figures {
+  double r_min_m;            /* the smallest radius */
+  double speed_max_m_s;      /* the largest speed |v| */
+  long long speed_max_id;    /* of this grain (0: every grain at rest) */
+  double spin_speed_max_m_s; /* the largest surface speed of a spin, |w| r */
+  long long spin_speed_max_id;
+  double rayleigh_r_m, rayleigh_density_kg_m3;
+} dem_packing_step_figures;
+
 typedef struct dem_packing_summary {
   long long n, n_mobile;
   double r_min_m, r_max_m, mobile_d_mean_m, density_r_min_kg_m3;
   double lo[3], hi[3];
   dem_walls_kind side_walls;  /* from the file; summarize: none */
+  /* summary_speed_max_m_s, summary_speed_max_id, summary_spin_speed_max_m_s,
+  ** summary_spin_speed_max_id, summary_rayleigh_r_m,
+  ** summary_rayleigh_density_kg_m3; has_step_figures 0 for a file written
+  ** before they were kept */
+  dem_packing_step_figures step;
+  int has_step_figures;
 } dem_packing_summary;
 /* CR_EINVAL (field "params.packing") for a grain without positive radius
 ** and mass; n_mobile may be 0 (callers decide). */
@@ -391,11 +419,14 @@ int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
 ** speed of its spin) at most speed_max_m_s.  CR_EINVAL on field naming
 ** the grain.
 ** DEM_PACKING_SPEED_MAX_M_S bounds what any packing may carry: no
-** gravity-driven flow of grains reaches it (free fall through 50 km); an
-** engine start tightens it to r_min / dt (dem_packing_speed_max_for_step),
-** the speed at which the smallest grain moves its own radius in one step,
-** so that no contact is jumped over (with the default time step that is
-** about 7 times the grains' shear wave speed). */
+** gravity-driven flow of grains reaches it (free fall through 50 km).  A
+** time step tightens it to r_min / dt (dem_packing_speed_limit_m_s), the
+** speed at which the smallest grain moves its own radius in one step, so
+** that no contact is jumped over (with the default time step that is
+** about 7 times the grains' shear wave speed): dem_packing_check_step, on
+** the packing's fastest grains (dem_packing_step_figures, which a packing file's
+** summary keeps), the one checker that a sweep's validation and the
+** engine's start both run. */
 #define DEM_PACKING_SPEED_MAX_M_S 1000.0
 #define DEM_IMAGE_MAX (1 << 24)
 typedef struct dem_packing_rules {
@@ -405,7 +436,13 @@ typedef struct dem_packing_rules {
 void dem_packing_rules_default(dem_packing_rules *r);
 int dem_packing_check(const dem_state *s, const dem_packing_rules *r,
                       const char *field, cr_error *err);
-double dem_packing_speed_max_for_step(const dem_state *s, double dt_s);
+void dem_packing_step_figures_of(const dem_state *s, dem_packing_step_figures *m);
+double dem_packing_speed_limit_m_s(double r_min_m, double dt_s);
+double dem_packing_rayleigh_time_s(const dem_packing_step_figures *m, double E_Pa,
+                                   double poisson);
+/* CR_EINVAL on field, naming the grain, its speed, dt and the limit. */
+int dem_packing_check_step(const dem_packing_step_figures *m, double dt_s, const char *field,
+                           cr_error *err);
 
 /* Checkpoints: full state (forces included), params, contact and wall
 ** (floor, side walls) history, neighbour list, step counter, time and RNG state, written

@@ -14,6 +14,7 @@
 #include "json_build.h"
 #include "prepare.h"
 #include "spec_reader.h"
+#include "sweep_angle.h"
 
 /* Defaults (Table S2 of the paper where it has a value). */
 #define DEFAULT_DENSITY 2500.0
@@ -740,8 +741,7 @@ void cr_sweep_spec_free(cr_sweep_spec *s) {
 
 double cr_sweep_rayleigh_time_s(double radius_m, double density_kg_m3,
                                  double E_Pa, double poisson) {
-  double G = E_Pa / (2.0 * (1.0 + poisson));
-  return M_PI * radius_m * sqrt(density_kg_m3 / G) / (0.1631 * poisson + 0.8766);
+  return dem_rayleigh_time_s(radius_m, density_kg_m3, E_Pa, poisson);
 }
 
 double cr_sweep_mean_grain_volume_m3(double d_min_m, double d_max_m) {
@@ -801,20 +801,24 @@ static int check_fit(const cr_sweep_spec *s, const cr_sweep_geometry *g,
   return 0;
 }
 
+/* The neighbour search's cells (the engine's rule, dem_cells_across):
+** two across x and a periodic y, every periodic image pair distinct; one
+** between side walls. */
 static int check_box(const cr_sweep_spec *s, const cr_sweep_geometry *g,
                      double skin_m, cr_error *err) {
-  /* The neighbour search needs every periodic image pair to be distinct. */
-  double need = 2.0 * (g->d_max_m + skin_m);
+  double cut = dem_neighbour_cutoff_m(0.5 * g->d_max_m, skin_m);
+  int y_cells = s->side_walls.type == DEM_WALLS_NONE ? 2 : 1;
   const char *fx = s->packing == CR_SWEEP_PACKING_PREPARE ? "params.box.L_x_d"
                                                           : "params.packing";
   const char *fy = s->packing == CR_SWEEP_PACKING_PREPARE ? "params.box.L_y_d"
                                                           : "params.packing";
-  if (g->L_x_m < need)
+  if (dem_cells_across(g->L_x_m, cut) < 2)
     return fail(err, fx, "the box is %.6g m long in x; it must be at least "
-                "2 (d_max + skin) = %.6g m", g->L_x_m, need);
-  if (g->L_y_m < need)
+                "2 (d_max + skin) = %.6g m", g->L_x_m, 2 * cut);
+  if (dem_cells_across(g->L_y_m, cut) < y_cells)
     return fail(err, fy, "the box is %.6g m wide in y; it must be at least "
-                "2 (d_max + skin) = %.6g m", g->L_y_m, need);
+                "%s = %.6g m", g->L_y_m, y_cells == 2 ? "2 (d_max + skin)" : "d_max + skin",
+                y_cells * cut);
   return 0;
 }
 
@@ -847,6 +851,40 @@ static int check_side_walls(const cr_sweep_spec *s, const cr_sweep_geometry *g,
                 "two wall layers %.6g d_mean thick leave %.6g m of the %.6g m "
                 "box for mobile grains, less than 3 d_max = %.6g m",
                 w->thickness_d, free_y, g->L_y_m, 3 * g->d_max_m);
+  return 0;
+}
+
+/* A loaded packing at the time step, by the engine start's rules on the
+** same grains: the speeds (dem_packing_check_step) and the Rayleigh time
+** of the grain dem_timestep_resolve takes (a mobile grain lighter than the
+** smallest one may have a shorter one).  Refused here, so that an accepted
+** sweep never fails on them; named on the time step when the spec gives
+** one, else on the packing. */
+static int check_packing_step(const cr_sweep_spec *s, const cr_sweep_geometry *g,
+                              double dt_s, cr_error *err) {
+  if (!g->has_step_figures) return 0;
+  const char *field = !s->timestep_auto ? "params.timestep_s"
+                      : s->packing == CR_SWEEP_PACKING_ID ? "params.packing.id"
+                                                         : "params.packing.file";
+  double tr = dem_packing_rayleigh_time_s(&g->step, s->contact.E_Pa, s->contact.poisson);
+  if (dt_s > tr)
+    return fail(err, field,
+                "a time step of %.6g s is above the Rayleigh time %.6g s of the "
+                "packing's grain of radius %.6g m and density %.6g kg/m^3 (the "
+                "shortest of its mobile grains)", dt_s, tr, g->step.rayleigh_r_m,
+                g->step.rayleigh_density_kg_m3);
+  return dem_packing_check_step(&g->step, dt_s, field, err) ? -1 : 0;
+}
+
+/* The engine's own checker (dem_params_check, which every engine start
+** runs) on the parameters each run will be given: whatever it refuses is
+** refused here, not when a worker starts the run. */
+static int check_engine_params(const cr_sweep_spec *s, cr_error *err) {
+  for (size_t k = 0; k < cr_sweep_spec_runs(s); k++) {
+    cr_dem_angle_spec a;
+    cr_sweep_angle_spec_of(s, k, &a);
+    if (dem_params_check(&a.sim, err)) return -1;
+  }
   return 0;
 }
 
@@ -897,6 +935,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
                 "%.6g s is above the Rayleigh time %.6g s of the smallest grain "
                 "(use \"auto\" or at most ~0.1 of it)", d->timestep_s,
                 d->rayleigh_time_s);
+  if (check_packing_step(s, geo, d->timestep_s, err) < 0) return -1;
   d->skin_m = s->skin_in_m ? s->skin : s->skin * geo->d_mean_m;
   if (check_box(s, geo, d->skin_m, err) < 0) return -1;
   if (check_side_walls(s, geo, err) < 0) return -1;
@@ -945,6 +984,7 @@ int cr_sweep_spec_derive(cr_sweep_spec *s, const cr_sweep_geometry *geo,
   }
   if (check_fit(s, geo, err) < 0) return -1;
   if (check_ramps(s, err) < 0) return -1;
+  if (check_engine_params(s, err) < 0) return -1;
   return check_cost(s, d, lim, err);
 }
 
