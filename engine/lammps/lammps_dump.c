@@ -3,6 +3,8 @@
 */
 #include "lammps_dump.h"
 
+#include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "free_all.h"
@@ -97,6 +99,24 @@ static int alloc_arrays(cr_lammps_dump_frame *fr, const int col[C_COUNT]) {
   return 0;
 }
 
+/* A column that holds an integer (id, type, image flag): whole and within
+** [lo, hi], since converting a double out of range is undefined. */
+static int whole_in(double v, double lo, double hi) {
+  return v >= lo && v <= hi && v == floor(v);
+}
+
+/* The integer columns of a row, checked before they are converted. */
+static int integers_fit(const double *v, const int col[C_COUNT],
+                        const cr_lammps_dump_frame *fr) {
+  const double big = 9007199254740992.0; /* 2^53: every id a double holds exactly */
+  const int *const image[3] = {fr->ix, fr->iy, fr->iz};
+  if (!whole_in(v[col[C_ID]], -big, big) || !whole_in(v[col[C_TYPE]], INT_MIN, INT_MAX))
+    return 0;
+  for (int k = 0; k < 3; k++)
+    if (image[k] && !whole_in(v[col[C_IX + k]], INT_MIN, INT_MAX)) return 0;
+  return 1;
+}
+
 static int parse_row(char *line, cr_lammps_dump_frame *fr, size_t i,
                      const int col[C_COUNT], int ncols) {
   double v[MAX_COLS];
@@ -106,6 +126,7 @@ static int parse_row(char *line, cr_lammps_dump_frame *fr, size_t i,
     if (end == p) return -1;
     p = end;
   }
+  if (!integers_fit(v, col, fr)) return -1;
   fr->id[i] = (long long)v[col[C_ID]];
   fr->type[i] = (int)v[col[C_TYPE]];
   fr->x[i] = v[col[C_X]];

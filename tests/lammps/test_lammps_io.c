@@ -127,6 +127,25 @@ static void test_dump(void) {
   CHECK(cr_lammps_dump_read(f, path, &fr, &err) == 0); /* end of file */
   fclose(f);
   cr_lammps_dump_frame_free(&fr);
+  /* Integer columns out of an int's range, or not whole, are refused
+  ** (converting such a double is undefined behaviour). */
+  static const char *const rows[] = {"1 1 0 0 0 0.001 99999999999 0 0\n",
+                                     "1 1e300 0 0 0 0.001 0 0 0\n",
+                                     "1.5 1 0 0 0 0.001 0 0 0\n",
+                                     "nan 1 0 0 0 0.001 0 0 0\n"};
+  for (size_t k = 0; k < sizeof rows / sizeof *rows; k++) {
+    f = fopen(path, "w");
+    fprintf(f, "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\n"
+               "ITEM: BOX BOUNDS pp pp fm\n0 0.05\n0 0.01\n0 0.07\n"
+               "ITEM: ATOMS id type x y z radius ix iy iz\n%s", rows[k]);
+    fclose(f);
+    f = fopen(path, "r");
+    cr_error_clear(&err);
+    CHECK_MSG(cr_lammps_dump_read(f, path, &fr, &err) == -1 && strstr(err.message, "row 1 of 1"),
+              "row %s", rows[k]);
+    fclose(f);
+    cr_lammps_dump_frame_free(&fr);
+  }
 }
 
 static char *slurp(const char *path) {
