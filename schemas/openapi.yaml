@@ -561,7 +561,10 @@ paths:
         `Last-Event-ID` sent are no longer held (the ring keeps the last
         1024 events; ids of an earlier daemon run are unknown), after which
         the client re-reads the list; and a `: keep-alive` comment after
-        `event_keepalive_s` (15) seconds without output.  Event ids are
+        `event_keepalive_s` (15) seconds without output.  The stream ends
+        after `event_stream_lifetime_s` (3600; 0: never), between two
+        events and after a comment saying so; the client reconnects with
+        `Last-Event-ID` and misses nothing.  Event ids are
         `BOOT-SEQ`.  At most `max_event_streams_per_user` (8) streams per
         user and `max_event_streams` (64) in all: beyond, 429.  Read it
         with `fetch()` (an EventSource cannot send the Authorization
@@ -575,7 +578,7 @@ paths:
       responses:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '200':
-          description: The stream (chunked, never ends while the daemon runs).
+          description: The stream (chunked; it ends after `event_stream_lifetime_s`, or when the daemon stops).
           content:
             text/event-stream:
               schema: {type: string}

@@ -40,6 +40,7 @@ void config_defaults(creepd_config *c) {
   c->event_keepalive_s = 15.0;
   c->max_event_streams = 64;
   c->max_event_streams_per_user = 8;
+  c->event_stream_lifetime_s = 3600.0;
   c->checkpoint_interval_s = 300.0;
   c->max_upload_bytes = 64u << 20;
   c->headers_timeout_s = 10;
@@ -137,6 +138,7 @@ static const key_def keys[] = {
     {"event_keepalive_s", T_DOUBLE, OFF(event_keepalive_s), 0.1, 3600},
     {"max_event_streams", T_INT, OFF(max_event_streams), 1, 100000},
     {"max_event_streams_per_user", T_INT, OFF(max_event_streams_per_user), 1, 100000},
+    {"event_stream_lifetime_s", T_DOUBLE, OFF(event_stream_lifetime_s), 0, 1e7},
     {"checkpoint_interval_s", T_DOUBLE, OFF(checkpoint_interval_s), 1, 1e6},
     {"max_upload_bytes", T_SIZE, OFF(max_upload_bytes), 1024, 68719476736.0},
     {"min_free_bytes", T_SIZE, OFF(min_free_bytes), 0, 1e18},

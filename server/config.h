@@ -45,6 +45,7 @@ typedef struct creepd_config {
   double event_keepalive_s;      /* GET /v1/events: a comment after this long idle */
   int max_event_streams;         /* open event streams, all users: 429 beyond */
   int max_event_streams_per_user; /* open event streams of one user: 429 beyond */
+  double event_stream_lifetime_s; /* an event stream ends after this long (0: never) */
   double checkpoint_interval_s;  /* handed to kinds that checkpoint */
   size_t max_upload_bytes;       /* POST /v1/packings bodies: 413 beyond */
   /* Faults (docs/daemon.md, "Faults: disk, signals, permissions"). */

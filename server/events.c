@@ -25,6 +25,8 @@
 ** headers at once) and the reconnection delay EventSource-like clients use. */
 static const char stream_greeting[] = ": creepd events\nretry: 3000\n\n";
 static const char keepalive_comment[] = ": keep-alive\n\n";
+static const char lifetime_comment[] =
+    ": this stream has lived event_stream_lifetime_s; reconnect with Last-Event-ID\n\n";
 
 typedef struct ring_entry {
   uint64_t seq;      /* 0: empty */
@@ -45,6 +47,8 @@ struct events_stream {
   char *out;           /* what is being sent, from out_off */
   size_t out_len, out_off;
   double last_write_s;
+  double opened_s;
+  int ending;          /* its lifetime is over: the comment, then the end */
   int parked;
   events_cb wake;
   void *wake_arg;
@@ -52,7 +56,7 @@ struct events_stream {
 
 static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
 static pthread_cond_t tick_cond = PTHREAD_COND_INITIALIZER;
-static events_config cfg_g = {15.0, 64, 8, NULL};
+static events_config cfg_g = {15.0, 64, 8, NULL, 0};
 static ring_entry ring[EVENTS_RING_SIZE];
 static uint64_t next_seq_g = 1;
 static int64_t boot_ms;
@@ -86,8 +90,11 @@ static void wake_where(int (*due)(const events_stream *, double), double now) {
 }
 
 static int always(const events_stream *s, double now) { (void)s; (void)now; return 1; }
+static int lifetime_over(const events_stream *s, double now) {
+  return cfg_g.lifetime_s > 0 && now - s->opened_s >= cfg_g.lifetime_s;
+}
 static int keepalive_due(const events_stream *s, double now) {
-  return now - s->last_write_s >= cfg_g.keepalive_s;
+  return now - s->last_write_s >= cfg_g.keepalive_s || lifetime_over(s, now);
 }
 
 void events_publish(const char *type, const char *data, int64_t owner_id, int shared) {
@@ -155,7 +162,7 @@ events_open_result events_stream_open(const user_info *caller, const char *last_
       s->reset_due = 1;
     s->out = greeting;
     s->out_len = strlen(greeting);
-    s->last_write_s = time_mono_s();
+    s->last_write_s = s->opened_s = time_mono_s();
     s->next = streams;
     if (streams) streams->prev = s;
     streams = s;
@@ -203,8 +210,18 @@ static int fill_reset(events_stream *s, const char *reason) {
   return 1;
 }
 
-/* Puts the stream's next piece in s->out; 0 if there is none now. */
+/* Puts the stream's next piece in s->out; 0 if there is none now.  A
+** stream past its lifetime gets the comment that says so instead, once:
+** it ends only between two events. */
 static int fill(events_stream *s, double now) {
+  if (s->ending) return 0;
+  if (lifetime_over(s, now)) {
+    char *text = strdup(lifetime_comment);
+    if (!text) return 0;
+    set_out(s, text, strlen(text));
+    s->ending = 1;
+    return 1;
+  }
   if (s->reset_due) return fill_reset(s, "the events after Last-Event-ID are no longer kept");
   if (s->next_seq < oldest_seq()) return fill_reset(s, "the stream fell behind");
   for (; s->next_seq < next_seq_g; s->next_seq++) {
@@ -243,7 +260,7 @@ ssize_t events_stream_read(events_stream *s, char *buf, size_t max, events_cb pa
   ssize_t rc = (ssize_t)n;
   if (n > 0) {
     s->last_write_s = now;
-  } else if (stopping || s->revoked) {
+  } else if (stopping || s->revoked || s->ending) {
     rc = -1;
   } else {
     s->parked = 1;
@@ -330,6 +347,7 @@ static void recheck(void) {
 static void *ticker_main(void *arg) {
   (void)arg;
   double period_s = cfg_g.keepalive_s / 4 < 1.0 ? cfg_g.keepalive_s / 4 : 1.0;
+  if (cfg_g.lifetime_s > 0 && cfg_g.lifetime_s / 4 < period_s) period_s = cfg_g.lifetime_s / 4;
   double last_check_s = time_mono_s();
   pthread_mutex_lock(&lock);
   while (!stopping) {

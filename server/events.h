@@ -36,6 +36,11 @@ typedef struct events_config {
   /* Checked every keepalive_s for each stream with a credential: a revoked
   ** or replaced token ends its streams.  NULL: never checked. */
   events_check_fn still_allowed;
+  /* A stream ends, between two events and after a comment saying so, once
+  ** it has been open this long (0: never), so that the client reconnects
+  ** with Last-Event-ID: no connection lives for ever, behind a proxy or
+  ** not. */
+  double lifetime_s;
 } events_config;
 
 typedef enum {

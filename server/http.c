@@ -818,7 +818,8 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   MHD_set_panic_func(mhd_panic, NULL);
   web_init();
   events_config ec = {cfg->event_keepalive_s, cfg->max_event_streams,
-                      cfg->max_event_streams_per_user, http_events_still_allowed};
+                      cfg->max_event_streams_per_user, http_events_still_allowed,
+                      cfg->event_stream_lifetime_s};
   if (events_start(&ec) < 0) {
     tls_free(&tls_g);
     return -1;

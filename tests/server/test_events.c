@@ -2,7 +2,8 @@
 ** test_events: the event hub (server/events.c) without sockets: order,
 ** Last-Event-ID resumes and resets, who sees which event, the stream
 ** limits, parking and waking, keep-alive comments, a stream that falls
-** behind the ring, and the end of every stream at the stop.
+** behind the ring, the end of every stream at the stop, and the end of a
+** stream at its lifetime.
 */
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,7 +59,7 @@ static void publish_job(int id, int64_t owner, int shared) {
 }
 
 int main(void) {
-  events_config cfg = {0.2, 5, 2, still_allowed};
+  events_config cfg = {0.2, 5, 2, still_allowed, 0};
   CHECK_INT(events_start(&cfg), 0);
   user_info alice = {.id = 1, .name = "alice"}, bob = {.id = 2, .name = "bob"},
             root = {.id = 3, .name = "root", .admin = 1};
@@ -201,5 +202,37 @@ int main(void) {
   events_stream_close(a);
   events_stream_close(r);
   CHECK_INT(events_stream_count(), 0);
+
+  /* A lifetime: a parked stream past it is woken, finishes the event it
+  ** was sending, says why it ends, and ends; a new one goes on. */
+  events_config brief = {10.0, 5, 2, NULL, 0.3};
+  CHECK_INT(events_start(&brief), 0);
+  CHECK_INT(events_stream_open(&alice, NULL, &a), EVENTS_OK);
+  events_stream_set_wake(a, on_wake, NULL);
+  drain(a);
+  publish_job(20000, alice.id, 0);
+  CHECK_INT((int)events_stream_read(a, buf, 8, on_park, NULL), 8); /* part of the event */
+  w0 = wakes;
+  struct timespec over = {0, 350 * 1000 * 1000};
+  nanosleep(&over, NULL);
+  t = drain(a);
+  CHECK(strstr(t, "{\"id\":20000}\n\n") != NULL);
+  CHECK_INT(count(t, ": this stream has lived event_stream_lifetime_s"), 1);
+  CHECK_INT((int)events_stream_read(a, buf, sizeof buf, on_park, NULL), -1);
+  events_stream_close(a);
+  CHECK_INT(events_stream_open(&alice, NULL, &a), EVENTS_OK);
+  events_stream_set_wake(a, on_wake, NULL);
+  drain(a);
+  w0 = wakes;
+  for (int i = 0; i < 200 && wakes == w0; i++) {
+    struct timespec ts = {0, 10 * 1000 * 1000};
+    nanosleep(&ts, NULL);
+  }
+  CHECK(wakes > w0); /* the ticker woke it at the end of its life */
+  t = drain(a);
+  CHECK_INT(count(t, ": this stream has lived event_stream_lifetime_s"), 1);
+  CHECK_INT((int)events_stream_read(a, buf, sizeof buf, on_park, NULL), -1);
+  events_stream_close(a);
+  events_stop(0.05);
   return check_report("test_events");
 }
