@@ -41,9 +41,12 @@ fi
 if [ "${1:-}" = "--test-tools" ]; then
   here=$(cd "$(dirname "$0")/.." && pwd)
   if [ ! -x "$here/tests/node/node_modules/.bin/redocly" ] || [ ! -x "$here/tests/node/node_modules/.bin/prism" ] ||
-     [ ! -x "$here/tests/node/node_modules/.bin/playwright" ]; then
-    # Playwright drives Debian's chromium (below): it downloads no browser.
-    (cd "$here/tests/node" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
+     [ ! -x "$here/tests/node/node_modules/.bin/playwright" ] ||
+     [ ! -f "$here/tests/node/node_modules/puppeteer-core/package.json" ]; then
+    # Playwright drives Debian's chromium and Puppeteer Debian's firefox-esr
+    # (below): neither downloads a browser.
+    (cd "$here/tests/node" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 PUPPETEER_SKIP_DOWNLOAD=1 \
+       npm ci --no-audit --no-fund --loglevel=error)
   fi
   # The browser test's browser (tests/web).
   if ! dpkg-query -W -f='${Status}' chromium 2>/dev/null | grep -q 'install ok installed'; then
@@ -51,5 +54,12 @@ if [ "${1:-}" = "--test-tools" ]; then
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -qq
     apt-get install -y -qq --no-install-recommends chromium
+  fi
+  # The same journey in Firefox (tests/web/firefox.js): Debian's ESR.
+  if ! dpkg-query -W -f='${Status}' firefox-esr 2>/dev/null | grep -q 'install ok installed'; then
+    echo "install-deps: installing firefox-esr (browser test)"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends firefox-esr
   fi
 fi

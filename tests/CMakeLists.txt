@@ -41,6 +41,10 @@ if(CREEPD_BROWSER_TESTS)
   creepd_require_program(CREEPD_BROWSER_TESTS chromium chromium)
   creepd_require_program(CREEPD_BROWSER_TESTS node nodejs)
   creepd_require_node_tool(CREEPD_BROWSER_TESTS playwright)
+  # The same journey in Firefox: Puppeteer (a library, no .bin entry)
+  # drives Debian's firefox-esr over WebDriver BiDi.
+  creepd_require_program(CREEPD_BROWSER_TESTS firefox-esr firefox-esr)
+  creepd_require_node_tool(CREEPD_BROWSER_TESTS ../puppeteer-core/package.json)
   if(NOT EXISTS /usr/share/javascript/chart.js/chart.min.js)
     message(FATAL_ERROR "CREEPD_BROWSER_TESTS is ON but Chart.js is not installed: "
       "run `bash scripts/install-deps.sh` (Debian package libjs-chart.js).")

@@ -12,10 +12,26 @@ let page = null;
 
 const STATE_TEXT = { live: 'live', connecting: 'connecting…', unauthorized: 'no valid token: not live',
                      stopped: 'not connected' };
-const stream = new EventStream((type, data) => { if (page) page.onEvent(type, data); }, state => {
+const stream = new EventStream((type, data) => {
+  showStats();
+  if (page) page.onEvent(type, data);
+}, state => {
   live.textContent = STATE_TEXT[state] || state;
   live.classList.toggle('on', state === 'live');
+  showStats();
 });
+
+// The live indicator's tooltip: what this tab's stream has brought so far.
+function showStats() {
+  const s = stream.stats;
+  live.title = `${s.events} events since this tab opened (ids ${s.first || '–'} to ${s.last || '–'}), ` +
+               `${s.connections} connections, ${s.resets} resets`;
+  live.dataset.events = s.events;
+  live.dataset.first = s.first || '';
+  live.dataset.last = s.last || '';
+  live.dataset.connections = s.connections;
+  live.dataset.resets = s.resets;
+}
 
 function route() {
   if (page) page.destroy();

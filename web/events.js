@@ -17,6 +17,9 @@ export class EventStream {
     this.abort = null;
     this.running = false;
     this.timer = null;
+    // What this tab has received, shown on the live indicator: a count
+    // that can be checked against the ids (docs/web.md).
+    this.stats = { events: 0, first: null, last: null, connections: 0, resets: 0 };
   }
 
   start() {
@@ -59,6 +62,7 @@ export class EventStream {
         await resp.body.cancel();
         return resp.status;
       }
+      this.stats.connections++;
       this.onState('live');
       const reader = resp.body.pipeThrough(new TextDecoderStream()).getReader();
       let buf = '';
@@ -95,6 +99,12 @@ export class EventStream {
     }
     if (id !== null) this.lastId = id;
     if (!data.length) return;
+    if (type === 'reset') this.stats.resets++;
+    else if (id !== null) {
+      this.stats.events++;
+      if (this.stats.first === null) this.stats.first = id;
+      this.stats.last = id;
+    }
     let parsed;
     try { parsed = JSON.parse(data.join('\n')); } catch (e) { return; }
     this.onEvent(type, parsed, id);

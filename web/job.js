@@ -16,8 +16,8 @@ export class JobPage {
 
   destroy() {
     clearInterval(this.tick);
-    for (const c of this.charts) c.destroy();
-    this.charts = [];
+    this.gone = true;
+    this.destroyCharts();
   }
 
   async render() {
@@ -26,6 +26,7 @@ export class JobPage {
     try {
       job = await api(`/v1/jobs/${this.id}`);
     } catch (e) {
+      if (this.gone) return;
       this.root.replaceChildren(el('h1', {}, `Job ${this.id}`), notice(
         e.status === 404 ? `There is no job ${this.id}, or it is not yours to see.`
           : e.status === 401 ? 'The daemon needs a token: enter yours above.'
@@ -33,6 +34,8 @@ export class JobPage {
         el('p', {}, el('a', { href: '#/' }, '← all jobs')));
       return;
     }
+    // Left while the job was read: the page shown now is another's.
+    if (this.gone) return;
     this.job = job;
     this.status = el('section', { id: 'status', 'aria-live': 'polite' });
     this.resultBox = el('section', { id: 'result' });
@@ -159,10 +162,14 @@ export class JobPage {
     try {
       [result, summary] = await Promise.all([api(`/v1/jobs/${j.id}/result`), api(`/v1/jobs/${j.id}/summary`)]);
     } catch (e) {
+      if (this.gone) return;
       box.replaceChildren(el('h2', {}, 'Result'), notice(e.status === 409
         ? `The job is ${j.state} and has no result.` : `The result could not be read: ${e.message}`, e.status === 409 ? '' : 'error'));
       return;
     }
+    // Left while the result was read: charts drawn now would never be
+    // destroyed (Chart.js keeps every chart until then).
+    if (this.gone) return;
     const plots = el('div', { class: 'plots', id: 'plots' });
     const extra = [];
     let specs = [];

@@ -16,7 +16,7 @@ export class JobsPage {
     this.tick = setInterval(() => this.refreshElapsed(), 1000);
   }
 
-  destroy() { clearInterval(this.tick); }
+  destroy() { clearInterval(this.tick); this.gone = true; }
 
   async render() {
     let kinds = ['landscape', 'flux_fit', 'dem_sweep'];
@@ -24,6 +24,7 @@ export class JobsPage {
       const v = await api('/v1/version');
       if (Array.isArray(v.kinds) && v.kinds.length) kinds = v.kinds;
     } catch (e) { /* the defaults do */ }
+    if (this.gone) return; // left while the kinds were read: main is another page's
     const select = (id, label, values, current, onchange) => el('label', {},
       label + ' ',
       el('select', { id, onchange }, el('option', { value: '' }, 'all'),
@@ -48,7 +49,23 @@ export class JobsPage {
     this.load();
   }
 
+  // One read of the list at a time: a burst of events that each move the
+  // page (a hundred new jobs) asks for one more read, not a hundred, and
+  // an older answer never overwrites a newer one.
   async load() {
+    if (this.loading) { this.again = true; return; }
+    this.loading = true;
+    try {
+      do {
+        this.again = false;
+        await this.loadOnce();
+      } while (this.again && !this.gone);
+    } finally {
+      this.loading = false;
+    }
+  }
+
+  async loadOnce() {
     const q = new URLSearchParams({ limit: String(PAGE) });
     if (this.state) q.set('state', this.state);
     if (this.kind) q.set('kind', this.kind);
@@ -57,6 +74,7 @@ export class JobsPage {
     try {
       page = await api('/v1/jobs?' + q);
     } catch (e) {
+      if (this.gone) return;
       this.body.replaceChildren(notice(e.status === 401
         ? 'The daemon needs a token: enter yours above (creepd user token NAME prints one).'
         : 'The job list could not be read: ' + e.message, 'error'));
