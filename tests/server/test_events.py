@@ -2,7 +2,8 @@
 stream"): auth and ownership, the order of a job's events, Last-Event-ID
 resumes, a client that does not read while the daemon (one HTTP thread)
 goes on answering, the stream limits, closed connections freed, a replaced
-token ending its stream, and a clean stop with streams open.
+token ending its stream, a clean stop with streams open, and streams that
+end after event_stream_lifetime_s, resumed without a loss.
 
 Streams are read over raw sockets (HTTP/1.1, chunked) so that the test
 controls when a client reads and how it goes away.
@@ -289,6 +290,55 @@ def test_revoked(d):
     again.close()
 
 
+def read_to_end(s, limit_s=20):
+    """Pumps s until it ends (or limit_s passes: a hang guard, not a check)."""
+    deadline = time.monotonic() + limit_s
+    while s.pump(0.2) and time.monotonic() < deadline:
+        pass
+    check(s.ended, "the stream ended by itself")
+
+
+def test_lifetime(binary):
+    """With event_stream_lifetime_s, a stream ends by itself, after the
+    comment that says so and never inside an event; reconnections with
+    the last id get what came in between, each event once, and the ended
+    streams are freed."""
+    with tempfile.NamedTemporaryFile("w", suffix=".conf", delete=False) as conf:
+        conf.write("http_threads = 1\nevent_keepalive_s = 0.3\nevent_stream_lifetime_s = 1\n"
+                   "progress_interval_ms = 20\n")
+    d = Daemon(binary, workers=1, extra=["--config", conf.name])
+    try:
+        d.start()
+        s = Stream(d.port, d.token)
+        job = d.submit({"duration_s": 3})
+        read_to_end(s)
+        check(b": this stream has lived event_stream_lifetime_s" in s.body, "the comment: %r" % s.body[-300:])
+        check(s.body.endswith(b"\n\n"), "it ended between two events: %r" % s.body[-200:])
+        evs = job_events(s.events(), job["id"])
+        check(evs, "the job's first events came before the end")
+        s.close()
+        ids = [i for i, _ in evs]
+        state = evs[-1][1]["state"]
+        for _ in range(20):
+            if state == "succeeded":
+                break
+            r = Stream(d.port, d.token, last_event_id=ids[-1])
+            read_to_end(r)
+            check(not [e for e in r.events() if e[1] == "reset"], "no reset on a resume")
+            for i, e in job_events(r.events(), job["id"]):
+                ids.append(i)
+                state = e["state"]
+            r.close()
+        check(state == "succeeded", "the job's end came over the reconnections")
+        seqs = [int(i.split("-")[1]) for i in ids]
+        check(seqs == sorted(set(seqs)), "every event once, in order: %r" % seqs)
+        d.wait_until("the ended streams freed", lambda: stream_count(d) == 0, timeout=20)
+        check_clean_stop(d)
+    finally:
+        d.cleanup()
+        os.unlink(conf.name)
+
+
 def run(binary, *_):
     with tempfile.NamedTemporaryFile("w", suffix=".conf", delete=False) as conf:
         conf.write(CONF)
@@ -314,6 +364,7 @@ def run(binary, *_):
     finally:
         d.cleanup()
         os.unlink(conf.name)
+    test_lifetime(binary)
 
 
 if __name__ == "__main__":
