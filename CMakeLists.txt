@@ -18,7 +18,7 @@ option(CREEPD_BENCH "Build the benchmarks" ON)
 # fails when a tool is missing: a suite never shrinks without being asked.
 option(CREEPD_LAMMPS_TESTS "Register the tests that run LAMMPS (lmp, mpirun)" ON)
 option(CREEPD_CONTRACT_TESTS "Register the API contract tests (node, Redocly CLI, Prism)" ON)
-option(CREEPD_BROWSER_TESTS "Register the web page's browser test (Playwright, Debian's chromium)" ON)
+option(CREEPD_BROWSER_TESTS "Register the web page's browser tests (Playwright with Debian's chromium, Puppeteer with Debian's firefox-esr)" ON)
 
 # -Wformat-truncation is off: bounded snprintf into fixed buffers (error
 # messages, JSON paths) truncates on purpose, and GCC 12 cannot tell.

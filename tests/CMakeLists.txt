@@ -35,8 +35,8 @@ if(CREEPD_CONTRACT_TESTS)
   endforeach()
 endif()
 
-# The browser test (tests/web): Playwright from CREEPD_NODE_BIN drives
-# Debian's headless Chromium.
+# The browser tests (tests/web): Playwright from CREEPD_NODE_BIN drives
+# Debian's headless Chromium, Puppeteer from there Debian's Firefox ESR.
 if(CREEPD_BROWSER_TESTS)
   creepd_require_program(CREEPD_BROWSER_TESTS chromium chromium)
   creepd_require_program(CREEPD_BROWSER_TESTS node nodejs)

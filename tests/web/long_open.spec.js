@@ -5,8 +5,8 @@
 // jobs list while rounds of job churn publish a few thousand events
 // (arrays of 100 jobs queued behind their first, which is then cancelled,
 // so the other 99 fail at once), and now and then goes to a job page with
-// plots and back.  Then: the JS heap after a forced GC stays within a
-// bound of where it began, so does the DOM, no chart is left alive, the
+// plots and back.  Then: the JS heap after a forced GC stays within 1 MiB
+// of where it began, so does the DOM, no chart is left alive, the
 // page received every event exactly once (its count against the ids, no
 // reset) and its list is the API's; and once the tab closes, the daemon's
 // open streams and sockets are back to what they were before it opened.
@@ -121,7 +121,8 @@ test('a page left open: no leak on either side, every event once', async ({ page
   assert.ok(Number(stats.connections) >= OPEN_S / 10, `the stream was renewed (${stats.connections} connections)`);
   assert.ok(received >= 1000 * OPEN_S / 75, `a few thousand events (${received})`);
   assert.deepEqual(shown, api, 'the list is the API\'s first page');
-  assert.ok(heap1 <= heap0 * 1.5 + 1048576, `the JS heap stays bounded (${heap0} -> ${heap1} bytes)`);
+  // 1 MiB over 5000 events: a leak of 200 bytes an event would show.
+  assert.ok(heap1 <= heap0 + 1048576, `the JS heap stays bounded (${heap0} -> ${heap1} bytes)`);
   assert.ok(dom1 <= dom0 * 1.1 + 20, `the DOM stays bounded (${dom0} -> ${dom1} nodes)`);
   assert.equal(charts, 0, 'the job pages left destroyed their charts');
   assert.ok(listReads <= 4 * rounds, `the list was read once or twice a round, not once a job (${listReads})`);
