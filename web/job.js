@@ -38,6 +38,7 @@ export class JobPage {
     if (this.gone) return;
     this.job = job;
     this.status = el('section', { id: 'status', 'aria-live': 'polite' });
+    this.parts = this.buttons = null; // drawStatus makes them anew in this section
     this.resultBox = el('section', { id: 'result' });
     this.root.replaceChildren(
       el('p', {}, el('a', { href: '#/' }, '← all jobs')),
@@ -70,15 +71,28 @@ export class JobPage {
       el('dt', {}, 'Elapsed'), el('dd', { class: 'elapsed' }, fmtDuration(elapsed(j))),
       el('dt', {}, 'Spec hash'), el('dd', {}, el('code', {}, j.spec_hash || '–')),
       el('dt', {}, 'Progress'), el('dd', {}, progressView(j)));
-    const actions = el('div', { class: 'actions' });
+    // The facts and error are redrawn on every event; the buttons only when
+    // the state changes them.  A button replaced under the pointer between
+    // press and release gets no click (and one replaced under the keyboard
+    // loses its focus): progress events come every progress_interval_ms.
+    if (!this.parts) {
+      this.parts = { facts: el('div', {}), err: el('div', {}), actions: el('div', { class: 'actions' }) };
+      this.status.replaceChildren(el('h2', {}, 'Status'), this.parts.facts, this.parts.err, this.parts.actions);
+    }
+    this.parts.facts.replaceChildren(facts);
+    this.parts.err.replaceChildren(...(err ? [err] : []));
+    const buttons = `${j.state} ${j.purged_at || ''}`;
+    if (buttons === this.buttons) return;
+    this.buttons = buttons;
+    const actions = [];
     if (j.state === 'queued' || j.state === 'running')
-      actions.append(el('button', { id: 'cancel', type: 'button', onclick: () => this.cancel() }, 'Cancel job'));
+      actions.push(el('button', { id: 'cancel', type: 'button', onclick: () => this.cancel() }, 'Cancel job'));
     if (j.state === 'succeeded' && !j.purged_at) {
-      actions.append(
+      actions.push(
         el('button', { id: 'dl-h5', type: 'button', onclick: () => this.save(`/v1/jobs/${j.id}/result.h5`, `job-${j.id}.h5`) }, 'Download HDF5'),
         el('button', { id: 'dl-json', type: 'button', onclick: () => this.save(`/v1/jobs/${j.id}/result`, `job-${j.id}.json`) }, 'Download JSON'));
     }
-    this.status.replaceChildren(...[el('h2', {}, 'Status'), facts, err, actions].filter(Boolean));
+    this.parts.actions.replaceChildren(...actions);
   }
 
   refreshElapsed() {

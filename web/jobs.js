@@ -105,22 +105,35 @@ export class JobsPage {
   }
 
   row(job) {
+    const cells = { state: el('td', {}), elapsed: el('td', { class: 'elapsed time' }),
+                    progress: el('td', { class: 'progress-cell' }) };
     const tr = el('tr', { 'data-job': job.id },
       el('td', {}, el('a', { href: '#/jobs/' + job.id }, String(job.id))),
       el('td', {}, job.name || '–'),
       el('td', {}, job.kind),
-      el('td', {}, stateBadge(job.state)),
+      cells.state,
       el('td', {}, job.owner || '–'),
       el('td', { class: 'time' }, fmtTime(job.created_at)),
-      el('td', { class: 'elapsed time' }, fmtDuration(elapsed(job))),
-      el('td', { class: 'progress-cell' }, progressView(job)));
-    this.rows.set(job.id, { job, tr });
+      cells.elapsed,
+      cells.progress);
+    const row = { job, tr, cells };
+    this.fill(row, job);
+    this.rows.set(job.id, row);
     return tr;
   }
 
+  // A changed job redraws only what changes: its row and link stay, so a
+  // click or the focus on the link survives the events of a running job.
+  fill(row, job) {
+    row.job = job;
+    row.cells.state.replaceChildren(stateBadge(job.state));
+    row.cells.elapsed.textContent = fmtDuration(elapsed(job));
+    row.cells.progress.replaceChildren(progressView(job));
+  }
+
   refreshElapsed() {
-    for (const { job, tr } of this.rows.values())
-      if (job.state === 'running') tr.querySelector('.elapsed').textContent = fmtDuration(elapsed(job));
+    for (const { job, cells } of this.rows.values())
+      if (job.state === 'running') cells.elapsed.textContent = fmtDuration(elapsed(job));
   }
 
   matches(job) { return (!this.state || job.state === this.state) && (!this.kind || job.kind === this.kind); }
@@ -130,7 +143,7 @@ export class JobsPage {
     if (type !== 'job' || !this.tbody) return;
     const have = this.rows.get(data.id);
     if (have) {
-      have.tr.replaceWith(this.row(data));
+      this.fill(have, data);
       return;
     }
     // A job newer than the newest shown joins the top of the first page.

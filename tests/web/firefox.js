@@ -1,6 +1,7 @@
 // firefox: the user journey of journey.js in headless Firefox (Debian's
 // firefox-esr, driven by Puppeteer over WebDriver BiDi: Puppeteer
 // downloads no browser) against a real creepd (run_browser.py).
+const path = require('path');
 const puppeteer = require('puppeteer-core');
 const { journey } = require('./journey.js');
 
@@ -10,6 +11,9 @@ async function main() {
     executablePath: process.env.CREEPD_FIREFOX || '/usr/bin/firefox-esr',
     headless: true,
     defaultViewport: { width: 1366, height: 900 },
+    // What the page saves lands beside the screenshots, not in ~/Downloads.
+    extraPrefsFirefox: { 'browser.download.folderList': 2,
+                         'browser.download.dir': path.join(process.env.CREEPD_ARTIFACTS, 'downloads') },
   });
   try {
     const page = await browser.newPage();

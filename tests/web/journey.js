@@ -179,6 +179,18 @@ async function journey(driver) {
       await fig.screenshot({ path: path.join(SHOTS, `${driver.name}-${prefix}-${id}.png`) });
     }
   };
+  // The element sel is still the same node (and, with focus, still has the
+  // focus) after two more events have come.
+  const eventsSeen = () => page.evaluate(() => Number(document.getElementById('live').dataset.events));
+  const kept = async (sel, focus) => {
+    if (focus) await page.focus(sel);
+    await page.evaluate(s => { window.creepdHeld = document.querySelector(s); }, sel);
+    const n0 = await eventsSeen();
+    await until('two more events', async () => await eventsSeen() >= n0 + 2);
+    assert.ok(await page.evaluate(([s, f]) => document.querySelector(s) === window.creepdHeld &&
+                                              (!f || document.activeElement === window.creepdHeld), [sel, focus]),
+              `${sel} stays the same element${focus ? ', with the focus,' : ''} through the events`);
+  };
   const drawnAll = cs => { for (const c of cs) if (!c.nodata) assert.ok(c.drawn > 1000, `${c.id} is drawn (${c.drawn} inked pixels)`); };
 
   const { problems, expected, allowConsole } = watch(page);
@@ -206,6 +218,9 @@ async function journey(driver) {
   await see('one bar per angle', { sel: `${sweepRow} ul.angles li`, count: 2 });
   await driver.waitFor(sel => { const p = document.querySelector(sel); return p && p.value > 0; },
                        `${sweepRow} progress`, 120000);
+  // The running job's link stays the same node, with the focus, through
+  // its events (a link redrawn under the pointer would miss the click).
+  await kept(`a[href="#/jobs/${sweepId}"]`, true);
   await shot('jobs-running');
   await see('the sweep done', { sel: `${sweepRow} .state`, is: 'succeeded' }, 180000);
   assert.ok(await page.evaluate(() => window.creepdNoReload === true), 'the list updated without a reload');
@@ -228,6 +243,24 @@ async function journey(driver) {
   drawnAll(cs);
   await shot('job-landscape');
   await shootPlots('plot-landscape');
+
+  // What the page saves (a plot's PNG and CSV, the result's JSON and
+  // HDF5): the blobs it hands to the browser, seen as they are made.
+  await page.evaluate(() => {
+    window.creepdSaved = [];
+    const make = URL.createObjectURL;
+    URL.createObjectURL = b => { window.creepdSaved.push({ type: b.type, size: b.size }); return make.call(URL, b); };
+  });
+  for (const sel of ['figure[data-plot="landscape-z"] .tools button:nth-of-type(1)',
+                     'figure[data-plot="landscape-z"] .tools button:nth-of-type(2)', '#dl-json', '#dl-h5'])
+    await page.click(sel);
+  const saved = await until('four saved files', () => page.evaluate(() => window.creepdSaved.length === 4 && window.creepdSaved));
+  const h5 = await fetch(`${BASE}/v1/jobs/${landscapeId}/result.h5`, { method: 'HEAD', headers: auth });
+  assert.equal(saved[0].type, 'image/png');
+  assert.ok(saved[0].size > 5000, `the PNG has the chart (${saved[0].size} bytes)`);
+  assert.equal(saved[1].type, 'text/csv');
+  assert.ok(saved[2].size > 1000 && /json/.test(saved[2].type), `the result JSON (${JSON.stringify(saved[2])})`);
+  assert.equal(saved[3].size, Number(h5.headers.get('content-length')), 'the whole HDF5 file');
 
   // A 422 from the editor is shown beside its field.
   const bad = { kind: 'landscape', preset: 'ocr-fig5', params: { cells: 1 } };
@@ -273,6 +306,7 @@ async function journey(driver) {
   await go(`#/jobs/${longId}`);
   await see('no result yet', { sel: '#result', has: 'not available yet' });
   await see('the sweep running', { sel: '#job-state', is: 'running' });
+  await kept('#cancel', false);
   await page.click('#cancel');
   await see('the sweep cancelled', { sel: '#job-state', is: 'cancelled' }, 120000);
   await see('no cancel button', { sel: '#cancel', count: 0 });
