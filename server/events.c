@@ -93,7 +93,8 @@ static int always(const events_stream *s, double now) { (void)s; (void)now; retu
 static int lifetime_over(const events_stream *s, double now) {
   return cfg_g.lifetime_s > 0 && now - s->opened_s >= cfg_g.lifetime_s;
 }
-static int keepalive_due(const events_stream *s, double now) {
+/* A parked stream the ticker wakes: its keep-alive comment or its end is due. */
+static int tick_due(const events_stream *s, double now) {
   return now - s->last_write_s >= cfg_g.keepalive_s || lifetime_over(s, now);
 }
 
@@ -355,7 +356,7 @@ static void *ticker_main(void *arg) {
     int rc = pthread_cond_timedwait(&tick_cond, &lock, &until);
     if (rc != 0 && rc != ETIMEDOUT) break;
     double now = time_mono_s();
-    wake_where(keepalive_due, now);
+    wake_where(tick_due, now);
     if (cfg_g.still_allowed && now - last_check_s >= cfg_g.keepalive_s) {
       last_check_s = now;
       recheck();
