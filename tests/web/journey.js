@@ -23,13 +23,15 @@ const auth = { Authorization: 'Bearer ' + TOKEN };
 const example = name => JSON.parse(fs.readFileSync(path.join(EXAMPLES, name), 'utf8'));
 const sleep = ms => new Promise(r => setTimeout(r, ms));
 
-async function submit(spec) {
+// POST /v1/jobs through the API (a spec or an array of them): the answer.
+async function post(spec) {
   const resp = await fetch(BASE + '/v1/jobs', { method: 'POST', body: JSON.stringify(spec),
     headers: { ...auth, 'Content-Type': 'application/json' } });
   const text = await resp.text();
   assert.equal(resp.status, 201, text);
-  return JSON.parse(text).id;
+  return JSON.parse(text);
 }
+const submit = async spec => (await post(spec)).id;
 
 async function getJSON(p) {
   const resp = await fetch(BASE + p, { headers: auth });
@@ -349,4 +351,4 @@ async function journey(driver) {
   assert.deepEqual(problems, [], problems.join('\n'));
 }
 
-module.exports = { journey, watch, until, sleep, submit, getJSON, openStreams, BASE, TOKEN, SHOTS, auth };
+module.exports = { journey, watch, until, sleep, post, submit, getJSON, openStreams, BASE, TOKEN, SHOTS, auth };

@@ -6,7 +6,7 @@
 // (arrays of 100 jobs queued behind their first, which is then cancelled,
 // so the other 99 fail at once), and now and then goes to a job page with
 // plots and back.  Then: the JS heap after a forced GC stays within 1 MiB
-// of where it began, so does the DOM, no chart is left alive, the
+// of where it began and the DOM within 10 %, no chart is left alive, the
 // page received every event exactly once (its count against the ids, no
 // reset) and its list is the API's; and once the tab closes, the daemon's
 // open streams and sockets are back to what they were before it opened.
@@ -15,7 +15,7 @@ const { test } = require('@playwright/test');
 const assert = require('node:assert/strict');
 const fs = require('fs');
 const path = require('path');
-const { watch, until, sleep, submit, getJSON, openStreams, BASE, TOKEN, SHOTS, auth } = require('./journey.js');
+const { watch, until, sleep, post, submit, getJSON, openStreams, BASE, TOKEN, SHOTS, auth } = require('./journey.js');
 
 const OPEN_S = Number(process.env.CREEPD_LONG_OPEN_S || 75);
 const PID = process.env.CREEPD_PID;
@@ -34,11 +34,7 @@ async function churn() {
   const tiny = { kind: 'landscape', preset: 'ocr-fig5', params: { cells: 5 } };
   const specs = [{ ...tiny, name: 'churn head', params: { cells: 400 } }];
   for (let i = 1; i < ARRAY; i++) specs.push({ ...tiny, name: 'churn', after: [{ array_index: 0 }] });
-  const resp = await fetch(BASE + '/v1/jobs', { method: 'POST', body: JSON.stringify(specs),
-    headers: { ...auth, 'Content-Type': 'application/json' } });
-  const text = await resp.text();
-  assert.equal(resp.status, 201, text);
-  const head = JSON.parse(text).jobs[0].id;
+  const head = (await post(specs)).jobs[0].id;
   const del = await fetch(`${BASE}/v1/jobs/${head}`, { method: 'DELETE', headers: auth });
   assert.ok(del.status === 200 || del.status === 409, `cancel ${head}: ${del.status} ${await del.text()}`);
 }
