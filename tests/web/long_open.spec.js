@@ -8,8 +8,9 @@
 // plots and back.  Then: the JS heap after a forced GC stays within 1 MiB
 // of where it began and the DOM within 10 %, no chart is left alive, the
 // page received every event exactly once (its count against the ids, no
-// reset) and its list is the API's; and once the tab closes, the daemon's
-// open streams and sockets are back to what they were before it opened.
+// reset) and its list is the API's, the daemon's sockets stay few; and
+// once the tab closes, the daemon's open streams and sockets are back to
+// what they were before it opened.
 // The figures are printed.
 const { test } = require('@playwright/test');
 const assert = require('node:assert/strict');
@@ -75,10 +76,11 @@ test('a page left open: no leak on either side, every event once', async ({ page
   const heap0 = await heap(), dom0 = await dom();
 
   const t0 = Date.now();
-  let rounds = 1;
+  let rounds = 1, peakSockets = 0;
   while (Date.now() - t0 < OPEN_S * 1000) {
     await churn();
     rounds++;
+    peakSockets = Math.max(peakSockets, sockets());
     if (rounds % 4 === 0) await visit();
     await sleep(3000);
   }
@@ -121,6 +123,9 @@ test('a page left open: no leak on either side, every event once', async ({ page
   assert.ok(heap1 <= heap0 + 1048576, `the JS heap stays bounded (${heap0} -> ${heap1} bytes)`);
   assert.ok(dom1 <= dom0 * 1.1 + 20, `the DOM stays bounded (${dom0} -> ${dom1} nodes)`);
   assert.equal(charts, 0, 'the job pages left destroyed their charts');
+  // The listening socket, the stream, and what the page and the test have
+  // in flight: an ended stream's connection does not linger.
+  assert.ok(peakSockets <= sockets0 + 6, `the daemon's sockets stay few while the tab is open (${peakSockets})`);
   assert.ok(listReads <= 4 * rounds, `the list was read once or twice a round, not once a job (${listReads})`);
 
   // The tab closes: its stream and connections are given back.
@@ -128,6 +133,6 @@ test('a page left open: no leak on either side, every event once', async ({ page
   await until('the streams back to their count before', async () => await openStreams() === streams0, 30000);
   await until('the sockets back to their count before', () => sockets() === sockets0, 30000);
   console.log(`long-open: daemon streams ${streams0} -> ${await openStreams()}, sockets ${sockets0} -> ` +
-              `${sockets()}, RSS ${(rss0 / 1024).toFixed(1)} -> ${(rssKiB() / 1024).toFixed(1)} MiB`);
+              `${sockets()} (at most ${peakSockets} while open), RSS ${(rss0 / 1024).toFixed(1)} -> ${(rssKiB() / 1024).toFixed(1)} MiB`);
   assert.deepEqual(problems, [], problems.join('\n'));
 });
