@@ -182,7 +182,7 @@ async function journey(driver) {
     }
   };
   // The element sel is still the same node (and, with focus, still has the
-  // focus) after two more events have come.
+  // focus) after two more events have come (a running job's progress).
   const eventsSeen = () => page.evaluate(() => Number(document.getElementById('live').dataset.events));
   const kept = async (sel, focus) => {
     if (focus) await page.focus(sel);
@@ -220,9 +220,6 @@ async function journey(driver) {
   await see('one bar per angle', { sel: `${sweepRow} ul.angles li`, count: 2 });
   await driver.waitFor(sel => { const p = document.querySelector(sel); return p && p.value > 0; },
                        `${sweepRow} progress`, 120000);
-  // The running job's link stays the same node, with the focus, through
-  // its events (a link redrawn under the pointer would miss the click).
-  await kept(`a[href="#/jobs/${sweepId}"]`, true);
   await shot('jobs-running');
   await see('the sweep done', { sel: `${sweepRow} .state`, is: 'succeeded' }, 180000);
   assert.ok(await page.evaluate(() => window.creepdNoReload === true), 'the list updated without a reload');
@@ -305,6 +302,11 @@ async function journey(driver) {
   longSweep.params.run_s = 120;
   longSweep.name = 'to be cancelled';
   const longId = await submit(longSweep);
+  // On the list, its link stays the same node, with the focus, through its
+  // events (a link redrawn under the pointer would miss the click).
+  await go('#/');
+  await see('the long sweep running', { sel: `tr[data-job="${longId}"] .state`, is: 'running' });
+  await kept(`a[href="#/jobs/${longId}"]`, true);
   await go(`#/jobs/${longId}`);
   await see('no result yet', { sel: '#result', has: 'not available yet' });
   await see('the sweep running', { sel: '#job-state', is: 'running' });
