@@ -16,7 +16,7 @@ export class JobsPage {
     this.tick = setInterval(() => this.refreshElapsed(), 1000);
   }
 
-  destroy() { clearInterval(this.tick); }
+  destroy() { clearInterval(this.tick); this.gone = true; }
 
   async render() {
     let kinds = ['landscape', 'flux_fit', 'dem_sweep'];
@@ -24,6 +24,7 @@ export class JobsPage {
       const v = await api('/v1/version');
       if (Array.isArray(v.kinds) && v.kinds.length) kinds = v.kinds;
     } catch (e) { /* the defaults do */ }
+    if (this.gone) return; // left while the kinds were read: main is another page's
     const select = (id, label, values, current, onchange) => el('label', {},
       label + ' ',
       el('select', { id, onchange }, el('option', { value: '' }, 'all'),
@@ -48,7 +49,23 @@ export class JobsPage {
     this.load();
   }
 
+  // One read of the list at a time: a burst of events that each move the
+  // page (a hundred new jobs) asks for one more read, not a hundred, and
+  // an older answer never overwrites a newer one.
   async load() {
+    if (this.loading) { this.again = true; return; }
+    this.loading = true;
+    try {
+      do {
+        this.again = false;
+        await this.loadOnce();
+      } while (this.again && !this.gone);
+    } finally {
+      this.loading = false;
+    }
+  }
+
+  async loadOnce() {
     const q = new URLSearchParams({ limit: String(PAGE) });
     if (this.state) q.set('state', this.state);
     if (this.kind) q.set('kind', this.kind);
@@ -57,6 +74,7 @@ export class JobsPage {
     try {
       page = await api('/v1/jobs?' + q);
     } catch (e) {
+      if (this.gone) return;
       this.body.replaceChildren(notice(e.status === 401
         ? 'The daemon needs a token: enter yours above (creepd user token NAME prints one).'
         : 'The job list could not be read: ' + e.message, 'error'));
@@ -87,22 +105,35 @@ export class JobsPage {
   }
 
   row(job) {
+    const cells = { state: el('td', {}), elapsed: el('td', { class: 'elapsed time' }),
+                    progress: el('td', { class: 'progress-cell' }) };
     const tr = el('tr', { 'data-job': job.id },
       el('td', {}, el('a', { href: '#/jobs/' + job.id }, String(job.id))),
       el('td', {}, job.name || '–'),
       el('td', {}, job.kind),
-      el('td', {}, stateBadge(job.state)),
+      cells.state,
       el('td', {}, job.owner || '–'),
       el('td', { class: 'time' }, fmtTime(job.created_at)),
-      el('td', { class: 'elapsed time' }, fmtDuration(elapsed(job))),
-      el('td', { class: 'progress-cell' }, progressView(job)));
-    this.rows.set(job.id, { job, tr });
+      cells.elapsed,
+      cells.progress);
+    const row = { job, tr, cells };
+    this.fill(row, job);
+    this.rows.set(job.id, row);
     return tr;
   }
 
+  // A changed job redraws only what changes: its row and link stay, so a
+  // click or the focus on the link survives the events of a running job.
+  fill(row, job) {
+    row.job = job;
+    row.cells.state.replaceChildren(stateBadge(job.state));
+    row.cells.elapsed.textContent = fmtDuration(elapsed(job));
+    row.cells.progress.replaceChildren(progressView(job));
+  }
+
   refreshElapsed() {
-    for (const { job, tr } of this.rows.values())
-      if (job.state === 'running') tr.querySelector('.elapsed').textContent = fmtDuration(elapsed(job));
+    for (const { job, cells } of this.rows.values())
+      if (job.state === 'running') cells.elapsed.textContent = fmtDuration(elapsed(job));
   }
 
   matches(job) { return (!this.state || job.state === this.state) && (!this.kind || job.kind === this.kind); }
@@ -112,7 +143,7 @@ export class JobsPage {
     if (type !== 'job' || !this.tbody) return;
     const have = this.rows.get(data.id);
     if (have) {
-      have.tr.replaceWith(this.row(data));
+      this.fill(have, data);
       return;
     }
     // A job newer than the newest shown joins the top of the first page.
