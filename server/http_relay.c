@@ -24,6 +24,8 @@
 #define UP_BYTES 8192     /* re-framed chunks for MHD (after the head) */
 #define DOWN_BYTES 16384  /* MHD's answer for the client */
 #define FRAME_BYTES 24    /* "%zx\r\n" and "\r\n" around one piece of data */
+/* How long a refusal waits for MHD to let its half-read request go. */
+#define REFUSAL_WAIT_S 1.0
 
 /* What MHD 0.9.75 writes before it reads a body the client holds back. */
 static const char continue_line[] = "HTTP/1.1 100 Continue\r\n\r\n";
@@ -42,6 +44,9 @@ struct relay {
   int mhd_hup, mhd_unwatched;          /* it closed: out of the epoll set */
   int answer_started;                  /* MHD's final answer began */
   size_t continue_seen;                /* bytes of its "100 Continue" */
+  int refusing;                        /* the gate's refusal waits in pending */
+  double refusing_since_s;             /* monotonic */
+  api_response pending;
   double last_s;                       /* when a byte last moved */
   double body_deadline_s;              /* monotonic */
   char in[IN_BYTES];
@@ -126,6 +131,7 @@ relay *relay_open(int ep, int client_fd, size_t head_len, const relay_limits *li
   r->mhd_fd = pair[0];
   r->up_cap = head_len + UP_BYTES;
   r->lim = *lim;
+  api_response_init(&r->pending);
   r->last_s = time_mono_s();
   r->body_deadline_s = r->last_s + lim->body_timeout_s;
   http_chunked_init(&r->body, lim->max_trailer_bytes);
@@ -168,7 +174,10 @@ int relay_close(relay *r) {
 
 int relay_closed(const relay *r) { return r->closed; }
 
-void relay_free(relay *r) { free(r); }
+void relay_free(relay *r) {
+  api_response_free(&r->pending);
+  free(r);
+}
 
 /* The gate may still answer itself: the client has seen nothing of MHD's
 ** but perhaps its whole "100 Continue". */
@@ -178,14 +187,41 @@ static int gate_may_answer(const relay *r) {
 }
 
 /* A refusal of the request: the gate's answer when it may still give one;
-** else MHD's answer stands, and the body stops going up. */
+** else MHD's answer stands, and the body stops going up.  The answer waits
+** until MHD has let its half-read request go (its end shut down for
+** writing, MHD sees the body end early, ends the request, removes an
+** upload's file and closes), so that a client holding the answer finds
+** nothing of the request left; REFUSAL_WAIT_S at most. */
 static relay_state refuse(relay *r, api_response *rs, int status, const char *code,
                           const char *fmt, const char *what) {
+  (void)rs;
   r->request_done = 1;
   if (!gate_may_answer(r)) return RELAY_GOING;
-  if (status == 413) api_error_too_large(rs, r->lim.upload, r->lim.max_body_bytes);
-  else api_error(rs, status, code, NULL, fmt, what);
+  if (status == 413) api_error_too_large(&r->pending, r->lim.upload, r->lim.max_body_bytes);
+  else api_error(&r->pending, status, code, NULL, fmt, what);
+  r->refusing = 1;
+  r->refusing_since_s = time_mono_s();
+  r->up_at = r->up_len = 0;
+  shutdown(r->mhd_fd, SHUT_WR);
+  return RELAY_GOING;
+}
+
+/* Hands the waiting refusal to the gate. */
+static relay_state give_refusal(relay *r, api_response *rs) {
+  *rs = r->pending;
+  api_response_init(&r->pending);
   return RELAY_REFUSED;
+}
+
+/* While a refusal waits: MHD's bytes are dropped (the gate answers) until
+** its end closes. */
+static relay_state finish_refusal(relay *r, api_response *rs) {
+  for (;;) {
+    ssize_t n = recv(r->mhd_fd, r->down, sizeof r->down, 0);
+    if (n > 0 || (n < 0 && errno == EINTR)) continue;
+    if (n < 0 && errno == EAGAIN) return RELAY_GOING;
+    return give_refusal(r, rs); /* MHD let the request go */
+  }
 }
 
 static relay_state refuse_syntax(relay *r, api_response *rs) {
@@ -317,7 +353,13 @@ static void rewatch(relay *r) {
 }
 
 static relay_state pump(relay *r, api_response *rs) {
+  if (r->refusing) {
+    relay_state st = finish_refusal(r, rs);
+    if (st == RELAY_GOING) rewatch(r);
+    return st;
+  }
   relay_state st = pump_up(r, rs);
+  if (st == RELAY_GOING && r->refusing) return pump(r, rs);
   if (st == RELAY_GOING) st = pump_down(r);
   if (st == RELAY_GOING) rewatch(r);
   return st;
@@ -335,13 +377,13 @@ relay_state relay_on_event(relay_end *e, uint32_t events, api_response *refusal)
 
 relay_state relay_on_tick(relay *r, double now_s, api_response *refusal) {
   if (r->closed) return RELAY_GOING;
+  if (r->refusing)
+    return now_s - r->refusing_since_s > REFUSAL_WAIT_S ? give_refusal(r, refusal) : RELAY_GOING;
   if (now_s - r->last_s > r->lim.idle_timeout_s) return RELAY_GONE;
   if (r->request_done || now_s <= r->body_deadline_s) return RELAY_GOING;
   char secs[16];
   snprintf(secs, sizeof secs, "%d", r->lim.body_timeout_s);
-  relay_state st = refuse(r, refusal, 408, "request_timeout",
-                          "the request body did not arrive within %s s of its head "
-                          "(body_timeout_s)", secs);
-  if (st == RELAY_GOING) rewatch(r);
-  return st;
+  refuse(r, refusal, 408, "request_timeout",
+         "the request body did not arrive within %s s of its head (body_timeout_s)", secs);
+  return pump(r, refusal);
 }

@@ -14,7 +14,8 @@
 ** A broken chunk stream is refused with 400 naming the rule, an oversized
 ** body with 413 as soon as a chunk's size passes the limit, a late one
 ** with 408; these answers are the gate's (the JSON error object), made
-** only while MHD has not begun its own (a "100 Continue" aside).  Memory
+** only while MHD has not begun its own (a "100 Continue" aside), and sent
+** once MHD has let the half-read request go (an upload's file removed).  Memory
 ** is bounded: a few buffers per relay, never the body.
 **
 ** On the Unix-socket listener MHD would see the socketpair's credentials,
