@@ -273,10 +273,14 @@ function thetaPlots(r, angles) {
                    { yLog: true, pointRadius: 4 }));
   });
   const thetas = angles.map(a => a.theta_deg);
+  // The repose line spans the values; a single value gets a span around it
+  // (a line from a value to itself would not show).
   const add = (ds, ys, log) => {
     const f = ys.filter(v => finite(v) && (!log || v > 0));
-    if (finite(repose) && f.length)
-      ds.push(reference(`repose angle ${repose}°`, repose, Math.min(...f), repose, Math.max(...f), amps.length));
+    if (!finite(repose) || !f.length) return;
+    let lo = Math.min(...f), hi = Math.max(...f);
+    if (lo === hi) [lo, hi] = log ? [lo / 10, hi * 10] : [lo - Math.max(Math.abs(lo) * 0.1, 0.01), hi + Math.max(Math.abs(hi) * 0.1, 0.01)];
+    ds.push(reference(`repose angle ${repose}°`, repose, lo, repose, hi, amps.length));
   };
   add(mu, angles.map(a => a.mu_c), false);
   add(surf, angles.map(a => a.surface_u_x_m_s), true);

@@ -53,14 +53,18 @@ export function progressView(job) {
   const box = el('div', { class: 'progress' },
     el('div', { class: 'bar' }, bar(pr.fraction, `job ${job.id} progress`), ` ${pct}%${eta}`),
     el('div', { class: 'msg' }, pr.message || ''));
+  // The stored progress is the last the job reported: once the job has
+  // ended, an angle still waiting or running never will.
+  const ended = ['succeeded', 'failed', 'cancelled'].includes(job.state);
+  const angleState = st => !ended ? st : st === 'pending' ? 'not run' : st === 'running' ? 'stopped' : st;
   if (Array.isArray(pr.angles) && pr.angles.length) {
     box.append(el('ul', { class: 'angles', 'aria-label': 'angles' }, pr.angles.map(a => {
       const amp = a.perturbation_m ? ` A=${a.perturbation_m} m` : '';
-      const aeta = a.state === 'running' && a.eta_s !== undefined && a.eta_s !== null
+      const aeta = angleState(a.state) === 'running' && a.eta_s !== undefined && a.eta_s !== null
         ? ' ETA ' + fmtDuration(a.eta_s) : '';
       return el('li', { 'data-theta': a.theta_deg },
         bar(a.fraction, `angle ${a.theta_deg} deg progress`),
-        ` ${a.theta_deg}°${amp} ${a.state} ${Math.round(100 * (a.fraction || 0))}%${aeta}`);
+        ` ${a.theta_deg}°${amp} ${angleState(a.state)} ${Math.round(100 * (a.fraction || 0))}%${aeta}`);
     })));
   }
   return box;

@@ -67,6 +67,7 @@ function probe(q) {
   const t = norm(n.tagName === 'TEXTAREA' ? n.value : n.textContent);
   if (q.is !== undefined) return t === q.is;
   if (q.has !== undefined) return t.includes(q.has);
+  if (q.lacks !== undefined) return !q.lacks.some(w => t.includes(w));
   return n.getClientRects().length > 0;
 }
 
@@ -315,6 +316,8 @@ async function journey(driver) {
   await see('the sweep cancelled', { sel: '#job-state', is: 'cancelled' }, 120000);
   await see('no cancel button', { sel: '#cancel', count: 0 });
   await see('no result', { sel: '#result', has: 'cancelled before it finished' });
+  // Its angles no longer read as waiting or running.
+  await see('its angles ended', { sel: '.angles', lacks: ['pending', 'running', 'ETA'] });
   await shot('job-cancelled');
 
   // A failed job: its error with code and field; no plot, in words.

@@ -39,6 +39,15 @@ for (const p of s.specs) {
   assert.match(p.y.label, /\(.+\)$/, p.id);
 }
 
+// One angle with a mu_c: the repose line still has a length on both plots.
+const one = { angles: [{ ...still.angles[0], theta_deg: 26, z_c_m: 0.002, u_x_c_m_s: 1e-6, mu_c: 0.43,
+                         surface_u_x_m_s: 0.3 }], repose_angle_deg: 26 };
+const oneById = Object.fromEntries(sweepPlots(one).specs.map(p => [p.id, p]));
+for (const id of ['sweep-muc', 'sweep-surface']) {
+  const ref = oneById[id].datasets.find(d => /repose angle/.test(d.label));
+  assert.ok(ref && ref.data[0].x === 26 && ref.data[1].x === 26 && ref.data[0].y < ref.data[1].y, id);
+}
+
 // A landscape result with only a final profile and no S_c (linear law).
 const land = landscapePlots({ final: { t_yr: 1, x_m: [0, 1], z_m: [1, 0], x_face_m: [0, 0.5, 1], S: [0, 1, 0],
                                        q_m2_per_yr: [0, 1, 0] }, flux_law: { type: 'linear' } });
