@@ -14,6 +14,8 @@ PKGS=(build-essential cmake pkg-config git curl ca-certificates
 # xarray and matplotlib at run time; h5netcdf (xarray's reader of the result
 # files) and pytest are test-only, added with --test-tools.
 PKGS+=(python3-requests python3-xarray python3-matplotlib)
+# GnuTLS: creepd's gate terminates TLS itself (server/http_tls.c).
+PKGS+=(libgnutls28-dev)
 # python3-venv, -pip and -setuptools install the client (its test does).
 PKGS+=(python3-venv python3-pip python3-setuptools)
 [ "${1:-}" = "--test-tools" ] && PKGS+=(python3-h5netcdf python3-pytest)

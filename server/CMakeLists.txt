@@ -3,7 +3,7 @@
 # its own kinds through CREEPD_EXTRA_KINDS).
 add_library(creepd_core STATIC
   api.c api_export.c api_files.c api_final_state.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
-  http.c http_gate.c http_head.c http_chunked.c http_relay.c job_json.c http_errors.c log.c metrics.c packings.c
+  http.c http_gate.c http_head.c http_chunked.c http_relay.c http_tls.c job_json.c http_errors.c log.c metrics.c packings.c
   packing_sandbox.c
   disk_health.c outcomes.c path_scrub.c
   job_runner.c result_stamp.c router.c signals.c text_buf.c spec_resolve.c store.c store_jobs.c
@@ -28,7 +28,7 @@ target_compile_definitions(creepd_core PRIVATE
   CREEPD_WEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}/web"
   CREEPD_CHARTJS_PATH="/usr/share/javascript/chart.js/chart.min.js")
 target_link_libraries(creepd_core PUBLIC cr_common cr_io PkgConfig::JANSSON
-  PkgConfig::MHD PkgConfig::SQLITE Threads::Threads m)
+  PkgConfig::MHD PkgConfig::GNUTLS PkgConfig::SQLITE Threads::Threads m)
 
 # The kind registry and the engine libraries that provide kinds, all always
 # built: landscape (cr_landscape), flux_fit (cr_flux_fit), the CLI-only "dem"

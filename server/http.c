@@ -38,7 +38,7 @@
 #include "timeutil.h"
 
 /* A declared body this many times over the limit is answered before it is
-** read (over TLS; the gate answers plain HTTP's itself). */
+** read (a backstop: the gate answers every declared oversized body itself). */
 #define DISCARD_FACTOR 4
 /* What one read of a streamed file body asks for. */
 #define STREAM_BLOCK_BYTES (64u << 10)
@@ -427,9 +427,9 @@ static enum MHD_Result too_large_now(struct MHD_Connection *c, req *r) {
 
 /* The body's deadline passed: 413 for a body already over its limit (it was
 ** being dropped), else 408.  MHD 0.9.75 queues no answer in the middle of a
-** body, so the gate writes it on a duplicate of the socket (plain
-** connections; over TLS the connection is only closed). */
-static enum MHD_Result body_late_now(struct MHD_Connection *c, req *r, int plain) {
+** body, so the gate writes it on a duplicate of the socket (plaintext
+** always: a TLS connection's is the gate's relay, which encrypts it). */
+static enum MHD_Result body_late_now(struct MHD_Connection *c, req *r) {
   api_response rs;
   api_response_init(&rs);
   if (r->too_large)
@@ -443,7 +443,7 @@ static enum MHD_Result body_late_now(struct MHD_Connection *c, req *r, int plain
   if (audit_wanted(r->method)) audit_answer(r, &rs);
   const union MHD_ConnectionInfo *ci =
       MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
-  int fd = plain && ci ? fcntl(ci->connect_fd, F_DUPFD_CLOEXEC, 0) : -1;
+  int fd = ci ? fcntl(ci->connect_fd, F_DUPFD_CLOEXEC, 0) : -1;
   if (fd >= 0) gate_refuse_fd(fd, &rs);
   else api_response_free(&rs);
   return MHD_NO;
@@ -644,7 +644,6 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
   if (!r && !(r = *con_cls = req_new())) return MHD_NO;
   if (!r->headers_seen) {
     r->headers_seen = 1;
-    gate_head_arrived(c);
     note_request(c, r, url, method);
     r->auth = cls == &socket_mark ? peer_auth(c, &r->caller)
                                   : auth_resolve(MHD_lookup_connection_value(
@@ -679,7 +678,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c,
     int rc = r->status ? 0 : take_chunk(r, upload_data, *upload_size);
     *upload_size = 0;
     if (rc == 0 && !r->status && time_mono_s() > r->body_deadline_s)
-      return body_late_now(c, r, cls == &socket_mark || !tls_g.cert);
+      return body_late_now(c, r);
     return rc < 0 ? MHD_NO : MHD_YES;
   }
   if (r->status) return MHD_YES; /* answered early */
@@ -765,7 +764,7 @@ static int socket_start(const creepd_config *cfg, struct MHD_OptionItem *common,
     unlink(cfg->socket_path);
     return -1;
   }
-  *gl = (gate_listener){fd, socket_g, 1};
+  *gl = (gate_listener){fd, socket_g, 0};
   snprintf(socket_path_g, sizeof socket_path_g, "%s", cfg->socket_path);
   log_info(0, "http: also serving the API on the Unix socket %s (mode 0666; callers are "
               "their Unix users)", cfg->socket_path);
@@ -814,7 +813,6 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   if (tls_prepare(cfg, &tls_g) < 0) return -1;
   unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG |
                    MHD_ALLOW_SUSPEND_RESUME | MHD_USE_NO_LISTEN_SOCKET;
-  if (tls_g.cert) flags |= MHD_USE_TLS;
   MHD_set_panic_func(mhd_panic, NULL);
   web_init();
   events_config ec = {cfg->event_keepalive_s, cfg->max_event_streams,
@@ -840,13 +838,10 @@ int http_start(const creepd_config *cfg, int *bound_port) {
   daemon_g = lfd < 0 ? NULL : MHD_start_daemon(
       flags, 0, NULL, NULL, on_request, NULL,
       MHD_OPTION_ARRAY, common,
-      MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg->http_threads,
-      /* without TLS these two end the list early, as MHD_OPTION_END */
-      tls_g.cert ? MHD_OPTION_HTTPS_MEM_CERT : MHD_OPTION_END, tls_g.cert,
-      MHD_OPTION_HTTPS_MEM_KEY, tls_g.key, MHD_OPTION_END);
+      MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg->http_threads, MHD_OPTION_END);
   if (!daemon_g) {
-    log_error(0, "http: cannot listen on %s port %d (in use, not a local address%s?)",
-              cfg->listen, cfg->port, tls_g.cert ? ", or a certificate and key that do not go together" : "");
+    log_error(0, "http: cannot listen on %s port %d (in use, not a local address?)",
+              cfg->listen, cfg->port);
     if (lfd >= 0) close(lfd);
     tls_free(&tls_g);
     job_events_stop();
@@ -854,7 +849,7 @@ int http_start(const creepd_config *cfg, int *bound_port) {
     return -1;
   }
   *bound_port = bound_port_of(lfd);
-  gate_listener gl[2] = {{lfd, daemon_g, !tls_g.cert}, {-1, NULL, 0}};
+  gate_listener gl[2] = {{lfd, daemon_g, tls_g.cert != NULL}, {-1, NULL, 0}};
   int n = 1;
   if (cfg->socket_path[0] && socket_start(cfg, common, &gl[n++]) < 0) {
     close(lfd);

@@ -2,8 +2,11 @@
 ** http_gate: accept, hold until the head is in, check, hand to MHD (see
 ** http_gate.h).  One thread and one epoll set; the connections it holds
 ** are its own (no lock), the count of MHD's is shared with MHD's threads.
-** Heads are read with MSG_PEEK, never consumed, so that MHD reads the whole
-** request itself; edge-triggered epoll wakes the gate once per arrival.
+** Plain heads are read with MSG_PEEK, never consumed, so that MHD reads
+** the whole request itself; edge-triggered epoll wakes the gate once per
+** arrival.  TLS connections are the gate's to decrypt (http_tls.h): their
+** handshake and head are read here into a buffer of the head's limit, and
+** the request is then relayed in plaintext (http_relay.h).
 */
 #include "http_gate.h"
 
@@ -26,6 +29,7 @@
 #include "http_errors.h"
 #include "http_head.h"
 #include "http_relay.h"
+#include "http_tls.h"
 #include "log.h"
 #include "request_id.h"
 #include "timeutil.h"
@@ -47,6 +51,10 @@ typedef struct addr_key {
 typedef struct held {
   int tag;                   /* 0: not a relay_end (RELAY_TAG) */
   int fd, listener;
+  tls_conn *tls;             /* a TLS listener's connection; NULL once answered */
+  int handshaken;
+  char *head;                /* TLS: the decrypted bytes so far (max_header_bytes + 1) */
+  size_t head_len;
   struct sockaddr_storage sa;
   socklen_t salen;
   addr_key key;
@@ -60,9 +68,6 @@ typedef struct held {
 typedef struct mhd_conn {    /* one connection MHD holds */
   addr_key key;
   int fd;                    /* its socket (MHD's: only shut down, never closed) */
-  double accepted_s;         /* monotonic, when MHD took it */
-  int head_pending;          /* a TLS connection whose head is not in yet */
-  int shut;                  /* shut down here: closing, no longer counted */
   struct mhd_conn *prev, *next;
 } mhd_conn;
 
@@ -80,13 +85,11 @@ static struct {
   int relays_closed;         /* some are to be freed after this batch */
   held *forgotten;           /* likewise: connections forgotten this batch */
   char *peek;                /* max_header_bytes + 1 */
-  pthread_mutex_t mu;        /* guards the six below */
+  pthread_mutex_t mu;        /* guards the four below */
   mhd_conn *mhd_list;
   size_t mhd_n;
   int given[LINGER_MAX];     /* gate_refuse_fd's, to adopt */
   size_t ngiven;
-  int *unread;               /* handed to MHD unread (TLS), not started yet */
-  size_t nunread, unread_cap;
 } g = {.mu = PTHREAD_MUTEX_INITIALIZER, .ep = -1, .wake = -1};
 
 static addr_key key_of(const struct sockaddr *sa) {
@@ -106,20 +109,6 @@ static int same_key(const addr_key *a, const addr_key *b) {
 
 /* -- MHD's connections ------------------------------------------------ */
 
-/* Was fd handed over from a listener whose heads the gate cannot read
-** (TLS)?  Forgets it (g.mu held).  MHD may start a connection added from
-** outside in one of its own threads, later, and a connection's daemon is
-** then a pool worker, not the listener's: the gate notes the descriptors
-** it hands over unread instead. */
-static int take_unread(int fd) {
-  for (size_t i = 0; i < g.nunread; i++)
-    if (g.unread[i] == fd) {
-      g.unread[i] = g.unread[--g.nunread];
-      return 1;
-    }
-  return 0;
-}
-
 void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_context,
                             enum MHD_ConnectionNotificationCode code) {
   (void)cls;
@@ -133,8 +122,6 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
     if (m) {
       m->key = key_of(ci ? ci->client_addr : NULL);
       m->fd = fi ? fi->connect_fd : -1;
-      m->accepted_s = time_mono_s();
-      m->head_pending = m->fd >= 0 && take_unread(m->fd);
       m->next = g.mhd_list;
       if (g.mhd_list) g.mhd_list->prev = m;
       g.mhd_list = m;
@@ -153,52 +140,6 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
   pthread_mutex_unlock(&g.mu);
 }
 
-void gate_head_arrived(struct MHD_Connection *c) {
-  const union MHD_ConnectionInfo *ci =
-      MHD_get_connection_info(c, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
-  pthread_mutex_lock(&g.mu);
-  mhd_conn *m = ci ? ci->socket_context : NULL;
-  if (m) m->head_pending = 0;
-  pthread_mutex_unlock(&g.mu);
-}
-
-/* Shuts m down (g.mu held): MHD sees the end, closes it and tells us.  The
-** socket is MHD's until that notice, which comes before MHD closes it, so
-** the descriptor cannot have been reused for another connection. */
-static void shut_mhd_conn(mhd_conn *m) {
-  shutdown(m->fd, SHUT_RDWR);
-  m->shut = 1;
-}
-
-/* Over TLS, heads the gate cannot read get their total deadline here: a
-** connection whose first head has not reached the request handler within
-** headers_timeout_s of its accept is shut down (no answer: the gate cannot
-** write TLS records). */
-static void expire_tls_heads(double now) {
-  pthread_mutex_lock(&g.mu);
-  for (mhd_conn *m = g.mhd_list; m; m = m->next)
-    if (m->head_pending && !m->shut && now > m->accepted_s + g.lim.headers_timeout_s) {
-      log_debug(0, "http: a TLS connection sent no request head within %d s "
-                   "(headers_timeout_s): closed", g.lim.headers_timeout_s);
-      shut_mhd_conn(m);
-    }
-  pthread_mutex_unlock(&g.mu);
-}
-
-/* Sheds the newest TLS connection still without its head (of address k,
-** or any when k is NULL); 1 if there was one. */
-static int shed_tls(const addr_key *k) {
-  pthread_mutex_lock(&g.mu);
-  mhd_conn *best = NULL;
-  for (mhd_conn *m = g.mhd_list; m; m = m->next)
-    if (m->head_pending && !m->shut && (!k || same_key(&m->key, k)) &&
-        (!best || m->accepted_s > best->accepted_s))
-      best = m;
-  if (best) shut_mhd_conn(best);
-  pthread_mutex_unlock(&g.mu);
-  return best != NULL;
-}
-
 /* -- the connections held here ---------------------------------------- */
 
 static size_t count_address(const addr_key *k, size_t *total) {
@@ -206,12 +147,9 @@ static size_t count_address(const addr_key *k, size_t *total) {
   for (size_t i = 0; i < g.n; i++)
     if (!g.held[i]->lingering && same_key(&g.held[i]->key, k)) n++;
   pthread_mutex_lock(&g.mu);
-  size_t shut = 0;
-  for (const mhd_conn *m = g.mhd_list; m; m = m->next) {
-    shut += m->shut;
-    if (same_key(&m->key, k) && !m->shut) n++;
-  }
-  *total = g.n - g.lingering + g.mhd_n - shut;
+  for (const mhd_conn *m = g.mhd_list; m; m = m->next)
+    if (same_key(&m->key, k)) n++;
+  *total = g.n - g.lingering + g.mhd_n;
   pthread_mutex_unlock(&g.mu);
   return n;
 }
@@ -254,14 +192,36 @@ static void forget(held *h) {
 static void free_forgotten(void) {
   while (g.forgotten) {
     held *next = g.forgotten->next_forgotten;
+    free(g.forgotten->head);
     free(g.forgotten);
     g.forgotten = next;
   }
 }
 
 static void drop(held *h) {
+  tls_conn_end(h->tls);
+  h->tls = NULL;
   close(h->fd);
   forget(h);
+}
+
+/* The pieces of an answer in one TLS record (the answer fits in one);
+** 0, or -1 with errno. */
+static int send_answer_tls(tls_conn *tls, const struct iovec *iov, size_t n) {
+  char buf[4096];
+  size_t len = 0;
+  for (size_t i = 0; i < n; i++) {
+    size_t k = iov[i].iov_len < sizeof buf - len ? iov[i].iov_len : sizeof buf - len;
+    memcpy(buf + len, iov[i].iov_base, k);
+    len += k;
+  }
+  for (size_t at = 0; at < len;) {
+    ssize_t sent = tls_conn_send(tls, buf + at, len - at);
+    if (sent < 0 && errno == EINTR) continue;
+    if (sent < 0) return -1;
+    at += (size_t)sent;
+  }
+  return 0;
 }
 
 static const char *reason(int status) {
@@ -276,9 +236,9 @@ static const char *reason(int status) {
   }
 }
 
-/* Writes rs (an error) as a whole HTTP answer; best effort: the socket's
-** buffer is empty, and the answer is small. */
-static void send_answer(int fd, const api_response *rs) {
+/* Writes rs (an error) as a whole HTTP answer, over TLS if tls; best
+** effort: the socket's buffer is empty, and the answer is small. */
+static void send_answer(int fd, tls_conn *tls, const api_response *rs) {
   size_t len = 0;
   char *body = canon_dump(rs->json, 0, &len);
   char id[REQUEST_ID_MAX + 1];
@@ -292,8 +252,9 @@ static void send_answer(int fd, const api_response *rs) {
                     rs->status == 503 ? "Retry-After: 1\r\n" : "");
   struct iovec iov[3] = {{head, (size_t)hn}, {body, len}, {"\n", 1}};
   struct msghdr msg = {.msg_iov = iov, .msg_iovlen = body ? 3 : 1};
-  if (sendmsg(fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT) < 0)
-    log_debug(0, "http: answering a refused connection: %s", strerror(errno));
+  int failed = tls ? send_answer_tls(tls, iov, msg.msg_iovlen)
+                   : sendmsg(fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT) < 0;
+  if (failed) log_debug(0, "http: answering a refused connection: %s", strerror(errno));
   free(body);
 }
 
@@ -303,8 +264,11 @@ static void refuse(held *h, api_response *rs) {
   /* debug: a flood would otherwise write a line per connection */
   log_debug(0, "http: refused a connection with %d: %s", rs->status,
            json_string_value(json_object_get(json_object_get(rs->json, "error"), "message")));
-  send_answer(h->fd, rs);
+  /* a TLS connection still in its handshake cannot be answered */
+  if (!h->tls || h->handshaken) send_answer(h->fd, h->tls, rs);
   api_response_free(rs);
+  tls_conn_end(h->tls);
+  h->tls = NULL;
   shutdown(h->fd, SHUT_WR);
   if (g.lingering >= LINGER_MAX) {
     drop(h);
@@ -345,8 +309,8 @@ static int make_room(const addr_key *k) {
   size_t mine = count_address(k, &total);
   if (k->family != AF_UNIX && mine >= (size_t)g.lim.per_ip_connection_limit) {
     held *v = newest_idle(k);
-    if (v) shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
-    else if (!shed_tls(k)) return 0;
+    if (!v) return 0;
+    shed(v, "per_ip_connection_limit", g.lim.per_ip_connection_limit);
     total--;
   }
   /* A relay holds two descriptors more than a connection: it counts twice
@@ -356,11 +320,9 @@ static int make_room(const addr_key *k) {
   int by_files = !by_limit && total + g.nrelays >= (size_t)cap;
   if (by_limit || by_files) {
     held *v = newest_idle(NULL);
-    if (v)
-      shed(v, by_files ? "connection_limit (lowered to fit the open-files limit)" : "connection_limit",
-           by_files ? cap : g.lim.connection_limit);
-    else if (!shed_tls(NULL))
-      return 0;
+    if (!v) return 0;
+    shed(v, by_files ? "connection_limit (lowered to fit the open-files limit)" : "connection_limit",
+         by_files ? cap : g.lim.connection_limit);
   }
   return 1;
 }
@@ -370,50 +332,25 @@ static void hand_over(int fd, int listener, const struct sockaddr *sa, socklen_t
     log_warn(0, "http: MHD did not take a connection: %s", strerror(errno)); /* closed it */
 }
 
-/* Notes fd as handed over unread (gate_notify_connection takes it); 0, or
-** -1 when out of memory (the connection then gets no head deadline). */
-static int note_unread(int fd) {
-  pthread_mutex_lock(&g.mu);
-  int ok = g.nunread < g.unread_cap;
-  if (!ok) {
-    size_t cap = g.unread_cap ? 2 * g.unread_cap : 64;
-    int *p = realloc(g.unread, cap * sizeof *p);
-    if ((ok = p != NULL)) {
-      g.unread = p;
-      g.unread_cap = cap;
-    }
-  }
-  if (ok) g.unread[g.nunread++] = fd;
-  pthread_mutex_unlock(&g.mu);
-  return ok ? 0 : -1;
-}
-
-/* A TLS connection: MHD reads its head; the gate keeps its deadline. */
-static void hand_over_unread(int fd, int listener, const struct sockaddr *sa,
-                             socklen_t salen) {
-  if (note_unread(fd) < 0) log_warn(0, "http: out of memory: a TLS connection without a head deadline");
-  if (MHD_add_connection(g.ls[listener].mhd, fd, sa, salen) == MHD_YES) return;
-  log_warn(0, "http: MHD did not take a connection: %s", strerror(errno)); /* closed it */
-  pthread_mutex_lock(&g.mu);
-  take_unread(fd);
-  pthread_mutex_unlock(&g.mu);
-}
-
 static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen_t salen,
                 const addr_key *k);
 
 /* Answers rs on fd and closes it: a connection the gate holds no more. */
-static void answer_and_close(int fd, api_response *rs) {
-  send_answer(fd, rs);
+static void answer_and_close(int fd, tls_conn *tls, api_response *rs) {
+  send_answer(fd, tls, rs);
   api_response_free(rs);
+  tls_conn_end(tls);
   close(fd);
 }
 
-/* A chunked request: MHD gets a socketpair, the gate relays (http_relay.h). */
-static void start_relay(int fd, int listener, const struct sockaddr_storage *sa, socklen_t salen,
-                        size_t head_len, int upload, size_t limit) {
-  relay_limits rl = {limit, upload, g.lim.body_timeout_s, g.lim.idle_timeout_s,
-                     g.lim.max_header_bytes, sa->ss_family == AF_UNIX};
+/* A chunked or TLS request: MHD gets a socketpair, the gate relays
+** (http_relay.h). */
+static void start_relay(const relay_client *c, int listener, const struct sockaddr_storage *sa,
+                        socklen_t salen, const http_head *head, int upload, size_t limit) {
+  relay_limits rl = {head->chunked, head->has_length ? head->content_length : 0, limit, upload,
+                     g.lim.body_timeout_s, g.lim.idle_timeout_s, g.lim.max_header_bytes,
+                     sa->ss_family == AF_UNIX};
+  size_t head_len = head->len;
   int mhd_fd = -1;
   relay *r = NULL;
   if (g.nrelays == g.relay_cap) {
@@ -424,13 +361,13 @@ static void start_relay(int fd, int listener, const struct sockaddr_storage *sa,
       g.relay_cap = cap;
     }
   }
-  if (g.nrelays < g.relay_cap) r = relay_open(g.ep, fd, head_len, &rl, &mhd_fd);
+  if (g.nrelays < g.relay_cap) r = relay_open(g.ep, c, head_len, &rl, &mhd_fd);
   if (!r) {
-    log_warn(0, "http: cannot relay a chunked request: %s", strerror(errno));
+    log_warn(0, "http: cannot relay a request: %s", strerror(errno));
     api_response rs;
     api_response_init(&rs);
-    api_error(&rs, 503, "unavailable", NULL, "the chunked request could not be taken; try again");
-    answer_and_close(fd, &rs);
+    api_error(&rs, 503, "unavailable", NULL, "the request could not be taken; try again");
+    answer_and_close(c->fd, c->tls, &rs);
     return;
   }
   g.relays[g.nrelays++] = r;
@@ -459,14 +396,16 @@ static void settle(relay *r, relay_state st, api_response *rs) {
     api_response_free(rs);
     return;
   }
+  tls_conn *tls = relay_tls(r);
   int fd = relay_close(r);
   g.relays_closed = 1;
   if (st == RELAY_REFUSED) {
-    log_debug(0, "http: refused a chunked request with %d: %s", rs->status,
+    log_debug(0, "http: refused a relayed request with %d: %s", rs->status,
               json_string_value(json_object_get(json_object_get(rs->json, "error"), "message")));
-    send_answer(fd, rs);
+    send_answer(fd, tls, rs);
   }
   api_response_free(rs);
+  tls_conn_end(tls);
   if (st == RELAY_GONE) close(fd);
   else linger_fd(fd);
 }
@@ -488,26 +427,20 @@ static void free_closed_relays(void) {
     }
 }
 
-/* The head so far; checks it once it is complete. */
-static void on_head_data(held *h) {
-  size_t cap = g.lim.max_header_bytes + 1;
-  ssize_t n = recv(h->fd, g.peek, cap, MSG_PEEK);
-  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return;
-  if (n <= 0) {
-    drop(h); /* gone before its request */
-    return;
-  }
-  size_t end = http_head_end(g.peek, (size_t)n);
+/* Checks the head in data (n bytes so far, of at most cap) once it is
+** complete, and hands the request over or refuses it. */
+static void check_head(held *h, const char *data, size_t n, size_t cap) {
+  size_t end = http_head_end(data, n);
   char message[512];
   if (!end) {
-    if ((size_t)n < cap) return;
+    if (n < cap) return;
     snprintf(message, sizeof message, "the request head exceeds %zu bytes (max_header_bytes)",
              g.lim.max_header_bytes);
     refuse_with(h, 431, "headers_too_large", message);
     return;
   }
   http_head head;
-  int status = http_head_check(g.peek, end, &head, message, sizeof message);
+  int status = http_head_check(data, end, &head, message, sizeof message);
   if (status) {
     refuse_with(h, status, status == 505 ? "http_version_not_supported" : "malformed_request",
                 message);
@@ -522,12 +455,58 @@ static void on_head_data(held *h) {
     refuse(h, &rs);
     return;
   }
-  int fd = h->fd, listener = h->listener;
+  relay_client c = {h->fd, h->tls, h->head, h->head_len};
+  int listener = h->listener;
   struct sockaddr_storage sa = h->sa;
   socklen_t salen = h->salen;
+  h->tls = NULL; /* the relay's now; h->head stays until h is freed */
   forget(h);
-  if (head.chunked) start_relay(fd, listener, &sa, salen, head.len, upload, limit);
-  else hand_over(fd, listener, (struct sockaddr *)&sa, salen);
+  if (head.chunked || c.tls) start_relay(&c, listener, &sa, salen, &head, upload, limit);
+  else hand_over(c.fd, listener, (struct sockaddr *)&sa, salen);
+}
+
+/* A plain connection's head so far, peeked at. */
+static void on_plain_head_data(held *h) {
+  size_t cap = g.lim.max_header_bytes + 1;
+  ssize_t n = recv(h->fd, g.peek, cap, MSG_PEEK);
+  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return;
+  if (n <= 0) {
+    drop(h); /* gone before its request */
+    return;
+  }
+  check_head(h, g.peek, (size_t)n, cap);
+}
+
+/* A TLS connection: its handshake, then its head, decrypted until the
+** socket has no more (edge-triggered epoll) or the head's limit is read. */
+static void on_tls_head_data(held *h) {
+  if (!h->handshaken) {
+    int rc = tls_conn_handshake(h->tls);
+    if (rc < 0) drop(h); /* not TLS, or a failed handshake: nothing to answer */
+    if (rc <= 0) return;
+    h->handshaken = 1;
+  }
+  size_t cap = g.lim.max_header_bytes + 1;
+  if (!h->head && !(h->head = malloc(cap))) {
+    drop(h);
+    return;
+  }
+  while (h->head_len < cap) {
+    ssize_t n = tls_conn_recv(h->tls, h->head + h->head_len, cap - h->head_len);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) break;
+    if (n <= 0) {
+      drop(h);
+      return;
+    }
+    h->head_len += (size_t)n;
+  }
+  check_head(h, h->head, h->head_len, cap);
+}
+
+static void on_head_data(held *h) {
+  if (h->tls) on_tls_head_data(h);
+  else on_plain_head_data(h);
 }
 
 static void on_linger_data(held *h) {
@@ -554,9 +533,13 @@ static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen
   if (!h) return -1;
   *h = (held){.fd = fd, .listener = listener, .sa = *sa, .salen = salen, .key = *k,
               .accepted_s = time_mono_s(), .index = g.n};
-  h->deadline_s = h->accepted_s + g.lim.headers_timeout_s;
-  struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET, .data.ptr = h};
-  if (epoll_ctl(g.ep, EPOLL_CTL_ADD, fd, &ev) < 0) {
+  h->deadline_s = h->accepted_s + g.lim.headers_timeout_s; /* a handshake included */
+  /* a handshake may wait for the socket to take bytes, too */
+  int tls = listener >= 0 && g.ls[listener].tls;
+  struct epoll_event ev = {.events = EPOLLIN | EPOLLRDHUP | EPOLLET | (tls ? EPOLLOUT : 0),
+                           .data.ptr = h};
+  if ((tls && !(h->tls = tls_conn_new(fd))) || epoll_ctl(g.ep, EPOLL_CTL_ADD, fd, &ev) < 0) {
+    tls_conn_end(h->tls);
     free(h);
     return -1;
   }
@@ -566,13 +549,15 @@ static int hold(int fd, int listener, const struct sockaddr_storage *sa, socklen
 }
 
 /* A connection refused at accept (nothing can be shed): told so, closed. */
-static void refuse_at_accept(int fd) {
+static void refuse_at_accept(int fd, int listener) {
   api_response rs;
   api_response_init(&rs);
   api_error(&rs, 503, "unavailable", NULL,
             "too many connections (connection_limit %d, per_ip_connection_limit %d), all "
             "busy; try again", g.lim.connection_limit, g.lim.per_ip_connection_limit);
-  send_answer(fd, &rs);
+  if (g.ls[listener].tls) log_debug(0, "http: %s", json_string_value(json_object_get(
+                                      json_object_get(rs.json, "error"), "message")));
+  else send_answer(fd, NULL, &rs); /* TLS would need a handshake first */
   api_response_free(&rs);
   close(fd);
 }
@@ -613,15 +598,13 @@ static void on_accept(int listener) {
       continue;
     }
     addr_key k = key_of((struct sockaddr *)&sa);
-    if (!make_room(&k)) refuse_at_accept(fd);
-    else if (!g.ls[listener].check_heads)
-      hand_over_unread(fd, listener, (struct sockaddr *)&sa, salen);
+    if (!make_room(&k)) refuse_at_accept(fd, listener);
     else if (hold(fd, listener, &sa, salen, &k) < 0) close(fd);
   }
 }
 
 void gate_refuse_fd(int fd, api_response *rs) {
-  send_answer(fd, rs);
+  send_answer(fd, NULL, rs);
   api_response_free(rs);
   shutdown(fd, SHUT_WR);
   uint64_t one = 1;
@@ -651,14 +634,14 @@ static void adopt_given(void) {
 static void on_tick(void) {
   double now = time_mono_s();
   resume_listeners(now);
-  expire_tls_heads(now);
   char message[160];
   snprintf(message, sizeof message,
            "the request head did not arrive within %d s (headers_timeout_s)",
            g.lim.headers_timeout_s);
   for (size_t i = g.n; i-- > 0;) {
     if (i >= g.n || g.held[i]->deadline_s > now) continue;
-    if (g.held[i]->lingering) drop(g.held[i]);
+    /* no answer can go to a TLS connection before its handshake */
+    if (g.held[i]->lingering || (g.held[i]->tls && !g.held[i]->handshaken)) drop(g.held[i]);
     else refuse_with(g.held[i], 408, "request_timeout", message);
   }
   for (size_t i = 0; i < g.nrelays; i++) {
@@ -753,13 +736,13 @@ void gate_stop(void) {
   }
   while (g.n > 0) drop(g.held[g.n - 1]);
   free_forgotten();
-  pthread_mutex_lock(&g.mu);
-  free(g.unread);
-  g.unread = NULL;
-  g.nunread = g.unread_cap = 0;
-  pthread_mutex_unlock(&g.mu);
   for (size_t i = 0; i < g.nrelays; i++) {
-    if (!relay_closed(g.relays[i])) close(relay_close(g.relays[i]));
+    if (!relay_closed(g.relays[i])) {
+      tls_conn *tls = relay_tls(g.relays[i]);
+      int fd = relay_close(g.relays[i]);
+      tls_conn_end(tls);
+      close(fd);
+    }
     relay_free(g.relays[i]);
   }
   free(g.relays);

@@ -18,11 +18,10 @@
 ** pages are HTML), then drains what the client still sends for a moment
 ** before closing, so that it reads the answer instead of a reset.
 ** Each answer closes its connection (http.c adds "Connection: close"), so
-** every request passes here.  Over TLS the head cannot be read before MHD
-** decrypts it: TLS connections get the limits at accept and are handed over
-** at once (their heads and chunked bodies are MHD's to read); the gate still
-** keeps their head deadline and sheds the newest of them without a head,
-** by shutting the socket down (gate_head_arrived tells it which have one).
+** every request passes here.  Over TLS the gate is the TLS server
+** (http_tls.h): it decrypts the head itself, applies all of the above to
+** it, and relays every TLS request to MHD in plaintext (http_relay.h), so
+** that each refusal is the JSON error object over TLS too.
 */
 #ifndef CREEPD_HTTP_GATE_H
 #define CREEPD_HTTP_GATE_H
@@ -44,8 +43,8 @@ typedef struct gate_limits {
 
 typedef struct gate_listener {
   int fd;                        /* listening, owned by the gate from here on */
-  struct MHD_Daemon *mhd;        /* started with MHD_USE_NO_LISTEN_SOCKET */
-  int check_heads;               /* 0 for TLS: hand over at accept */
+  struct MHD_Daemon *mhd;        /* started with MHD_USE_NO_LISTEN_SOCKET, plaintext */
+  int tls;                       /* the gate terminates TLS (tls_gate_init first) */
 } gate_listener;
 
 /* Starts the gate's thread on n listeners (at most 2). */
@@ -58,10 +57,6 @@ void gate_stop(void);
 ** its own refusals: for an answer MHD 0.9.75 cannot queue (in the middle of
 ** a body).  Plain connections only; frees rs.  Any thread. */
 void gate_refuse_fd(int fd, api_response *rs);
-
-/* The request handler's first call for a request: its connection's head
-** is in (a TLS connection's head deadline no longer applies).  Any thread. */
-void gate_head_arrived(struct MHD_Connection *c);
 
 /* MHD_OPTION_NOTIFY_CONNECTION: counts the connections MHD holds, by address. */
 void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_context,

@@ -34,6 +34,7 @@ struct relay {
   int ep, client_fd, mhd_fd;
   uint32_t client_events, mhd_events;  /* watched now */
   relay_limits lim;
+  tls_conn *tls;                       /* the client's, if TLS */
   http_chunked body;
   uint64_t received;                   /* body bytes, de-chunked */
   int request_done;                    /* nothing more goes up */
@@ -44,8 +45,8 @@ struct relay {
   size_t continue_seen;                /* bytes of its "100 Continue" */
   double last_s;                       /* when a byte last moved */
   double body_deadline_s;              /* monotonic */
-  char in[IN_BYTES];
-  size_t in_at, in_len;
+  char *in;                            /* IN_BYTES, or what the gate read more */
+  size_t in_cap, in_at, in_len;
   char *up;                            /* the head, then chunks */
   size_t up_cap, up_at, up_len;
   char down[DOWN_BYTES];
@@ -102,8 +103,17 @@ static int cred_keep(relay *r, int mhd_fd) {
   return 0;
 }
 
-/* Consumes the head, which the gate has only peeked at, into the up buffer. */
-static int take_head(relay *r, size_t head_len) {
+/* Takes the head into the up buffer: consumed from a plain socket, where
+** the gate has only peeked at it; over TLS from what the gate read, the
+** rest of which is the body's beginning. */
+static int take_head(relay *r, const relay_client *c, size_t head_len) {
+  if (c->tls) {
+    memcpy(r->up, c->read, head_len);
+    r->up_len = head_len;
+    r->in_len = c->read_len - head_len;
+    memcpy(r->in, c->read + head_len, r->in_len);
+    return 0;
+  }
   while (r->up_len < head_len) {
     ssize_t n = recv(r->client_fd, r->up + r->up_len, head_len - r->up_len, 0);
     if (n < 0 && errno == EINTR) continue;
@@ -113,31 +123,37 @@ static int take_head(relay *r, size_t head_len) {
   return 0;
 }
 
-relay *relay_open(int ep, int client_fd, size_t head_len, const relay_limits *lim, int *mhd_fd) {
+relay *relay_open(int ep, const relay_client *c, size_t head_len, const relay_limits *lim,
+                  int *mhd_fd) {
   relay *r = calloc(1, sizeof *r);
   int pair[2] = {-1, -1};
-  if (!r || !(r->up = malloc(head_len + UP_BYTES)) ||
+  size_t extra = c->tls ? c->read_len - head_len : 0;
+  size_t in_cap = extra > IN_BYTES ? extra : IN_BYTES;
+  if (!r || !(r->up = malloc(head_len + UP_BYTES)) || !(r->in = malloc(in_cap)) ||
       socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, pair) < 0)
     goto fail;
   r->client_end = (relay_end){RELAY_TAG, r};
   r->mhd_end = (relay_end){RELAY_TAG, r};
   r->ep = ep;
-  r->client_fd = client_fd;
+  r->client_fd = c->fd;
+  r->tls = c->tls;
+  r->in_cap = in_cap;
   r->mhd_fd = pair[0];
   r->up_cap = head_len + UP_BYTES;
   r->lim = *lim;
   r->last_s = time_mono_s();
   r->body_deadline_s = r->last_s + lim->body_timeout_s;
   http_chunked_init(&r->body, lim->max_trailer_bytes);
-  if (take_head(r, head_len) < 0 || (lim->unix_peer && cred_keep(r, pair[1]) < 0)) goto fail;
+  r->request_done = !lim->chunked && lim->content_length == 0;
+  if (take_head(r, c, head_len) < 0 || (lim->unix_peer && cred_keep(r, pair[1]) < 0)) goto fail;
   /* Both watched for writing first: the head goes up at once. */
   r->client_events = EPOLLIN;
   r->mhd_events = EPOLLIN | EPOLLOUT;
   struct epoll_event ce = {.events = r->client_events, .data.ptr = &r->client_end};
   struct epoll_event me = {.events = r->mhd_events, .data.ptr = &r->mhd_end};
-  if (epoll_ctl(ep, EPOLL_CTL_ADD, client_fd, &ce) < 0) goto fail;
+  if (epoll_ctl(ep, EPOLL_CTL_ADD, c->fd, &ce) < 0) goto fail;
   if (epoll_ctl(ep, EPOLL_CTL_ADD, r->mhd_fd, &me) < 0) {
-    epoll_ctl(ep, EPOLL_CTL_DEL, client_fd, NULL);
+    epoll_ctl(ep, EPOLL_CTL_DEL, c->fd, NULL);
     goto fail;
   }
   *mhd_fd = pair[1];
@@ -148,6 +164,7 @@ fail: {
     if (pair[0] >= 0) close(pair[0]);
     if (pair[1] >= 0) close(pair[1]);
     if (r) free(r->up);
+    if (r) free(r->in);
     free(r);
     errno = saved;
     return NULL;
@@ -162,13 +179,26 @@ int relay_close(relay *r) {
   if (!r->mhd_unwatched) epoll_ctl(r->ep, EPOLL_CTL_DEL, r->mhd_fd, NULL);
   close(r->mhd_fd);
   free(r->up);
-  r->up = NULL;
+  free(r->in);
+  r->up = r->in = NULL;
   return r->client_fd;
 }
 
 int relay_closed(const relay *r) { return r->closed; }
 
+tls_conn *relay_tls(const relay *r) { return r->tls; }
+
 void relay_free(relay *r) { free(r); }
+
+/* The client's socket, plain or TLS: as recv and send. */
+static ssize_t client_recv(relay *r, void *buf, size_t len) {
+  return r->tls ? tls_conn_recv(r->tls, buf, len) : recv(r->client_fd, buf, len, 0);
+}
+
+static ssize_t client_send(relay *r, const void *buf, size_t len) {
+  return r->tls ? tls_conn_send(r->tls, buf, len)
+                : send(r->client_fd, buf, len, MSG_NOSIGNAL | MSG_DONTWAIT);
+}
 
 /* The gate may still answer itself: the client has seen nothing of MHD's
 ** but perhaps its whole "100 Continue". */
@@ -193,9 +223,32 @@ static relay_state refuse_syntax(relay *r, api_response *rs) {
                 http_chunked_error(&r->body));
 }
 
+/* A body of a declared length (over TLS): up as it came, up to its length;
+** what follows it is not another request (one per connection) and is
+** dropped. */
+static void pass_up(relay *r) {
+  uint64_t left = r->lim.content_length - r->received;
+  size_t n = r->in_len - r->in_at;
+  if (n > r->up_cap - r->up_len) n = r->up_cap - r->up_len;
+  if (n > left) n = (size_t)left;
+  memcpy(r->up + r->up_len, r->in + r->in_at, n);
+  r->up_len += n;
+  r->in_at += n;
+  r->received += n;
+  if (r->received == r->lim.content_length) {
+    r->request_done = 1;
+    r->in_at = r->in_len;
+  }
+}
+
 /* Parses what the client sent into chunks for MHD while the up buffer has
 ** room; RELAY_REFUSED with the refusal in rs. */
 static relay_state parse_up(relay *r, api_response *rs) {
+  if (!r->lim.chunked) {
+    if (!r->request_done) pass_up(r);
+    if (r->in_at == r->in_len) r->in_at = r->in_len = 0;
+    return RELAY_GOING;
+  }
   while (!r->request_done && r->in_at < r->in_len && r->up_cap - r->up_len > FRAME_BYTES) {
     const char *data;
     size_t len;
@@ -246,7 +299,7 @@ static relay_state pump_up(relay *r, api_response *rs) {
       if (st != RELAY_GOING) return st;
       continue;
     }
-    ssize_t n = recv(r->client_fd, r->in, sizeof r->in, 0);
+    ssize_t n = client_recv(r, r->in, r->in_cap);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno == EAGAIN) return RELAY_GOING;
     if (n <= 0) return RELAY_GONE; /* the client left in the middle of its request */
@@ -269,8 +322,8 @@ static void watch_answer(relay *r, const char *p, size_t n) {
 static relay_state pump_down(relay *r) {
   for (;;) {
     if (r->down_at < r->down_len) {
-      ssize_t n = send(r->client_fd, r->down + r->down_at, r->down_len - r->down_at,
-                       MSG_NOSIGNAL | MSG_DONTWAIT);
+      /* over TLS a send that must wait is repeated with the same bytes */
+      ssize_t n = client_send(r, r->down + r->down_at, r->down_len - r->down_at);
       if (n < 0 && errno == EINTR) continue;
       if (n < 0 && errno == EAGAIN) return RELAY_GOING;
       if (n < 0) return RELAY_GONE;

@@ -17,6 +17,11 @@
 ** only while MHD has not begun its own (a "100 Continue" aside).  Memory
 ** is bounded: a few buffers per relay, never the body.
 **
+** Over TLS (http_tls.h) every request is relayed, chunked or not: the
+** client's side is a TLS session, whose head the gate has already read
+** and decrypted (relay_client.read); a body of a declared length goes up
+** as it came, up to that length.
+**
 ** On the Unix-socket listener MHD would see the socketpair's credentials,
 ** the daemon's own: the relay keeps the client's (SO_PEERCRED, read at
 ** accept), and relay_client_cred gives them to peer_auth.c.
@@ -31,6 +36,7 @@
 #include <sys/socket.h>
 
 #include "api.h"
+#include "http_tls.h"
 
 #define RELAY_TAG 0x72656c61 /* the first int of an epoll item that is a relay's */
 
@@ -41,7 +47,16 @@ typedef struct relay_end {   /* an epoll item: a relay's client or MHD socket */
   relay *relay;
 } relay_end;
 
+typedef struct relay_client {
+  int fd;
+  tls_conn *tls;             /* NULL: plain; else the caller's, used until relay_close */
+  const char *read;          /* TLS: the bytes read already, the head first */
+  size_t read_len;
+} relay_client;
+
 typedef struct relay_limits {
+  int chunked;               /* else the body is content_length bytes (or none) */
+  uint64_t content_length;
   size_t max_body_bytes;     /* this request's: max_upload_bytes for uploads */
   int upload;
   int body_timeout_s;        /* from now, the head's end */
@@ -58,10 +73,14 @@ typedef enum relay_state {
   RELAY_GONE                 /* a side went away: close */
 } relay_state;
 
-/* Relays client_fd, whose head (head_len bytes) is still unread in its
-** socket, through epoll set ep; *mhd_fd: the socket to give MHD.  NULL,
-** with errno, when it cannot (the client's fd is untouched then). */
-relay *relay_open(int ep, int client_fd, size_t head_len, const relay_limits *lim, int *mhd_fd);
+/* Relays the client, whose head (head_len bytes) is still unread in its
+** plain socket or the first bytes of c->read, through epoll set ep;
+** *mhd_fd: the socket to give MHD.  NULL, with errno, when it cannot (the
+** client is untouched then). */
+relay *relay_open(int ep, const relay_client *c, size_t head_len, const relay_limits *lim,
+                  int *mhd_fd);
+/* The client's TLS session (NULL if plain): the caller ends it. */
+tls_conn *relay_tls(const relay *r);
 relay_state relay_on_event(relay_end *e, uint32_t events, api_response *refusal);
 relay_state relay_on_tick(relay *r, double now_s, api_response *refusal);
 /* Closes r's end of the socketpair and returns the client's fd, both out

@@ -5,11 +5,11 @@
 
 #include <arpa/inet.h>
 #include <errno.h>
-#include <microhttpd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "http_tls.h"
 #include "log.h"
 
 #define PEM_MAX (1 << 20)
@@ -74,13 +74,9 @@ int tls_prepare(const creepd_config *cfg, tls_files *files) {
     return -1;
   }
   if (!have_cert) return plain_allowed(cfg);
-  if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
-    log_error(0, "tls: this libmicrohttpd has no TLS support (Debian 12's libmicrohttpd12 has)");
-    return -1;
-  }
   files->cert = read_pem("certificate", cfg->tls_cert);
   files->key = files->cert ? read_pem("key", cfg->tls_key) : NULL;
-  if (!files->key) {
+  if (!files->key || tls_gate_init(files->cert, files->key) < 0) {
     tls_free(files);
     return -1;
   }
@@ -88,6 +84,7 @@ int tls_prepare(const creepd_config *cfg, tls_files *files) {
 }
 
 void tls_free(tls_files *files) {
+  tls_gate_free();
   if (files->key) memset(files->key, 0, strlen(files->key));
   free(files->cert);
   free(files->key);

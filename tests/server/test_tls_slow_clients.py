@@ -1,11 +1,12 @@
-"""test_tls_slow_clients: over TLS, where the gate cannot read request
-heads, slow clients still cannot hold the server (docs/daemon.md, "Limits
-of the HTTP layer").  A head trickled one byte at a time after the
-handshake, and a connection that never starts its handshake, are closed at
+"""test_tls_slow_clients: over TLS, which creepd's gate terminates itself
+(server/http_tls.c), slow clients cannot hold the server (docs/daemon.md,
+"Limits of the HTTP layer").  A head trickled one byte at a time after the
+handshake is answered 408 with the JSON error object over TLS at
 headers_timeout_s (each byte well inside the idle timeout, which alone
-would keep them open); a client at per_ip_connection_limit with silent TLS
+would keep it open); a connection that never starts its handshake is
+closed then; a client at per_ip_connection_limit with silent TLS
 connections still gets its next request served, the newest silent one
-being shed.  Bounded: a dozen sockets, about 15 s.
+being shed with a JSON 503 over TLS.  Bounded: a dozen sockets, about 15 s.
 
 Usage: test_tls_slow_clients.py CREEPD_SELFTEST_BINARY
 """
@@ -16,8 +17,10 @@ import ssl
 import tempfile
 import time
 
+import select
+
 from harness import Daemon, check, check_clean_stop, main
-from rawhttp import connect
+from rawhttp import connect, error_of, parse
 from test_tls import make_cert
 
 HEADERS_S, PER_IP = 2, 4
@@ -39,11 +42,28 @@ def closed_by_server(s, wait_s):
         return True
 
 
+def tls_read_all(s, wait_s):
+    """What the server sends until it ends the connection (EOF, reset, a
+    TLS error) or wait_s passes."""
+    s.settimeout(wait_s)
+    data = b""
+    try:
+        while True:
+            part = s.recv(65536)
+            if not part:
+                return data
+            data += part
+    except (OSError, ssl.SSLError):
+        return data
+
+
 def trickle(s, data, interval_s, until_s):
-    """rawhttp.trickle over TLS: a closed connection also shows as an SSL
-    error."""
+    """rawhttp.trickle over TLS, stopping as soon as the server answers (a
+    closed connection also shows as an SSL error)."""
     sent = 0
     while sent < len(data) and time.monotonic() < until_s:
+        if s.pending() or select.select([s], [], [], 0)[0]:
+            break
         try:
             s.send(data[sent:sent + 1])
         except (OSError, ssl.SSLError):
@@ -61,7 +81,11 @@ def trickled_head(d, context):
     took = time.monotonic() - t0
     check(sent < len(head) and took < 8, "a trickled TLS head was not cut: %d of %d bytes in %.1f s"
           % (sent, len(head), took))
-    check(closed_by_server(s, 5), "the trickled TLS connection is still open")
+    status, headers, body = parse(tls_read_all(s, 10))
+    err = error_of(status, headers, body)
+    check(status == 408 and err and err["code"] == "request_timeout" and "headers_timeout_s" in err["message"],
+          "a trickled TLS head -> %d %r" % (status, body[:200]))
+    check(closed_by_server(s, 10), "the trickled TLS connection is still open")
     s.close()
     print("trickled TLS head cut after %d bytes, %.1f s" % (sent, took))
 
@@ -91,7 +115,11 @@ def shed_silent(d, context):
         pass
     s.close()
     check(answer.startswith(b"HTTP/1.1 200"), "a request at the address's limit -> %r" % answer[:80])
-    check(sum(closed_by_server(x, 1) for x in silent) >= 1, "no silent TLS connection was shed")
+    shed = [parse(tls_read_all(x, 1)) for x in silent]
+    errors = [error_of(*a) for a in shed if a[0] == 503]
+    check(len(errors) == 1 and errors[0]["code"] == "unavailable" and
+          "per_ip_connection_limit" in errors[0]["message"],
+          "the newest silent TLS connection is shed with a JSON 503: %r" % shed)
     for x in silent:
         x.close()
 
