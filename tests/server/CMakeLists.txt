@@ -48,8 +48,10 @@ endforeach()
 foreach(t auth users_api socket tls)
   server_py_test(${t} "sanitize" 300 ${SELFTEST} ${CREEPCTL})
 endforeach()
-# Over TLS: the gate's head deadline and shedding without reading heads.
+# Over TLS, which the gate terminates: its head deadline and shedding, and
+# the strict HTTP layer (raw TLS requests), answers in the JSON error object.
 server_py_test(tls_slow_clients "sanitize;fault" 300 ${SELFTEST})
+server_py_test(tls_strict "sanitize;fault" 300 ${SELFTEST})
 # GET /v1/events: order, resume, slow and closed clients, limits.
 server_py_test(events "sanitize" 300 ${SELFTEST})
 server_py_test(fair_share "sanitize" 300 ${SELFTEST})

@@ -1,10 +1,13 @@
 """rawhttp: requests written byte by byte, for the tests of the HTTP layer
-(test_http_strict, test_http_slow_clients, test_http_result_stream): what
+(test_http_strict, test_http_slow_clients, test_http_result_stream, and
+over raw TLS test_tls_strict, test_tls_slow_clients): what
 http.client will not send (broken framing, trickled heads, floods from
 several loopback addresses) and the answer parsed by hand."""
 import json
 import os
+import shutil
 import socket
+import ssl
 import tempfile
 import time
 
@@ -105,3 +108,49 @@ def with_daemon(binary, settings, body):
     finally:
         d.cleanup()
         os.unlink(conf.name)
+
+
+def tls_connect(port, context, source="127.0.0.1", timeout=15.0):
+    return context.wrap_socket(connect(port, source=source, timeout=timeout), server_hostname="127.0.0.1")
+
+
+def tls_read_all(s, wait_s):
+    """What the server sends over TLS until it ends the connection (EOF, a
+    reset, a TLS error) or wait_s passes."""
+    s.settimeout(wait_s)
+    data = bytearray()
+    try:
+        while True:
+            part = s.recv(65536)
+            if not part:
+                break
+            data += part
+    except (OSError, ssl.SSLError):
+        pass
+    return bytes(data)
+
+
+def with_tls_daemon(binary, settings, body):
+    """Runs body(d, context) on a daemon serving HTTPS with a fresh
+    self-signed certificate and these config settings (a dict), then checks
+    that it still answers health and stops cleanly."""
+    from test_tls import make_cert
+    tmp = tempfile.mkdtemp(prefix="creepd-tls-")
+    try:
+        cert, key = make_cert(tmp)
+        context = ssl.create_default_context(cafile=cert)
+        conf = os.path.join(tmp, "creepd.conf")
+        with open(conf, "w") as f:
+            f.write("".join("%s = %s\n" % kv for kv in settings.items()))
+        d = Daemon(binary, workers=1, extra=["--config", conf, "--tls-cert", cert, "--tls-key", key],
+                   ssl_context=context)
+        try:
+            d.start()
+            body(d, context)
+            status, _, _ = d.get("/v1/health")
+            check(status == 200, "the daemon still answers health")
+            check_clean_stop(d)
+        finally:
+            d.cleanup()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

@@ -10,25 +10,21 @@ being shed with a JSON 503 over TLS.  Bounded: a dozen sockets, about 15 s.
 
 Usage: test_tls_slow_clients.py CREEPD_SELFTEST_BINARY
 """
-import os
-import shutil
+import select
 import socket
 import ssl
-import tempfile
 import time
 
-import select
-
-from harness import Daemon, check, check_clean_stop, main
-from rawhttp import connect, error_of, parse
-from test_tls import make_cert
+import rawhttp
+from harness import check, main
+from rawhttp import connect, error_of, parse, tls_read_all, with_tls_daemon
 
 HEADERS_S, PER_IP = 2, 4
 FLOODER = "127.0.0.2"
 
 
 def tls_connect(d, context, source="127.0.0.1"):
-    return context.wrap_socket(connect(d.port, source=source, timeout=15), server_hostname="127.0.0.1")
+    return rawhttp.tls_connect(d.port, context, source)
 
 
 def closed_by_server(s, wait_s):
@@ -40,21 +36,6 @@ def closed_by_server(s, wait_s):
         return False
     except (OSError, ssl.SSLError):
         return True
-
-
-def tls_read_all(s, wait_s):
-    """What the server sends until it ends the connection (EOF, reset, a
-    TLS error) or wait_s passes."""
-    s.settimeout(wait_s)
-    data = b""
-    try:
-        while True:
-            part = s.recv(65536)
-            if not part:
-                return data
-            data += part
-    except (OSError, ssl.SSLError):
-        return data
 
 
 def trickle(s, data, interval_s, until_s):
@@ -103,16 +84,7 @@ def shed_silent(d, context):
     silent = [tls_connect(d, context, FLOODER) for _ in range(PER_IP)]
     s = tls_connect(d, context, FLOODER)
     s.sendall(b"GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\n")
-    s.settimeout(10)
-    answer = b""
-    try:
-        while True:
-            part = s.recv(65536)
-            if not part:
-                break
-            answer += part
-    except (OSError, ssl.SSLError):
-        pass
+    answer = tls_read_all(s, 10)
     s.close()
     check(answer.startswith(b"HTTP/1.1 200"), "a request at the address's limit -> %r" % answer[:80])
     shed = [parse(tls_read_all(x, 1)) for x in silent]
@@ -125,27 +97,11 @@ def shed_silent(d, context):
 
 
 def test(binary, *_unused):
-    tmp = tempfile.mkdtemp(prefix="creepd-tls-slow-")
-    try:
-        cert, key = make_cert(tmp)
-        context = ssl.create_default_context(cafile=cert)
-        conf = os.path.join(tmp, "creepd.conf")
-        with open(conf, "w") as f:
-            f.write("headers_timeout_s = %d\nper_ip_connection_limit = %d\n" % (HEADERS_S, PER_IP))
-        d = Daemon(binary, workers=1, extra=["--config", conf, "--tls-cert", cert, "--tls-key", key],
-                   ssl_context=context)
-        try:
-            d.start()
-            trickled_head(d, context)
-            silent_handshake(d)
-            shed_silent(d, context)
-            status, _, _ = d.get("/v1/health")
-            check(status == 200, "the daemon still answers health")
-            check_clean_stop(d)
-        finally:
-            d.cleanup()
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+    def body(d, context):
+        trickled_head(d, context)
+        silent_handshake(d)
+        shed_silent(d, context)
+    with_tls_daemon(binary, {"headers_timeout_s": HEADERS_S, "per_ip_connection_limit": PER_IP}, body)
 
 
 if __name__ == "__main__":
