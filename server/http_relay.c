@@ -386,9 +386,17 @@ relay_state relay_on_event(relay_end *e, uint32_t events, api_response *refusal)
   return pump(r, refusal);
 }
 
+/* Is the relay waiting for its client (for the request, or to take the
+** answer)?  While it waits only for MHD (a handler at work, an event
+** stream between events: TLS requests are all relayed), MHD's own
+** timeouts govern, as for a plain connection. */
+static int waits_for_client(const relay *r) {
+  return (!r->request_done && r->up_at == r->up_len) || r->down_at < r->down_len;
+}
+
 relay_state relay_on_tick(relay *r, double now_s, api_response *refusal) {
   if (r->closed) return RELAY_GOING;
-  if (now_s - r->last_s > r->lim.idle_timeout_s) return RELAY_GONE;
+  if (waits_for_client(r) && now_s - r->last_s > r->lim.idle_timeout_s) return RELAY_GONE;
   if (r->request_done || now_s <= r->body_deadline_s) return RELAY_GOING;
   char secs[16];
   snprintf(secs, sizeof secs, "%d", r->lim.body_timeout_s);

@@ -60,7 +60,7 @@ typedef struct relay_limits {
   size_t max_body_bytes;     /* this request's: max_upload_bytes for uploads */
   int upload;
   int body_timeout_s;        /* from now, the head's end */
-  double idle_timeout_s;     /* nothing moves either way: closed */
+  double idle_timeout_s;     /* nothing moves while it waits for the client: closed */
   size_t max_trailer_bytes;
   int unix_peer;             /* the Unix-socket listener: carry SO_PEERCRED */
 } relay_limits;

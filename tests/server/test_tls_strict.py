@@ -13,13 +13,18 @@ of the HTTP layer").  Requests written by hand on a raw TLS socket:
   origin may submit, its http twin may not;
 * a stored result of about 12 MB comes back over TLS with the SHA-256 of
   the stored bytes, job_id spliced in (the throughput of that download is
-  printed, not asserted).
+  printed, not asserted);
+* an event stream over TLS (relayed like every TLS request) stays open
+  between keepalives that come less often than connection_timeout_s, as
+  on plain HTTP: the relay's idle limit applies only while it waits for
+  the client.
 
 Usage: test_tls_strict.py CREEPD_SELFTEST_BINARY
 """
 import hashlib
 import json
 import os
+import socket
 import ssl
 import time
 
@@ -29,6 +34,8 @@ from sweep_util import lattice_lammps_data
 from test_http_result_stream import big_result, store_result
 from test_http_strict import HEALTH, answers, heads
 from test_http_strict_chunked import BROKEN, SPEC, chunked_head, chunks_of
+
+IDLE_S, KEEPALIVE_S = 2, 3.0
 
 
 def tls_exchange(d, context, raw, timeout=20.0):
@@ -125,6 +132,34 @@ def download(d, context, auth):
     print("a %.1f MB result over TLS in %.2f s: %.0f MB/s" % (len(want) / 1e6, took, len(want) / 1e6 / took))
 
 
+def event_stream(d, context):
+    s = tls_connect(d.port, context, timeout=10)
+    try:
+        s.sendall(b"GET /v1/events HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer %s\r\n\r\n" % d.token.encode())
+        got = bytearray()
+        until = time.monotonic() + 3 * KEEPALIVE_S
+        s.settimeout(1.0)
+        while time.monotonic() < until:
+            try:
+                part = s.recv(4096)
+            except socket.timeout:
+                continue
+            except (OSError, ssl.SSLError):
+                break
+            if not part:
+                break
+            got += part
+        open_still = time.monotonic() >= until
+    finally:
+        s.close()
+    status, headers, _ = parse(bytes(got))
+    keepalives = got.count(b"\n:")
+    check(status == 200 and open_still and keepalives >= 2,
+          "an event stream over TLS with keepalives every %.0f s, connection_timeout_s %d: open %s "
+          "after %.0f s, %d keepalives, %r"
+          % (KEEPALIVE_S, IDLE_S, open_still, 3 * KEEPALIVE_S, keepalives, bytes(got[-200:])))
+
+
 def test(binary, *_unused):
     def body(d, context):
         auth = ("Authorization: Bearer %s\r\n" % d.token).encode()
@@ -132,7 +167,8 @@ def test(binary, *_unused):
         chunks_and_limits(d, context, auth)
         good(d, context, auth)
         download(d, context, auth)
-    with_tls_daemon(binary, {}, body)
+        event_stream(d, context)
+    with_tls_daemon(binary, {"connection_timeout_s": IDLE_S, "event_keepalive_s": KEEPALIVE_S}, body)
 
 
 if __name__ == "__main__":
