@@ -67,7 +67,6 @@ typedef struct held {
 
 typedef struct mhd_conn {    /* one connection MHD holds */
   addr_key key;
-  int fd;                    /* its socket (MHD's: only shut down, never closed) */
   struct mhd_conn *prev, *next;
 } mhd_conn;
 
@@ -117,11 +116,8 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
     mhd_conn *m = calloc(1, sizeof *m);
     const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
-    const union MHD_ConnectionInfo *fi =
-        MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
     if (m) {
       m->key = key_of(ci ? ci->client_addr : NULL);
-      m->fd = fi ? fi->connect_fd : -1;
       m->next = g.mhd_list;
       if (g.mhd_list) g.mhd_list->prev = m;
       g.mhd_list = m;
