@@ -22,6 +22,7 @@
 #include <sys/eventfd.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "api.h"
@@ -67,6 +68,8 @@ typedef struct held {
 
 typedef struct mhd_conn {    /* one connection MHD holds */
   addr_key key;
+  ino_t ino;                 /* its socket's */
+  int done;                  /* a relay's, whose client is gone: not counted */
   struct mhd_conn *prev, *next;
 } mhd_conn;
 
@@ -116,8 +119,12 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
     mhd_conn *m = calloc(1, sizeof *m);
     const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+    const union MHD_ConnectionInfo *fi =
+        MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+    struct stat st;
     if (m) {
       m->key = key_of(ci ? ci->client_addr : NULL);
+      m->ino = fi && fstat(fi->connect_fd, &st) == 0 ? st.st_ino : 0;
       m->next = g.mhd_list;
       if (g.mhd_list) g.mhd_list->prev = m;
       g.mhd_list = m;
@@ -136,6 +143,17 @@ void gate_notify_connection(void *cls, struct MHD_Connection *c, void **socket_c
   pthread_mutex_unlock(&g.mu);
 }
 
+/* A relay the gate ended (refused, or its client gone) leaves MHD's end
+** of its socketpair to MHD, which notices the close a moment later: its
+** client, already answered or gone, must not count toward the limits
+** meanwhile (a client's next connection would be refused 503). */
+static void mhd_conn_done(ino_t ino) {
+  pthread_mutex_lock(&g.mu);
+  for (mhd_conn *m = g.mhd_list; m; m = m->next)
+    if (m->ino == ino) m->done = 1;
+  pthread_mutex_unlock(&g.mu);
+}
+
 /* -- the connections held here ---------------------------------------- */
 
 static size_t count_address(const addr_key *k, size_t *total) {
@@ -143,9 +161,12 @@ static size_t count_address(const addr_key *k, size_t *total) {
   for (size_t i = 0; i < g.n; i++)
     if (!g.held[i]->lingering && same_key(&g.held[i]->key, k)) n++;
   pthread_mutex_lock(&g.mu);
-  for (const mhd_conn *m = g.mhd_list; m; m = m->next)
-    if (same_key(&m->key, k)) n++;
-  *total = g.n - g.lingering + g.mhd_n;
+  size_t done = 0;
+  for (const mhd_conn *m = g.mhd_list; m; m = m->next) {
+    done += m->done;
+    if (same_key(&m->key, k) && !m->done) n++;
+  }
+  *total = g.n - g.lingering + g.mhd_n - done;
   pthread_mutex_unlock(&g.mu);
   return n;
 }
@@ -393,6 +414,7 @@ static void settle(relay *r, relay_state st, api_response *rs) {
     return;
   }
   tls_conn *tls = relay_tls(r);
+  if (st != RELAY_FINISHED) mhd_conn_done(relay_mhd_ino(r));
   int fd = relay_close(r);
   g.relays_closed = 1;
   if (st == RELAY_REFUSED) {

@@ -54,7 +54,7 @@ struct relay {
   /* The Unix-socket client's credentials (relay_client_cred). */
   int has_cred;
   struct ucred cred;
-  ino_t mhd_ino;
+  ino_t mhd_ino;                       /* of the socket MHD has (all relays) */
   relay *next_cred;
 };
 
@@ -87,14 +87,10 @@ static void cred_forget(relay *r) {
 }
 
 /* Reads the client's credentials and lists them under the inode of the
-** socket MHD gets; 0, or -1 with errno. */
-static int cred_keep(relay *r, int mhd_fd) {
+** socket MHD gets (r->mhd_ino); 0, or -1 with errno. */
+static int cred_keep(relay *r) {
   socklen_t len = sizeof r->cred;
-  struct stat st;
-  if (getsockopt(r->client_fd, SOL_SOCKET, SO_PEERCRED, &r->cred, &len) < 0 ||
-      fstat(mhd_fd, &st) < 0)
-    return -1;
-  r->mhd_ino = st.st_ino;
+  if (getsockopt(r->client_fd, SOL_SOCKET, SO_PEERCRED, &r->cred, &len) < 0) return -1;
   r->has_cred = 1;
   pthread_mutex_lock(&cred_mu);
   r->next_cred = cred_list;
@@ -145,7 +141,10 @@ relay *relay_open(int ep, const relay_client *c, size_t head_len, const relay_li
   r->body_deadline_s = r->last_s + lim->body_timeout_s;
   http_chunked_init(&r->body, lim->max_trailer_bytes);
   r->request_done = !lim->chunked && lim->content_length == 0;
-  if (take_head(r, c, head_len) < 0 || (lim->unix_peer && cred_keep(r, pair[1]) < 0)) goto fail;
+  struct stat st;
+  if (fstat(pair[1], &st) < 0) goto fail;
+  r->mhd_ino = st.st_ino;
+  if (take_head(r, c, head_len) < 0 || (lim->unix_peer && cred_keep(r) < 0)) goto fail;
   /* Both watched for writing first: the head goes up at once. */
   r->client_events = EPOLLIN;
   r->mhd_events = EPOLLIN | EPOLLOUT;
@@ -187,6 +186,8 @@ int relay_close(relay *r) {
 int relay_closed(const relay *r) { return r->closed; }
 
 tls_conn *relay_tls(const relay *r) { return r->tls; }
+
+ino_t relay_mhd_ino(const relay *r) { return r->mhd_ino; }
 
 void relay_free(relay *r) { free(r); }
 

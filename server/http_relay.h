@@ -34,6 +34,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <sys/socket.h>
+#include <sys/types.h>
 
 #include "api.h"
 #include "http_tls.h"
@@ -81,6 +82,9 @@ relay *relay_open(int ep, const relay_client *c, size_t head_len, const relay_li
                   int *mhd_fd);
 /* The client's TLS session (NULL if plain): the caller ends it. */
 tls_conn *relay_tls(const relay *r);
+/* The inode of the socket MHD was given (for the gate's count of MHD's
+** connections). */
+ino_t relay_mhd_ino(const relay *r);
 relay_state relay_on_event(relay_end *e, uint32_t events, api_response *refusal);
 relay_state relay_on_tick(relay *r, double now_s, api_response *refusal);
 /* Closes r's end of the socketpair and returns the client's fd, both out
