@@ -17,7 +17,7 @@ import ssl
 import subprocess
 import tempfile
 
-from harness import Daemon, check, main, with_daemon
+from harness import check, main, with_daemon
 
 
 def make_cert(tmp):
