@@ -222,19 +222,17 @@ static int gate_may_answer(const relay *r) {
 ** until MHD has let its half-read request go (its end shut down for
 ** writing, MHD sees the body end early, ends the request, removes an
 ** upload's file and closes), so that a client holding the answer finds
-** nothing of the request left; REFUSAL_WAIT_S at most. */
-static relay_state refuse(relay *r, api_response *rs, int status, const char *code,
-                          const char *fmt, const char *what) {
-  (void)rs;
+** nothing of the request left; REFUSAL_WAIT_S at most (pump hands it to
+** the gate then). */
+static void refuse(relay *r, int status, const char *code, const char *fmt, const char *what) {
   r->request_done = 1;
-  if (!gate_may_answer(r)) return RELAY_GOING;
+  if (!gate_may_answer(r)) return;
   if (status == 413) api_error_too_large(&r->pending, r->lim.upload, r->lim.max_body_bytes);
   else api_error(&r->pending, status, code, NULL, fmt, what);
   r->refusing = 1;
   r->refusing_since_s = time_mono_s();
   r->up_at = r->up_len = 0;
   shutdown(r->mhd_fd, SHUT_WR);
-  return RELAY_GOING;
 }
 
 /* Hands the waiting refusal to the gate. */
@@ -255,9 +253,8 @@ static relay_state finish_refusal(relay *r, api_response *rs) {
   }
 }
 
-static relay_state refuse_syntax(relay *r, api_response *rs) {
-  return refuse(r, rs, 400, "malformed_request", "malformed chunked body: %s",
-                http_chunked_error(&r->body));
+static void refuse_syntax(relay *r) {
+  refuse(r, 400, "malformed_request", "malformed chunked body: %s", http_chunked_error(&r->body));
 }
 
 /* A body of a declared length (over TLS): up as it came, up to its length;
@@ -279,12 +276,12 @@ static void pass_up(relay *r) {
 }
 
 /* Parses what the client sent into chunks for MHD while the up buffer has
-** room; RELAY_REFUSED with the refusal in rs. */
-static relay_state parse_up(relay *r, api_response *rs) {
+** room; a broken or oversized body is refused (refuse). */
+static void parse_up(relay *r) {
   if (!r->lim.chunked) {
     if (!r->request_done) pass_up(r);
     if (r->in_at == r->in_len) r->in_at = r->in_len = 0;
-    return RELAY_GOING;
+    return;
   }
   while (!r->request_done && r->in_at < r->in_len && r->up_cap - r->up_len > FRAME_BYTES) {
     const char *data;
@@ -292,9 +289,14 @@ static relay_state parse_up(relay *r, api_response *rs) {
     size_t room = r->up_cap - r->up_len - FRAME_BYTES;
     r->in_at += http_chunked_next(&r->body, r->in + r->in_at, r->in_len - r->in_at, room,
                                   &data, &len);
-    if (http_chunked_error(&r->body)) return refuse_syntax(r, rs);
-    if (r->received + len + http_chunked_announced(&r->body) > r->lim.max_body_bytes)
-      return refuse(r, rs, 413, NULL, NULL, NULL);
+    if (http_chunked_error(&r->body)) {
+      refuse_syntax(r);
+      return;
+    }
+    if (r->received + len + http_chunked_announced(&r->body) > r->lim.max_body_bytes) {
+      refuse(r, 413, NULL, NULL, NULL);
+      return;
+    }
     if (len) {
       r->up_len += (size_t)snprintf(r->up + r->up_len, FRAME_BYTES, "%zx\r\n", len);
       memcpy(r->up + r->up_len, data, len);
@@ -309,11 +311,10 @@ static relay_state parse_up(relay *r, api_response *rs) {
     }
   }
   if (r->in_at == r->in_len) r->in_at = r->in_len = 0;
-  return RELAY_GOING;
 }
 
 /* Moves bytes client -> MHD until a socket would block. */
-static relay_state pump_up(relay *r, api_response *rs) {
+static relay_state pump_up(relay *r) {
   for (;;) {
     if (r->up_at < r->up_len && !r->mhd_gone) {
       ssize_t n = send(r->mhd_fd, r->up + r->up_at, r->up_len - r->up_at,
@@ -332,8 +333,7 @@ static relay_state pump_up(relay *r, api_response *rs) {
     }
     if (r->request_done || r->mhd_gone) return RELAY_GOING;
     if (r->in_at < r->in_len) { /* the up buffer is empty: parse_up makes progress */
-      relay_state st = parse_up(r, rs);
-      if (st != RELAY_GOING) return st;
+      parse_up(r);
       continue;
     }
     ssize_t n = client_recv(r, r->in, r->in_cap);
@@ -406,15 +406,11 @@ static void rewatch(relay *r) {
   if (!r->mhd_hup) watch(r, r->mhd_fd, &r->mhd_events, mhd, &r->mhd_end);
 }
 
+/* Moves what can move; a refusal (refuse) waits for MHD, then goes to the
+** gate in rs. */
 static relay_state pump(relay *r, api_response *rs) {
-  if (r->refusing) {
-    relay_state st = finish_refusal(r, rs);
-    if (st == RELAY_GOING) rewatch(r);
-    return st;
-  }
-  relay_state st = pump_up(r, rs);
-  if (st == RELAY_GOING && r->refusing) return pump(r, rs);
-  if (st == RELAY_GOING) st = pump_down(r);
+  relay_state st = r->refusing ? RELAY_GOING : pump_up(r);
+  if (st == RELAY_GOING) st = r->refusing ? finish_refusal(r, rs) : pump_down(r);
   if (st == RELAY_GOING) rewatch(r);
   return st;
 }
@@ -445,7 +441,7 @@ relay_state relay_on_tick(relay *r, double now_s, api_response *refusal) {
   if (r->request_done || now_s <= r->body_deadline_s) return RELAY_GOING;
   char secs[16];
   snprintf(secs, sizeof secs, "%d", r->lim.body_timeout_s);
-  refuse(r, refusal, 408, "request_timeout",
+  refuse(r, 408, "request_timeout",
          "the request body did not arrive within %s s of its head (body_timeout_s)", secs);
   return pump(r, refusal);
 }
