@@ -152,18 +152,19 @@ static int size_buffers(dem_sim *sim, cr_error *err) {
 }
 
 /* The packing's physical rules (dem_packing_check, the upload's) with the
-** fixed speed bound, then, once the time step is known, the time step's
-** (dem_packing_check_step, which a sweep's validation runs on the same
-** packing first: here it is a safety net). */
-static int check_grains(const dem_sim *sim, double dt_s, cr_error *err) {
-  if (dt_s > 0) {
-    dem_packing_step_figures m;
-    dem_packing_step_figures_of(&sim->s, &m);
-    return dem_packing_check_step(&m, dt_s, "params.packing", err) ? -1 : 0;
-  }
+** fixed speed bound. */
+static int check_grains(const dem_sim *sim, cr_error *err) {
   dem_packing_rules r;
   dem_packing_rules_default(&r);
   return dem_packing_check(&sim->s, &r, "params.packing", err) ? -1 : 0;
+}
+
+/* The time step's rules on the grains (dem_packing_check_step, which a
+** sweep's validation runs on the same packing first: here a safety net). */
+static int check_grains_step(const dem_sim *sim, cr_error *err) {
+  dem_packing_step_figures m;
+  dem_packing_step_figures_of(&sim->s, &m);
+  return dem_packing_check_step(&m, sim->dt, "params.packing", err) ? -1 : 0;
 }
 
 static void set_wall(dem_sim *sim, int slot, int active, int axis,
@@ -218,7 +219,7 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
   if (!sim->law)
     return cr_error_set(err, CR_EINVAL, "params.contact.model",
                         "unknown contact model '%s'", sim->model);
-  if (check_grains(sim, 0, err)) return -1;
+  if (check_grains(sim, err)) return -1;
   double rmax = 0;
   for (size_t i = 0; i < sim->s.n; i++) {
     if (sim->s.radius[i] > rmax) rmax = sim->s.radius[i];
@@ -227,7 +228,7 @@ int dem_sim_prepare(dem_sim *sim, cr_error *err) {
   sim->cutoff_max = dem_neighbour_cutoff_m(rmax, p->skin_m);
   if (dem_params_check_box(p, sim->s.lo, sim->s.hi, rmax, err)) return -1;
   if (dem_timestep_resolve(p, &sim->s, &sim->dt, err)) return -1;
-  if (check_grains(sim, sim->dt, err)) return -1;
+  if (check_grains_step(sim, err)) return -1;
   if (dem_perturbation_every_steps(p, sim->dt, &sim->perturb_every_run, err))
     return -1;
   if (sim->law->setup(sim->coeffs, &p->contact, sim->dt, err)) return -1;
