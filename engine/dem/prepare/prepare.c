@@ -204,13 +204,13 @@ int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
   grid g = {0};
   int nomem = grid_init(&g, s, zcap, s->grains) != 0, rc = nomem ? -1 : 0;
   insert_poll poll = {ctx, 0};
-  size_t placed = 0;
-  for (size_t i = 0; rc == 0 && i < s->grains; i++, placed += rc == 0) {
+  size_t i = 0; /* after a failure: the failed grain's 1-based number */
+  for (; rc == 0 && i < s->grains; i++) {
     st->radius[i] = d[i] / 2;
     st->mass[i] = dem_sphere_mass(st->radius[i], s->density_kg_m3);
     rc = place(s, st, &g, i, st->radius[i], &H, zcap, &rng, &poll);
   }
-  for (size_t i = 0; rc == 0 && i < s->grains; i++) st->z[i] += st->lo[2];
+  for (size_t k = 0; rc == 0 && k < s->grains; k++) st->z[k] += st->lo[2];
   free(g.head);
   free(g.next);
   free(d);
@@ -219,7 +219,7 @@ int cr_dem_prepare_insert(const cr_dem_prepare_spec *s, const cr_run_ctx *ctx,
     if (nomem) return cr_error_set(err, CR_ENOMEM, "", "out of memory"), -1;
     if (rc == -2)
       return cr_error_set(err, CR_ECANCELLED, "", "cancelled while inserting grain %zu of %zu",
-                          placed + 1, s->grains), -1;
+                          i, s->grains), -1;
     return cr_error_set(err, CR_EINVAL, "grains",
                         "%zu grains do not fit in the box even at 4x the "
                         "insertion height", s->grains), -1;
