@@ -26,8 +26,8 @@ if command -v clang >/dev/null 2>&1; then
   CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCREEPD_FUZZ=ON \
     -DCREEPD_BENCH=OFF -DCREEPD_TESTS=ON -DCREEPD_LAMMPS_TESTS=OFF -DCREEPD_CONTRACT_TESTS=OFF >/dev/null
   cmake --build build-fuzz -j"$jobs" --target fuzz_spec fuzz_lammps_data fuzz_packing_h5 fuzz_http \
-    fuzz_packing_wire
-  ctest --test-dir build-fuzz --output-on-failure -L fuzz
+    fuzz_packing_wire fuzz_selftest
+  ctest --test-dir build-fuzz --output-on-failure -j"$jobs" -L fuzz
 else
   echo "test.sh: clang is missing: the libFuzzer runs (tests/fuzz) did not run" >&2
   exit 1

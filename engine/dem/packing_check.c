@@ -9,7 +9,8 @@
 ** does the same after one step; an image count near INT_MAX overflows on
 ** the next wrap; duplicate ids break the contact history (it is filed by
 ** partner id) and the LAMMPS data a sweep writes; an unknown type is
-** neither mobile nor frozen in LAMMPS's fix groups.
+** neither mobile nor frozen in LAMMPS's fix groups; a subnormal length is
+** a reader's garbage (see subnormal()).
 */
 #include <math.h>
 #include <stdlib.h>
@@ -35,12 +36,27 @@ static long long duplicate_id(const dem_state *s) {
   return dup;
 }
 
+/* A length (m) or mass (kg) of a packing that is subnormal, below
+** DBL_MIN = 2.2e-308, is no physical value, and no computation of the
+** engine's yields one (a wrapped coordinate is a multiple of the box's
+** rounding, some 1e-18 m).  It is what 8 bytes of a pointer read as a
+** double look like (a heap address 0x0000_55xx_xxxx_xxxx is 4.7e-310):
+** HDF5 1.10.8 read one past its own buffer into a box bound of a corrupt
+** file (tests/server/hdf5-hostile/attribute-message-over-read.h5) and
+** the packing passed every other rule. */
+static int subnormal(double v) { return fpclassify(v) == FP_SUBNORMAL; }
+
 static int check_box(const dem_state *s, const char *field, cr_error *err) {
-  for (int k = 0; k < 3; k++)
+  for (int k = 0; k < 3; k++) {
     if (!isfinite(s->lo[k]) || !isfinite(s->hi[k]) || !(s->hi[k] > s->lo[k]) ||
         !isfinite(s->hi[k] - s->lo[k]))
       return cr_error_set(err, CR_EINVAL, field,
                           "the box is empty or not finite in %c", "xyz"[k]);
+    if (subnormal(s->lo[k]) || subnormal(s->hi[k]))
+      return cr_error_set(err, CR_EINVAL, field,
+                          "the box's bound in %c (%g, %g m) is subnormal, below any "
+                          "physical length: a corrupt file", "xyz"[k], s->lo[k], s->hi[k]);
+  }
   return 0;
 }
 
@@ -56,6 +72,10 @@ static int check_position(const dem_state *s, size_t i, const char *field,
       return cr_error_set(err, CR_EINVAL, field,
                           "grain %lld: %c = %g m is outside the box [%g, %g] m", s->id[i],
                           "xyz"[k], p[k], s->lo[k], s->hi[k]);
+    if (subnormal(p[k]))
+      return cr_error_set(err, CR_EINVAL, field,
+                          "grain %lld: %c = %g m is subnormal, below any physical length: "
+                          "a corrupt file", s->id[i], "xyz"[k], p[k]);
   }
   int img[3] = {s->ix[i], s->iy[i], s->iz[i]};
   for (int k = 0; k < 3; k++)
@@ -98,9 +118,11 @@ static int check_grain(const dem_state *s, size_t i, const dem_packing_rules *r,
                         "grain %lld: type %d is unknown (%d mobile, %d frozen base)",
                         s->id[i], s->type[i], DEM_TYPE_MOBILE, DEM_TYPE_FROZEN);
   double rad = s->radius[i], m = s->mass[i];
-  if (!(rad > 0) || !isfinite(rad) || !(m > 0) || !isfinite(m))
+  if (!(rad > 0) || !isfinite(rad) || !(m > 0) || !isfinite(m) || subnormal(rad) ||
+      subnormal(m))
     return cr_error_set(err, CR_EINVAL, field,
-                        "grain %lld has radius %g m and mass %g kg (both must be > 0)",
+                        "grain %lld has radius %g m and mass %g kg (both must be > 0, "
+                        "and not subnormal)",
                         s->id[i], rad, m);
   /* the declared range, to a rounding of its stored value */
   if (r->r_max_m > 0 && (rad < r->r_min_m * (1 - 1e-12) || rad > r->r_max_m * (1 + 1e-12)))

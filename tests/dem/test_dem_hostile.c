@@ -165,6 +165,39 @@ static void checker_rules(void) {
   dem_state_free(&s);
 }
 
+/* A subnormal length is a reader's garbage (a pointer read as a double:
+** HDF5 once put 4.66e-310 into a box bound); 0 is a length like others. */
+static void subnormal_lengths(void) {
+  dem_state s;
+  if (gas(&s)) return;
+  dem_packing_rules r;
+  dem_packing_rules_default(&r);
+  cr_error err = {0};
+  double y0 = s.y[0], lo_y = s.lo[1], r0 = s.radius[0];
+  s.y[0] = 0;
+  CHECK_INT(dem_packing_check(&s, &r, "body", &err), 0);
+  s.y[0] = 4.66292282192963e-310;
+  CHECK(dem_packing_check(&s, &r, "body", &err) == CR_EINVAL);
+  char want[64];
+  snprintf(want, sizeof want, "grain %lld: y = ", s.id[0]);
+  CHECK_HAS(err.message, want);
+  CHECK_HAS(err.message, "is subnormal");
+  s.y[0] = y0;
+  s.lo[1] = 4.66292282192963e-310;
+  cr_error_clear(&err);
+  CHECK(dem_packing_check(&s, &r, "body", &err) == CR_EINVAL);
+  CHECK_HAS(err.message, "the box's bound in y");
+  s.lo[1] = lo_y;
+  s.radius[0] = 1e-310;
+  cr_error_clear(&err);
+  CHECK(dem_packing_check(&s, &r, "body", &err) == CR_EINVAL);
+  CHECK_HAS(err.message, "not subnormal");
+  s.radius[0] = r0;
+  cr_error_clear(&err);
+  CHECK_INT(dem_packing_check(&s, &r, "body", &err), 0);
+  dem_state_free(&s);
+}
+
 int main(void) {
   signal(SIGALRM, on_alarm);
   alarm(60);
@@ -172,5 +205,6 @@ int main(void) {
   escapes_during_run(1e15, 0, "left the box");
   escapes_during_run(0, -1.0, "left the box");
   checker_rules();
+  subnormal_lengths();
   return check_report("test_dem_hostile");
 }

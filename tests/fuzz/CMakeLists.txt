@@ -12,11 +12,17 @@
 # CREEPD_FUZZ_SECONDS (default 30) from the seeds, new inputs going to the
 # build tree's corpus, never to the repository's.
 set(CREEPD_FUZZ_SECONDS 30 CACHE STRING "seconds of each bounded libFuzzer run in ctest")
-# A fixed seed makes the suite's runs the same sequence of inputs on every
-# machine (a slower one runs a prefix of it), so CI does not fail at random
-# on what another run would have found.  Exploring is a run with another
-# seed (-DCREEPD_FUZZ_SEED=0: libFuzzer picks one), by hand or scheduled;
-# what it finds becomes a regression, replayed by every build.
+# A fixed seed starts every run from the same sequence of inputs, but the
+# run is bounded by time, so a faster machine goes further (CI once found
+# a fault of HDF5's own at input 8,712 that a run here had not reached).
+# What a run may find is therefore judged, not assumed away: each bounded
+# run goes through bounded_run.py, which fails on any fault of creepd's
+# and lets pass, printed, only the faults of HDF5 1.10.8 itself that the
+# daemon contains in its sandboxed reader (bounded_run.py says how it
+# tells them apart; fuzz.bounded_run tests that it does).  Exploring is a
+# run with another seed (-DCREEPD_FUZZ_SEED=0: libFuzzer picks one);
+# what it finds becomes a regression, replayed by every build, or, for
+# HDF5's own faults, a file of tests/server/hdf5-hostile/.
 set(CREEPD_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the bounded runs in ctest (0: random)")
 
 set(FUZZ_LIBS_spec cr_landscape cr_flux_fit cr_sweep)
@@ -38,6 +44,10 @@ set(hdf5_leaks "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-hdf5.
 set(FUZZ_ENV_packing_h5 ${hdf5_leaks})
 set(FUZZ_ENV_http ${hdf5_leaks})
 set(FUZZ_MALLOC_MB_packing_h5 2048)
+# The harnesses that open hostile HDF5 files in process: HDF5's own faults
+# there are the library's, contained in the daemon (bounded_run.py).
+set(FUZZ_CONTAINED_packing_h5 libhdf5)
+set(FUZZ_CONTAINED_http libhdf5)
 set(FUZZ_MALLOC_MB_http 2048)
 
 # The inputs as the harnesses read them, in the build tree: text inputs as
@@ -83,12 +93,34 @@ foreach(name spec lammps_data packing_h5 http packing_wire)
     if(FUZZ_MALLOC_MB_${name})
       set(malloc_mb ${FUZZ_MALLOC_MB_${name}})
     endif()
+    set(contained "")
+    if(FUZZ_CONTAINED_${name})
+      set(contained --contained ${FUZZ_CONTAINED_${name}})
+    endif()
     add_test(NAME fuzz.${name}
-             COMMAND fuzz_${name} -max_total_time=${CREEPD_FUZZ_SECONDS} -seed=${CREEPD_FUZZ_SEED} -timeout=10
-                     -rss_limit_mb=2048 -malloc_limit_mb=${malloc_mb} -print_final_stats=1
-                     ${work} ${seeds} ${regressions})
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bounded_run.py
+                     --artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name} ${contained} --
+                     $<TARGET_FILE:fuzz_${name}> -max_total_time=${CREEPD_FUZZ_SECONDS}
+                     -seed=${CREEPD_FUZZ_SEED} -timeout=10 -rss_limit_mb=2048
+                     -malloc_limit_mb=${malloc_mb} ${work} ${seeds} ${regressions})
     math(EXPR limit "${CREEPD_FUZZ_SECONDS} * 3 + 60")
     set_tests_properties(fuzz.${name} PROPERTIES LABELS "fault;fuzz" TIMEOUT ${limit}
                          ENVIRONMENT "${FUZZ_ENV_${name}}")
   endif()
 endforeach()
+
+# bounded_run.py's verdicts on planted faults (fuzz_selftest.c): every
+# fault of creepd's fails a run, HDF5's own (the hdf5-hostile/ files
+# through fuzz_packing_h5) passes, printed.
+if(CREEPD_FUZZ)
+  add_executable(fuzz_selftest fuzz_selftest.c)
+  target_link_libraries(fuzz_selftest PRIVATE PkgConfig::HDF5)
+  target_link_options(fuzz_selftest PRIVATE -fsanitize=fuzzer)
+  add_test(NAME fuzz.bounded_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bounded_run.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/bounded_run.py $<TARGET_FILE:fuzz_selftest>
+                   $<TARGET_FILE:fuzz_packing_h5> ${PROJECT_SOURCE_DIR}/tests/server/hdf5-hostile
+                   ${CMAKE_CURRENT_BINARY_DIR}/selftest)
+  set_tests_properties(fuzz.bounded_run PROPERTIES LABELS "fault;fuzz" TIMEOUT 300
+                       ENVIRONMENT "${hdf5_leaks}")
+endif()

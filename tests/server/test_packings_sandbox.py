@@ -4,7 +4,9 @@ input").  Through the real daemon:
 
 * the files on which HDF5 1.10.8 itself allocates without end
   (hdf5-hostile/local-heap-unbounded.h5: in process, 2 GB and still
-  running after 120 s) or sizes buffers from what the file says (the
+  running after 120 s), reads past its own buffers (the other files of
+  hdf5-hostile/, which the fuzzers' bounded runs judge the library's:
+  tests/fuzz/bounded_run.py) or sizes buffers from what the file says (the
   fuzzers' regressions/packing_h5) are each answered 422 on `body`;
   the unbounded one names the memory limit (packing_read_max_bytes);
 * /v1/health answers while such an upload is being read;
@@ -35,7 +37,8 @@ from rawhttp import with_daemon
 from test_packings_hostile import HDF5, h5_bytes, upload
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-UNBOUNDED = os.path.join(HERE, "hdf5-hostile", "local-heap-unbounded.h5.b64")
+HOSTILE = os.path.join(HERE, "hdf5-hostile")
+UNBOUNDED = os.path.join(HOSTILE, "local-heap-unbounded.h5.b64")
 REGRESSIONS = os.path.join(HERE, "..", "fuzz", "regressions", "packing_h5")
 MAX_BYTES = 256 << 20
 TIMEOUT_S = 20
@@ -124,6 +127,16 @@ def memory_cases(d):
     check(statuses and all(s == 200 for s in statuses), "health meanwhile: %r" % statuses)
     for _ in range(2):
         refused(d, "unbounded", body, ["could not be read within 256 MiB", "packing_read_max_bytes"])
+    # The other files that break the library: its memory errors (a heap
+    # over-read in H5O__msg_iterate_real), refused like the rest; in the
+    # ASan build the child dies of its report, in the release build the
+    # library reads a little past its buffer: either way 422, never a
+    # stored packing or a daemon that stops.
+    hostile = sorted(n for n in os.listdir(HOSTILE) if n.endswith(".h5.b64")
+                     and os.path.join(HOSTILE, n) != UNBOUNDED)
+    check(len(hostile) >= 1, "hdf5-hostile/ beyond the unbounded file: %r" % hostile)
+    for name in hostile:
+        print("%s: %s" % (name, refused(d, name, body_of(os.path.join(HOSTILE, name)))))
     names = sorted(n for n in os.listdir(REGRESSIONS) if n.endswith(".h5.b64"))
     check(len(names) >= 4, "the fuzzers' HDF5 regressions: %r" % names)
     for name in names:
