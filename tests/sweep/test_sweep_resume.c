@@ -185,9 +185,11 @@ int main(void) {
     test_hook_interrupt(params, ref, d_pre, 800, "before the window");
     test_sparse_resume(ref, tmp);
   }
-  /* Cancel needs angles long enough to be caught running. */
+  /* Cancel needs angles long enough to be caught running: the host sees
+  ** progress every 0.2 s at most, and at 10000 steps (about 0.4 s an angle
+  ** here) a loaded machine once let angle 1 finish unseen. */
   json_t *slow = by_id(fixture_params(NULL));
-  json_object_set_new(slow, "run_steps", json_integer(10000));
+  json_object_set_new(slow, "run_steps", json_integer(20000));
   json_object_set_new(slow, "average_last_steps", json_integer(5000));
   char d_slow[512];
   snprintf(d_slow, sizeof d_slow, "%s/slow-ref", tmp);
