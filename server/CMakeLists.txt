@@ -4,7 +4,7 @@
 add_library(creepd_core STATIC
   api.c api_export.c api_files.c api_final_state.c api_jobs.c api_packings.c api_system.c canon.c config.c datadir.c
   http.c http_gate.c http_head.c http_chunked.c http_relay.c http_tls.c job_json.c http_errors.c log.c metrics.c packings.c
-  packing_sandbox.c
+  packing_sandbox.c sandbox_confine.c
   disk_health.c outcomes.c path_scrub.c
   job_runner.c result_stamp.c router.c signals.c text_buf.c spec_resolve.c store.c store_jobs.c
   store_export.c store_kinds.c store_packings.c store_rows.c store_schema.c submission.c

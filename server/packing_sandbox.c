@@ -27,6 +27,7 @@
 #include "log.h"
 #include "packing_wire.h"
 #include "packings.h"
+#include "sandbox_confine.h"
 #include "timeutil.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -91,6 +92,13 @@ static int child_environment(void) {
 int packing_sandbox_enable(const char *exe, const packing_sandbox_limits *lim) {
   snprintf(exe_g, sizeof exe_g, "%s", exe);
   lim_g = *lim;
+  int abi = sandbox_confine_landlock_abi();
+  if (abi > 0)
+    log_info(0, "packings: HDF5 uploads are read in children confined by seccomp and "
+             "Landlock (ABI %d: the upload is the only file they may open)", abi);
+  else
+    log_warn(0, "packings: this kernel has no Landlock: HDF5 uploads are read in children "
+             "confined by seccomp only (they may still open other files read-only)");
   return child_environment();
 }
 
@@ -261,6 +269,11 @@ static int child_answer(const cr_proc *p, answer_pipe *a, dem_state *s,
            whole || !said ? "" : a->err.message);
   if (!p->signaled && (p->exit_code == 127 || p->exit_code == 2))
     return cr_error_set(err, CR_EIO, NULL, "the packing reader could not run"), -1;
+  int sig = p->signaled ? p->exit_code - 128 : 0;
+  if (sig && cause_of_exit(p) == STOP_NONE)
+    return cr_error_set(err, CR_EINVAL, FIELD,
+                        "the HDF5 body broke its reader (signal %d; HDF5 1.10.8 fails so on "
+                        "some corrupt files): not a usable packing", sig), -1;
   if (said && !whole && clean) return malformed_answer(a, err);
   return limit_refusal(cause_of_exit(p), err);
 }
@@ -361,6 +374,12 @@ int packing_sandbox_child_main(int argc, char **argv) {
   dem_packing_rules rules;
   cr_error err;
   cr_error_clear(&err);
+  /* From here the library may be subverted by the file it reads. */
+  sandbox_confinement conf;
+  if (sandbox_confine(argv[9], &conf, &err) < 0) {
+    fprintf(stderr, "creepd packing-convert: cannot confine itself: %s\n", err.message);
+    return 2;
+  }
   errno = 0;
   int rc = packings_read_upload(argv[9], PACKING_HDF5, &s, &walls, &rules, &err);
   /* An allocation refused under the limit leaves ENOMEM behind, whatever

@@ -27,7 +27,11 @@ library is not instrumented, so those are creepd's).  An over-read of a
 buffer that creepd allocated, a leak, a crash that does not come back on
 replay, or any creepd frame on top is creepd's and fails the test.  A
 timeout that does not come back on replay was a slow input on a busy
-machine, printed with its time and not failed.  Contained faults are
+machine, printed with its time and not failed.  A SEGV has no
+allocation to look at: a wild pointer that creepd handed the library
+would pass here as the library's, so the harnesses' replays in the ASan
+and release builds (fuzz.NAME.replay) and the readers' unit tests are
+what hold creepd's buffers to their sizes.  Contained faults are
 printed with their file, so that they can be kept in hdf5-hostile/ (HDF5
 1.10.8 also allocates without end on some files, a timeout or an
 out-of-memory stop here: tests/server/hdf5-hostile/README.md); the

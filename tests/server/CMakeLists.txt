@@ -14,7 +14,8 @@ target_compile_definitions(creepd-selftest PRIVATE CREEPD_EXTRA_KINDS=selftest_r
 target_link_libraries(creepd-selftest PRIVATE creepd_selftest_kinds creepd_core)
 
 foreach(t test_sha256 test_canon test_router test_store test_api test_config
-    test_json_oom test_http_head test_http_chunked test_events test_path_scrub)
+    test_json_oom test_http_head test_http_chunked test_events test_path_scrub
+    test_sandbox_confine)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE creepd_selftest_kinds creepd_core)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)

@@ -136,7 +136,10 @@ def memory_cases(d):
                      and os.path.join(HOSTILE, n) != UNBOUNDED)
     check(len(hostile) >= 1, "hdf5-hostile/ beyond the unbounded file: %r" % hostile)
     for name in hostile:
-        print("%s: %s" % (name, refused(d, name, body_of(os.path.join(HOSTILE, name)))))
+        message = refused(d, name, body_of(os.path.join(HOSTILE, name)))
+        print("%s: %s" % (name, message))
+        # a reader the library crashed was stopped by no limit of ours
+        check("could not be read within" not in message, "%s: blamed on a limit" % name)
     names = sorted(n for n in os.listdir(REGRESSIONS) if n.endswith(".h5.b64"))
     check(len(names) >= 4, "the fuzzers' HDF5 regressions: %r" % names)
     for name in names:
