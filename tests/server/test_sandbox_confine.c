@@ -73,8 +73,10 @@ static void confined_child(const char *upload, const char *other, int spare_fd,
   free(big);
   allowed("a signal to itself", kill(getpid(), 0));
 #ifndef TEST_ASAN
-  refused("open another file", open(other, O_RDONLY));
-  refused("open /etc/passwd", open("/etc/passwd", O_RDONLY));
+  if (c.landlock_abi > 0) { /* without Landlock, other files stay readable */
+    refused("open another file", open(other, O_RDONLY));
+    refused("open /etc/passwd", open("/etc/passwd", O_RDONLY));
+  }
   pid_t child = fork();
   if (child == 0) _exit(0); /* only where the filter failed */
   refused("fork", (int)child);
