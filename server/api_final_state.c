@@ -55,7 +55,7 @@ static int angle_args(const api_request *rq, double *theta, double *amp, api_res
 
 /* The angle's final state from the result file: 0, or -1 answered. */
 static int read_final_state(const char *h5, double theta, double amp, dem_state *s,
-                            long long *steps, api_response *rs) {
+                            dem_walls_kind *walls, long long *steps, api_response *rs) {
   char tname[64], angle[128], group[160];
   snprintf(tname, sizeof tname, "theta_deg=%.10g", theta); /* sweep_result.c's names */
   snprintf(angle, sizeof angle, "%s/perturbation_m=%.10g", tname, amp);
@@ -73,6 +73,11 @@ static int read_final_state(const char *h5, double theta, double amp, dem_state 
   if (a >= 0) H5Gclose(a);
   hid_t g = has_state ? H5Gopen2(f, group, H5P_DEFAULT) : -1;
   int rc = g >= 0 ? dem_packing_read_h5_loc(g, s, &err) : -1;
+  /* a result from before the attribute: its sweeps had no side walls */
+  if (rc == 0 && dem_packing_read_walls_loc(g, walls) < 0) {
+    dem_state_free(s);
+    rc = -1;
+  }
   if (g >= 0) H5Gclose(g);
   if (f >= 0) H5Fclose(f);
   cr_h5_unlock();
@@ -95,15 +100,15 @@ static int read_final_state(const char *h5, double theta, double amp, dem_state 
 }
 
 /* Writes the export to a fresh temporary name in dir; 0 with path set. */
-static int write_export(const char *dir, int dump, const dem_state *s, long long steps,
-                        const char *title, char *path, size_t n) {
+static int write_export(const char *dir, int dump, const dem_state *s, dem_walls_kind walls,
+                        long long steps, const char *title, char *path, size_t n) {
   snprintf(path, n, "%s/export.tmp.XXXXXX", dir);
   int fd = mkstemp(path);
   if (fd < 0) return -1;
   close(fd);
   cr_error err;
   cr_error_clear(&err);
-  int rc = dump ? dem_lammps_dump_append(path, s, steps, 0, &err)
+  int rc = dump ? dem_lammps_dump_append_walls(path, s, steps, 0, walls, &err)
                 : dem_lammps_data_write(path, s, title, &err);
   if (rc != 0) {
     log_error(0, "export %s: %s", path, err.message);
@@ -130,11 +135,12 @@ static void final_state(const api_request *rq, int64_t id, int dump, api_respons
   dem_state s;
   memset(&s, 0, sizeof s);
   long long steps;
-  if (read_final_state(h5, theta, amp, &s, &steps, rs) < 0) return;
+  dem_walls_kind walls = DEM_WALLS_NONE;
+  if (read_final_state(h5, theta, amp, &s, &walls, &steps, rs) < 0) return;
   char title[160], path[2200], sha[65], name[128];
   snprintf(title, sizeof title, "creepd job %lld, theta_deg=%g, perturbation_m=%g: the "
            "grains at step %lld", (long long)id, theta, amp, steps);
-  int rc = write_export(dir, dump, &s, steps, title, path, sizeof path);
+  int rc = write_export(dir, dump, &s, walls, steps, title, path, sizeof path);
   dem_state_free(&s);
   if (rc < 0 || sha256_file_hex(path, sha) < 0) {
     if (rc == 0) unlink(path);

@@ -334,6 +334,8 @@ int dem_lammps_data_write(const char *path, const dem_state *s,
 ** with_forces selects the bracket.  Numbers printed %.17g. */
 int dem_lammps_dump_append(const char *path, const dem_state *s,
                            long long step, int with_forces, cr_error *err);
+/* dem_lammps_dump_append_walls (below, after dem_walls_kind): the same
+** for a packing between side walls. */
 
 /* HDF5 packing: datasets id, type, radius, mass, position (n x 3), image
 ** (n x 3), velocity (n x 3), omega (n x 3) and attributes box_lo, box_hi
@@ -408,6 +410,15 @@ int dem_packing_write_h5_walls(const char *path, const dem_state *s,
                                dem_walls_kind walls, cr_error *err);
 int dem_packing_read_walls_h5(const char *path, dem_walls_kind *out,
                               cr_error *err);
+/* The same attributes on an open packing group (a sweep result's
+** final_state); 0, or -1 on an HDF5 failure or an unknown kind. */
+int dem_packing_write_walls_loc(hid_t g, dem_walls_kind walls);
+int dem_packing_read_walls_loc(hid_t g, dem_walls_kind *out);
+/* dem_lammps_dump_append for a packing between side walls: the frame's
+** BOX BOUNDS says y fixed ("pp ff fm") where walls is not DEM_WALLS_NONE,
+** so that OVITO and read_dump do not wrap the grains in y. */
+int dem_lammps_dump_append_walls(const char *path, const dem_state *s, long long step,
+                                 int with_forces, dem_walls_kind walls, cr_error *err);
 
 /* The physical rules of a packing, one checker for an upload and for every
 ** use (packing_check.c): a box finite and non-empty in x, y, z; per grain

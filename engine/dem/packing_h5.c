@@ -333,7 +333,7 @@ const char *dem_walls_kind_name(dem_walls_kind k) {
 
 /* The side_walls and lammps_boundary attributes; with walls the boundary
 ** text of dem_packing_write_h5_loc is replaced (it describes y periodic). */
-static int write_walls(hid_t g, dem_walls_kind walls) {
+int dem_packing_write_walls_loc(hid_t g, dem_walls_kind walls) {
   int rc = cr_h5_attr_string(g, "side_walls", dem_walls_kind_name(walls));
   rc = rc || cr_h5_attr_string(g, "lammps_boundary",
                                walls == DEM_WALLS_NONE ? "p p fm" : "p f fm");
@@ -349,7 +349,7 @@ static int write_walls(hid_t g, dem_walls_kind walls) {
 }
 
 /* side_walls of an open /packing group; none when absent. */
-static int read_walls(hid_t g, dem_walls_kind *out) {
+int dem_packing_read_walls_loc(hid_t g, dem_walls_kind *out) {
   *out = DEM_WALLS_NONE;
   htri_t has = H5Aexists(g, "side_walls");
   if (has < 0) return -1;
@@ -380,7 +380,7 @@ int dem_packing_write_h5_walls(const char *path, const dem_state *s,
                  : dem_packing_write_h5_loc(g, s, err);
   if (!rc && have_summary && write_summary(g, &sum))
     rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the packing summary");
-  if (!rc && write_walls(g, walls))
+  if (!rc && dem_packing_write_walls_loc(g, walls))
     rc = cr_error_set(err, CR_EIO, "", "HDF5: cannot write the side_walls attribute");
   if (g >= 0) H5Gclose(g);
   if (rc) {
@@ -430,10 +430,10 @@ static int read_packing_group(const char *path, int (*read)(hid_t, void *),
 
 static int read_summary_and_walls(hid_t g, void *out) {
   dem_packing_summary *m = out;
-  return read_summary(g, m) || read_walls(g, &m->side_walls) ? -1 : 0;
+  return read_summary(g, m) || dem_packing_read_walls_loc(g, &m->side_walls) ? -1 : 0;
 }
 
-static int read_walls_only(hid_t g, void *out) { return read_walls(g, out); }
+static int read_walls_only(hid_t g, void *out) { return dem_packing_read_walls_loc(g, out); }
 
 int dem_packing_read_summary_h5(const char *path, dem_packing_summary *out,
                                 cr_error *err) {

@@ -373,6 +373,11 @@ int dem_lammps_data_write(const char *path, const dem_state *s,
 
 int dem_lammps_dump_append(const char *path, const dem_state *s,
                            long long step, int with_forces, cr_error *err) {
+  return dem_lammps_dump_append_walls(path, s, step, with_forces, DEM_WALLS_NONE, err);
+}
+
+int dem_lammps_dump_append_walls(const char *path, const dem_state *s, long long step,
+                                 int with_forces, dem_walls_kind walls, cr_error *err) {
   FILE *f = fopen(path, "a");
   if (!f)
     return cr_error_set(err, CR_EIO, "", "cannot open %s: %s", path,
@@ -383,8 +388,9 @@ int dem_lammps_dump_append(const char *path, const dem_state *s,
     return cr_error_set(err, CR_ENOMEM, "", "out of memory");
   }
   fprintf(f, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\n", step, s->n);
-  fprintf(f, "ITEM: BOX BOUNDS pp pp fm\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n",
-          s->lo[0], s->hi[0], s->lo[1], s->hi[1], s->lo[2], s->hi[2]);
+  fprintf(f, "ITEM: BOX BOUNDS pp %s fm\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n",
+          walls == DEM_WALLS_NONE ? "pp" : "ff", s->lo[0], s->hi[0], s->lo[1], s->hi[1],
+          s->lo[2], s->hi[2]);
   fprintf(f, "ITEM: ATOMS id type x y z ix iy iz vx vy vz diameter%s\n",
           with_forces ? " fx fy fz tqx tqy tqz" : "");
   for (size_t k = 0; k < s->n; k++) {

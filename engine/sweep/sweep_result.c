@@ -25,12 +25,13 @@ static hid_t open_or_create(hid_t loc, const char *name) {
   return cr_h5_group(loc, name);
 }
 
-/* The angle's end state (CR_SWEEP_END_STATE) as group final_state of g;
-** an angle without one (a result from before final states) has none.  Read
+/* The angle's end state (CR_SWEEP_END_STATE) as group final_state of g,
+** with the side walls it ran between (the dump export's y boundary); an
+** angle without one (a result from before final states) has none.  Read
 ** and written again rather than copied (H5Ocopy): the packing writer puts
 ** the dimension scales in, and a copied scale's references would point
 ** into the work file. */
-static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r) {
+static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r, dem_walls_kind walls) {
   char path[CR_SWEEP_PATH_MAX + 32];
   if (!r->dir) return 0;
   snprintf(path, sizeof path, "%s/" CR_SWEEP_END_STATE, r->dir);
@@ -46,6 +47,7 @@ static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r) {
   if (rc) return -1;
   hid_t fs = cr_h5_group(g, "final_state");
   rc = fs < 0 || dem_packing_write_h5_loc(fs, &s, &err) ||
+               dem_packing_write_walls_loc(fs, walls) ||
                cr_h5_attr_string(fs, "description", "the grains at the end of the angle's "
                                  "run (GET /v1/jobs/{id}/final.data and final.dump)")
            ? -1
@@ -55,7 +57,7 @@ static int copy_end_state(hid_t g, const cr_sweep_run_outcome *r) {
   return rc;
 }
 
-static int write_run(hid_t f, const cr_sweep_run_outcome *r) {
+static int write_run(hid_t f, const cr_sweep_run_outcome *r, dem_walls_kind walls) {
   char tname[64], aname[64];
   snprintf(tname, sizeof tname, "theta_deg=%.10g", r->angle->sim.theta_deg);
   snprintf(aname, sizeof aname, "perturbation_m=%.10g", r->angle->sim.perturbation_m);
@@ -69,7 +71,7 @@ static int write_run(hid_t f, const cr_sweep_run_outcome *r) {
     rc |= cr_h5_attr_double(g, "wall_s", r->wall_s);
     if (r->done) {
       rc |= cr_dem_result_write_h5(g, r->angle, r->res);
-      rc |= copy_end_state(g, r);
+      rc |= copy_end_state(g, r, walls);
     } else {
       rc |= cr_h5_attr_double(g, "theta_deg", r->angle->sim.theta_deg);
       rc |= cr_h5_attr_double(g, "perturbation_m", r->angle->sim.perturbation_m);
@@ -135,7 +137,7 @@ int cr_sweep_result_write_h5(const char *path, const cr_sweep_outcome *o,
   int rc = f < 0 ? -1 : write_root(f, o);
   for (size_t k = 0; rc == 0 && k < o->n; k++)
     if (o->runs[k].done || !strcmp(o->runs[k].state, "failed"))
-      rc = write_run(f, &o->runs[k]);
+      rc = write_run(f, &o->runs[k], o->spec->side_walls.type);
   if (rc == 0) rc = write_collapses(f, o);
   if (rc == 0 && o->packing) {
     hid_t g = cr_h5_group(f, "packing");

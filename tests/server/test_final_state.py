@@ -12,7 +12,10 @@ writes back the same numbers (positions unwrapped: LAMMPS wraps a grain
 that just crossed a periodic side), the format OVITO reads; and the same
 sweep run by the LAMMPS engine (engine "lammps", one rank: its last
 segment's write_data read back by creepd) serves its angles' final states
-through the same endpoints, checked the same way.
+through the same endpoints, checked the same way.  A sweep between flat
+side walls keeps them in its final_state group (side_walls), and its dump
+says y fixed (BOX BOUNDS pp ff fm; pp pp fm without walls), which LAMMPS
+reads under boundary p f fm.
 
 Usage: test_final_state.py CREEPD_BINARY CREEPCTL LAMMPS_CAT [--lammps]
 """
@@ -70,15 +73,16 @@ def same_grains(lmp, want, h5, group):
     return True
 
 
-def lammps_reads(tmp, data_path, dump_path, step):
+def lammps_reads(tmp, data_path, dump_path, step, walled):
     deck = os.path.join(tmp, "in.read")
     out = os.path.join(tmp, "lmp_out.txt")
     with open(deck, "w") as f:
-        f.write("units si\natom_style sphere\natom_modify map array\nboundary p p fm\n"
+        f.write("units si\natom_style sphere\natom_modify map array\nboundary p %s fm\n"
                 "read_data %s\n"
                 "read_dump %s %d x y z vx vy vz ix iy iz box yes replace yes\n"
                 "write_dump all custom %s id type x y z ix iy iz vx vy vz radius "
-                "modify sort id format float %%.17g\n" % (data_path, dump_path, step, out))
+                "modify sort id format float %%.17g\n"
+                % ("f" if walled else "p", data_path, dump_path, step, out))
     p = subprocess.run([LMP, "-in", deck, "-log", "none", "-screen", "none"], cwd=tmp,
                        capture_output=True, text=True, timeout=120)
     check(p.returncode == 0, "lmp read_data/read_dump failed: %s %s" % (p.stdout[-2000:], p.stderr[-2000:]))
@@ -86,8 +90,13 @@ def lammps_reads(tmp, data_path, dump_path, step):
         return rows(f.read())
 
 
-def exports(d, creepctl, lammps_cat, with_lammps, engine):
-    job = d.submit(**sweep_spec("final-state-" + engine, engine=engine))
+def exports(d, creepctl, lammps_cat, with_lammps, engine, walls=None):
+    """walls: the sweep's side_walls type (None: y periodic); the dump's
+    BOX BOUNDS then says y fixed, and LAMMPS reads it so."""
+    over = {"engine": engine}
+    if walls:
+        over["side_walls"] = {"type": walls}
+    job = d.submit(**sweep_spec("final-state-%s-%s" % (engine, walls or "periodic"), **over))
     done = d.wait_state(job["id"], ("succeeded", "failed"), timeout=120)
     check(done["state"] == "succeeded", "%s sweep: %r" % (engine, done))
     jid = job["id"]
@@ -122,10 +131,16 @@ def exports(d, creepctl, lammps_cat, with_lammps, engine):
             check(p.returncode == 0, "lammps_cat %s: %s" % (kind, p.stderr))
             got = rows(p.stdout)
             check(got == want, "%s read back by the project's reader differs from final_state" % ext)
-        check(b"ITEM: TIMESTEP\n%d\n" % angle["run"]["steps"] in open(files["dump"], "rb").read(),
+        dump = open(files["dump"], "rb").read()
+        check(b"ITEM: TIMESTEP\n%d\n" % angle["run"]["steps"] in dump,
               "the dump's step is the angle's")
+        bounds = b"ITEM: BOX BOUNDS pp %s fm\n" % (b"ff" if walls else b"pp")
+        check(bounds in dump, "the dump's boundary flags: want %r in %r" % (bounds, dump[:200]))
+        with h5py.File(h5, "r") as f:
+            recorded = f[group + "/final_state"].attrs.get("side_walls")
+        check(recorded == (walls or "none"), "final_state side_walls %r, want %r" % (recorded, walls))
         if with_lammps:
-            lmp = lammps_reads(tmp, files["data"], files["dump"], angle["run"]["steps"])
+            lmp = lammps_reads(tmp, files["data"], files["dump"], angle["run"]["steps"], walls)
             check(same_grains(lmp, want, h5, group), "LAMMPS read_data + read_dump differ from final_state")
         for fmt in ("lammps-data", "dump"):
             out = os.path.join(tmp, "c.%s" % fmt)
@@ -177,6 +192,7 @@ def test(binary, creepctl, lammps_cat, *flags):
     def run(d):
         engines = ("native", "lammps") if "--lammps" in flags else ("native",)
         first = [exports(d, creepctl, lammps_cat, "--lammps" in flags, e) for e in engines][0]
+        exports(d, creepctl, lammps_cat, "--lammps" in flags, "native", walls="flat")
         bad_input(d, *first)
     with_daemon(binary, run)
 
