@@ -1599,8 +1599,8 @@ components:
       description: A stored DEM packing.
       type: object
       additionalProperties: false
-      required: [id, source, job_id, format, grains, mobile_grains, box, d_min_m, d_max_m,
-                 d_mean_m, bytes, sha256, created_at, links]
+      required: [id, source, job_id, format, grains, mobile_grains, side_walls, box, d_min_m,
+                 d_max_m, d_mean_m, bytes, sha256, created_at, links]
       properties:
         id: {type: string, pattern: '^pk-[0-9]{4,18}$', examples: [pk-0001]}
         source:
@@ -1614,6 +1614,15 @@ components:
           description: What was received; the stored file is always HDF5.
         grains: {type: integer, minimum: 1}
         mobile_grains: {type: integer, minimum: 1, description: Grains not of type 2 (the frozen base).}
+        side_walls:
+          type: [string, 'null']
+          enum: [none, flat, rough, null]
+          description: >-
+            What the packing was built for in y: none (periodic), or between flat or rough
+            side walls (a sweep's params.side_walls must match it). An HDF5 upload says so in
+            its /packing side_walls attribute (none when absent); a LAMMPS data file is none.
+            null only for a packing stored by an older creepd whose file could not be read
+            when the daemon started.
         box:
           type: object
           additionalProperties: false

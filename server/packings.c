@@ -46,6 +46,44 @@ void packings_set_max_grains(long long max_grains) {
   if (max_grains > 0) max_grains_g = max_grains;
 }
 
+/* The packings stored before the side_walls column (migration 16): up to
+** WALLS_BATCH of them a pass, read from their own (canonical) files. */
+#define WALLS_BATCH 256
+typedef struct walls_batch {
+  size_t n;
+  int64_t id[WALLS_BATCH];
+  char walls[WALLS_BATCH][8];
+} walls_batch;
+
+static void note_walls(void *user, const store_packing *p) {
+  walls_batch *b = user;
+  if (b->n == WALLS_BATCH) return;
+  char abs[1400];
+  packings_abs_path(p, abs, sizeof abs);
+  dem_walls_kind walls;
+  cr_error err;
+  cr_error_clear(&err);
+  if (dem_packing_read_walls_h5(abs, &walls, &err) != 0) {
+    /* kept NULL (answered null) rather than guessed */
+    log_warn(0, "packings: side_walls of %s not known: %s", p->path, err.message);
+    return;
+  }
+  b->id[b->n] = p->id;
+  snprintf(b->walls[b->n], sizeof b->walls[0], "%s", dem_walls_kind_name(walls));
+  b->n++;
+}
+
+static void fill_side_walls(void) {
+  static walls_batch b;
+  int filled = 0;
+  do {
+    b.n = 0;
+    if (store_packings_without_walls(note_walls, &b) < 0) return;
+    for (size_t k = 0; k < b.n; k++) filled += store_packing_set_walls(b.id[k], b.walls[k]) == 0;
+  } while (b.n == WALLS_BATCH);
+  if (filled) log_info(0, "packings: side_walls recorded for %d older packing(s)", filled);
+}
+
 int packings_init(const char *data_dir, long long max_grains) {
   snprintf(data_dir_g, sizeof data_dir_g, "%s", data_dir);
   packings_set_max_grains(max_grains);
@@ -54,6 +92,7 @@ int packings_init(const char *data_dir, long long max_grains) {
   if (cr_mkdir_p(dir) < 0) return -1;
   int n = result_remove_stale_tmp(dir);
   if (n > 0) log_info(0, "packings: removed %d temporary file(s) of interrupted uploads", n);
+  fill_side_walls();
   return 0;
 }
 
@@ -322,6 +361,7 @@ int packings_write_canonical(const dem_state *s, dem_walls_kind walls,
                              const dem_packing_rules *rules, const char *out,
                              store_packing *p, cr_error *err) {
   if (check_state(s, rules, p, err) < 0) return -1;
+  snprintf(p->side_walls, sizeof p->side_walls, "%s", dem_walls_kind_name(walls));
   /* Rewritten, not kept as sent: the stored file is exactly a packing
   ** (nothing else an HDF5 upload may carry), whatever came in, and the
   ** side walls it was built for, which decide the sweeps it may start
@@ -353,6 +393,12 @@ static int describe_file(const char *path, const char *what, store_packing *p,
   dem_packing_rules_default(&rules);
   int rc = check_state(&s, &rules, p, err);
   dem_state_free(&s);
+  dem_walls_kind walls;
+  if (rc == 0 && dem_packing_read_walls_h5(path, &walls, &mine) != 0) {
+    cr_error_set(err, CR_EIO, NULL, "cannot read %s: %s", what, mine.message);
+    return -1;
+  }
+  if (rc == 0) snprintf(p->side_walls, sizeof p->side_walls, "%s", dem_walls_kind_name(walls));
   return rc;
 }
 
@@ -447,11 +493,14 @@ json_t *packing_to_json(const store_packing *p) {
                           vec3(p->box_hi_m), "L_x_m", p->box_hi_m[0] - p->box_lo_m[0],
                           "L_y_m", p->box_hi_m[1] - p->box_lo_m[1], "L_z_m",
                           p->box_hi_m[2] - p->box_lo_m[2]);
-  return json_pack("{s:s, s:s, s:o, s:s, s:I, s:I, s:o, s:f, s:f, s:f, s:I, s:s, s:s, s:{s:s, s:s}}",
+  return json_pack("{s:s, s:s, s:o, s:s, s:I, s:I, s:o, s:o, s:f, s:f, s:f, s:I, s:s, s:s, "
+                   "s:{s:s, s:s}}",
                    "id", idtext, "source", p->source, "job_id",
                    p->job_id > 0 ? json_integer(p->job_id) : json_null(), "format",
                    p->format, "grains", (json_int_t)p->grains, "mobile_grains",
-                   (json_int_t)p->mobile_grains, "box", box ? box : json_null(),
+                   (json_int_t)p->mobile_grains, "side_walls",
+                   p->side_walls[0] ? json_string(p->side_walls) : json_null(),
+                   "box", box ? box : json_null(),
                    "d_min_m", p->d_min_m, "d_max_m", p->d_max_m, "d_mean_m", p->d_mean_m,
                    "bytes", (json_int_t)p->bytes, "sha256", p->sha256, "created_at",
                    created, "links", "self", self, "h5", h5);

@@ -277,6 +277,7 @@ typedef struct store_packing {
   char sha256[65];
   int64_t created_at_ms;     /* set by the store */
   int64_t owner_id;          /* 0: the owner of job_id (a sweep's packing) */
+  char side_walls[8];        /* "none", "flat", "rough"; "": not known */
 } store_packing;
 
 /* What a success commits besides the job row, all in one transaction. */
@@ -320,6 +321,11 @@ int store_packing_insert(store_packing *p, store_place_fn place, void *user);
 int store_packing_get(int64_t id, store_packing *out);
 /* The packing a job prepared (job_id), 1 found, 0 none. */
 int store_packing_of_job(int64_t job_id, store_packing *out);
+/* each(user, p) for every packing stored before side_walls was recorded
+** (NULL in the column); how many, or -1.  Then set_walls fills one in. */
+typedef void (*store_packing_fn)(void *user, const store_packing *p);
+int store_packings_without_walls(store_packing_fn each, void *user);
+int store_packing_set_walls(int64_t id, const char *walls);
 void store_packing_id_text(int64_t id, char out[PACKING_ID_MAX]);
 /* 1 if s is a packing id ("pk-0001"; exactly the form id_text writes). */
 int store_packing_id_parse(const char *s, size_t n, int64_t *id);

@@ -12,7 +12,7 @@
 #define PACKING_COLS                                                        \
   "id, source, job_id, format, path, grains, mobile_grains, box_lo_x_m, "   \
   "box_lo_y_m, box_lo_z_m, box_hi_x_m, box_hi_y_m, box_hi_z_m, d_min_m, "   \
-  "d_max_m, d_mean_m, bytes, sha256, created_at, owner_id"
+  "d_max_m, d_mean_m, bytes, sha256, created_at, owner_id, side_walls"
 
 void store_packing_id_text(int64_t id, char out[PACKING_ID_MAX]) {
   snprintf(out, PACKING_ID_MAX, "pk-%04lld", (long long)id);
@@ -39,10 +39,10 @@ int store_packing_insert_tx(store_conn *c, store_packing *p) {
       "INSERT INTO packings (source, job_id, format, path, grains, "
       "mobile_grains, box_lo_x_m, box_lo_y_m, box_lo_z_m, box_hi_x_m, "
       "box_hi_y_m, box_hi_z_m, d_min_m, d_max_m, d_mean_m, bytes, sha256, "
-      "created_at, owner_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-      "?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, "
+      "created_at, owner_id, side_walls) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+      "?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, "
       /* a sweep's packing belongs to the sweep's owner */
-      "COALESCE(?19, (SELECT owner_id FROM jobs WHERE id = ?2)))";
+      "COALESCE(?19, (SELECT owner_id FROM jobs WHERE id = ?2)), ?20)";
   sqlite3_stmt *s;
   if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
     store_log_db_error(db, "insert packing");
@@ -66,7 +66,9 @@ int store_packing_insert_tx(store_conn *c, store_packing *p) {
         sqlite3_bind_int64(s, 16, p->bytes) ||
         sqlite3_bind_text(s, 17, p->sha256, -1, SQLITE_STATIC) ||
         sqlite3_bind_int64(s, 18, p->created_at_ms) ||
-        (p->owner_id > 0 ? sqlite3_bind_int64(s, 19, p->owner_id) : sqlite3_bind_null(s, 19));
+        (p->owner_id > 0 ? sqlite3_bind_int64(s, 19, p->owner_id) : sqlite3_bind_null(s, 19)) ||
+        (p->side_walls[0] ? sqlite3_bind_text(s, 20, p->side_walls, -1, SQLITE_STATIC)
+                          : sqlite3_bind_null(s, 20));
   int rc = !bad && sqlite3_step(s) == SQLITE_DONE ? 0 : -1;
   if (rc < 0) store_log_db_error(db, "insert packing");
   else p->id = sqlite3_last_insert_rowid(db);
@@ -121,6 +123,8 @@ static void read_packing(sqlite3_stmt *s, store_packing *p) {
   snprintf(p->sha256, sizeof p->sha256, "%s", (const char *)sqlite3_column_text(s, 17));
   p->created_at_ms = sqlite3_column_int64(s, 18);
   p->owner_id = sqlite3_column_int64(s, 19);
+  const unsigned char *walls = sqlite3_column_text(s, 20);
+  snprintf(p->side_walls, sizeof p->side_walls, "%s", walls ? (const char *)walls : "");
 }
 
 static int get_one(const char *where, int64_t key, store_packing *out) {
@@ -154,4 +158,43 @@ int store_packing_get(int64_t id, store_packing *out) {
 
 int store_packing_of_job(int64_t job_id, store_packing *out) {
   return get_one("job_id = ?1", job_id, out);
+}
+
+/* The rows stored before side_walls was recorded (migration 16). */
+int store_packings_without_walls(store_packing_fn each, void *user) {
+  sqlite3 *db = store_thread_db();
+  if (!db) return -1;
+  sqlite3_stmt *s;
+  if (sqlite3_prepare_v2(db, "SELECT " PACKING_COLS " FROM packings WHERE side_walls IS NULL "
+                         "ORDER BY id", -1, &s, NULL) != SQLITE_OK) {
+    store_log_db_error(db, "packings without side_walls");
+    return -1;
+  }
+  int rc, n = 0;
+  store_packing p;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    read_packing(s, &p);
+    each(user, &p);
+    n++;
+  }
+  if (rc != SQLITE_DONE) store_log_db_error(db, "packings without side_walls");
+  sqlite3_finalize(s);
+  return rc == SQLITE_DONE ? n : -1;
+}
+
+int store_packing_set_walls(int64_t id, const char *walls) {
+  sqlite3 *db = store_thread_db();
+  if (!db) return -1;
+  sqlite3_stmt *s;
+  if (sqlite3_prepare_v2(db, "UPDATE packings SET side_walls = ?2 WHERE id = ?1", -1, &s,
+                         NULL) != SQLITE_OK) {
+    store_log_db_error(db, "packing side_walls");
+    return -1;
+  }
+  int rc = !sqlite3_bind_int64(s, 1, id) && !sqlite3_bind_text(s, 2, walls, -1, SQLITE_STATIC) &&
+                   sqlite3_step(s) == SQLITE_DONE
+               ? 0 : -1;
+  if (rc < 0) store_log_db_error(db, "packing side_walls");
+  sqlite3_finalize(s);
+  return rc;
 }

@@ -222,6 +222,11 @@ const store_migration store_migrations[] = {
      "    WHERE state = 'queued'\n"
      "    AND id IN (SELECT job_id FROM job_deps WHERE after_id = NEW.id);\n"
      "END;\n"},
+    /* NULL for the packings stored before: packings_init reads their
+    ** files' side_walls attribute once and fills it in. */
+    {16, "packings.side_walls: what a packing was built for in y",
+     "ALTER TABLE packings ADD COLUMN side_walls TEXT\n"
+     "  CHECK (side_walls IN ('none','flat','rough'));\n"},
 };
 
 const int store_migrations_count =

@@ -8,7 +8,9 @@ packing, that lie about their size, that exceed max_upload_bytes or come
 with the wrong Content-Type are refused with their status and a message
 naming the problem, and leave nothing behind: no row, no file.  A packing a
 sweep prepared between flat side walls, downloaded and uploaded again, keeps
-its side_walls: a walled sweep by its id runs, a periodic one is refused."""
+its side_walls: a walled sweep by its id runs, a periodic one is refused;
+the API's side_walls names them, also for packings stored before the
+column (filled in from their files at the next start)."""
 import hashlib
 import json
 import os
@@ -126,10 +128,21 @@ def walled_round_trip(binary):
         prepared = res["packing_id"]
         data = download(d, prepared)
         check(walls_of(data) == ("flat", "p f fm"), "the sweep's packing: %r" % (walls_of(data),))
+        check(d.get("/v1/packings/" + prepared)[1].get("side_walls") == "flat",
+              "the API names the sweep's packing's walls")
         status, pk, _ = upload(d, data, HDF5)
         check(status == 201, "upload the walled packing: %d %r" % (status, pk))
+        check(pk.get("side_walls") == "flat", "the upload's answer names its walls: %r" % pk)
         again = download(d, pk["id"])
         check(walls_of(again) == ("flat", "p f fm"), "uploaded again: %r" % (walls_of(again),))
+        # packings stored before the column (migration 16): read from
+        # their files when the daemon starts
+        check(d.stop() == 0, "clean exit\n" + d.log_text())
+        d.sqlite3_shell("UPDATE packings SET side_walls = NULL")
+        d.start()
+        listed = {i: d.get("/v1/packings/" + i)[1].get("side_walls") for i in (prepared, pk["id"])}
+        check(listed == {prepared: "flat", pk["id"]: "flat"}, "side_walls after the start: %r" % listed)
+        check("side_walls recorded for 2 older packing(s)" in d.log_text(), "the start says so")
         # the sweep's rule: a packing by id must have been built for the same walls
         status, body, _ = d.post_json(by_id(pk["id"]))
         err = body.get("error", {})
@@ -155,6 +168,7 @@ def test(binary, *_unused):
         check(pk["id"] == "pk-0001" and hdrs.get("location") == "/v1/packings/pk-0001", "id %r" % pk)
         check(pk["source"] == "upload" and pk["format"] == "lammps-data" and pk["job_id"] is None, "%r" % pk)
         check(pk["grains"] == 36 and pk["mobile_grains"] == 24, "grains %r" % pk)
+        check(pk["side_walls"] == "none", "a LAMMPS data file is periodic: %r" % pk)
         check(pk["box"]["hi_m"] == [4 * 0.003, 3 * 0.003, 5 * 0.003] and pk["box"]["lo_m"] == [0, 0, 0], "box %r" % pk["box"])
         check(pk["d_min_m"] == pk["d_max_m"] == 0.003 and abs(pk["d_mean_m"] - 0.003) < 1e-15, "diameters %r" % pk)
         check(pk["links"] == {"self": "/v1/packings/pk-0001", "h5": "/v1/packings/pk-0001.h5"}, "links")

@@ -87,7 +87,7 @@ static void raw_text(const char *sql, char *out, size_t n) {
 
 /* The newest migration (store_schema.c appends them). */
 #define LATEST (store_migrations[store_migrations_count - 1].version)
-#define LATEST_TEXT "15"
+#define LATEST_TEXT "16"
 
 static void migrations(void) {
   CHECK_INT(LATEST, atoi(LATEST_TEXT));
