@@ -75,12 +75,16 @@ static void note_walls(void *user, const store_packing *p) {
 
 static void fill_side_walls(void) {
   static walls_batch b;
-  int filled = 0;
+  int filled = 0, pass;
   do {
     b.n = 0;
+    pass = 0;
     if (store_packings_without_walls(note_walls, &b) < 0) return;
-    for (size_t k = 0; k < b.n; k++) filled += store_packing_set_walls(b.id[k], b.walls[k]) == 0;
-  } while (b.n == WALLS_BATCH);
+    for (size_t k = 0; k < b.n; k++) pass += store_packing_set_walls(b.id[k], b.walls[k]) == 0;
+    filled += pass;
+    /* a full batch all stored: there may be more; a failed update stops
+    ** the passes (the next start tries again) */
+  } while (b.n == WALLS_BATCH && (size_t)pass == b.n);
   if (filled) log_info(0, "packings: side_walls recorded for %d older packing(s)", filled);
 }
 
