@@ -27,7 +27,10 @@ library is not instrumented, so those are creepd's).  An over-read of a
 buffer that creepd allocated, a leak, a crash that does not come back on
 replay, or any creepd frame on top is creepd's and fails the test.  A
 timeout that does not come back on replay was a slow input on a busy
-machine, printed with its time and not failed.  A SEGV has no
+machine, printed with its time and not failed.  libFuzzer's own exit
+status counts only when the run stopped before its end: fork mode exits
+with its last job's code, which may be an ignored timeout (70, once in
+CI).  A SEGV has no
 allocation to look at: a wild pointer that creepd handed the library
 would pass here as the library's, so the harnesses' replays in the ASan
 and release builds (fuzz.NAME.replay) and the readers' unit tests are
@@ -52,6 +55,7 @@ FRAME = re.compile(r"^#(\d+)\|([^|]*)\|([^|]*)\|(.*)$")
 ERROR = re.compile(r"ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer)"
                    r"[: ]+(.*)")
 UBSAN = re.compile(r"runtime error:")
+EXITING = re.compile(r"^INFO: exiting: -?\d+ time: \d+s")
 REPLAY_TIMEOUT_S = 120
 
 
@@ -154,6 +158,19 @@ def judge(path, kind, harness, run_args, contained, env):
     return True, "%s in %s" % (err.group(2).split(" on ")[0].strip(), where(traces[0], harness))
 
 
+def fork_run(run):
+    """(exit status, whether libFuzzer reached its own end): the run's
+    output passes through, and its closing line says it ended."""
+    p = subprocess.Popen(run, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    ended = False
+    for raw in p.stdout:
+        line = raw.decode("utf-8", "replace")
+        sys.stdout.write(line)
+        ended = ended or EXITING.match(line) is not None
+    sys.stdout.flush()
+    return p.wait(), ended
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--artifacts", required=True)
@@ -168,11 +185,17 @@ def main():
     run = [harness, "-fork=1", "-ignore_crashes=1", "-ignore_ooms=1", "-ignore_timeouts=1",
            "-artifact_prefix=" + a.artifacts.rstrip("/") + "/"] + cmd[1:]
     print("bounded_run:", " ".join(run), flush=True)
-    rc = subprocess.call(run)
+    rc, ended = fork_run(run)
     found = sorted(os.listdir(a.artifacts))
-    failed = rc != 0
-    if rc != 0:
-        print("bounded_run: libFuzzer itself failed (exit %d)" % rc)
+    # Fork mode exits with the last job's code, which may be an ignored
+    # timeout or crash (70 once, in CI): what that job saved is judged
+    # below.  A run that did not reach its own end failed in itself.
+    failed = rc != 0 and not ended
+    if failed:
+        print("bounded_run: libFuzzer itself failed (exit %d, before its end)" % rc)
+    elif rc != 0:
+        print("bounded_run: libFuzzer ended at its bound with its last job's exit %d "
+              "(an ignored stop; its inputs are judged below)" % rc)
     held = 0
     for name in found:
         path = os.path.join(a.artifacts, name)

@@ -8,7 +8,8 @@ writing past a buffer that creepd allocated (the access is in libhdf5, the
 memory is not the library's); a signed overflow; a leak; a loop without
 end.  A harness with no fault passes with nothing saved, and the files
 that break HDF5 1.10.8 itself (tests/server/hdf5-hostile/, through
-fuzz_packing_h5) pass as contained, each named.
+fuzz_packing_h5) pass as contained, each named.  libFuzzer's exit status
+counts only when the run stopped before its own end (stand-ins for it).
 
 Usage: test_bounded_run.py BOUNDED_RUN SELFTEST PACKING_H5 HOSTILE_DIR WORK_DIR
 """
@@ -83,6 +84,27 @@ if rc != 0 or held < len(hostile):
 rc, verdicts = run("hdf5-faults-not-contained", PACKING_H5, hostile[:1], [], 3, 10)
 if rc != 1:
     failures.append("hdf5-faults-not-contained: exit %d" % rc)
+
+# libFuzzer's own exit status: fork mode ends with its last job's code,
+# which may be an ignored timeout (70, once in CI, with the timeout judged
+# contained): not a failure when the run reached its end; a run that
+# stopped before its end is.  A stand-in for libFuzzer says which.
+def stand_in(name, text, code):
+    path = os.path.join(WORK, name)
+    with open(path, "w") as f:
+        f.write("#!/bin/sh\nprintf '%s'\nexit %d\n" % (text, code))
+    os.chmod(path, 0o755)
+    return path
+
+
+rc, verdicts = run("ended-with-70", stand_in("fake-ended", "INFO: exiting: 70 time: 31s\\n", 70),
+                   [b"x"], ["libhdf5"], 3, 10)
+if rc != 0 or "ended at its bound" not in verdicts:
+    failures.append("ended-with-70: exit %d" % rc)
+rc, verdicts = run("stopped-early", stand_in("fake-stopped", "ERROR: bad flag\\n", 1),
+                   [b"x"], ["libhdf5"], 3, 10)
+if rc != 1 or "before its end" not in verdicts:
+    failures.append("stopped-early: exit %d" % rc)
 
 for f in failures:
     print("FAIL:", f)
