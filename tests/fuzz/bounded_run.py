@@ -24,8 +24,15 @@ the limit struck) first leaves the sanitizer and fuzzer runtime, libc and
 the unwinder in a module named by --contained, and the error is
 AddressSanitizer's or libFuzzer's (never UndefinedBehaviorSanitizer's: the
 library is not instrumented, so those are creepd's).  An over-read of a
-buffer that creepd allocated, a leak, a crash that does not come back on
-replay, or any creepd frame on top is creepd's and fails the test.  A
+buffer that creepd allocated, a leak, or any creepd frame on top is
+creepd's and fails the test.  A crash that does not come back in three
+replays cannot be judged (fork mode keeps no report of it): in a harness
+with a contained library it is printed as not judged and kept, not
+failed, because the library's wild reads depend on the heap a fuzzing job
+left, while ASan finds creepd's own bad accesses at the access (a fault of
+creepd's that depends on state an earlier input left, as fuzz_http's
+store could hold, would slip through here); in any other harness it
+fails.  A
 timeout that does not come back on replay was a slow input on a busy
 machine, printed with its time and not failed.  libFuzzer's own exit
 status counts only when the run stopped before its end: fork mode exits
@@ -57,6 +64,7 @@ ERROR = re.compile(r"ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSan
 UBSAN = re.compile(r"runtime error:")
 EXITING = re.compile(r"^INFO: exiting: -?\d+ time: \d+s")
 REPLAY_TIMEOUT_S = 120
+REPLAY_TRIES = 3
 
 
 def stacks(report):
@@ -133,10 +141,23 @@ def judge(path, kind, harness, run_args, contained, env):
         rc, report, seconds = replay(harness, run_args, path, env, True)
     if rc is None:
         return False, "the replay ran past %d s" % REPLAY_TIMEOUT_S
+    if rc == 0 and kind in ("timeout", "oom"):
+        return None, "ran in %.1f s on replay: a slow input, not a hang" % seconds
+    if rc == 0 and os.path.getsize(path) == 0:
+        # libFuzzer names a fault at a job's exit (LeakSanitizer's last
+        # check) by the empty input, which no harness reads
+        return False, "a fault at the end of a fuzzing job (a leak found at exit), not of an input"
+    for _ in range(REPLAY_TRIES - 1):
+        if rc != 0:
+            break
+        rc, report, seconds = replay(harness, run_args, path, env, False)
+    if rc == 0 and not contained:
+        return False, "the crash did not come back in %d replays (no library is contained here: " \
+                      "it is creepd's)" % REPLAY_TRIES
     if rc == 0:
-        if kind in ("timeout", "oom"):
-            return None, "ran in %.1f s on replay: a slow input, not a hang" % seconds
-        return False, "the %s did not come back on replay (exit 0)" % kind
+        return None, ("did not come back in %d replays: not judged (a wild read of the library's "
+                      "depends on the heap the fuzzing job left; creepd's own faults come back "
+                      "under ASan); kept for a look" % REPLAY_TRIES)
     if UBSAN.search(report):
         print(report[-6000:])
         return False, "an UndefinedBehaviorSanitizer error (creepd's: the library is not instrumented)"

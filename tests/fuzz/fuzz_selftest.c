@@ -14,6 +14,9 @@
 **   signed-overflow  UndefinedBehaviorSanitizer's
 **   leak             64 bytes lost
 **   endless          a loop without end in creepd's code
+**   arm              nothing, but the next input in the same process reads
+**                    past a buffer: a fault that no replay of the saved
+**                    input brings back
 **
 ** The names differ in length and in most bytes, so that no one mutation
 ** turns one planted fault into another.
@@ -79,6 +82,10 @@ static uint64_t fnv1a(const uint8_t *data, size_t size) {
   return h;
 }
 
+static int armed_g;
+
+static void arm(void) { armed_g = 1; }
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static const struct {
@@ -86,7 +93,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     void (*plant)(void);
   } faults[] = {{"FAULT:over-read", over_read}, {"FAULT:hdf5-over-write", hdf5_over_write},
                 {"FAULT:signed-overflow", signed_overflow}, {"FAULT:leak", leak},
-                {"FAULT:endless", endless}};
+                {"FAULT:endless", endless}, {"FAULT:arm", arm}};
+  if (armed_g) {
+    armed_g = 0;
+    over_read();
+  }
   uint64_t h = fnv1a(data, size);
   for (size_t i = 0; i < sizeof faults / sizeof faults[0]; i++) {
     const char *name = faults[i].name;

@@ -6,7 +6,9 @@ plants faults (fuzz_selftest.c) and checks that each of creepd's fails the
 run for the reason it is: creepd's code over-reading its buffer; HDF5
 writing past a buffer that creepd allocated (the access is in libhdf5, the
 memory is not the library's); a signed overflow; a leak; a loop without
-end.  A harness with no fault passes with nothing saved, and the files
+end; a crash no replay brings back (creepd's unless a library is named
+as contained, then printed as not judged).  A harness with no fault
+passes with nothing saved, and the files
 that break HDF5 1.10.8 itself (tests/server/hdf5-hostile/, through
 fuzz_packing_h5) pass as contained, each named.  libFuzzer's exit status
 counts only when the run stopped before its own end (stand-ins for it).
@@ -63,6 +65,15 @@ expect_fail(b"hdf5-over-write", ["first frame is hdf5_over_write"])
 expect_fail(b"signed-overflow", ["an UndefinedBehaviorSanitizer error"])
 expect_fail(b"leak", ["a leak is creepd's"])
 expect_fail(b"endless", ["first frame is endless", "no stack in the report", "ran past"])
+
+# A crash that no replay brings back: creepd's where no library is
+# contained; where one is, printed as not judged, and the run passes.
+rc, verdicts = run("unreplayable", SELFTEST, [b"FAULT:arm"], [], 3, 2)
+if rc != 1 or "did not come back in 3 replays (no library is contained" not in verdicts:
+    failures.append("unreplayable: exit %d" % rc)
+rc, verdicts = run("unreplayable-contained", SELFTEST, [b"FAULT:arm"], ["libhdf5"], 3, 2)
+if rc != 0 or "not judged" not in verdicts:
+    failures.append("unreplayable-contained: exit %d" % rc)
 
 rc, verdicts = run("no-fault", SELFTEST, [b"nothing planted here"], [], 3, 2)
 if rc != 0 or "0 saved input(s)" not in verdicts:
