@@ -154,12 +154,12 @@ run "list --created-after" 0 list --name renamed --created-after 2000-01-01T00:0
 run "a misspelt flag" 4 list --nmae pair- && has "the nearest flag" "$tmp/err" "unknown option '--nmae' (did you mean \"--name\"?)"
 # plain wait lines (not a terminal): where a queued job stands, once (the
 # renamed job, at priority 0, is now ahead of pair-a at -3)
-# (env --default-signal: a suite started in the background of a
-# non-interactive shell hands its children SIGINT ignored, and a SIGINT that
-# came before creepctl set its handler was then lost: the test hung under
-# ASan, whose start is slow)
+# (--foreground: one SIGINT, to creepctl alone.  Without it timeout also
+# signals its whole process group, and under ASan that second INT could
+# reach LeakSanitizer's tracer, a clone of creepctl's at its exit: creepctl
+# had said "stopped waiting" and never exited, twice in the fresh-clone CI.)
 for j in "$pa" "$pb"; do
-  timeout --preserve-status -s INT 1.5 env --default-signal=INT "$ctl" wait "$j" >"$tmp/out" 2>"$tmp/err"
+  timeout --foreground --preserve-status -s INT 1.5 "$ctl" wait "$j" >"$tmp/out" 2>"$tmp/err"
   rc=$?
   [ "$rc" = 130 ] && pass "wait on queued job $j, interrupted (exit 130)" || fail "wait on job $j exited $rc"
   [ "$j" = "$pa" ] && want="job $pa: queued, position 3 in the queue" || want="job $pb: queued, waiting for job $pa"
