@@ -46,18 +46,18 @@ void packings_set_max_grains(long long max_grains) {
   if (max_grains > 0) max_grains_g = max_grains;
 }
 
-/* The packings stored before the side_walls column (migration 16): up to
-** WALLS_BATCH of them a pass, read from their own (canonical) files. */
-#define WALLS_BATCH 256
-typedef struct walls_batch {
-  size_t n;
-  int64_t id[WALLS_BATCH];
-  char walls[WALLS_BATCH][8];
-} walls_batch;
+/* The packings stored before the side_walls column (migration 16), read
+** from their own (canonical) files: every id and kind first, then the
+** updates, so that no row is changed under the open query. */
+typedef struct walls_found {
+  size_t n, cap;
+  int64_t *id;
+  dem_walls_kind *walls;
+  int out_of_memory;
+} walls_found;
 
 static void note_walls(void *user, const store_packing *p) {
-  walls_batch *b = user;
-  if (b->n == WALLS_BATCH) return;
+  walls_found *w = user;
   char abs[1400];
   packings_abs_path(p, abs, sizeof abs);
   dem_walls_kind walls;
@@ -68,24 +68,32 @@ static void note_walls(void *user, const store_packing *p) {
     log_warn(0, "packings: side_walls of %s not known: %s", p->path, err.message);
     return;
   }
-  b->id[b->n] = p->id;
-  snprintf(b->walls[b->n], sizeof b->walls[0], "%s", dem_walls_kind_name(walls));
-  b->n++;
+  if (w->n == w->cap) {
+    size_t cap = w->cap ? 2 * w->cap : 64;
+    int64_t *id = realloc(w->id, cap * sizeof *id);
+    if (id) w->id = id;
+    dem_walls_kind *k = id ? realloc(w->walls, cap * sizeof *k) : NULL;
+    if (k) w->walls = k;
+    if (!id || !k) {
+      w->out_of_memory = 1;
+      return;
+    }
+    w->cap = cap;
+  }
+  w->id[w->n] = p->id;
+  w->walls[w->n++] = walls;
 }
 
 static void fill_side_walls(void) {
-  static walls_batch b;
-  int filled = 0, pass;
-  do {
-    b.n = 0;
-    pass = 0;
-    if (store_packings_without_walls(note_walls, &b) < 0) return;
-    for (size_t k = 0; k < b.n; k++) pass += store_packing_set_walls(b.id[k], b.walls[k]) == 0;
-    filled += pass;
-    /* a full batch all stored: there may be more; a failed update stops
-    ** the passes (the next start tries again) */
-  } while (b.n == WALLS_BATCH && (size_t)pass == b.n);
+  walls_found w = {0};
+  int filled = 0;
+  if (store_packings_without_walls(note_walls, &w) >= 0)
+    for (size_t k = 0; k < w.n; k++)
+      filled += store_packing_set_walls(w.id[k], dem_walls_kind_name(w.walls[k])) == 0;
+  if (w.out_of_memory) log_warn(0, "packings: out of memory recording older side_walls");
   if (filled) log_info(0, "packings: side_walls recorded for %d older packing(s)", filled);
+  free(w.id);
+  free(w.walls);
 }
 
 int packings_init(const char *data_dir, long long max_grains) {
@@ -397,13 +405,14 @@ static int describe_file(const char *path, const char *what, store_packing *p,
   dem_packing_rules_default(&rules);
   int rc = check_state(&s, &rules, p, err);
   dem_state_free(&s);
+  if (rc != 0) return rc;
   dem_walls_kind walls;
-  if (rc == 0 && dem_packing_read_walls_h5(path, &walls, &mine) != 0) {
+  if (dem_packing_read_walls_h5(path, &walls, &mine) != 0) {
     cr_error_set(err, CR_EIO, NULL, "cannot read %s: %s", what, mine.message);
     return -1;
   }
-  if (rc == 0) snprintf(p->side_walls, sizeof p->side_walls, "%s", dem_walls_kind_name(walls));
-  return rc;
+  snprintf(p->side_walls, sizeof p->side_walls, "%s", dem_walls_kind_name(walls));
+  return 0;
 }
 
 /* The upload as a canonical packing at tmp, with its figures in *p.  An

@@ -231,8 +231,8 @@ static int apply_seccomp(cr_error *err) {
   build(&f, (__u32)getpid());
   if (f.full) return cr_error_set(err, CR_EINTERNAL, NULL, "seccomp filter too long"), -1;
   struct sock_fprog prog = {.len = f.n, .filter = f.ins};
-  if (prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) < 0 ||
-      syscall(SYS_seccomp, SECCOMP_SET_MODE_FILTER, SECCOMP_FILTER_FLAG_TSYNC, &prog) != 0)
+  /* no_new_privs is set: sandbox_confine did so first */
+  if (syscall(SYS_seccomp, SECCOMP_SET_MODE_FILTER, SECCOMP_FILTER_FLAG_TSYNC, &prog) != 0)
     return cr_error_set(err, CR_EIO, NULL, "seccomp: %s", strerror(errno)), -1;
   return 0;
 #endif
